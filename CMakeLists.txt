@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.18)
+project(domus VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+option(DOMUS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DOMUS_BUILD_TESTS "Build the tests" ON)
+option(DOMUS_BUILD_BENCH "Build the benchmarks" ON)
+if(DOMUS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra)
+
+# Debian 12: PCL's config drags in VTK, whose MPI target is broken; we need no visualisation.
+set(CMAKE_DISABLE_FIND_PACKAGE_VTK ON)
+find_package(PCL 1.10 REQUIRED COMPONENTS common io kdtree search features segmentation
+             sample_consensus filters registration)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.70 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+find_program(SWIPL_PROGRAM swipl REQUIRED)
+find_path(SWIPL_INCLUDE_DIR SWI-cpp2.h PATHS /usr/lib/swi-prolog/include REQUIRED)
+
+# ---------------------------------------------------------------- the C++ core (no Prolog)
+file(GLOB DOMUS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/foreign/src/core/*.cpp)
+add_library(domus_core STATIC ${DOMUS_CORE_SOURCES})
+target_include_directories(domus_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/foreign/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(domus_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(domus_core PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(domus_core PUBLIC Eigen3::Eigen PRIVATE ${PCL_LIBRARIES}
+  nlohmann_json::nlohmann_json PNG::PNG)
+
+# ---------------------------------------------------------------- the domus command
+file(GLOB DOMUS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/foreign/src/cli/*.cpp)
+add_executable(domus ${DOMUS_CLI_SOURCES})
+target_link_libraries(domus PRIVATE domus_core CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(domus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# ---------------------------------------------------------------- the Prolog binding
+# The only code that includes SWI-cpp2.h. Built as a foreign library loaded by prolog/domus.pl.
+file(GLOB DOMUS_PL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/foreign/src/binding/*.cpp)
+add_library(domus_pl MODULE ${DOMUS_PL_SOURCES})
+target_include_directories(domus_pl SYSTEM PRIVATE ${SWIPL_INCLUDE_DIR})
+target_link_libraries(domus_pl PRIVATE domus_core)
+set_target_properties(domus_pl PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+# ---------------------------------------------------------------- tests and benchmarks
+if(DOMUS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DOMUS_BUILD_BENCH AND NOT DOMUS_SANITIZE)
+  add_subdirectory(bench)
+endif()
+
+install(TARGETS domus RUNTIME DESTINATION bin)
+install(TARGETS domus_pl LIBRARY DESTINATION lib/domus)
+install(DIRECTORY prolog/ DESTINATION share/domus/prolog)

@@ -1,0 +1,69 @@
+// Extraction stage (core paper §4.1; earlier paper §3.2-3.3): linear-time, histogram-based
+// extraction of horizontal planes, vertical planes and legs from a levelled cloud.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "domus/cloud.hpp"
+#include "domus/component.hpp"
+#include "domus/levelling.hpp"
+
+namespace domus {
+
+struct ExtractionParams {
+  // --- floor removal and the height histogram (horizontal planes) ---
+  double floor_cut_m = 0.10;        // points below this height are floor and dropped [m]
+  double max_height_m = 2.60;       // points above are ignored (ceiling, lamps) [m]
+  double height_bin_m = 0.01;       // height-histogram bin [m]
+  double dp_epsilon_frac = 0.02;    // Douglas-Peucker tolerance, fraction of the highest bin
+  double peak_min_prominence_frac = 0.04;  // a peak rises at least this share of the highest bin
+  double peak_half_width_m = 0.03;  // at most this far from a peak's summit a band extends [m]
+  double vertical_window_m = 0.10;  // a cell is horizontal if its points in the band outnumber
+  double horizontal_dominance = 1.0;//   dominance * (points within vertical_window above/below)
+  // --- clustering on the floor projection ---
+  double cell_m = 0.02;             // floor-grid and own-plane occupancy cell [m]
+  int cluster_gap_cells = 2;        // cells of gap bridged when clustering (8-neighbour) [cells]
+  int closing_cells = 2;            // radius of the closing applied before counting area [cells]
+  std::size_t min_horizontal_points = 300;  // smaller horizontal clusters are dropped
+  double min_horizontal_area_m2 = 0.02;     // smaller horizontal clusters are dropped [m^2]
+  // --- vertical planes and legs (floor-projection image) ---
+  double min_vertical_span_m = 0.12;  // a cell is vertical if its z extent reaches this [m]
+  int min_cell_points = 3;            // and it holds at least this many points
+  double leg_max_width_m = 0.12;      // a blob whose footprint is at most this wide is a spot [m]
+  double leg_max_radius_m = 0.06;     // sqrt of the 2nd PCA eigenvalue of a leg at most this [m]
+  double leg_min_vertical_cos = 0.90; // |first PCA axis . z| of a leg at least this
+  double leg_min_length_m = 0.10;     // a leg is at least this tall [m]
+  double corner_split_m = 0.08;       // a line whose blob bends this far from its chord is split [m]
+  double vertical_gap_m = 0.10;       // gap in z (own-plane grid) that separates two planes [m]
+  std::size_t min_vertical_points = 300;    // smaller vertical planes are dropped
+  double min_vertical_area_m2 = 0.03;       // smaller vertical planes are dropped [m^2]
+  std::size_t min_leg_points = 30;          // smaller legs are dropped
+  bool keep_indices = true;                 // fill Component::indices
+};
+
+struct StageTiming {
+  std::string stage;
+  double ms = 0;
+};
+
+struct Extraction {
+  std::vector<Component> components;  // horizontals first, then verticals, then legs
+  std::vector<StageTiming> timing;    // per stage, in order [ms]
+  double total_ms = 0;
+  std::size_t points_above_floor = 0;
+  std::vector<std::uint32_t> height_histogram;  // counts per height bin from floor_cut_m
+};
+
+// Extracts components from a cloud already in the base frame (z up, floor at z = 0).
+// Invalid points are skipped. Throws domus::Error(empty) when the cloud has no valid point,
+// domus::Error(domain) for parameters outside their domain.
+Extraction extract(const Cloud& base_cloud, const ExtractionParams& params = {});
+
+// Checks every parameter; throws domus::Error(domain) naming the first bad one.
+void validate(const ExtractionParams& params);
+
+// Fills the features (height, deviation, centre, PCA, z extent, footprint, area) of a
+// component from the points given by its indices. own-plane area uses cell_m/closing_cells.
+void compute_features(const Cloud& base_cloud, Component& c, const ExtractionParams& params);
+
+}  // namespace domus

@@ -1,0 +1,40 @@
+// Input stage: point-cloud files and depth images into domus::Cloud.
+#pragma once
+#include <string>
+
+#include "domus/cloud.hpp"
+
+namespace domus {
+
+// How the integer values of a 16-bit depth PNG map to metres.
+enum class DepthEncoding {
+  scale,        // depth_m = value * DepthImageParams::depth_scale_m
+  tum,          // TUM RGB-D: depth_m = value / 5000
+  millimetres,  // Redwood / Kinect v2 / EMSANet: depth_m = value / 1000
+  sun           // SUN RGB-D: 16-bit rotate right by 3 bits, then / 1000
+};
+
+struct DepthImageParams {
+  double fx = 525.0;          // focal length x [pixels]
+  double fy = 525.0;          // focal length y [pixels]
+  double cx = 319.5;          // principal point x [pixels]
+  double cy = 239.5;          // principal point y [pixels]
+  DepthEncoding encoding = DepthEncoding::millimetres;
+  double depth_scale_m = 0.001;  // metres per unit, used with DepthEncoding::scale only
+  double max_depth_m = 10.0;     // farther readings are treated as invalid [m]
+};
+
+// Reads a PCD (ascii, binary, binary_compressed; organized or not; x y z with optional
+// rgb/rgba/label) or a PLY point cloud, chosen by the file's extension.
+// Throws domus::Error (existence, permission, format, empty).
+Cloud load_cloud(const std::string& path);
+
+// Reads a 16-bit single-channel depth PNG and back-projects it with a pinhole model into an
+// organized cloud in the camera optical frame (x right, y down, z forward). Zero depth and
+// readings beyond max_depth_m become NaN points.
+Cloud load_depth_png(const std::string& path, const DepthImageParams& params);
+
+// Parses a depth-encoding name: "tum", "mm"/"millimetres", "sun", or "scale".
+DepthEncoding parse_depth_encoding(const std::string& name);
+
+}  // namespace domus

@@ -1,0 +1,37 @@
+// The whole per-frame pipeline: levelling then extraction, and its JSON form.
+#pragma once
+#include <optional>
+#include <string>
+
+#include "domus/cloud.hpp"
+#include "domus/extraction.hpp"
+#include "domus/levelling.hpp"
+
+namespace domus {
+
+struct PipelineOptions {
+  LevellingParams levelling;                  // used when no transform is given
+  std::optional<Eigen::Matrix4d> transform;   // sensor -> base, when known
+  std::optional<double> camera_height_m;      // with camera_pitch_deg: transform_from_height_pitch
+  std::optional<double> camera_pitch_deg;
+  ExtractionParams extraction;
+};
+
+struct SceneResult {
+  Cloud base;               // the input cloud expressed in the base frame
+  Levelling levelling;      // the transform used and how it was obtained
+  Extraction extraction;    // the components
+  double levelling_ms = 0;  // time spent estimating/applying the transform [ms]
+  std::size_t input_points = 0, valid_points = 0;
+  bool organized = false;
+  std::uint32_t width = 0, height = 0;
+  std::string path;
+};
+
+// Levels and extracts. Throws domus::Error.
+SceneResult process(const Cloud& sensor_cloud, const PipelineOptions& options);
+
+// The JSON object of `domus extract --json` (see README, "JSON output").
+std::string to_json(const SceneResult& result, int indent = -1);
+
+}  // namespace domus
