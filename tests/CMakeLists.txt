@@ -1,16 +1,29 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-file(GLOB DOMUS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/*.cpp)
-add_executable(domus_tests ${DOMUS_TEST_SOURCES})
-target_link_libraries(domus_tests PRIVATE domus_core GTest::gtest GTest::gtest_main
-  nlohmann_json::nlohmann_json)
-target_compile_definitions(domus_tests PRIVATE
-  DOMUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  DOMUS_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
-  DOMUS_CLI="$<TARGET_FILE:domus>")
-add_dependencies(domus_tests domus)
-gtest_discover_tests(domus_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# One GoogleTest executable per tests/cpp/test_*.cpp, so that each stage's tests build alone.
+file(GLOB DOMUS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/test_*.cpp)
+file(GLOB DOMUS_TEST_SUPPORT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cpp/support/*.cpp)
+if(DOMUS_TEST_SUPPORT)
+  add_library(domus_test_support STATIC ${DOMUS_TEST_SUPPORT})
+  target_include_directories(domus_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+  target_link_libraries(domus_test_support PUBLIC domus_core GTest::gtest)
+endif()
+foreach(src ${DOMUS_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cpp)
+  target_link_libraries(${name} PRIVATE domus_core GTest::gtest GTest::gtest_main
+    nlohmann_json::nlohmann_json)
+  if(DOMUS_TEST_SUPPORT)
+    target_link_libraries(${name} PRIVATE domus_test_support)
+  endif()
+  target_compile_definitions(${name} PRIVATE
+    DOMUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    DOMUS_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    DOMUS_CLI="$<TARGET_FILE:domus>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()
 
 # plunit suites: each tests/prolog/*.plt is one ctest test.
 file(GLOB DOMUS_PLT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/prolog/*.plt)
