@@ -14,7 +14,10 @@ struct ExtractionParams {
   // --- floor removal and the height histogram (horizontal planes) ---
   double floor_cut_m = 0.10;        // points below this height are floor and dropped [m]
   double max_height_m = 2.60;       // points above are ignored (ceiling, lamps) [m]
+  double max_range_m = 15.0;        // points farther than this in x or y are ignored [m]
   double height_bin_m = 0.01;       // height-histogram bin [m]
+  double thin_cell_m = 0.08;        // the histogram counts points of floor cells whose z extent
+                                    //   is at most this (walls do not raise its baseline) [m]
   double dp_epsilon_frac = 0.02;    // Douglas-Peucker tolerance, fraction of the highest bin
   double peak_min_prominence_frac = 0.04;  // a peak rises at least this share of the highest bin
   double peak_half_width_m = 0.03;  // at most this far from a peak's summit a band extends [m]
@@ -34,12 +37,25 @@ struct ExtractionParams {
   double leg_min_vertical_cos = 0.90; // |first PCA axis . z| of a leg at least this
   double leg_min_length_m = 0.10;     // a leg is at least this tall [m]
   double corner_split_m = 0.08;       // a line whose blob bends this far from its chord is split [m]
-  double vertical_gap_m = 0.10;       // gap in z (own-plane grid) that separates two planes [m]
+  double vertical_gap_m = 0.06;       // gap on the own plane (u, z) that separates two pieces [m]
+  double max_plane_thickness_m = 0.06;// sqrt of the smallest PCA eigenvalue of a vertical plane [m]
   std::size_t min_vertical_points = 300;    // smaller vertical planes are dropped
   double min_vertical_area_m2 = 0.03;       // smaller vertical planes are dropped [m^2]
-  std::size_t min_leg_points = 30;          // smaller legs are dropped
+  std::size_t min_leg_points = 80;          // smaller legs are dropped
+  double leg_max_bottom_m = 0.35;           // a leg reaches down to at most this height [m]
   bool keep_indices = true;                 // fill Component::indices
+  // Sparse (unorganized, subsampled) clouds: the point-count thresholds above are meant for a
+  // full 640x480 frame. When adapt_density is on and an unorganized cloud has fewer valid
+  // points than reference_points, they are scaled by s = valid / reference_points and cell_m
+  // is divided by sqrt(s) (at most max_adapted_cell_m), keeping cells as populated as in a
+  // full frame. Organized clouds are never adapted.
+  bool adapt_density = true;
+  double reference_points = 300000;
+  double max_adapted_cell_m = 0.06;          // [m]
 };
+
+// The parameters extract() actually uses for this cloud (after density adaptation).
+ExtractionParams effective_params(const Cloud& cloud, const ExtractionParams& params);
 
 struct StageTiming {
   std::string stage;
@@ -51,7 +67,8 @@ struct Extraction {
   std::vector<StageTiming> timing;    // per stage, in order [ms]
   double total_ms = 0;
   std::size_t points_above_floor = 0;
-  std::vector<std::uint32_t> height_histogram;  // counts per height bin from floor_cut_m
+  std::vector<std::uint32_t> height_histogram;  // per height bin from floor_cut_m: points of
+                                                // thin floor cells (see thin_cell_m)
 };
 
 // Extracts components from a cloud already in the base frame (z up, floor at z = 0).

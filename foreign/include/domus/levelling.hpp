@@ -21,12 +21,12 @@ const char* to_string(InputFrame f);
 
 struct LevellingParams {
   InputFrame frame = InputFrame::automatic;
-  int sample_stride = 4;            // every n-th pixel (organized) / point used for estimation
-  double normal_radius_m = 0.05;    // neighbourhood radius for normals of unorganized clouds [m]
+  std::size_t max_samples = 20000;  // points (evenly spread) used for the estimation
   double prior_cone_deg = 50.0;     // the up direction lies within this angle of the prior [deg]
-  double plane_bin_m = 0.02;        // height-histogram bin for the floor search [m]
-  double min_floor_fraction = 0.03; // the floor peak holds at least this share of sampled points
-  double floor_inlier_m = 0.03;     // points within this distance refine the floor plane [m]
+  double min_floor_fraction = 0.02; // the floor holds at least this share of the samples
+  double floor_inlier_m = 0.03;     // plane inlier distance for the floor search and fit [m]
+  double min_camera_height_m = 0.15;// optical frames: plausible sensor heights above the floor [m]
+  double max_camera_height_m = 3.0;
 };
 
 struct Levelling {

@@ -1,0 +1,552 @@
+// Histogram-based extraction of horizontal planes, vertical planes and legs (core paper §4.1,
+// earlier paper §3.2-3.3). Every stage is one or a few linear passes over the points; the
+// algorithm and its parameters are described in docs/extraction.md.
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <chrono>
+#include <climits>
+#include <cmath>
+#include <numeric>
+#include <cstdio>
+#include <cstdlib>
+
+#include "domus/error.hpp"
+#include "domus/extraction.hpp"
+#include "grid2d.hpp"
+
+namespace domus {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// Douglas-Peucker on the histogram curve (x = bin, y = count) with the vertical distance to
+// the chord: returns the indices of the kept vertices, first and last included.
+std::vector<int> douglas_peucker(const std::vector<std::uint32_t>& y, double eps) {
+  const int n = static_cast<int>(y.size());
+  std::vector<char> keep(static_cast<std::size_t>(n), 0);
+  if (n == 0) return {};
+  keep[0] = keep[static_cast<std::size_t>(n - 1)] = 1;
+  std::vector<std::pair<int, int>> stack{{0, n - 1}};
+  while (!stack.empty()) {
+    auto [a, b] = stack.back();
+    stack.pop_back();
+    if (b - a < 2) continue;
+    double best = -1;
+    int at = -1;
+    for (int i = a + 1; i < b; ++i) {
+      const double t = static_cast<double>(i - a) / (b - a);
+      const double chord = y[static_cast<std::size_t>(a)] + t * (double(y[static_cast<std::size_t>(b)]) - y[static_cast<std::size_t>(a)]);
+      const double d = std::abs(double(y[static_cast<std::size_t>(i)]) - chord);
+      if (d > best) { best = d; at = i; }
+    }
+    if (best > eps) {
+      keep[static_cast<std::size_t>(at)] = 1;
+      stack.push_back({a, at});
+      stack.push_back({at, b});
+    }
+  }
+  std::vector<int> out;
+  for (int i = 0; i < n; ++i)
+    if (keep[static_cast<std::size_t>(i)]) out.push_back(i);
+  return out;
+}
+
+struct Band {
+  int lo, hi;       // inclusive bin range
+  int summit;
+  double prominence;
+};
+
+// Peaks of the simplified curve, ranked by prominence, turned into disjoint bin bands.
+std::vector<Band> find_peaks(const std::vector<std::uint32_t>& hist, const ExtractionParams& P) {
+  std::vector<Band> bands;
+  if (hist.empty()) return bands;
+  const double top = *std::max_element(hist.begin(), hist.end());
+  if (top <= 0) return bands;
+  const std::vector<int> v = douglas_peucker(hist, P.dp_epsilon_frac * top);
+  auto Y = [&](int k) { return static_cast<double>(hist[static_cast<std::size_t>(v[static_cast<std::size_t>(k)])]); };
+  const int m = static_cast<int>(v.size());
+  std::vector<Band> cand;
+  for (int k = 0; k < m; ++k) {
+    const double yk = Y(k);
+    const bool left_ok = k == 0 || Y(k - 1) < yk;
+    const bool right_ok = k == m - 1 || Y(k + 1) <= yk;
+    if (!left_ok || !right_ok) continue;
+    double lmin = yk, rmin = yk;
+    for (int j = k - 1; j >= 0 && Y(j) <= yk; --j) lmin = std::min(lmin, Y(j));
+    for (int j = k + 1; j < m && Y(j) <= yk; ++j) rmin = std::min(rmin, Y(j));
+    if (k == 0) lmin = 0;
+    if (k == m - 1) rmin = 0;
+    const double base = std::max(lmin, rmin);
+    const double prom = yk - base;
+    if (prom < P.peak_min_prominence_frac * top) continue;
+    // Summit: the raw maximum near the vertex.
+    int s = v[static_cast<std::size_t>(k)];
+    for (int b = std::max(0, s - 2); b <= std::min<int>(static_cast<int>(hist.size()) - 1, s + 2); ++b)
+      if (hist[static_cast<std::size_t>(b)] > hist[static_cast<std::size_t>(s)]) s = b;
+    const double thr = base + 0.3 * (hist[static_cast<std::size_t>(s)] - base);
+    const int half = std::max(1, static_cast<int>(std::lround(P.peak_half_width_m / P.height_bin_m)));
+    int lo = s, hi = s;
+    while (lo - 1 >= 0 && s - (lo - 1) <= half && hist[static_cast<std::size_t>(lo - 1)] > thr) --lo;
+    while (hi + 1 < static_cast<int>(hist.size()) && (hi + 1) - s <= half &&
+           hist[static_cast<std::size_t>(hi + 1)] > thr)
+      ++hi;
+    cand.push_back({lo, hi, s, prom});
+  }
+  std::sort(cand.begin(), cand.end(), [](const Band& a, const Band& b) { return a.prominence > b.prominence; });
+  for (Band c : cand) {
+    bool clash = false;
+    for (const Band& b : bands) {
+      if (c.summit >= b.lo && c.summit <= b.hi) { clash = true; break; }
+      if (c.lo <= b.hi && c.hi >= b.lo) {  // trim the overlap away from the stronger band
+        if (c.summit < b.lo) c.hi = b.lo - 1; else c.lo = b.hi + 1;
+      }
+    }
+    if (!clash && c.lo <= c.hi) bands.push_back(c);
+    if (bands.size() >= 16) break;
+  }
+  return bands;
+}
+
+// Points kept after the floor cut, with their height bin and floor-grid cell.
+struct Kept {
+  std::vector<std::uint32_t> idx;   // index in the cloud
+  std::vector<std::uint16_t> hbin;  // height bin
+  std::vector<std::uint32_t> cell;  // floor-grid cell (gy * nx + gx)
+  std::vector<float> z;             // height [m]
+  std::vector<std::uint32_t> start; // after the counting sort, [start[b], start[b+1]) is bin b
+};
+
+struct FloorGrid {
+  double x0 = 0, y0 = 0, cell = 0.02;
+  int nx = 0, ny = 0;
+  int gx(std::uint32_t c) const { return static_cast<int>(c % static_cast<std::uint32_t>(nx)); }
+  int gy(std::uint32_t c) const { return static_cast<int>(c / static_cast<std::uint32_t>(nx)); }
+};
+
+// One line segment of a floor-projection blob.
+struct Segment {
+  std::vector<int> cells;  // indices into the blob's cell list
+  Eigen::Vector2d a, b;    // chord end points [m]
+};
+
+double dist_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double L2 = ab.squaredNorm();
+  const double t = L2 > 0 ? std::clamp((p - a).dot(ab) / L2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+// Splits a blob at its corners: the chord between the extremes along the principal axis, the
+// cell farthest from it is a joint when farther than corner_split_m (polygon approximation,
+// Douglas-Peucker style), recursively.
+void split_lines(const std::vector<Eigen::Vector2d>& pos, std::vector<int> cells, int depth,
+                 const ExtractionParams& P, std::vector<Segment>& out) {
+  if (cells.empty()) return;
+  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+  for (int i : cells) mean += pos[static_cast<std::size_t>(i)];
+  mean /= static_cast<double>(cells.size());
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (int i : cells) {
+    const Eigen::Vector2d d = pos[static_cast<std::size_t>(i)] - mean;
+    cov += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+  const Eigen::Vector2d axis = es.eigenvectors().col(1);
+  int ia = cells[0], ib = cells[0];
+  double tmin = 1e300, tmax = -1e300;
+  for (int i : cells) {
+    const double t = (pos[static_cast<std::size_t>(i)] - mean).dot(axis);
+    if (t < tmin) { tmin = t; ia = i; }
+    if (t > tmax) { tmax = t; ib = i; }
+  }
+  const Eigen::Vector2d A = pos[static_cast<std::size_t>(ia)], B = pos[static_cast<std::size_t>(ib)];
+  double dmax = -1;
+  int ic = -1;
+  for (int i : cells) {
+    const double d = dist_to_segment(pos[static_cast<std::size_t>(i)], A, B);
+    if (d > dmax) { dmax = d; ic = i; }
+  }
+  if (dmax > P.corner_split_m && depth < 4 && cells.size() >= 8) {
+    const Eigen::Vector2d C = pos[static_cast<std::size_t>(ic)];
+    std::vector<int> left, right;
+    for (int i : cells) {
+      const Eigen::Vector2d& p = pos[static_cast<std::size_t>(i)];
+      (dist_to_segment(p, A, C) <= dist_to_segment(p, C, B) ? left : right).push_back(i);
+    }
+    if (!left.empty() && !right.empty()) {
+      split_lines(pos, std::move(left), depth + 1, P, out);
+      split_lines(pos, std::move(right), depth + 1, P, out);
+      return;
+    }
+  }
+  out.push_back({std::move(cells), A, B});
+}
+
+}  // namespace
+
+void validate(const ExtractionParams& P) {
+  auto need = [](bool ok, const char* name, const char* what) {
+    if (!ok) throw Error(ErrorKind::domain, std::string("extraction parameter ") + name + " " + what, name);
+  };
+  auto fin = [](double x) { return std::isfinite(x); };
+  need(fin(P.floor_cut_m) && P.floor_cut_m >= 0 && P.floor_cut_m < 2, "floor_cut_m", "must be in [0, 2) m");
+  need(fin(P.max_height_m) && P.max_height_m > P.floor_cut_m && P.max_height_m <= 10, "max_height_m",
+       "must be above floor_cut_m and at most 10 m");
+  need(fin(P.height_bin_m) && P.height_bin_m >= 0.001 && P.height_bin_m <= 0.2, "height_bin_m",
+       "must be in [0.001, 0.2] m");
+  need((P.max_height_m - P.floor_cut_m) / P.height_bin_m < 60000, "height_bin_m", "gives too many bins");
+  need(fin(P.thin_cell_m) && P.thin_cell_m > 0, "thin_cell_m", "must be > 0 m");
+  need(fin(P.dp_epsilon_frac) && P.dp_epsilon_frac >= 0 && P.dp_epsilon_frac < 1, "dp_epsilon_frac", "must be in [0, 1)");
+  need(fin(P.peak_min_prominence_frac) && P.peak_min_prominence_frac > 0 && P.peak_min_prominence_frac < 1,
+       "peak_min_prominence_frac", "must be in (0, 1)");
+  need(fin(P.peak_half_width_m) && P.peak_half_width_m > 0 && P.peak_half_width_m <= 0.5, "peak_half_width_m",
+       "must be in (0, 0.5] m");
+  need(fin(P.vertical_window_m) && P.vertical_window_m >= 0 && P.vertical_window_m <= 1, "vertical_window_m",
+       "must be in [0, 1] m");
+  need(fin(P.horizontal_dominance) && P.horizontal_dominance >= 0, "horizontal_dominance", "must be >= 0");
+  need(fin(P.cell_m) && P.cell_m >= 0.005 && P.cell_m <= 0.5, "cell_m", "must be in [0.005, 0.5] m");
+  need(P.cluster_gap_cells >= 1 && P.cluster_gap_cells <= 10, "cluster_gap_cells", "must be in [1, 10]");
+  need(P.closing_cells >= 0 && P.closing_cells <= 10, "closing_cells", "must be in [0, 10]");
+  need(fin(P.min_horizontal_area_m2) && P.min_horizontal_area_m2 >= 0, "min_horizontal_area_m2", "must be >= 0");
+  need(fin(P.min_vertical_span_m) && P.min_vertical_span_m > 0, "min_vertical_span_m", "must be > 0 m");
+  need(P.min_cell_points >= 1, "min_cell_points", "must be >= 1");
+  need(fin(P.leg_max_width_m) && P.leg_max_width_m > 0, "leg_max_width_m", "must be > 0 m");
+  need(fin(P.leg_max_radius_m) && P.leg_max_radius_m > 0, "leg_max_radius_m", "must be > 0 m");
+  need(fin(P.leg_min_vertical_cos) && P.leg_min_vertical_cos >= 0 && P.leg_min_vertical_cos <= 1,
+       "leg_min_vertical_cos", "must be in [0, 1]");
+  need(fin(P.leg_min_length_m) && P.leg_min_length_m >= 0, "leg_min_length_m", "must be >= 0 m");
+  need(fin(P.leg_max_bottom_m) && P.leg_max_bottom_m >= 0, "leg_max_bottom_m", "must be >= 0 m");
+  need(fin(P.corner_split_m) && P.corner_split_m > 0, "corner_split_m", "must be > 0 m");
+  need(fin(P.vertical_gap_m) && P.vertical_gap_m >= P.cell_m, "vertical_gap_m", "must be at least cell_m");
+  need(fin(P.max_plane_thickness_m) && P.max_plane_thickness_m > 0, "max_plane_thickness_m", "must be > 0 m");
+  need(fin(P.min_vertical_area_m2) && P.min_vertical_area_m2 >= 0, "min_vertical_area_m2", "must be >= 0");
+  need(fin(P.max_range_m) && P.max_range_m > 0 && P.max_range_m <= 100, "max_range_m", "must be in (0, 100] m");
+  need(fin(P.reference_points) && P.reference_points >= 1, "reference_points", "must be >= 1");
+  need(fin(P.max_adapted_cell_m) && P.max_adapted_cell_m >= 0.005 && P.max_adapted_cell_m <= 0.5,
+       "max_adapted_cell_m", "must be in [0.005, 0.5] m");
+}
+
+ExtractionParams effective_params(const Cloud& cloud, const ExtractionParams& params) {
+  validate(params);
+  ExtractionParams P = params;
+  if (!P.adapt_density || cloud.organized()) return P;
+  const double valid = static_cast<double>(cloud.count_valid());
+  if (valid <= 0 || valid >= P.reference_points) return P;
+  const double s = valid / P.reference_points;
+  P.cell_m = std::min(std::max(P.cell_m, P.max_adapted_cell_m), P.cell_m / std::sqrt(s));
+  auto scale = [s](std::size_t n) { return std::max<std::size_t>(5, static_cast<std::size_t>(std::lround(n * s))); };
+  P.min_horizontal_points = scale(P.min_horizontal_points);
+  P.min_vertical_points = scale(P.min_vertical_points);
+  P.min_leg_points = scale(P.min_leg_points);
+  P.min_cell_points = std::max(1, static_cast<int>(std::lround(P.min_cell_points * std::sqrt(s))));
+  return P;
+}
+
+Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
+  const ExtractionParams P = effective_params(cloud, params);
+  Extraction X;
+  const auto t_all = Clock::now();
+  auto t = Clock::now();
+  auto stage = [&](const char* name) {
+    X.timing.push_back({name, ms_since(t)});
+    t = Clock::now();
+  };
+
+  // ---- binning: floor cut, height bins, floor-grid bounds --------------------------------
+  Kept K;
+  const int nbins = static_cast<int>(std::ceil((P.max_height_m - P.floor_cut_m) / P.height_bin_m));
+  K.idx.reserve(cloud.size());
+  K.hbin.reserve(cloud.size());
+  std::size_t valid = 0;
+  float xmin = std::numeric_limits<float>::max(), xmax = -xmin, ymin = xmin, ymax = -xmin;
+  const float fcut = static_cast<float>(P.floor_cut_m), zmaxh = static_cast<float>(P.max_height_m);
+  const float inv_bin = static_cast<float>(1.0 / P.height_bin_m);
+  const float range = static_cast<float>(P.max_range_m);
+  for (std::size_t i = 0; i < cloud.xyz.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.xyz[i];
+    if (!Cloud::valid(p)) continue;
+    ++valid;
+    if (p.z() < fcut || p.z() >= zmaxh) continue;
+    if (std::abs(p.x()) > range || std::abs(p.y()) > range) continue;
+    const int b = std::min(nbins - 1, static_cast<int>((p.z() - fcut) * inv_bin));
+    K.idx.push_back(static_cast<std::uint32_t>(i));
+    K.hbin.push_back(static_cast<std::uint16_t>(b));
+    xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
+    ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
+  }
+  if (valid == 0)
+    throw Error(ErrorKind::empty,
+                (cloud.source.empty() ? std::string("cloud") : cloud.source) + ": the cloud has no valid point",
+                cloud.source);
+  X.points_above_floor = K.idx.size();
+  const std::size_t N = K.idx.size();
+  FloorGrid G;
+  G.cell = P.cell_m;
+  if (N > 0) {
+    G.x0 = std::floor(xmin / P.cell_m) * P.cell_m - 2 * P.cell_m;
+    G.y0 = std::floor(ymin / P.cell_m) * P.cell_m - 2 * P.cell_m;
+    G.nx = static_cast<int>((xmax - G.x0) / P.cell_m) + 3;
+    G.ny = static_cast<int>((ymax - G.y0) / P.cell_m) + 3;
+  }
+  // Floor cell of every point, and each cell's z extent (cells crossed by a vertical surface
+  // have a large one).
+  K.cell.resize(N);
+  const float gx0 = static_cast<float>(G.x0), gy0 = static_cast<float>(G.y0);
+  const float inv_cell = static_cast<float>(1.0 / P.cell_m);
+  const std::size_t ncell = static_cast<std::size_t>(G.nx) * static_cast<std::size_t>(G.ny);
+  std::vector<float> czmin(N ? ncell : 0, std::numeric_limits<float>::max());
+  std::vector<float> czmax(N ? ncell : 0, -std::numeric_limits<float>::max());
+  for (std::size_t k = 0; k < N; ++k) {
+    const Eigen::Vector3f& p = cloud.xyz[K.idx[k]];
+    const int ix = static_cast<int>((p.x() - gx0) * inv_cell);
+    const int iy = static_cast<int>((p.y() - gy0) * inv_cell);
+    const std::uint32_t c = static_cast<std::uint32_t>(iy) * static_cast<std::uint32_t>(G.nx) + static_cast<std::uint32_t>(ix);
+    K.cell[k] = c;
+    czmin[c] = std::min(czmin[c], p.z());
+    czmax[c] = std::max(czmax[c], p.z());
+  }
+  // The height histogram counts the points of "thin" cells only, so that walls and other
+  // vertical surfaces do not raise a broad baseline under the peaks of horizontal surfaces.
+  // Counting sort by height bin over all points: each band of bins is a contiguous run.
+  X.height_histogram.assign(static_cast<std::size_t>(nbins), 0);
+  std::vector<std::uint32_t> all_hist(static_cast<std::size_t>(nbins), 0);
+  const float thin = static_cast<float>(P.thin_cell_m);
+  for (std::size_t k = 0; k < N; ++k) {
+    const auto b = K.hbin[k];
+    ++all_hist[b];
+    const std::uint32_t c = K.cell[k];
+    if (czmax[c] - czmin[c] <= thin) ++X.height_histogram[b];
+  }
+  K.start.assign(static_cast<std::size_t>(nbins) + 1, 0);
+  for (int b = 0; b < nbins; ++b)
+    K.start[static_cast<std::size_t>(b) + 1] = K.start[static_cast<std::size_t>(b)] + all_hist[static_cast<std::size_t>(b)];
+  {
+    // Scatter every per-point array into height order: later stages then read memory
+    // sequentially, and a band of bins is the contiguous range [start[lo], start[hi + 1]).
+    std::vector<std::uint32_t> fill(K.start.begin(), K.start.end() - 1);
+    std::vector<std::uint32_t> idx(N), cell(N);
+    std::vector<std::uint16_t> hbin(N);
+    K.z.resize(N);
+    for (std::size_t k = 0; k < N; ++k) {
+      const std::uint32_t r = fill[K.hbin[k]]++;
+      idx[r] = K.idx[k];
+      cell[r] = K.cell[k];
+      hbin[r] = K.hbin[k];
+      K.z[r] = cloud.xyz[K.idx[k]].z();
+    }
+    K.idx.swap(idx);
+    K.cell.swap(cell);
+    K.hbin.swap(hbin);
+  }
+  stage("binning");
+
+  // ---- height histogram: Douglas-Peucker, peak search -------------------------------------
+  const std::vector<Band> bands = find_peaks(X.height_histogram, P);
+  stage("height_peaks");
+
+  // ---- horizontal planes: per band, cells dominated by the band, clustered on the floor ----
+  std::vector<std::uint8_t> used(N, 0);
+  std::vector<Component> horizontals;
+  std::vector<std::uint32_t> n_band(N ? ncell : 0, 0), n_near(N ? ncell : 0, 0);
+  std::vector<std::int32_t> cell_label(N ? ncell : 0, -1);
+  std::vector<std::uint32_t> touched;
+  const int win = static_cast<int>(std::lround(P.vertical_window_m / P.height_bin_m));
+  for (const Band& band : bands) {
+    const int wlo = std::max(0, band.lo - win), whi = std::min(nbins - 1, band.hi + win);
+    touched.clear();
+    for (std::uint32_t r = K.start[static_cast<std::size_t>(wlo)]; r < K.start[static_cast<std::size_t>(whi) + 1]; ++r) {
+      const std::uint32_t k = r;
+      const std::uint32_t c = K.cell[k];
+      if (n_band[c] == 0 && n_near[c] == 0) touched.push_back(c);
+      const int b = K.hbin[k];
+      if (b >= band.lo && b <= band.hi) ++n_band[c]; else ++n_near[c];
+    }
+    std::vector<detail::Cell> hcells;
+    std::vector<std::uint32_t> hcell_id;
+    for (std::uint32_t c : touched)
+      if (n_band[c] > 0 && static_cast<double>(n_band[c]) > P.horizontal_dominance * n_near[c]) {
+        hcells.emplace_back(G.gx(c), G.gy(c));
+        hcell_id.push_back(c);
+      }
+    std::vector<int> labels;
+    const int nl = detail::label_cells(hcells, P.cluster_gap_cells, labels);
+    for (std::size_t i = 0; i < hcell_id.size(); ++i) cell_label[hcell_id[i]] = labels[i];
+    std::vector<std::vector<std::uint32_t>> members(static_cast<std::size_t>(nl));
+    std::vector<std::vector<std::uint32_t>> member_k(static_cast<std::size_t>(nl));
+    for (std::uint32_t r = K.start[static_cast<std::size_t>(band.lo)]; r < K.start[static_cast<std::size_t>(band.hi) + 1]; ++r) {
+      const std::uint32_t k = r;
+      const int l = cell_label[K.cell[k]];
+      if (l >= 0 && !used[k]) {
+        members[static_cast<std::size_t>(l)].push_back(K.idx[k]);
+        member_k[static_cast<std::size_t>(l)].push_back(k);
+      }
+    }
+    for (int l = 0; l < nl; ++l) {
+      auto& m = members[static_cast<std::size_t>(l)];
+      if (m.size() < P.min_horizontal_points) continue;
+      Component c;
+      c.type = ComponentType::horizontal;
+      c.indices = std::move(m);
+      compute_features(cloud, c, P);
+      if (c.area < P.min_horizontal_area_m2) continue;
+      for (auto k : member_k[static_cast<std::size_t>(l)]) used[k] = 1;
+      horizontals.push_back(std::move(c));
+    }
+    for (std::uint32_t c : touched) { n_band[c] = 0; n_near[c] = 0; cell_label[c] = -1; }
+  }
+  stage("horizontal");
+
+  // ---- vertical planes and legs: the floor projection as a grey image ---------------------
+  std::vector<Component> verticals, legs;
+  if (N > 0) {
+    std::vector<std::uint32_t>& count = n_band;  // reuse (all zero again)
+    std::fill(czmin.begin(), czmin.end(), std::numeric_limits<float>::max());
+    std::fill(czmax.begin(), czmax.end(), -std::numeric_limits<float>::max());
+    for (std::size_t k = 0; k < N; ++k) {
+      if (used[k]) continue;
+      const std::uint32_t c = K.cell[k];
+      const float z = K.z[k];
+      ++count[c];
+      czmin[c] = std::min(czmin[c], z);
+      czmax[c] = std::max(czmax[c], z);
+    }
+    // Grey image: point count of cells with a vertical extent; 3x3 smoothing; threshold.
+    const int W = G.nx, H = G.ny;
+    std::vector<std::uint32_t> grey(ncell, 0);
+    for (std::size_t c = 0; c < ncell; ++c)
+      if (count[c] >= static_cast<std::uint32_t>(P.min_cell_points) && czmax[c] - czmin[c] >= P.min_vertical_span_m)
+        grey[c] = count[c];
+    detail::Mask mk;
+    mk.reset(0, 0, W, H);
+    for (int y = 1; y + 1 < H; ++y)
+      for (int x = 1; x + 1 < W; ++x) {
+        std::uint32_t s = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) s += grey[static_cast<std::size_t>(y + dy) * W + (x + dx)];
+        // A cell is kept when the smoothed image is bright enough and the cell itself or a
+        // neighbour is vertical; the closing then joins broken lines.
+        if (s >= static_cast<std::uint32_t>(2 * P.min_cell_points) && grey[static_cast<std::size_t>(y) * W + x] > 0)
+          mk.at(x, y) = 1;
+      }
+    detail::close_mask(mk, 1);
+    std::vector<detail::Cell> vcells;
+    std::vector<std::uint32_t> vcell_id;
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (mk.at(x, y)) {
+          vcells.emplace_back(x, y);
+          vcell_id.push_back(static_cast<std::uint32_t>(y) * W + x);
+        }
+    std::vector<int> labels;
+    const int nb = detail::label_cells(vcells, 1, labels);
+    std::vector<std::int32_t> cell_index(ncell, -1);  // cell -> index in vcells
+    for (std::size_t i = 0; i < vcells.size(); ++i) cell_index[vcell_id[i]] = static_cast<std::int32_t>(i);
+    // Points of each blob cell.
+    std::vector<std::uint32_t> cstart(vcells.size() + 1, 0);
+    for (std::size_t k = 0; k < N; ++k)
+      if (!used[k] && cell_index[K.cell[k]] >= 0) ++cstart[static_cast<std::size_t>(cell_index[K.cell[k]]) + 1];
+    for (std::size_t i = 0; i < vcells.size(); ++i) cstart[i + 1] += cstart[i];
+    std::vector<std::uint32_t> cpts(cstart.back());
+    {
+      std::vector<std::uint32_t> fill(cstart.begin(), cstart.end() - 1);
+      for (std::size_t k = 0; k < N; ++k)
+        if (!used[k] && cell_index[K.cell[k]] >= 0) cpts[fill[static_cast<std::size_t>(cell_index[K.cell[k]])]++] = K.idx[k];
+    }
+    std::vector<std::vector<int>> blobs(static_cast<std::size_t>(nb));
+    for (std::size_t i = 0; i < vcells.size(); ++i) blobs[static_cast<std::size_t>(labels[i])].push_back(static_cast<int>(i));
+    std::vector<Eigen::Vector2d> pos(vcells.size());
+    for (std::size_t i = 0; i < vcells.size(); ++i)
+      pos[i] = Eigen::Vector2d(G.x0 + (vcells[i].first + 0.5) * G.cell, G.y0 + (vcells[i].second + 0.5) * G.cell);
+    stage("vertical_image");
+
+    // A piece becomes a leg (first PCA axis vertical, the others small, tall enough) or a
+    // vertical plane (thin, normal roughly horizontal, large enough); anything else is clutter.
+    auto emit = [&](std::vector<std::uint32_t>&& ids) {
+      Component c;
+      c.type = ComponentType::vertical;
+      c.indices = std::move(ids);
+      compute_features(cloud, c, P);
+      const bool leg = c.points >= P.min_leg_points &&
+                       std::abs(c.pca_vectors(0, 2)) >= P.leg_min_vertical_cos &&
+                       std::sqrt(c.pca_values(1)) <= P.leg_max_radius_m &&
+                       c.z_max - c.z_min >= P.leg_min_length_m && c.z_min <= P.leg_max_bottom_m;
+      const bool plane = c.points >= P.min_vertical_points &&
+                         std::sqrt(c.pca_values(2)) <= P.max_plane_thickness_m &&
+                         std::abs(c.pca_vectors(2, 2)) <= 0.5 && c.area >= P.min_vertical_area_m2;
+      if (leg) {
+        c.type = ComponentType::leg;
+        legs.push_back(std::move(c));
+      } else if (plane) {
+        verticals.push_back(std::move(c));
+      }
+    };
+    const int reach = std::max(1, static_cast<int>(std::lround(P.vertical_gap_m / P.cell_m)) - 1);
+    for (auto& blob : blobs) {
+      std::size_t npts = 0;
+      for (int i : blob) npts += cstart[static_cast<std::size_t>(i) + 1] - cstart[static_cast<std::size_t>(i)];
+      if (npts < P.min_leg_points) continue;
+      std::vector<Segment> segs;
+      split_lines(pos, blob, 0, P, segs);
+      for (const Segment& s : segs) {
+        // Own-plane clustering: (u along the chord, z) grid; separate pieces become separate
+        // components (planes on one line at different heights, a leg under a plane).
+        Eigen::Vector2d dir = s.b - s.a;
+        if (dir.norm() < 1e-9) dir = Eigen::Vector2d(1, 0);
+        dir.normalize();
+        std::vector<std::uint32_t> ids;
+        for (int i : s.cells)
+          for (std::uint32_t r = cstart[static_cast<std::size_t>(i)]; r < cstart[static_cast<std::size_t>(i) + 1]; ++r) ids.push_back(cpts[r]);
+        if (ids.size() < P.min_leg_points) continue;
+        std::vector<detail::Cell> uz(ids.size());
+        for (std::size_t j = 0; j < ids.size(); ++j) {
+          const Eigen::Vector3f& p = cloud.xyz[ids[j]];
+          const double u = (Eigen::Vector2d(p.x(), p.y()) - s.a).dot(dir);
+          uz[j] = {static_cast<int>(std::floor(u / P.cell_m)), static_cast<int>(std::floor(p.z() / P.cell_m))};
+        }
+        // Connected pieces with a gap tolerance.
+        std::vector<int> ul;
+        const int npieces = detail::label_cells(uz, reach, ul);
+        if (npieces == 1) {
+          emit(std::move(ids));
+          continue;
+        }
+        std::vector<std::vector<std::uint32_t>> pieces(static_cast<std::size_t>(npieces));
+        for (std::size_t j = 0; j < ids.size(); ++j) pieces[static_cast<std::size_t>(ul[j])].push_back(ids[j]);
+        for (auto& pc : pieces)
+          if (pc.size() >= P.min_leg_points) emit(std::move(pc));
+      }
+    }
+    stage("vertical_segments");
+  } else {
+    stage("vertical_image");
+    stage("vertical_segments");
+  }
+
+  // ---- naming and order ---------------------------------------------------------------------
+  auto by_area = [](const Component& a, const Component& b) { return a.area > b.area; };
+  std::sort(horizontals.begin(), horizontals.end(), by_area);
+  std::sort(verticals.begin(), verticals.end(), by_area);
+  std::sort(legs.begin(), legs.end(), [](const Component& a, const Component& b) {
+    return a.center.x() != b.center.x() ? a.center.x() < b.center.x() : a.center.y() < b.center.y();
+  });
+  int k = 0;
+  for (auto& c : horizontals) c.id = "h" + std::to_string(k++);
+  k = 0;
+  for (auto& c : verticals) c.id = "v" + std::to_string(k++);
+  k = 0;
+  for (auto& c : legs) c.id = "l" + std::to_string(k++);
+  for (auto* group : {&horizontals, &verticals, &legs})
+    for (auto& c : *group) {
+      if (!P.keep_indices) { c.indices.clear(); c.indices.shrink_to_fit(); }
+      X.components.push_back(std::move(c));
+    }
+  stage("output");
+  X.total_ms = ms_since(t_all);
+  return X;
+}
+
+}  // namespace domus

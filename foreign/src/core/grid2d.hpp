@@ -1,0 +1,37 @@
+// Small 2D integer-grid helpers shared by extraction and features (internal header).
+#pragma once
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace domus::detail {
+
+using Cell = std::pair<int, int>;
+
+// A dense byte mask over an axis-aligned box of cells [x0, x0+w) x [y0, y0+h).
+struct Mask {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+  std::vector<std::uint8_t> m;
+  void reset(int x0_, int y0_, int w_, int h_) {
+    x0 = x0_; y0 = y0_; w = w_; h = h_;
+    m.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
+  }
+  std::uint8_t& at(int x, int y) { return m[static_cast<std::size_t>(y - y0) * w + (x - x0)]; }
+  bool inside(int x, int y) const { return x >= x0 && y >= y0 && x < x0 + w && y < y0 + h; }
+};
+
+// Morphological closing (dilation then erosion) with a (2r+1)^2 square, separable.
+void close_mask(Mask& mask, int r);
+
+// Number of set cells of a cell set after a closing of radius r (cells may repeat).
+std::size_t closed_cell_count(const std::vector<Cell>& cells, int r);
+
+// Connected components of a set of cells (repeats allowed, e.g. one per point), where two cells are neighbours when they
+// are at most `reach` cells apart in x and in y (reach 1 = 8-connectivity). Returns one label
+// per input cell (0..n-1) and the number of labels.
+int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& labels);
+
+// Convex hull (counter-clockwise, no repeated first point) of 2D points, Andrew's monotone chain.
+std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double, double>> pts);
+
+}  // namespace domus::detail
