@@ -32,9 +32,12 @@ Cloud load_cloud(const std::string& path);
 // Reads a 16-bit single-channel depth PNG and back-projects it with a pinhole model into an
 // organized cloud in the camera optical frame (x right, y down, z forward). Zero depth and
 // readings beyond max_depth_m become NaN points.
+// Throws domus::Error: domain (bad params; culprit = the parameter's name, e.g. "fx"),
+// existence, permission, format (not a 16-bit grayscale PNG), empty (no valid pixel).
 Cloud load_depth_png(const std::string& path, const DepthImageParams& params);
 
-// Parses a depth-encoding name: "tum", "mm"/"millimetres", "sun", or "scale".
+// Parses a depth-encoding name: "tum", "mm"/"millimetres"/"millimeters", "sun", or "scale"
+// (case-insensitive). Throws domus::Error(domain, ..., name) for anything else.
 DepthEncoding parse_depth_encoding(const std::string& name);
 
 }  // namespace domus
