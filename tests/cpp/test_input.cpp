@@ -3,11 +3,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <random>
@@ -353,14 +353,14 @@ TEST(PcdErrors, MissingXyzFieldIsFormatError) {
   EXPECT_TRUE(contains(e.what(), "'z'")) << e.what();
 }
 
-TEST(PcdErrors, ZeroPointsIsFormatError) {
+TEST(PcdErrors, ZeroPointsIsEmptyError) {
   TempDir dir;
   for (PcdEncoding enc : {PcdEncoding::ascii, PcdEncoding::binary, PcdEncoding::binary_compressed}) {
     PcdOptions opt;
     opt.encoding = enc;
     const std::string path = dir.file("zero.pcd");
     domus::test::write_pcd(path, {}, opt);
-    const Error e = expect_cloud_error(path, ErrorKind::format);
+    const Error e = expect_cloud_error(path, ErrorKind::empty);
     EXPECT_TRUE(contains(e.what(), "zero points")) << e.what();
   }
 }
@@ -461,6 +461,18 @@ INSTANTIATE_TEST_SUITE_P(Variants, PlyRoundTrip,
                                          PlyCase{true, true, false, true},
                                          PlyCase{true, true, true, false}));
 
+TEST(PlyErrors, ZeroVerticesIsEmptyError) {
+  TempDir dir;
+  const std::string path = dir.file("zero.ply");
+  {
+    std::ofstream f(path);
+    f << "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
+         "property float z\nend_header\n";
+  }
+  const Error e = expect_cloud_error(path, ErrorKind::empty);
+  EXPECT_TRUE(contains(e.what(), "zero vertices")) << e.what();
+}
+
 TEST(PlyErrors, CorruptFilesAreFormatErrors) {
   TempDir dir;
   PlyOptions bin;
@@ -484,8 +496,6 @@ TEST(PlyErrors, CorruptFilesAreFormatErrors) {
       "end_header\n3 0 1 2\n",  // no vertices
       "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
       "end_header\n1 2\n",  // no z
-      "ply\nformat ascii 1.0\nelement vertex 0\nproperty float x\nproperty float y\n"
-      "property float z\nend_header\n",  // zero vertices
       "ply\nformat xml 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
       "property float z\nend_header\n1 2 3\n",
       good.substr(0, good.size() / 2),                  // truncated binary
@@ -805,20 +815,11 @@ TEST(Robustness, MutatedDepthPngsNeverCrash) {
 
 // ----------------------------------------------------------------------------- real frames
 
-TEST(RealFrames, Office1IsOrganizedWithKnownValidCountAndLoadsFast) {
+TEST(RealFrames, Office1IsOrganizedWithKnownValidCount) {
   const std::string path = source_file("data/pcl/office1.pcd");
   ASSERT_TRUE(exists(path)) << path;
-  (void)load_cloud(path);  // warm the page cache
-  // Best of 5, so that a busy machine does not make the timing check flaky.
-  double ms = 1e9;
-  Cloud c;
-  for (int run = 0; run < 5; ++run) {
-    const auto t0 = std::chrono::steady_clock::now();
-    c = load_cloud(path);
-    ms = std::min(ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  RecordProperty("load_ms", std::to_string(ms));
-  std::printf("office1.pcd loaded in %.1f ms (best of 5)\n", ms);
+  // Load time is measured in bench/ (speed targets live in benchmarks, not unit tests).
+  const Cloud c = load_cloud(path);
   EXPECT_TRUE(c.organized());
   EXPECT_EQ(c.width, 640u);
   EXPECT_EQ(c.height, 480u);
@@ -836,9 +837,6 @@ TEST(RealFrames, Office1IsOrganizedWithKnownValidCountAndLoadsFast) {
     coloured += c.rgb[i] != 0 ? 1 : 0;
   }
   EXPECT_GT(coloured, 250000u);
-#if defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
-  EXPECT_LT(ms, 100.0) << "load_cloud should take well under 100 ms on office1";
-#endif
 }
 
 TEST(RealFrames, RegionGrowingTutorialHasKnownValidCount) {

@@ -450,11 +450,19 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     for (std::size_t k = 0; k < N; ++k)
       if (!used[k] && cell_index[K.cell[k]] >= 0) ++cstart[static_cast<std::size_t>(cell_index[K.cell[k]]) + 1];
     for (std::size_t i = 0; i < vcells.size(); ++i) cstart[i + 1] += cstart[i];
+    // Grouped by cell, with a compact copy of the points so later passes read memory in order.
     std::vector<std::uint32_t> cpts(cstart.back());
+    std::vector<Eigen::Vector3f> cxyz(cstart.back());
     {
       std::vector<std::uint32_t> fill(cstart.begin(), cstart.end() - 1);
-      for (std::size_t k = 0; k < N; ++k)
-        if (!used[k] && cell_index[K.cell[k]] >= 0) cpts[fill[static_cast<std::size_t>(cell_index[K.cell[k]])]++] = K.idx[k];
+      for (std::size_t k = 0; k < N; ++k) {
+        if (used[k]) continue;
+        const std::int32_t ci = cell_index[K.cell[k]];
+        if (ci < 0) continue;
+        const std::uint32_t r = fill[static_cast<std::size_t>(ci)]++;
+        cpts[r] = K.idx[k];
+        cxyz[r] = cloud.xyz[K.idx[k]];
+      }
     }
     std::vector<std::vector<int>> blobs(static_cast<std::size_t>(nb));
     for (std::size_t i = 0; i < vcells.size(); ++i) blobs[static_cast<std::size_t>(labels[i])].push_back(static_cast<int>(i));
@@ -465,22 +473,24 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
 
     // A piece becomes a leg (first PCA axis vertical, the others small, tall enough) or a
     // vertical plane (thin, normal roughly horizontal, large enough); anything else is clutter.
-    auto emit = [&](std::vector<std::uint32_t>&& ids) {
+    auto emit = [&](std::vector<std::uint32_t>&& ids, const std::vector<Eigen::Vector3f>& pts) {
       Component c;
       c.type = ComponentType::vertical;
       c.indices = std::move(ids);
-      compute_features(cloud, c, P);
+      detail::compute_shape(pts, c);
       const bool leg = c.points >= P.min_leg_points &&
                        std::abs(c.pca_vectors(0, 2)) >= P.leg_min_vertical_cos &&
                        std::sqrt(c.pca_values(1)) <= P.leg_max_radius_m &&
                        c.z_max - c.z_min >= P.leg_min_length_m && c.z_min <= P.leg_max_bottom_m;
-      const bool plane = c.points >= P.min_vertical_points &&
+      const bool plane = !leg && c.points >= P.min_vertical_points &&
                          std::sqrt(c.pca_values(2)) <= P.max_plane_thickness_m &&
-                         std::abs(c.pca_vectors(2, 2)) <= 0.5 && c.area >= P.min_vertical_area_m2;
+                         std::abs(c.pca_vectors(2, 2)) <= 0.5;
+      if (!leg && !plane) return;
+      detail::compute_extent(pts, c, P);
       if (leg) {
         c.type = ComponentType::leg;
         legs.push_back(std::move(c));
-      } else if (plane) {
+      } else if (c.area >= P.min_vertical_area_m2) {
         verticals.push_back(std::move(c));
       }
     };
@@ -497,27 +507,46 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         Eigen::Vector2d dir = s.b - s.a;
         if (dir.norm() < 1e-9) dir = Eigen::Vector2d(1, 0);
         dir.normalize();
+        std::size_t ns = 0;
+        for (int i : s.cells) ns += cstart[static_cast<std::size_t>(i) + 1] - cstart[static_cast<std::size_t>(i)];
+        if (ns < P.min_leg_points) continue;
         std::vector<std::uint32_t> ids;
-        for (int i : s.cells)
-          for (std::uint32_t r = cstart[static_cast<std::size_t>(i)]; r < cstart[static_cast<std::size_t>(i) + 1]; ++r) ids.push_back(cpts[r]);
-        if (ids.size() < P.min_leg_points) continue;
-        std::vector<detail::Cell> uz(ids.size());
-        for (std::size_t j = 0; j < ids.size(); ++j) {
-          const Eigen::Vector3f& p = cloud.xyz[ids[j]];
-          const double u = (Eigen::Vector2d(p.x(), p.y()) - s.a).dot(dir);
-          uz[j] = {static_cast<int>(std::floor(u / P.cell_m)), static_cast<int>(std::floor(p.z() / P.cell_m))};
+        std::vector<Eigen::Vector3f> pts;
+        ids.reserve(ns);
+        pts.reserve(ns);
+        for (int i : s.cells) {
+          const std::uint32_t r0 = cstart[static_cast<std::size_t>(i)], r1 = cstart[static_cast<std::size_t>(i) + 1];
+          ids.insert(ids.end(), cpts.begin() + r0, cpts.begin() + r1);
+          pts.insert(pts.end(), cxyz.begin() + r0, cxyz.begin() + r1);
+        }
+        std::vector<detail::Cell> uz(ns);
+        const float inv = static_cast<float>(1.0 / P.cell_m);
+        const float ax = static_cast<float>(s.a.x()), ay = static_cast<float>(s.a.y());
+        const float dx = static_cast<float>(dir.x()), dy = static_cast<float>(dir.y());
+        for (std::size_t j = 0; j < ns; ++j) {
+          const Eigen::Vector3f& p = pts[j];
+          const float u = (p.x() - ax) * dx + (p.y() - ay) * dy;
+          uz[j] = {static_cast<int>(std::floor(u * inv)), static_cast<int>(std::floor(p.z() * inv))};
         }
         // Connected pieces with a gap tolerance.
         std::vector<int> ul;
         const int npieces = detail::label_cells(uz, reach, ul);
         if (npieces == 1) {
-          emit(std::move(ids));
+          emit(std::move(ids), pts);
           continue;
         }
-        std::vector<std::vector<std::uint32_t>> pieces(static_cast<std::size_t>(npieces));
-        for (std::size_t j = 0; j < ids.size(); ++j) pieces[static_cast<std::size_t>(ul[j])].push_back(ids[j]);
-        for (auto& pc : pieces)
-          if (pc.size() >= P.min_leg_points) emit(std::move(pc));
+        std::vector<std::size_t> psize(static_cast<std::size_t>(npieces), 0);
+        for (int l : ul) ++psize[static_cast<std::size_t>(l)];
+        for (int l = 0; l < npieces; ++l) {
+          if (psize[static_cast<std::size_t>(l)] < P.min_leg_points) continue;
+          std::vector<std::uint32_t> pid;
+          std::vector<Eigen::Vector3f> ppt;
+          pid.reserve(psize[static_cast<std::size_t>(l)]);
+          ppt.reserve(psize[static_cast<std::size_t>(l)]);
+          for (std::size_t j = 0; j < ns; ++j)
+            if (ul[j] == l) { pid.push_back(ids[j]); ppt.push_back(pts[j]); }
+          emit(std::move(pid), ppt);
+        }
       }
     }
     stage("vertical_segments");

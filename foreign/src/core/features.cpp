@@ -20,30 +20,32 @@ const char* to_string(ComponentType t) {
   return "?";
 }
 
-void compute_features(const Cloud& cloud, Component& c, const ExtractionParams& P) {
-  const std::size_t n = c.indices.size();
+namespace detail {
+
+// Pass 1 over the points: count, centre, height statistics, z extent, PCA. Sums are taken
+// relative to the first point (float products, double accumulators) for speed and precision.
+void compute_shape(const std::vector<Eigen::Vector3f>& pts, Component& c) {
+  const std::size_t n = pts.size();
   c.points = n;
   if (n == 0) throw Error(ErrorKind::domain, "a component needs at least one point", c.id);
-  // Pass 1: mean, covariance (shifted by the first point for numerical stability), z extent.
-  const Eigen::Vector3d ref = cloud.xyz[c.indices[0]].cast<double>();
-  Eigen::Vector3d s = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d ss = Eigen::Matrix3d::Zero();
+  const Eigen::Vector3f ref = pts[0];
+  double sx = 0, sy = 0, sz = 0, sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
   float zmin = std::numeric_limits<float>::max(), zmax = -zmin;
-  float xmin = zmin, xmax = -zmin, ymin = zmin, ymax = -zmin;
-  for (std::uint32_t i : c.indices) {
-    const Eigen::Vector3f& pf = cloud.xyz[i];
-    const Eigen::Vector3d d = pf.cast<double>() - ref;
-    s += d;
-    ss.noalias() += d * d.transpose();
-    zmin = std::min(zmin, pf.z()); zmax = std::max(zmax, pf.z());
-    xmin = std::min(xmin, pf.x()); xmax = std::max(xmax, pf.x());
-    ymin = std::min(ymin, pf.y()); ymax = std::max(ymax, pf.y());
+  for (const Eigen::Vector3f& p : pts) {
+    const float dx = p.x() - ref.x(), dy = p.y() - ref.y(), dz = p.z() - ref.z();
+    sx += dx; sy += dy; sz += dz;
+    sxx += dx * dx; syy += dy * dy; szz += dz * dz;
+    sxy += dx * dy; sxz += dx * dz; syz += dy * dz;
+    zmin = std::min(zmin, p.z());
+    zmax = std::max(zmax, p.z());
   }
   const double inv = 1.0 / static_cast<double>(n);
-  const Eigen::Vector3d mean_d = s * inv;
-  Eigen::Matrix3d cov = ss * inv - mean_d * mean_d.transpose();
-  cov = 0.5 * (cov + cov.transpose());
-  c.center = ref + mean_d;
+  const Eigen::Vector3d m(sx * inv, sy * inv, sz * inv);
+  Eigen::Matrix3d cov;
+  cov << sxx * inv - m.x() * m.x(), sxy * inv - m.x() * m.y(), sxz * inv - m.x() * m.z(),
+         sxy * inv - m.x() * m.y(), syy * inv - m.y() * m.y(), syz * inv - m.y() * m.z(),
+         sxz * inv - m.x() * m.z(), syz * inv - m.y() * m.z(), szz * inv - m.z() * m.z();
+  c.center = ref.cast<double>() + m;
   c.height = c.center.z();
   c.height_dev = std::sqrt(std::max(0.0, cov(2, 2)));
   c.z_min = zmin;
@@ -59,31 +61,41 @@ void compute_features(const Cloud& cloud, Component& c, const ExtractionParams& 
     if (v(big) < 0) v = -v;
     c.pca_vectors.row(k) = v.transpose();
   }
-
-  // Own-plane axes: horizontal planes use (x, y); vertical planes and legs use (u, z) with u
-  // the horizontal direction of largest spread.
-  Eigen::Vector2d u_dir(1, 0);
+  // The horizontal covariance, kept for the own-plane axes of pass 2.
+  c.normal_xy = Eigen::Vector2d::Zero();
   if (c.type != ComponentType::horizontal) {
     const Eigen::Matrix2d cxy = cov.topLeftCorner<2, 2>();
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> e2(cxy);
-    u_dir = e2.eigenvectors().col(1).normalized();
+    const Eigen::Vector2d u_dir = e2.eigenvectors().col(1).normalized();
     Eigen::Vector2d nrm(-u_dir.y(), u_dir.x());
     // Normal faces the base origin (the sensor stands above it).
     if (nrm.dot(-c.center.head<2>()) < 0) nrm = -nrm;
     c.normal_xy = nrm;
   }
+}
+
+// Pass 2: occupied area on the own plane and the floor footprint.
+void compute_extent(const std::vector<Eigen::Vector3f>& pts, Component& c, const ExtractionParams& P) {
+  const std::size_t n = pts.size();
+  float xmin = std::numeric_limits<float>::max(), xmax = -xmin;
+  for (const Eigen::Vector3f& p : pts) {
+    xmin = std::min(xmin, p.x());
+    xmax = std::max(xmax, p.x());
+  }
+  // Own-plane axes: horizontal planes use (x, y); vertical planes and legs use (u, z) with u
+  // the horizontal direction of largest spread (perpendicular to normal_xy).
+  const Eigen::Vector2d u_dir(c.normal_xy.y(), -c.normal_xy.x());
   const double cell = P.cell_m;
   // Pass 2: occupancy cells on the own plane and the floor-projection extremes per column.
-  std::vector<detail::Cell> cells;
+  std::vector<Cell> cells;
   cells.reserve(std::min<std::size_t>(n, 1 << 16));
   const int nxcol = static_cast<int>(std::floor((xmax - xmin) / cell)) + 1;
   std::vector<float> col_lo(static_cast<std::size_t>(nxcol), std::numeric_limits<float>::max());
   std::vector<float> col_hi(static_cast<std::size_t>(nxcol), -std::numeric_limits<float>::max());
   // Consecutive duplicates are skipped cheaply; closed_cell_count tolerates repeats.
-  detail::Cell last{INT_MIN, INT_MIN};
-  for (std::uint32_t i : c.indices) {
-    const Eigen::Vector3f& p = cloud.xyz[i];
-    detail::Cell cc;
+  Cell last{INT_MIN, INT_MIN};
+  for (const Eigen::Vector3f& p : pts) {
+    Cell cc;
     if (c.type == ComponentType::horizontal) {
       cc = {static_cast<int>(std::floor(p.x() / cell)), static_cast<int>(std::floor(p.y() / cell))};
     } else {
@@ -95,7 +107,7 @@ void compute_features(const Cloud& cloud, Component& c, const ExtractionParams& 
     col_lo[static_cast<std::size_t>(col)] = std::min(col_lo[static_cast<std::size_t>(col)], p.y());
     col_hi[static_cast<std::size_t>(col)] = std::max(col_hi[static_cast<std::size_t>(col)], p.y());
   }
-  c.area = static_cast<double>(detail::closed_cell_count(cells, P.closing_cells)) * cell * cell;
+  c.area = static_cast<double>(closed_cell_count(cells, P.closing_cells)) * cell * cell;
   std::vector<std::pair<double, double>> ext;
   ext.reserve(static_cast<std::size_t>(nxcol) * 2);
   for (int k = 0; k < nxcol; ++k) {
@@ -110,7 +122,26 @@ void compute_features(const Cloud& cloud, Component& c, const ExtractionParams& 
     ext[ext.size() - 1].first = xmax; ext[ext.size() - 2].first = xmax;
   }
   c.footprint.clear();
-  for (const auto& q : detail::convex_hull(std::move(ext))) c.footprint.emplace_back(q.first, q.second);
+  for (const auto& q : convex_hull(std::move(ext))) c.footprint.emplace_back(q.first, q.second);
+}
+
+std::vector<Eigen::Vector3f> gather(const Cloud& cloud, const std::vector<std::uint32_t>& indices) {
+  std::vector<Eigen::Vector3f> pts;
+  pts.reserve(indices.size());
+  for (std::uint32_t i : indices) {
+    if (i >= cloud.xyz.size())
+      throw Error(ErrorKind::domain, "component index " + std::to_string(i) + " outside the cloud", "indices");
+    pts.push_back(cloud.xyz[i]);
+  }
+  return pts;
+}
+
+}  // namespace detail
+
+void compute_features(const Cloud& cloud, Component& c, const ExtractionParams& P) {
+  const std::vector<Eigen::Vector3f> pts = detail::gather(cloud, c.indices);
+  detail::compute_shape(pts, c);
+  detail::compute_extent(pts, c, P);
 }
 
 }  // namespace domus

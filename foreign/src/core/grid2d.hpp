@@ -1,5 +1,6 @@
 // Small 2D integer-grid helpers shared by extraction and features (internal header).
 #pragma once
+#include <Eigen/Core>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -35,3 +36,18 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
 std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double, double>> pts);
 
 }  // namespace domus::detail
+
+namespace domus {
+struct Component;
+struct Cloud;
+struct ExtractionParams;
+namespace detail {
+// The two passes of compute_features: shape (count, centre, height statistics, z extent, PCA,
+// normal_xy) and extent (own-plane occupancy area, floor footprint; needs the shape).
+// Both work on a compact copy of the component's points (sequential memory).
+void compute_shape(const std::vector<Eigen::Vector3f>& pts, Component& c);
+void compute_extent(const std::vector<Eigen::Vector3f>& pts, Component& c, const ExtractionParams& P);
+// The points of `indices`; Error(domain) for an index outside the cloud.
+std::vector<Eigen::Vector3f> gather(const Cloud& cloud, const std::vector<std::uint32_t>& indices);
+}  // namespace detail
+}  // namespace domus

@@ -360,7 +360,8 @@ PcdHeader check_pcd_header(const std::string& path, std::uintmax_t file_size) {
     bad_format(path, "WIDTH x HEIGHT (" + std::to_string(h.width) + " x " +
                          std::to_string(h.height) + ") differs from POINTS (" +
                          std::to_string(h.points) + ")");
-  if (h.points == 0) bad_format(path, "header declares zero points");
+  if (h.points == 0)
+    throw Error(ErrorKind::empty, path + ": the cloud is empty (the header declares zero points)", path);
 
   const std::uint64_t body = file_size > h.data_offset ? file_size - h.data_offset : 0;
   const std::uint64_t raw_bytes = h.points * h.point_step;
@@ -541,7 +542,8 @@ PlyHeader check_ply_header(const std::string& path, std::uintmax_t file_size) {
       bad_format(path, std::string("PLY vertex property '") + axis + "' is " + t +
                            " (expected float or double)");
   }
-  if (vit->count == 0) bad_format(path, "PLY file declares zero vertices");
+  if (vit->count == 0)
+    throw Error(ErrorKind::empty, path + ": the cloud is empty (the PLY file declares zero vertices)", path);
   if (vit->count > (std::uint64_t{1} << 34)) bad_format(path, "PLY vertex count implausibly large");
   const std::uint64_t body = file_size > cur.pos ? file_size - cur.pos : 0;
   if (format == "ascii") {
