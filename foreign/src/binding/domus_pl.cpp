@@ -1,0 +1,842 @@
+// SWI-Prolog binding of the Domus core: the foreign library domus_pl.so loaded by
+// prolog/domus.pl. This is the only code that includes SWI-cpp2.h; it includes it LAST, after
+// every core/Eigen/standard header, because SWI-cpp2.h defines the macros A1..A10.
+//
+// The foreign predicates are internal ('$domus_...' in module domus). prolog/domus.pl checks
+// every argument and option before calling them and documents the public predicates; the
+// checks here are a second line of defence so that no bad term can crash the process.
+//
+// Clouds are blobs of type "domus_cloud" (SWI-Prolog 9.0.4's SWI-cpp2.h has no PlBlob class
+// yet, so the C blob API PL_blob_t is used). The blob's data is a pointer to a heap CloudBox;
+// the release hook (atom garbage collection) deletes it.
+//
+// Every predicate body runs inside guard(): a domus::Error becomes an ISO error term
+// error(Formal, context(Pred, Message)) (see map_error()), std::bad_alloc becomes
+// resource_error(memory), any other C++ exception becomes system_error. No C++ exception
+// crosses into Prolog.
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <new>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "domus/cloud.hpp"
+#include "domus/component.hpp"
+#include "domus/error.hpp"
+#include "domus/extraction.hpp"
+#include "domus/input.hpp"
+#include "domus/levelling.hpp"
+#include "domus/pipeline.hpp"
+
+// Foreign predicates register themselves (static PlRegister objects) in module domus.
+#define PROLOG_MODULE "domus"
+#include <SWI-Stream.h>
+#include <SWI-cpp2.h>  // LAST: defines A1..A10
+
+namespace {
+
+// ------------------------------------------------------------------ the cloud blob
+
+std::atomic<long> g_live_clouds{0};  // CloudBox objects alive (domus_live_clouds/1)
+
+struct CloudBox {
+  domus::Cloud cloud;
+  std::size_t valid = 0;  // cached count_valid() for write and properties
+  explicit CloudBox(domus::Cloud c) : cloud(std::move(c)), valid(cloud.count_valid()) {
+    ++g_live_clouds;
+  }
+  ~CloudBox() { --g_live_clouds; }
+  CloudBox(const CloudBox&) = delete;
+  CloudBox& operator=(const CloudBox&) = delete;
+};
+
+CloudBox** box_slot(atom_t a) {
+  size_t len = 0;
+  PL_blob_t* type = nullptr;
+  void* data = PL_blob_data(a, &len, &type);
+  if (data == nullptr || len != sizeof(CloudBox*)) return nullptr;
+  return static_cast<CloudBox**>(data);
+}
+
+// Called by atom GC (possibly in the gc thread): must not call Prolog.
+int release_cloud(atom_t a) {
+  if (CloudBox** slot = box_slot(a)) {
+    delete *slot;
+    *slot = nullptr;
+  }
+  return TRUE;
+}
+
+// <domus_cloud>(0x55d0c8a4f2a0, 640x480, 254456 valid)
+int write_cloud(IOSTREAM* s, atom_t a, int /*flags*/) {
+  char buf[160];
+  CloudBox** slot = box_slot(a);
+  if (slot == nullptr || *slot == nullptr) {
+    std::snprintf(buf, sizeof buf, "<domus_cloud>(%p, released)",
+                  slot ? static_cast<void*>(*slot) : nullptr);
+  } else {
+    const CloudBox* b = *slot;
+    std::snprintf(buf, sizeof buf, "<domus_cloud>(%p, %ux%u, %zu valid)",
+                  static_cast<const void*>(b), static_cast<unsigned>(b->cloud.width),
+                  static_cast<unsigned>(b->cloud.height), b->valid);
+  }
+  return Sfputs(buf, s) >= 0;
+}
+
+PL_blob_t make_cloud_blob_type() {
+  PL_blob_t t{};
+  t.magic = PL_BLOB_MAGIC;
+  t.flags = 0;  // not unique, data copied: the data is the CloudBox pointer
+  t.name = "domus_cloud";
+  t.release = release_cloud;
+  t.write = write_cloud;
+  return t;
+}
+
+PL_blob_t g_cloud_blob = make_cloud_blob_type();
+
+// The CloudBox of a cloud blob term, nullptr when t is anything else.
+CloudBox* get_cloud(term_t t) {
+  void* data = nullptr;
+  size_t len = 0;
+  PL_blob_t* type = nullptr;
+  if (!PL_get_blob(t, &data, &len, &type) || type != &g_cloud_blob || len != sizeof(CloudBox*))
+    return nullptr;
+  return *static_cast<CloudBox**>(data);
+}
+
+// ------------------------------------------------------------------ term helpers
+
+void check(int rc) {
+  if (!rc) throw PlFail();  // a pending Prolog exception (if any) is raised by SWI-Prolog
+}
+
+term_t new_ref() {
+  const term_t t = PL_new_term_ref();
+  if (!t) throw PlFail();
+  return t;
+}
+
+void put_atom(term_t t, const std::string& s) {
+  PL_put_variable(t);
+  check(PL_unify_chars(t, PL_ATOM | REP_UTF8, s.size(), s.data()));
+}
+
+void put_string(term_t t, const std::string& s) {
+  PL_put_variable(t);
+  check(PL_unify_chars(t, PL_STRING | REP_UTF8, s.size(), s.data()));
+}
+
+// Name/Arity. PL_new_atom() adds a reference to the atom; the functor keeps its name alive,
+// so the reference is dropped again (no reference-count creep in long sessions).
+functor_t functor(const char* name, size_t arity) {
+  const atom_t a = PL_new_atom(name);
+  if (!a) throw PlFail();
+  const functor_t f = PL_new_functor(a, arity);
+  PL_unregister_atom(a);
+  if (!f) throw PlFail();
+  return f;
+}
+
+// t = Name(Arg)
+void put_compound1(term_t t, const char* name, term_t arg) {
+  check(PL_cons_functor(t, functor(name, 1), arg));
+}
+
+void put_float(term_t t, double v) { check(PL_put_float(t, v)); }
+
+// A list of floats.
+void put_float_list(term_t list, const double* v, std::size_t n) {
+  const term_t h = new_ref();
+  check(PL_put_nil(list));
+  for (std::size_t i = n; i-- > 0;) {
+    put_float(h, v[i]);
+    check(PL_cons_list(list, h, list));
+  }
+}
+
+// X-Y
+void put_pair(term_t t, double x, double y) {
+  const term_t a = PL_new_term_refs(2);
+  if (!a) throw PlFail();
+  put_float(a, x);
+  put_float(a + 1, y);
+  check(PL_cons_functor(t, functor("-", 2), a, a + 1));
+}
+
+// A file name: the text of an atom or string term in the locale's multibyte encoding, as
+// SWI-Prolog itself passes file names to the OS (nullopt when t is not text; a
+// representation error is pending when the locale cannot encode it).
+std::optional<std::string> get_path(term_t t) {
+  char* s = nullptr;
+  size_t len = 0;
+  if (!PL_get_nchars(t, &len, &s, CVT_ATOM | CVT_STRING | REP_MB | BUF_STACK))
+    return std::nullopt;
+  return std::string(s, len);
+}
+
+// t = the atom of file name `path` (locale multibyte encoding, as get_path()).
+void put_path_atom(term_t t, const std::string& path) {
+  PL_put_variable(t);
+  if (!PL_unify_chars(t, PL_ATOM | REP_MB, path.size(), path.data())) {
+    PL_clear_exception();  // not valid in the locale: keep the bytes as Latin-1 characters
+    PL_put_variable(t);
+    check(PL_unify_chars(t, PL_ATOM | REP_ISO_LATIN_1, path.size(), path.data()));
+  }
+}
+
+std::string get_atom_text(term_t t) {
+  char* s = nullptr;
+  size_t len = 0;
+  if (!PL_get_nchars(t, &len, &s, CVT_ATOM | REP_UTF8 | BUF_STACK)) {
+    if (PL_is_variable(t)) check(PL_instantiation_error(t));
+    check(PL_type_error("atom", t));
+  }
+  return std::string(s, len);
+}
+
+// Throws error(Formal, context(Pred, Message)).
+[[noreturn]] void throw_error(term_t formal, term_t pred, const std::string& message) {
+  const term_t msg = new_ref();
+  put_string(msg, message);
+  const term_t ctx = new_ref();
+  check(PL_cons_functor(ctx, functor("context", 2), pred, msg));
+  const term_t ex = new_ref();
+  check(PL_cons_functor(ex, functor("error", 2), formal, ctx));
+  throw PlException(PlTerm_term_t(ex));
+}
+
+[[noreturn]] void throw_type_error(const char* type, term_t culprit, term_t pred,
+                                   const std::string& message) {
+  const term_t formal = new_ref();
+  if (PL_is_variable(culprit)) {
+    check(PL_put_atom_chars(formal, "instantiation_error"));
+  } else {
+    const term_t a = PL_new_term_refs(2);
+    check(PL_put_atom_chars(a, type));
+    check(PL_put_term(a + 1, culprit));
+    check(PL_cons_functor(formal, functor("type_error", 2), a, a + 1));
+  }
+  throw_error(formal, pred, message);
+}
+
+[[noreturn]] void throw_domain_error(const std::string& domain, term_t culprit, term_t pred,
+                                     const std::string& message) {
+  const term_t a = PL_new_term_refs(2);
+  if (!a) throw PlFail();
+  put_atom(a, domain);
+  check(PL_put_term(a + 1, culprit));
+  const term_t formal = new_ref();
+  check(PL_cons_functor(formal, functor("domain_error", 2), a, a + 1));
+  throw_error(formal, pred, message);
+}
+
+// ------------------------------------------------------------------ option tables
+// Prolog option names are the core field names without their unit suffix (_m, _m2, _deg);
+// prolog/domus.pl documents and range-checks them. Name-Value pairs arrive here already
+// checked; the conversions below still type-check them.
+
+enum class Kind { real, integer, count, boolean };
+
+using PipelineField = void* (*)(domus::PipelineOptions&);
+struct PipelineOption {
+  const char* name;       // Prolog option name
+  const char* core_name;  // field name in the core (culprit of its domus::Error)
+  Kind kind;
+  PipelineField field;
+};
+
+#define DOMUS_EX(pname, fld, kind) \
+  PipelineOption { pname, #fld, kind, [](domus::PipelineOptions& o) -> void* { return &o.extraction.fld; } }
+#define DOMUS_LV(pname, fld, kind) \
+  PipelineOption { pname, #fld, kind, [](domus::PipelineOptions& o) -> void* { return &o.levelling.fld; } }
+
+const PipelineOption kPipelineOptions[] = {
+    // levelling
+    DOMUS_LV("max_samples", max_samples, Kind::count),
+    DOMUS_LV("prior_cone", prior_cone_deg, Kind::real),
+    DOMUS_LV("min_floor_fraction", min_floor_fraction, Kind::real),
+    DOMUS_LV("floor_inlier", floor_inlier_m, Kind::real),
+    DOMUS_LV("min_camera_height", min_camera_height_m, Kind::real),
+    DOMUS_LV("max_camera_height", max_camera_height_m, Kind::real),
+    // extraction
+    DOMUS_EX("floor_cut", floor_cut_m, Kind::real),
+    DOMUS_EX("max_height", max_height_m, Kind::real),
+    DOMUS_EX("max_range", max_range_m, Kind::real),
+    DOMUS_EX("height_bin", height_bin_m, Kind::real),
+    DOMUS_EX("thin_cell", thin_cell_m, Kind::real),
+    DOMUS_EX("dp_epsilon_frac", dp_epsilon_frac, Kind::real),
+    DOMUS_EX("peak_min_prominence_frac", peak_min_prominence_frac, Kind::real),
+    DOMUS_EX("peak_half_width", peak_half_width_m, Kind::real),
+    DOMUS_EX("vertical_window", vertical_window_m, Kind::real),
+    DOMUS_EX("horizontal_dominance", horizontal_dominance, Kind::real),
+    DOMUS_EX("cell", cell_m, Kind::real),
+    DOMUS_EX("cluster_gap_cells", cluster_gap_cells, Kind::integer),
+    DOMUS_EX("closing_cells", closing_cells, Kind::integer),
+    DOMUS_EX("min_horizontal_points", min_horizontal_points, Kind::count),
+    DOMUS_EX("min_horizontal_area", min_horizontal_area_m2, Kind::real),
+    DOMUS_EX("min_vertical_span", min_vertical_span_m, Kind::real),
+    DOMUS_EX("min_cell_points", min_cell_points, Kind::integer),
+    DOMUS_EX("leg_max_width", leg_max_width_m, Kind::real),
+    DOMUS_EX("leg_max_radius", leg_max_radius_m, Kind::real),
+    DOMUS_EX("leg_min_vertical_cos", leg_min_vertical_cos, Kind::real),
+    DOMUS_EX("leg_min_length", leg_min_length_m, Kind::real),
+    DOMUS_EX("corner_split", corner_split_m, Kind::real),
+    DOMUS_EX("vertical_gap", vertical_gap_m, Kind::real),
+    DOMUS_EX("max_plane_thickness", max_plane_thickness_m, Kind::real),
+    DOMUS_EX("min_vertical_points", min_vertical_points, Kind::count),
+    DOMUS_EX("min_vertical_area", min_vertical_area_m2, Kind::real),
+    DOMUS_EX("min_leg_points", min_leg_points, Kind::count),
+    DOMUS_EX("indices", keep_indices, Kind::boolean),
+};
+
+using DepthField = void* (*)(domus::DepthImageParams&);
+struct DepthOption {
+  const char* name;
+  const char* core_name;
+  DepthField field;
+};
+#define DOMUS_DP(pname, fld) \
+  DepthOption { pname, #fld, [](domus::DepthImageParams& p) -> void* { return &p.fld; } }
+const DepthOption kDepthOptions[] = {
+    DOMUS_DP("fx", fx),
+    DOMUS_DP("fy", fy),
+    DOMUS_DP("cx", cx),
+    DOMUS_DP("cy", cy),
+    DOMUS_DP("depth_scale", depth_scale_m),
+    DOMUS_DP("max_depth", max_depth_m),
+};
+
+// Aliases of core culprit names that are not table fields.
+const std::pair<const char*, const char*> kCulpritAliases[] = {
+    {"camera_height_m", "camera_height"},
+    {"camera_pitch_deg", "pitch"},
+    {"frame", "frame"},
+    {"transform", "transform"},
+    {"depth_encoding", "depth_encoding"},
+};
+
+// The Prolog option name for a core culprit name ("" when it is none).
+std::string prolog_option_name(const std::string& culprit) {
+  for (const auto& o : kPipelineOptions)
+    if (culprit == o.core_name || culprit == o.name) return o.name;
+  for (const auto& o : kDepthOptions)
+    if (culprit == o.core_name || culprit == o.name) return o.name;
+  for (const auto& a : kCulpritAliases)
+    if (culprit == a.first || culprit == a.second) return a.second;
+  return {};
+}
+
+double get_real(term_t v, term_t pred, const char* name) {
+  double d = 0;
+  if (!PL_get_float(v, &d))  // accepts integers too
+    throw_type_error("float", v, pred, std::string("option ") + name + " needs a number");
+  return d;
+}
+
+long long get_integer(term_t v, term_t pred, const char* name) {
+  int64_t i = 0;
+  if (!PL_is_integer(v) || !PL_get_int64(v, &i))
+    throw_type_error("integer", v, pred, std::string("option ") + name + " needs an integer");
+  return i;
+}
+
+bool get_boolean(term_t v, term_t pred, const char* name) {
+  int b = 0;
+  if (!PL_get_bool(v, &b))
+    throw_type_error("bool", v, pred, std::string("option ") + name + " needs true or false");
+  return b != 0;
+}
+
+// Iterates a proper list of Name-Value pairs.
+template <class F>
+void for_each_pair(term_t list, term_t pred, const char* what, F&& f) {
+  const term_t tail = PL_copy_term_ref(list);
+  const term_t head = new_ref();
+  const term_t name = new_ref();
+  const term_t value = new_ref();
+  const functor_t minus = functor("-", 2);
+  while (PL_get_list(tail, head, tail)) {
+    if (!PL_is_functor(head, minus))
+      throw_domain_error(what, head, pred, "expected Name-Value");
+    check(PL_get_arg(1, head, name));
+    check(PL_get_arg(2, head, value));
+    f(get_atom_text(name), name, value, head);
+  }
+  if (!PL_get_nil(tail)) throw_type_error("list", list, pred, "expected a list of options");
+}
+
+void set_pipeline_option(domus::PipelineOptions& o, const std::string& name, term_t value,
+                         term_t pair, term_t pred) {
+  if (name == "frame") {
+    o.levelling.frame = domus::parse_input_frame(get_atom_text(value));
+    return;
+  }
+  if (name == "camera_height") {
+    o.camera_height_m = get_real(value, pred, "camera_height");
+    return;
+  }
+  if (name == "pitch") {
+    o.camera_pitch_deg = get_real(value, pred, "pitch");
+    return;
+  }
+  if (name == "transform") {
+    Eigen::Matrix4d T;
+    const term_t tail = PL_copy_term_ref(value);
+    const term_t head = new_ref();
+    int n = 0;
+    while (PL_get_list(tail, head, tail)) {
+      if (n == 16) break;
+      T(n / 4, n % 4) = get_real(head, pred, "transform");
+      ++n;
+    }
+    if (n != 16 || !PL_get_nil(tail))
+      throw_domain_error("transform", value, pred,
+                         "transform(List) needs a list of 16 numbers (row-major sensor -> base)");
+    o.transform = T;
+    return;
+  }
+  for (const auto& opt : kPipelineOptions) {
+    if (name != opt.name) continue;
+    void* f = opt.field(o);
+    switch (opt.kind) {
+      case Kind::real: *static_cast<double*>(f) = get_real(value, pred, opt.name); break;
+      case Kind::integer: {
+        const long long i = get_integer(value, pred, opt.name);
+        if (i < -1000000000LL || i > 1000000000LL)
+          throw_domain_error(opt.name, value, pred, std::string(opt.name) + " is out of range");
+        *static_cast<int*>(f) = static_cast<int>(i);
+        break;
+      }
+      case Kind::count: {
+        const long long i = get_integer(value, pred, opt.name);
+        if (i < 0)
+          throw_domain_error(opt.name, value, pred, std::string(opt.name) + " must be >= 0");
+        *static_cast<std::size_t*>(f) = static_cast<std::size_t>(i);
+        break;
+      }
+      case Kind::boolean: *static_cast<bool*>(f) = get_boolean(value, pred, opt.name); break;
+    }
+    return;
+  }
+  throw_domain_error("domus_extract_option", pair, pred, "unknown option " + name);
+}
+
+void set_depth_option(domus::DepthImageParams& p, const std::string& name, term_t value,
+                      term_t pair, term_t pred) {
+  if (name == "depth_encoding") {
+    p.encoding = domus::parse_depth_encoding(get_atom_text(value));
+    return;
+  }
+  for (const auto& opt : kDepthOptions) {
+    if (name != opt.name) continue;
+    *static_cast<double*>(opt.field(p)) = get_real(value, pred, opt.name);
+    return;
+  }
+  throw_domain_error("domus_load_option", pair, pred, "unknown option " + name);
+}
+
+// ------------------------------------------------------------------ error mapping
+
+// What the failing call was about, for the culprit of the ISO error.
+struct Subject {
+  term_t pred;        // Name/Arity of the public predicate
+  term_t subject;     // the path (loading) or the cloud (extraction)
+  term_t options;     // the Name-Value pairs, to find the value of a bad parameter (or 0)
+};
+
+term_t path_atom(const domus::Error& e, const Subject& s) {
+  const term_t t = new_ref();
+  if (!e.culprit().empty()) {
+    put_path_atom(t, e.culprit());
+  } else if (PL_is_atom(s.subject) || PL_is_string(s.subject)) {
+    check(PL_put_term(t, s.subject));
+    if (PL_is_string(t)) {
+      char* text = nullptr;
+      size_t len = 0;
+      check(PL_get_nchars(t, &len, &text, CVT_STRING | REP_UTF8 | BUF_STACK));
+      put_atom(t, std::string(text, len));
+    }
+  } else {
+    check(PL_put_term(t, s.subject));
+  }
+  return t;
+}
+
+// The value given for Prolog option `name` in s.options, or 0.
+term_t option_value(const std::string& name, const Subject& s) {
+  if (!s.options || name.empty()) return 0;
+  const term_t tail = PL_copy_term_ref(s.options);
+  const term_t head = new_ref();
+  const term_t n = new_ref();
+  const term_t v = new_ref();
+  while (PL_get_list(tail, head, tail)) {
+    if (!PL_get_arg(1, head, n) || !PL_get_arg(2, head, v)) continue;
+    char* text = nullptr;
+    if (PL_get_chars(n, &text, CVT_ATOM) && name == text) return v;
+  }
+  return 0;
+}
+
+[[noreturn]] void map_error(const domus::Error& e, const Subject& s) {
+  const std::string msg = e.what();
+  const term_t formal = new_ref();
+  switch (e.kind()) {
+    case domus::ErrorKind::existence:
+      check(PL_unify_term(formal, PL_FUNCTOR_CHARS, "existence_error", 2, PL_CHARS, "file",
+                          PL_TERM, path_atom(e, s)));
+      break;
+    case domus::ErrorKind::permission:
+      check(PL_unify_term(formal, PL_FUNCTOR_CHARS, "permission_error", 3, PL_CHARS, "open",
+                          PL_CHARS, "source_sink", PL_TERM, path_atom(e, s)));
+      break;
+    case domus::ErrorKind::format:
+      check(PL_unify_term(formal, PL_FUNCTOR_CHARS, "domain_error", 2, PL_CHARS, "cloud_file",
+                          PL_TERM, path_atom(e, s)));
+      break;
+    case domus::ErrorKind::empty: {
+      // Loading: the path. Extraction: the cloud's source path, or the cloud itself.
+      const term_t culprit = e.culprit().empty() ? s.subject : path_atom(e, s);
+      check(PL_unify_term(formal, PL_FUNCTOR_CHARS, "domain_error", 2, PL_CHARS,
+                          "non_empty_cloud", PL_TERM, culprit));
+      break;
+    }
+    case domus::ErrorKind::domain: {
+      // A parameter: domain_error(OptionName, Value). Anything else (e.g. "floor": no floor
+      // found to level the cloud): domain_error(Culprit, PathOrCloud).
+      std::string name = prolog_option_name(e.culprit());
+      term_t value = option_value(name, s);
+      if (!value) {
+        if (name.empty()) name = e.culprit().empty() ? std::string("domus_input") : e.culprit();
+        value = s.subject;
+      }
+      const term_t a = PL_new_term_refs(2);
+      if (!a) throw PlFail();
+      put_atom(a, name);
+      check(PL_put_term(a + 1, value));
+      check(PL_cons_functor(formal, functor("domain_error", 2), a, a + 1));
+      break;
+    }
+    case domus::ErrorKind::internal:
+    default:
+      check(PL_put_atom_chars(formal, "system_error"));
+      break;
+  }
+  throw_error(formal, s.pred, msg);
+}
+
+// Runs f, turning every C++ exception into a Prolog exception (see the file comment).
+template <class F>
+foreign_t guard(const Subject& s, F&& f) {
+  try {
+    return f();
+  } catch (const PlFail&) {
+    throw;
+  } catch (const PlException&) {
+    throw;
+  } catch (const domus::Error& e) {
+    map_error(e, s);
+  } catch (const std::bad_alloc&) {
+    throw;  // resource_error(memory), by the PREDICATE wrapper
+  } catch (const std::exception& e) {
+    const term_t formal = new_ref();
+    check(PL_put_atom_chars(formal, "system_error"));
+    throw_error(formal, s.pred, std::string("domus: unexpected C++ exception: ") + e.what());
+  } catch (...) {
+    const term_t formal = new_ref();
+    check(PL_put_atom_chars(formal, "system_error"));
+    throw_error(formal, s.pred, "domus: unknown C++ exception");
+  }
+}
+
+CloudBox* require_cloud(term_t t, term_t pred) {
+  CloudBox* b = get_cloud(t);
+  if (b == nullptr) throw_type_error("domus_cloud", t, pred, "expected a cloud from domus_load_cloud/2,3");
+  return b;
+}
+
+bool ends_with_png(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  const auto slash = path.find_last_of('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return false;
+  std::string ext = path.substr(dot);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".png";
+}
+
+// ------------------------------------------------------------------ result terms
+
+void put_component(term_t t, const domus::Component& c, bool with_indices) {
+  const term_t props = new_ref();
+  const term_t item = new_ref();
+  const term_t arg = new_ref();
+  check(PL_put_nil(props));
+  auto push = [&](const char* name) {  // props = [name(arg)|props]; built back to front
+    put_compound1(item, name, arg);
+    check(PL_cons_list(props, item, props));
+  };
+
+  if (with_indices) {
+    const term_t h = new_ref();
+    check(PL_put_nil(arg));
+    for (std::size_t i = c.indices.size(); i-- > 0;) {
+      check(PL_put_int64(h, static_cast<int64_t>(c.indices[i])));
+      check(PL_cons_list(arg, h, arg));
+    }
+    push("indices");
+  }
+  if (c.type != domus::ComponentType::horizontal) {
+    put_pair(arg, c.normal_xy.x(), c.normal_xy.y());
+    push("normal_xy");
+  }
+  {
+    const term_t p = new_ref();
+    check(PL_put_nil(arg));
+    for (std::size_t i = c.footprint.size(); i-- > 0;) {
+      put_pair(p, c.footprint[i].x(), c.footprint[i].y());
+      check(PL_cons_list(arg, p, arg));
+    }
+    push("footprint");
+  }
+  {
+    const term_t row = new_ref();
+    check(PL_put_nil(arg));
+    for (int i = 2; i >= 0; --i) {
+      const double v[3] = {c.pca_vectors(i, 0), c.pca_vectors(i, 1), c.pca_vectors(i, 2)};
+      put_float_list(row, v, 3);
+      check(PL_cons_list(arg, row, arg));
+    }
+    push("pca_vectors");
+  }
+  {
+    const double v[3] = {c.pca_values(0), c.pca_values(1), c.pca_values(2)};
+    put_float_list(arg, v, 3);
+    push("pca_values");
+  }
+  put_float(arg, c.z_max);
+  push("z_max");
+  put_float(arg, c.z_min);
+  push("z_min");
+  {
+    const term_t xyz = PL_new_term_refs(3);
+    if (!xyz) throw PlFail();
+    put_float(xyz, c.center.x());
+    put_float(xyz + 1, c.center.y());
+    put_float(xyz + 2, c.center.z());
+    check(PL_cons_functor(arg, functor("point", 3), xyz, xyz + 1, xyz + 2));
+    push("center");
+  }
+  put_float(arg, c.area);
+  push("area");
+  put_float(arg, c.height_dev);
+  push("height_dev");
+  put_float(arg, c.height);
+  push("height");
+  check(PL_put_int64(arg, static_cast<int64_t>(c.points)));
+  push("points");
+
+  const term_t a = PL_new_term_refs(3);
+  if (!a) throw PlFail();
+  put_atom(a, c.id);
+  check(PL_put_atom_chars(a + 1, domus::to_string(c.type)));
+  check(PL_put_term(a + 2, props));
+  check(PL_cons_functor(t, functor("component", 3), a, a + 1, a + 2));
+}
+
+void put_components(term_t list, const std::vector<domus::Component>& cs, bool with_indices) {
+  const term_t c = new_ref();
+  check(PL_put_nil(list));
+  for (std::size_t i = cs.size(); i-- > 0;) {
+    // Keeps the number of term refs bounded; closed also when a PlFail unwinds (only
+    // PL_* failures, whose Prolog exception is already pending, can happen in here).
+    PlFrame frame;
+    put_component(c, cs[i], with_indices);
+    check(PL_cons_list(list, c, list));
+  }
+}
+
+void put_timing(term_t list, const domus::SceneResult& r) {
+  const term_t p = new_ref();
+  const term_t ab = PL_new_term_refs(2);
+  if (!ab) throw PlFail();
+  const functor_t minus = functor("-", 2);
+  auto cons = [&](const std::string& stage, double ms) {
+    put_atom(ab, stage);
+    put_float(ab + 1, ms);
+    check(PL_cons_functor(p, minus, ab, ab + 1));
+    check(PL_cons_list(list, p, list));
+  };
+  check(PL_put_nil(list));
+  cons("total", r.levelling_ms + r.extraction.total_ms);
+  for (std::size_t i = r.extraction.timing.size(); i-- > 0;)
+    cons(r.extraction.timing[i].stage, r.extraction.timing[i].ms);
+  cons("levelling", r.levelling_ms);
+}
+
+// scene(Transform, Method, Components, Timing)
+void put_scene(term_t t, const domus::SceneResult& r, bool with_indices) {
+  const term_t a = PL_new_term_refs(4);
+  if (!a) throw PlFail();
+  double T[16];
+  for (int i = 0; i < 16; ++i) T[i] = r.levelling.sensor_to_base(i / 4, i % 4);
+  put_float_list(a, T, 16);
+  put_atom(a + 1, r.levelling.method);
+  put_components(a + 2, r.extraction.components, with_indices);
+  put_timing(a + 3, r);
+  check(PL_cons_functor(t, functor("scene", 4), a, a + 1, a + 2, a + 3));
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------ foreign predicates
+
+// '$domus_load_cloud'(+Path, +DepthPairs, +Pred, -Cloud)
+NAMED_PREDICATE("$domus_load_cloud", domus_load_cloud, 4) {
+  const Subject s{A3.C_, A1.C_, A2.C_};
+  return guard(s, [&]() -> foreign_t {
+    const auto path = get_path(A1.C_);
+    if (!path) {
+      if (PL_exception(0)) throw PlFail();  // e.g. not representable in the locale
+      throw_type_error("text", A1.C_, A3.C_, "a file name is an atom or a string");
+    }
+    domus::DepthImageParams depth;
+    for_each_pair(A2.C_, A3.C_, "domus_load_option",
+                  [&](const std::string& name, term_t, term_t value, term_t pair) {
+                    set_depth_option(depth, name, value, pair, A3.C_);
+                  });
+    auto box = std::make_unique<CloudBox>(ends_with_png(*path) ? domus::load_depth_png(*path, depth)
+                                                               : domus::load_cloud(*path));
+    CloudBox* raw = box.get();
+    const term_t blob = new_ref();
+    if (!PL_put_blob(blob, &raw, sizeof raw, &g_cloud_blob)) {
+      if (PL_exception(0)) throw PlFail();  // box still owned by unique_ptr: freed
+    }
+    box.release();  // now owned by the atom; freed by release_cloud
+    return PL_unify(A4.C_, blob);
+  });
+}
+
+// '$domus_is_cloud'(@Term)
+NAMED_PREDICATE("$domus_is_cloud", domus_is_cloud, 1) {
+  return get_cloud(A1.C_) != nullptr;
+}
+
+// '$domus_cloud_info'(+Cloud, +Pred, -Props)
+NAMED_PREDICATE("$domus_cloud_info", domus_cloud_info, 3) {
+  const Subject s{A2.C_, A1.C_, 0};
+  return guard(s, [&]() -> foreign_t {
+    const CloudBox* b = require_cloud(A1.C_, A2.C_);
+    const domus::Cloud& c = b->cloud;
+    const term_t list = new_ref();
+    const term_t item = new_ref();
+    const term_t arg = new_ref();
+    check(PL_put_nil(list));
+    auto push = [&](const char* name) {
+      put_compound1(item, name, arg);
+      check(PL_cons_list(list, item, list));
+    };
+    put_path_atom(arg, c.source);
+    push("source");
+    check(PL_put_atom_chars(arg, c.has_label() ? "true" : "false"));
+    push("has_label");
+    check(PL_put_atom_chars(arg, c.has_rgb() ? "true" : "false"));
+    push("has_rgb");
+    check(PL_put_int64(arg, c.height));
+    push("height");
+    check(PL_put_int64(arg, c.width));
+    push("width");
+    check(PL_put_atom_chars(arg, c.organized() ? "true" : "false"));
+    push("organized");
+    check(PL_put_int64(arg, static_cast<int64_t>(b->valid)));
+    push("valid_points");
+    check(PL_put_int64(arg, static_cast<int64_t>(c.size())));
+    push("points");
+    return PL_unify(A3.C_, list);
+  });
+}
+
+// '$domus_process'(+Cloud, +Pairs, +Pred, -Scene)
+NAMED_PREDICATE("$domus_process", domus_process, 4) {
+  const Subject s{A3.C_, A1.C_, A2.C_};
+  return guard(s, [&]() -> foreign_t {
+    const CloudBox* b = require_cloud(A1.C_, A3.C_);
+    domus::PipelineOptions options;
+    options.extraction.keep_indices = false;  // Prolog default: indices(false)
+    for_each_pair(A2.C_, A3.C_, "domus_extract_option",
+                  [&](const std::string& name, term_t, term_t value, term_t pair) {
+                    set_pipeline_option(options, name, value, pair, A3.C_);
+                  });
+    const domus::SceneResult r = domus::process(b->cloud, options);
+    const term_t scene = new_ref();
+    put_scene(scene, r, options.extraction.keep_indices);
+    return PL_unify(A4.C_, scene);
+  });
+}
+
+// '$domus_defaults'(-ExtractOptions, -LoadOptions): the core's defaults as Name(Value) lists.
+NAMED_PREDICATE("$domus_defaults", domus_defaults, 2) {
+  const term_t pred = new_ref();
+  check(PL_unify_term(pred, PL_FUNCTOR_CHARS, "/", 2, PL_CHARS, "domus_default_options",
+                      PL_INT, 2));
+  const Subject s{pred, pred, 0};
+  return guard(s, [&]() -> foreign_t {
+    domus::PipelineOptions po;
+    po.extraction.keep_indices = false;
+    const term_t list = new_ref();
+    const term_t item = new_ref();
+    const term_t arg = new_ref();
+    auto push = [&](const char* name) {
+      put_compound1(item, name, arg);
+      check(PL_cons_list(list, item, list));
+    };
+    check(PL_put_nil(list));
+    const std::size_t n = sizeof kPipelineOptions / sizeof kPipelineOptions[0];
+    for (std::size_t i = n; i-- > 0;) {
+      const auto& o = kPipelineOptions[i];
+      void* f = o.field(po);
+      switch (o.kind) {
+        case Kind::real: put_float(arg, *static_cast<double*>(f)); break;
+        case Kind::integer: check(PL_put_int64(arg, *static_cast<int*>(f))); break;
+        case Kind::count:
+          check(PL_put_int64(arg, static_cast<int64_t>(*static_cast<std::size_t*>(f))));
+          break;
+        case Kind::boolean:
+          check(PL_put_atom_chars(arg, *static_cast<bool*>(f) ? "true" : "false"));
+          break;
+      }
+      push(o.name);
+    }
+    check(PL_put_atom_chars(arg, domus::to_string(po.levelling.frame)));
+    push("frame");
+    if (!PL_unify(A1.C_, list)) return false;
+
+    domus::DepthImageParams dp;
+    check(PL_put_nil(list));
+    check(PL_put_atom_chars(arg, dp.encoding == domus::DepthEncoding::tum     ? "tum"
+                                 : dp.encoding == domus::DepthEncoding::sun   ? "sun"
+                                 : dp.encoding == domus::DepthEncoding::scale ? "scale"
+                                                                              : "mm"));
+    push("depth_encoding");
+    const std::size_t m = sizeof kDepthOptions / sizeof kDepthOptions[0];
+    for (std::size_t i = m; i-- > 0;) {
+      put_float(arg, *static_cast<double*>(kDepthOptions[i].field(dp)));
+      push(kDepthOptions[i].name);
+    }
+    return PL_unify(A2.C_, list);
+  });
+}
+
+// '$domus_live_clouds'(-N): clouds not yet released by atom GC.
+NAMED_PREDICATE("$domus_live_clouds", domus_live_clouds, 1) {
+  return A1.unify_integer(static_cast<long>(g_live_clouds.load()));
+}

@@ -1,0 +1,731 @@
+:- module(domus,
+          [ domus_load_cloud/2,         % +Path, -Cloud
+            domus_load_cloud/3,         % +Path, -Cloud, +Options
+            domus_is_cloud/1,           % @Term
+            domus_cloud_property/2,     % +Cloud, ?Property
+            domus_extract/3,            % +Cloud, -Components, +Options
+            domus_scene/3,              % +Cloud, -Scene, +Options
+            domus_component_property/2, % +Component, ?Property
+            domus_default_options/2,    % ?Kind, -Options
+            domus_live_clouds/1         % -Count
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(shlib)).
+
+/** <module> Domus: furniture components from one RGB-D view
+
+This module is the Prolog face of the Domus C++ core.  It loads point clouds
+(PCD, PLY) and 16-bit depth images (PNG), levels them into the robot's base
+frame (x forward, y left, z up, floor at z = 0; metres) and extracts the
+geometric components of furniture: horizontal planes, vertical planes and
+legs, each with its features.
+
+```
+?- use_module(library(domus)).
+?- domus_load_cloud('data/pcl/office1.pcd', Cloud),
+   domus_extract(Cloud, Components, []),
+   member(C, Components),
+   domus_component_property(C, type(horizontal)),
+   domus_component_property(C, height(H)).
+```
+
+Clouds are blobs of type `domus_cloud`, written as
+
+```
+<domus_cloud>(0x55d0c8a4f2a0, 640x480, 254456 valid)
+```
+
+(address, width x height, number of valid points).  They are reclaimed by
+atom garbage collection once no term refers to them; there is no explicit
+free.
+
+## Errors {#domus-errors}
+
+All predicates check their arguments before calling the C++ core and raise
+ISO error terms of the form error(Formal, context(Predicate/Arity, Message)),
+Message a string:
+
+  - instantiation_error: an input argument or option value is unbound.
+  - type_error(Type, Culprit): Type is one of `text` (a path that is not an
+    atom or string), `list`, `float` (a number was expected), `integer`,
+    `bool`, `atom`, `domus_cloud` (a cloud argument that is not a cloud
+    blob) or `domus_component`.
+  - domain_error(domus_load_option, Option), domain_error(domus_extract_option,
+    Option): an option that is not documented for the predicate.
+  - domain_error(Name, Value): option Name(Value) out of its range, e.g.
+    domain_error(floor_cut, -1).  The same form is used when the core rejects
+    a parameter.  When the core cannot level a cloud (no floor found) the
+    error is domain_error(floor, Cloud).
+  - existence_error(file, Path): the file does not exist.
+  - permission_error(open, source_sink, Path): the file cannot be read.
+  - domain_error(cloud_file, Path): the file is corrupt, truncated or of an
+    unsupported type (only files ending in .pcd, .ply or .png are read); the context
+    message says what is wrong.
+  - domain_error(non_empty_cloud, Path): the file or cloud has no valid
+    point (all points NaN, infinite or at the origin).
+  - resource_error(memory), system_error: out of memory, an internal error.
+
+Paths in error terms are atoms.
+
+## The foreign library
+
+The C++ part is the foreign library `domus_pl.so`.  It is searched in this
+order:
+
+  1. the directory named by the environment variable DOMUS_LIB_DIR;
+  2. the directory lib/ARCH of the pack (ARCH as the Prolog flag `arch`;
+     the pack is the directory above the one holding this file), where a
+     pack installation puts it;
+  3. the directory build/lib of the source tree (a CMake build).
+
+If none holds it, loading this module raises
+existence_error(foreign_library, domus_pl) with a message saying how to
+build it:
+
+```
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build --target domus_pl
+```
+*/
+
+                 /*******************************
+                 *       FOREIGN LIBRARY        *
+                 *******************************/
+
+:- dynamic domus_root_dir/1.
+
+:- prolog_load_context(directory, Dir),
+   file_directory_name(Dir, Root),
+   retractall(domus_root_dir(_)),
+   assertz(domus_root_dir(Root)).
+
+domus_library_file(File) :-
+    current_prolog_flag(shared_object_extension, Ext),
+    file_name_extension(domus_pl, Ext, File).
+
+% domus_library_dir(-Dir, -Where) is nondet: candidate directories, in order.
+domus_library_dir(Dir, env) :-
+    getenv('DOMUS_LIB_DIR', Dir),
+    Dir \== ''.
+domus_library_dir(Dir, pack) :-
+    domus_root_dir(Root),
+    current_prolog_flag(arch, Arch),
+    atomic_list_concat([Root, lib, Arch], /, Dir).
+domus_library_dir(Dir, build) :-
+    domus_root_dir(Root),
+    atomic_list_concat([Root, build, lib], /, Dir).
+
+domus_find_library(Path) :-
+    domus_library_file(File),
+    domus_library_dir(Dir, Where),
+    directory_file_path(Dir, File, Path),
+    (   exists_file(Path)
+    ->  true
+    ;   Where == env
+    ->  print_message(warning, domus(no_library_in_env_dir(Dir))),
+        fail
+    ;   fail
+    ),
+    !.
+
+domus_load_foreign :-
+    (   domus_find_library(Path)
+    ->  load_foreign_library(Path)
+    ;   domus_library_file(File),
+        domus_root_dir(Root),
+        current_prolog_flag(arch, Arch),
+        format(string(Msg),
+               "cannot find the foreign library ~w; looked in $DOMUS_LIB_DIR, \c
+                ~w/lib/~w/ and ~w/build/lib/. Build it with \c
+                `cmake -S ~w -B ~w/build -DCMAKE_BUILD_TYPE=Release && \c
+                cmake --build ~w/build --target domus_pl`, \c
+                or set DOMUS_LIB_DIR to the directory that holds ~w",
+               [File, Root, Arch, Root, Root, Root, Root, File]),
+        throw(error(existence_error(foreign_library, domus_pl),
+                    context(domus_load_foreign/0, Msg)))
+    ).
+
+:- multifile prolog:message//1.
+prolog:message(domus(no_library_in_env_dir(Dir))) -->
+    [ 'domus: DOMUS_LIB_DIR is ~w but it holds no domus_pl library; searching on'-[Dir] ].
+
+:- initialization(domus_load_foreign, now).
+
+:- multifile error:has_type/2.
+error:has_type(domus_cloud, X) :-
+    domus:'$domus_is_cloud'(X).
+
+                 /*******************************
+                 *            CLOUDS            *
+                 *******************************/
+
+%!  domus_load_cloud(+Path, -Cloud) is det.
+%!  domus_load_cloud(+Path, -Cloud, +Options) is det.
+%
+%   Reads a point cloud or a depth image into Cloud, a `domus_cloud` blob.
+%   Path is an atom or a string naming a file; its extension selects the
+%   reader:
+%
+%     - Files ending in .pcd: a PCL point cloud (ascii, binary or binary_compressed;
+%       organized or not; fields x y z, optionally rgb/rgba and label).
+%     - .ply: a PLY point cloud.
+%     - .png: a 16-bit single-channel depth image, back-projected with a
+%       pinhole model into an organized cloud in the camera optical frame
+%       (x right, y down, z forward; metres).  Pixels with depth 0 or beyond
+%       max_depth become invalid (NaN) points.
+%
+%   Options (only used for .png files, but checked for every file; the
+%   first occurrence of an option counts; written Name(Value) or
+%   Name = Value):
+%
+%     - fx(+F), fy(+F): focal lengths [pixels], > 0.  Default 525.
+%     - cx(+F), cy(+F): principal point [pixels], finite.  Default 319.5
+%       and 239.5.
+%     - depth_encoding(+Enc): how the 16-bit values map to metres: `tum`
+%       (value/5000, TUM RGB-D), `mm` (value/1000, Kinect v2, Redwood,
+%       ICL-NUIM), `sun` (SUN RGB-D: rotate right by 3 bits, then /1000) or
+%       `scale` (value * depth_scale).  Default `mm`.
+%     - depth_scale(+M): metres per unit for depth_encoding(scale), > 0.
+%       Default 0.001.
+%     - max_depth(+M): farther readings are invalid [m], > 0.  Default 10.
+%
+%   Numbers may be integers or floats.  See [Errors](#domus-errors) for the
+%   errors; in particular existence_error(file, Path),
+%   domain_error(cloud_file, Path) for a corrupt file and
+%   domain_error(non_empty_cloud, Path) for a file without any valid point.
+
+domus_load_cloud(Path, Cloud) :-
+    load_cloud(Path, Cloud, [], domus_load_cloud/2).
+
+domus_load_cloud(Path, Cloud, Options) :-
+    load_cloud(Path, Cloud, Options, domus_load_cloud/3).
+
+load_cloud(Path, Cloud, Options, PI) :-
+    check_path(Path, PI),
+    check_options(Options, load, PI, Pairs),
+    '$domus_load_cloud'(Path, Pairs, PI, Cloud).
+
+check_path(Path, PI) :-
+    (   var(Path)
+    ->  throw(error(instantiation_error, context(PI, "the path is unbound")))
+    ;   atom(Path)
+    ->  true
+    ;   string(Path)
+    ->  true
+    ;   throw(error(type_error(text, Path),
+                    context(PI, "a path is an atom or a string")))
+    ).
+
+%!  domus_is_cloud(@Term) is semidet.
+%
+%   True when Term is a cloud blob made by domus_load_cloud/2,3.  The type
+%   `domus_cloud` is also known to must_be/2 and is_of_type/2.
+
+domus_is_cloud(Term) :-
+    '$domus_is_cloud'(Term).
+
+%!  domus_cloud_property(+Cloud, ?Property) is nondet.
+%
+%   Properties of a cloud.  Property is one of:
+%
+%     - points(-N): number of points, including invalid ones of an
+%       organized cloud (width*height).
+%     - valid_points(-N): points with finite coordinates, not at the origin.
+%     - organized(-Bool): `true` when the cloud keeps its image grid
+%       (height > 1).
+%     - width(-W), height(-H): columns and rows; an unorganized cloud has
+%       width N and height 1.
+%     - has_rgb(-Bool): whether the points have a colour.
+%     - has_label(-Bool): whether the points have a label.
+%     - source(-Path): the file it was read from (an atom).
+%
+%   @error type_error(domus_cloud, Cloud) if Cloud is not a cloud.
+%   @error domain_error(domus_cloud_property, Property) for an unknown
+%   property.
+
+domus_cloud_property(Cloud, Property) :-
+    check_cloud(Cloud, domus_cloud_property/2),
+    '$domus_cloud_info'(Cloud, domus_cloud_property/2, Props),
+    (   var(Property)
+    ->  member(Property, Props)
+    ;   cloud_property_name(Property)
+    ->  memberchk(Property, Props)
+    ;   throw(error(domain_error(domus_cloud_property, Property),
+                    context(domus_cloud_property/2, "unknown cloud property")))
+    ).
+
+cloud_property_name(points(_)).
+cloud_property_name(valid_points(_)).
+cloud_property_name(organized(_)).
+cloud_property_name(width(_)).
+cloud_property_name(height(_)).
+cloud_property_name(has_rgb(_)).
+cloud_property_name(has_label(_)).
+cloud_property_name(source(_)).
+
+check_cloud(Cloud, PI) :-
+    (   var(Cloud)
+    ->  throw(error(instantiation_error, context(PI, "the cloud is unbound")))
+    ;   '$domus_is_cloud'(Cloud)
+    ->  true
+    ;   throw(error(type_error(domus_cloud, Cloud),
+                    context(PI, "expected a cloud from domus_load_cloud/2,3")))
+    ).
+
+%!  domus_live_clouds(-Count) is det.
+%
+%   Count is the number of clouds whose memory is still held: loaded and
+%   not yet reclaimed by atom garbage collection (see
+%   garbage_collect_atoms/0).  For tests and leak hunting.
+
+domus_live_clouds(Count) :-
+    '$domus_live_clouds'(Count).
+
+                 /*******************************
+                 *          EXTRACTION          *
+                 *******************************/
+
+%!  domus_extract(+Cloud, -Components, +Options) is det.
+%
+%   Levels Cloud into the base frame and extracts its components, as
+%   domus_scene/3 does, keeping only the list of components.  Each
+%   component is a term
+%
+%   ```
+%   component(Id, Type, Properties)
+%   ```
+%
+%   where Id is an atom made of the type's letter and an index within the
+%   type (`h0`, `v3`, `l1`), Type is `horizontal`, `vertical` or `leg`, and
+%   Properties is this list, in this order (base frame; metres, square
+%   metres, floats unless said otherwise):
+%
+%     - points(N): number of points of the component (integer).
+%     - height(H): mean z of the points.
+%     - height_dev(D): standard deviation of z.
+%     - area(A): occupied area on the component's own plane [m^2].
+%     - center(point(X,Y,Z)): mean of the points.
+%     - z_min(Z0), z_max(Z1): z extent.
+%     - pca_values([V1,V2,V3]): eigenvalues of the covariance, descending
+%       [m^2].
+%     - pca_vectors([[X1,Y1,Z1],[X2,Y2,Z2],[X3,Y3,Z3]]): the unit
+%       eigenvectors, in the order of the values.
+%     - footprint([X-Y, ...]): the convex polygon of the floor projection,
+%       counter-clockwise.
+%     - normal_xy(X-Y): vertical planes and legs only: the horizontal unit
+%       normal of the component's own plane.
+%     - indices([I, ...]): only with option indices(true): the 0-based
+%       indices of the component's points in Cloud (integers).
+%
+%   Components come horizontals first, then verticals, then legs.  Use
+%   domus_component_property/2 to read them.
+%
+%   Options (written Name(Value) or Name = Value; the first occurrence
+%   counts; numbers may be integers or floats unless an integer is asked
+%   for):
+%
+%   *How the cloud is levelled* (sensor frame to base frame).  Without any
+%   of these the transform is estimated from the data (the floor is found):
+%
+%     - frame(+Frame): what the input frame is: `auto` (default: try an
+%       optical-frame and a z-up hypothesis, keep the better), `optical`
+%       (camera optical frame, x right, y down, z forward; up and floor are
+%       estimated), `zup` (gravity-aligned z up, only the floor height is
+%       estimated) or `base` (already the base frame: identity).
+%     - transform(+List): the sensor -> base transform as 16 numbers,
+%       row-major (p_base = T * p_sensor).  It must be a rigid motion.
+%     - camera_height(+M): the camera (optical frame) is M metres above the
+%       floor, in (0, 10].  Not together with transform/1.
+%     - pitch(+Deg): with camera_height/1: the camera looks down by Deg
+%       degrees (0 = horizontally), in [-90, 90].  Default 0.
+%     - max_samples(+N): at most N points, evenly spread, are used to
+%       estimate the floor; integer in [100, 1000000].  Default 20000.
+%     - prior_cone(+Deg): the up direction lies within this angle of the
+%       frame's prior [deg], in (0, 90).  Default 50.
+%     - min_floor_fraction(+F): the floor holds at least this share of the
+%       samples, in (0, 1).  Default 0.02.
+%     - floor_inlier(+M): plane inlier distance of the floor search and fit
+%       [m], in (0, 1).  Default 0.03.
+%     - min_camera_height(+M), max_camera_height(+M): for optical frames,
+%       the plausible heights of the sensor above the floor [m], 0 =< min <
+%       max.  Defaults 0.15 and 3.0.
+%
+%   *Horizontal planes* (height histogram):
+%
+%     - floor_cut(+M): points below this height are floor and dropped [m],
+%       in [0, 2).  Default 0.10.
+%     - max_height(+M): points above are ignored [m], above floor_cut and
+%       at most 10.  Default 2.60.
+%     - max_range(+M): points farther than this in x or y are ignored [m],
+%       in (0, 100].  Default 15.
+%     - height_bin(+M): height-histogram bin [m], in [0.001, 0.2].  Default
+%       0.01.
+%     - thin_cell(+M): the height histogram counts the points of floor
+%       cells whose z extent is at most this, so that walls do not raise its
+%       baseline [m], > 0.  Default 0.08.
+%     - dp_epsilon_frac(+F): Douglas-Peucker tolerance as a fraction of the
+%       highest bin, in [0, 1).  Default 0.02.
+%     - peak_min_prominence_frac(+F): a peak rises at least this share of
+%       the highest bin, in (0, 1).  Default 0.04.
+%     - peak_half_width(+M): a band extends at most this far from its
+%       peak's summit [m], in (0, 0.5].  Default 0.03.
+%     - vertical_window(+M): window above/below a band used to tell a
+%       horizontal cell from a vertical one [m], in [0, 1].  Default 0.10.
+%     - horizontal_dominance(+F): a cell is horizontal when its band points
+%       outnumber F times the points in the window, >= 0.  Default 1.
+%
+%   *Clustering on the floor projection*:
+%
+%     - cell(+M): floor-grid and own-plane occupancy cell [m], in
+%       [0.005, 0.5].  Default 0.02.
+%     - cluster_gap_cells(+N): gap bridged when clustering [cells], integer
+%       in [1, 10].  Default 2.
+%     - closing_cells(+N): radius of the closing before the area is counted
+%       [cells], integer in [0, 10].  Default 2.
+%     - min_horizontal_points(+N): smaller horizontal clusters are dropped,
+%       integer >= 0.  Default 300.
+%     - min_horizontal_area(+A): smaller horizontal clusters are dropped
+%       [m^2], >= 0.  Default 0.02.
+%
+%   *Vertical planes and legs*:
+%
+%     - min_vertical_span(+M): a cell is vertical if its z extent reaches
+%       this [m], > 0.  Default 0.12.
+%     - min_cell_points(+N): ... and it holds at least N points, integer
+%       >= 1.  Default 3.
+%     - leg_max_width(+M): a blob at most this wide is a leg candidate
+%       [m], > 0.  Default 0.12.
+%     - leg_max_radius(+M): square root of a leg's 2nd PCA eigenvalue at
+%       most this [m], > 0.  Default 0.06.
+%     - leg_min_vertical_cos(+F): |first PCA axis . z| of a leg at least
+%       this, in [0, 1].  Default 0.90.
+%     - leg_min_length(+M): a leg is at least this tall [m], >= 0.  Default
+%       0.10.
+%     - corner_split(+M): a line whose blob bends this far from its chord is
+%       split [m], > 0.  Default 0.08.
+%     - vertical_gap(+M): gap on the own plane that separates two pieces
+%       [m], at least cell.  Default 0.06.
+%     - max_plane_thickness(+M): square root of the smallest PCA eigenvalue
+%       of a vertical plane at most this [m], > 0.  Default 0.06.
+%     - min_vertical_points(+N), min_leg_points(+N): smaller vertical
+%       planes / legs are dropped, integers >= 0.  Defaults 300 and 30.
+%     - min_vertical_area(+A): smaller vertical planes are dropped [m^2],
+%       >= 0.  Default 0.03.
+%
+%   *Output*:
+%
+%     - indices(+Bool): add indices(List) to every component.  Default
+%       `false`.
+%
+%   domus_default_options/2 gives the defaults.  Ranges that involve two
+%   options (max_height above floor_cut, vertical_gap at least cell) are
+%   checked by the core and raise domain_error(Name, Value) too.
+%
+%   @error domain_error(floor, Cloud) when the cloud cannot be levelled (no
+%   floor found): give transform/1, camera_height/1 or frame/1.
+%   @see [Errors](#domus-errors) for all errors.
+
+domus_extract(Cloud, Components, Options) :-
+    scene(Cloud, Options, domus_extract/3, scene(_, _, Components, _)).
+
+%!  domus_scene(+Cloud, -Scene, +Options) is det.
+%
+%   Like domus_extract/3 but with how the cloud was levelled and the time
+%   spent.  Scene is
+%
+%   ```
+%   scene(Transform, Method, Components, Timing)
+%   ```
+%
+%     - Transform: the sensor -> base transform used, 16 floats, row-major.
+%     - Method: how it was obtained: `given` (transform/1), `height_pitch`
+%       (camera_height/1), `identity` (frame(base)), `estimated_optical` or
+%       `estimated_zup` (estimated from the floor).
+%     - Components: as for domus_extract/3.
+%     - Timing: a list Stage-Milliseconds (floats): `levelling` first, then
+%       the extraction stages of the core in order, then `total`.
+%
+%   Options are those of domus_extract/3.
+
+domus_scene(Cloud, Scene, Options) :-
+    scene(Cloud, Options, domus_scene/3, Scene).
+
+scene(Cloud, Options, PI, Scene) :-
+    check_cloud(Cloud, PI),
+    check_options(Options, extract, PI, Pairs),
+    '$domus_process'(Cloud, Pairs, PI, Scene0),
+    Scene = Scene0.
+
+%!  domus_component_property(+Component, ?Property) is nondet.
+%
+%   Reads a component of domus_extract/3.  Property is id(Id), type(Type)
+%   or one of the component's properties (points(N), height(H),
+%   height_dev(D), area(A), center(point(X,Y,Z)), z_min(Z0), z_max(Z1),
+%   pca_values(L), pca_vectors(L), footprint(L), normal_xy(X-Y),
+%   indices(L)).  With Property unbound it enumerates them all.  It fails
+%   for a known property the component does not have (normal_xy of a
+%   horizontal plane, indices without indices(true)).
+%
+%   @error type_error(domus_component, Component) if Component is not a
+%   component(Id, Type, Properties) term.
+%   @error domain_error(domus_component_property, Property) for an unknown
+%   property.
+
+domus_component_property(Component, Property) :-
+    (   var(Component)
+    ->  throw(error(instantiation_error,
+                    context(domus_component_property/2, "the component is unbound")))
+    ;   Component = component(Id, Type, Props),
+        atom(Id), atom(Type), is_list(Props)
+    ->  (   var(Property)
+        ->  (   Property = id(Id)
+            ;   Property = type(Type)
+            ;   member(Property, Props)
+            )
+        ;   Property = id(X)
+        ->  X = Id
+        ;   Property = type(X)
+        ->  X = Type
+        ;   component_property_name(Property)
+        ->  memberchk(Property, Props)
+        ;   throw(error(domain_error(domus_component_property, Property),
+                        context(domus_component_property/2, "unknown component property")))
+        )
+    ;   throw(error(type_error(domus_component, Component),
+                    context(domus_component_property/2,
+                            "expected component(Id, Type, Properties)")))
+    ).
+
+component_property_name(points(_)).
+component_property_name(height(_)).
+component_property_name(height_dev(_)).
+component_property_name(area(_)).
+component_property_name(center(_)).
+component_property_name(z_min(_)).
+component_property_name(z_max(_)).
+component_property_name(pca_values(_)).
+component_property_name(pca_vectors(_)).
+component_property_name(footprint(_)).
+component_property_name(normal_xy(_)).
+component_property_name(indices(_)).
+
+%!  domus_default_options(?Kind, -Options) is nondet.
+%
+%   Options are the defaults of the C++ core as a list of Name(Value), for
+%   Kind `load` (the options of domus_load_cloud/3) or `extract` (those of
+%   domus_extract/3 and domus_scene/3, without transform/1,
+%   camera_height/1 and pitch/1 which have no default).
+
+domus_default_options(Kind, Options) :-
+    '$domus_defaults'(Extract, Load),
+    (   Kind == extract
+    ->  Options = Extract
+    ;   Kind == load
+    ->  Options = Load
+    ;   var(Kind)
+    ->  (   Kind = extract, Options = Extract
+        ;   Kind = load, Options = Load
+        )
+    ;   must_be(oneof([extract, load]), Kind)
+    ).
+
+                 /*******************************
+                 *           OPTIONS            *
+                 *******************************/
+
+% option_spec(?Kind, ?Name, -Type, -Range, -Unit)
+%   Type:  float | integer | bool | oneof(Atoms) | transform
+%   Range: any | ge(L) | gt(L) | le(H) | [lo, hi] as range(LoKind, Lo, Hi, HiKind)
+%          with LoKind/HiKind in {incl, excl}
+%   Unit:  text for the message
+
+option_spec(load, fx,             float, gt(0), "pixels").
+option_spec(load, fy,             float, gt(0), "pixels").
+option_spec(load, cx,             float, any,   "pixels").
+option_spec(load, cy,             float, any,   "pixels").
+option_spec(load, depth_encoding, oneof([tum, mm, millimetres, millimeters, sun, scale]), any, "").
+option_spec(load, depth_scale,    float, gt(0), "m per unit").
+option_spec(load, max_depth,      float, gt(0), "m").
+
+option_spec(extract, frame,              oneof([auto, optical, zup, base]), any, "").
+option_spec(extract, transform,          transform, any, "").
+option_spec(extract, camera_height,      float, range(excl, 0, 10, incl), "m").
+option_spec(extract, pitch,              float, range(incl, -90, 90, incl), "deg").
+option_spec(extract, max_samples,        integer, range(incl, 100, 1000000, incl), "points").
+option_spec(extract, prior_cone,         float, range(excl, 0, 90, excl), "deg").
+option_spec(extract, min_floor_fraction, float, range(excl, 0, 1, excl), "").
+option_spec(extract, floor_inlier,       float, range(excl, 0, 1, excl), "m").
+option_spec(extract, min_camera_height,  float, ge(0), "m").
+option_spec(extract, max_camera_height,  float, gt(0), "m").
+option_spec(extract, floor_cut,          float, range(incl, 0, 2, excl), "m").
+option_spec(extract, max_height,         float, range(excl, 0, 10, incl), "m").
+option_spec(extract, max_range,          float, range(excl, 0, 100, incl), "m").
+option_spec(extract, height_bin,         float, range(incl, 0.001, 0.2, incl), "m").
+option_spec(extract, thin_cell,          float, gt(0), "m").
+option_spec(extract, dp_epsilon_frac,    float, range(incl, 0, 1, excl), "").
+option_spec(extract, peak_min_prominence_frac, float, range(excl, 0, 1, excl), "").
+option_spec(extract, peak_half_width,    float, range(excl, 0, 0.5, incl), "m").
+option_spec(extract, vertical_window,    float, range(incl, 0, 1, incl), "m").
+option_spec(extract, horizontal_dominance, float, ge(0), "").
+option_spec(extract, cell,               float, range(incl, 0.005, 0.5, incl), "m").
+option_spec(extract, cluster_gap_cells,  integer, range(incl, 1, 10, incl), "cells").
+option_spec(extract, closing_cells,      integer, range(incl, 0, 10, incl), "cells").
+option_spec(extract, min_horizontal_points, integer, ge(0), "").
+option_spec(extract, min_horizontal_area, float, ge(0), "m^2").
+option_spec(extract, min_vertical_span,  float, gt(0), "m").
+option_spec(extract, min_cell_points,    integer, ge(1), "").
+option_spec(extract, leg_max_width,      float, gt(0), "m").
+option_spec(extract, leg_max_radius,     float, gt(0), "m").
+option_spec(extract, leg_min_vertical_cos, float, range(incl, 0, 1, incl), "").
+option_spec(extract, leg_min_length,     float, ge(0), "m").
+option_spec(extract, corner_split,       float, gt(0), "m").
+option_spec(extract, vertical_gap,       float, gt(0), "m").
+option_spec(extract, max_plane_thickness, float, gt(0), "m").
+option_spec(extract, min_vertical_points, integer, ge(0), "").
+option_spec(extract, min_vertical_area,  float, ge(0), "m^2").
+option_spec(extract, min_leg_points,     integer, ge(0), "").
+option_spec(extract, indices,            bool, any, "").
+
+option_domain(load, domus_load_option).
+option_domain(extract, domus_extract_option).
+
+% check_options(+Options, +Kind, +PI, -Pairs): Pairs is a list Name-Value
+% with the first occurrence of each option, values checked and numbers as
+% given (the foreign code converts integers to floats).
+check_options(Options, Kind, PI, Pairs) :-
+    '$skip_list'(_, Options, Tail),
+    (   Tail == []
+    ->  true
+    ;   var(Tail)
+    ->  throw(error(instantiation_error, context(PI, "the options are a partial list")))
+    ;   throw(error(type_error(list, Options), context(PI, "options are a list")))
+    ),
+    check_option_list(Options, Kind, PI, [], Pairs).
+
+check_option_list([], _, _, _, []).
+check_option_list([Opt|Opts], Kind, PI, Seen, Pairs) :-
+    option_name_value(Opt, Kind, PI, Name, Value),
+    (   memberchk(Name, Seen)
+    ->  Pairs = Pairs1
+    ;   option_spec(Kind, Name, Type, Range, Unit),
+        check_value(Type, Range, Unit, Name, Value, PI),
+        Pairs = [Name-Value|Pairs1]
+    ),
+    check_option_list(Opts, Kind, PI, [Name|Seen], Pairs1).
+
+option_name_value(Opt, Kind, PI, Name, Value) :-
+    (   var(Opt)
+    ->  throw(error(instantiation_error, context(PI, "an option is unbound")))
+    ;   Opt = (N = V), atom(N)
+    ->  Name = N, Value = V
+    ;   compound(Opt), compound_name_arity(Opt, N, 1)
+    ->  arg(1, Opt, V),
+        Name = N, Value = V
+    ;   Name = '$none'
+    ),
+    (   option_spec(Kind, Name, _, _, _)
+    ->  true
+    ;   option_domain(Kind, Domain),
+        known_options_message(Kind, Opt, Msg),
+        throw(error(domain_error(Domain, Opt), context(PI, Msg)))
+    ).
+
+known_options_message(Kind, Opt, Msg) :-
+    findall(N, option_spec(Kind, N, _, _, _), Names),
+    atomic_list_concat(Names, ', ', Known),
+    format(string(Msg), "unknown option ~q (known: ~w)", [Opt, Known]).
+
+check_value(_, _, _, Name, Value, PI) :-
+    var(Value),
+    !,
+    format(string(Msg), "the value of option ~w is unbound", [Name]),
+    throw(error(instantiation_error, context(PI, Msg))).
+check_value(float, Range, Unit, Name, Value, PI) :-
+    !,
+    (   number(Value)
+    ->  true
+    ;   format(string(Msg), "option ~w needs a number [~w]", [Name, Unit]),
+        throw(error(type_error(float, Value), context(PI, Msg)))
+    ),
+    (   float(Value), \+ finite_float(Value)
+    ->  format(string(Msg), "option ~w needs a finite number", [Name]),
+        throw(error(domain_error(Name, Value), context(PI, Msg)))
+    ;   true
+    ),
+    check_range(Range, Unit, Name, Value, PI).
+check_value(integer, Range, Unit, Name, Value, PI) :-
+    !,
+    (   integer(Value)
+    ->  true
+    ;   format(string(Msg), "option ~w needs an integer", [Name]),
+        throw(error(type_error(integer, Value), context(PI, Msg)))
+    ),
+    check_range(Range, Unit, Name, Value, PI).
+check_value(bool, _, _, Name, Value, PI) :-
+    !,
+    (   ( Value == true ; Value == false )
+    ->  true
+    ;   format(string(Msg), "option ~w needs true or false", [Name]),
+        throw(error(type_error(bool, Value), context(PI, Msg)))
+    ).
+check_value(oneof(Values), _, _, Name, Value, PI) :-
+    !,
+    (   atom(Value)
+    ->  true
+    ;   format(string(Msg), "option ~w needs one of ~w", [Name, Values]),
+        throw(error(type_error(atom, Value), context(PI, Msg)))
+    ),
+    (   memberchk(Value, Values)
+    ->  true
+    ;   format(string(Msg), "option ~w needs one of ~w", [Name, Values]),
+        throw(error(domain_error(Name, Value), context(PI, Msg)))
+    ).
+check_value(transform, _, _, Name, Value, PI) :-
+    !,
+    (   is_list(Value)
+    ->  true
+    ;   throw(error(type_error(list, Value),
+                    context(PI, "transform(List) needs a list of 16 numbers")))
+    ),
+    (   member(X, Value), \+ number(X)
+    ->  throw(error(type_error(float, X),
+                    context(PI, "transform(List) needs a list of 16 numbers")))
+    ;   true
+    ),
+    (   length(Value, 16), \+ ( member(X, Value), float(X), \+ finite_float(X) )
+    ->  true
+    ;   throw(error(domain_error(Name, Value),
+                    context(PI, "transform(List) needs 16 finite numbers (row-major sensor -> base)")))
+    ).
+
+finite_float(X) :-
+    X =:= X,                    % not NaN
+    X =\= inf,
+    X =\= -inf.
+
+check_range(any, _, _, _, _) :- !.
+check_range(Range, Unit, Name, Value, PI) :-
+    (   in_range(Range, Value)
+    ->  true
+    ;   range_text(Range, Text),
+        (   Unit == ""
+        ->  format(string(Msg), "option ~w must be ~w, got ~w", [Name, Text, Value])
+        ;   format(string(Msg), "option ~w must be ~w [~w], got ~w", [Name, Text, Unit, Value])
+        ),
+        throw(error(domain_error(Name, Value), context(PI, Msg)))
+    ).
+
+in_range(gt(L), V) :- V > L.
+in_range(ge(L), V) :- V >= L.
+in_range(range(LK, L, H, HK), V) :-
+    (   LK == incl -> V >= L ; V > L ),
+    (   HK == incl -> V =< H ; V < H ).
+
+range_text(gt(L), T) :- format(string(T), "> ~w", [L]).
+range_text(ge(L), T) :- format(string(T), ">= ~w", [L]).
+range_text(range(LK, L, H, HK), T) :-
+    ( LK == incl -> LB = '[' ; LB = '(' ),
+    ( HK == incl -> HB = ']' ; HB = ')' ),
+    format(string(T), "in ~w~w, ~w~w", [LB, L, H, HB]).
