@@ -46,6 +46,9 @@ target_link_libraries(domus_core PUBLIC Eigen3::Eigen PRIVATE ${PCL_LIBRARIES}
 
 # ---------------------------------------------------------------- the domus command
 file(GLOB DOMUS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/foreign/src/cli/*.cpp)
+if(NOT DOMUS_CLI_SOURCES)
+  message(FATAL_ERROR "foreign/src/cli/ has no sources")
+endif()
 add_executable(domus ${DOMUS_CLI_SOURCES})
 target_link_libraries(domus PRIVATE domus_core CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(domus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -53,6 +56,9 @@ set_target_properties(domus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_D
 # ---------------------------------------------------------------- the Prolog binding
 # The only code that includes SWI-cpp2.h. Built as a foreign library loaded by prolog/domus.pl.
 file(GLOB DOMUS_PL_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/foreign/src/binding/*.cpp)
+if(NOT DOMUS_PL_SOURCES)
+  message(FATAL_ERROR "foreign/src/binding/ has no sources")
+endif()
 add_library(domus_pl MODULE ${DOMUS_PL_SOURCES})
 target_include_directories(domus_pl SYSTEM PRIVATE ${SWIPL_INCLUDE_DIR})
 target_link_libraries(domus_pl PRIVATE domus_core)
