@@ -22,6 +22,7 @@ foreach(src ${DOMUS_TEST_SOURCES})
     DOMUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     DOMUS_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
     DOMUS_CLI="$<TARGET_FILE:domus>")
+  add_dependencies(${name} domus)  # tests run the built command
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endforeach()
 

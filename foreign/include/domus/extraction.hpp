@@ -25,7 +25,7 @@ struct ExtractionParams {
   double horizontal_dominance = 1.0;//   dominance * (points within vertical_window above/below)
   // --- clustering on the floor projection ---
   double cell_m = 0.02;             // floor-grid and own-plane occupancy cell [m]
-  int cluster_gap_cells = 2;        // cells of gap bridged when clustering (8-neighbour) [cells]
+  int cluster_gap_cells = 3;        // cells of gap bridged when clustering (8-neighbour) [cells]
   int closing_cells = 2;            // radius of the closing applied before counting area [cells]
   std::size_t min_horizontal_points = 300;  // smaller horizontal clusters are dropped
   double min_horizontal_area_m2 = 0.02;     // smaller horizontal clusters are dropped [m^2]

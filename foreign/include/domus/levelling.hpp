@@ -25,6 +25,8 @@ struct LevellingParams {
   double prior_cone_deg = 50.0;     // the up direction lies within this angle of the prior [deg]
   double min_floor_fraction = 0.02; // the floor holds at least this share of the samples
   double floor_inlier_m = 0.03;     // plane inlier distance for the floor search and fit [m]
+  double min_floor_contrast = 1.5;  // the floor holds this many times the points of the slab of
+                                    //   the same thickness just above it
   double min_camera_height_m = 0.15;// optical frames: plausible sensor heights above the floor [m]
   double max_camera_height_m = 3.0;
 };

@@ -89,7 +89,9 @@ std::vector<Band> find_peaks(const std::vector<std::uint32_t>& hist, const Extra
       if (hist[static_cast<std::size_t>(b)] > hist[static_cast<std::size_t>(s)]) s = b;
     const double thr = base + 0.3 * (hist[static_cast<std::size_t>(s)] - base);
     const int half = std::max(1, static_cast<int>(std::lround(P.peak_half_width_m / P.height_bin_m)));
-    int lo = s, hi = s;
+    // The band always holds the summit's neighbours: a perfectly flat surface lying on a bin
+    // boundary splits its points between two bins.
+    int lo = std::max(0, s - 1), hi = std::min<int>(static_cast<int>(hist.size()) - 1, s + 1);
     while (lo - 1 >= 0 && s - (lo - 1) <= half && hist[static_cast<std::size_t>(lo - 1)] > thr) --lo;
     while (hi + 1 < static_cast<int>(hist.size()) && (hi + 1) - s <= half &&
            hist[static_cast<std::size_t>(hi + 1)] > thr)
@@ -184,6 +186,36 @@ void split_lines(const std::vector<Eigen::Vector2d>& pos, std::vector<int> cells
     }
   }
   out.push_back({std::move(cells), A, B});
+}
+
+
+// A piece that stands on legs (a backrest on a chair's back legs, an apron on table legs) is
+// split where its occupied width on the own-plane grid jumps from leg-like to plane-like.
+// Returns the z cell row to split at (points below it are the legs), or INT_MIN.
+int leg_split_row(const std::vector<detail::Cell>& uz, const ExtractionParams& P) {
+  if (uz.empty()) return INT_MIN;
+  int umin = INT_MAX, umax = INT_MIN, zmin = INT_MAX, zmax = INT_MIN;
+  for (const auto& c : uz) {
+    umin = std::min(umin, c.first); umax = std::max(umax, c.first);
+    zmin = std::min(zmin, c.second); zmax = std::max(zmax, c.second);
+  }
+  const int W = umax - umin + 1, H = zmax - zmin + 1;
+  const int legw = std::max(1, static_cast<int>(std::ceil(P.leg_max_width_m / P.cell_m)));
+  if (W <= 3 * legw || H < 6) return INT_MIN;  // too narrow to be a plane on legs
+  std::vector<std::uint8_t> occ(static_cast<std::size_t>(W) * H, 0);
+  for (const auto& c : uz) occ[static_cast<std::size_t>(c.second - zmin) * W + (c.first - umin)] = 1;
+  std::vector<int> width(static_cast<std::size_t>(H), 0);
+  for (int r = 0; r < H; ++r)
+    for (int u = 0; u < W; ++u) width[static_cast<std::size_t>(r)] += occ[static_cast<std::size_t>(r) * W + u];
+  if (zmin * P.cell_m > P.leg_max_bottom_m) return INT_MIN;  // does not reach the floor
+  int r = 0;
+  while (r < H && width[static_cast<std::size_t>(r)] <= 2 * legw) ++r;  // rows of one or two legs
+  if (r == H || r * P.cell_m < P.leg_min_length_m) return INT_MIN;
+  // Above the jump the piece must stay wide (a plane), not just a noisy row.
+  int wide = 0, n = 0;
+  for (int k = r; k < std::min(H, r + 5); ++k, ++n) wide += width[static_cast<std::size_t>(k)] > 3 * legw ? 1 : 0;
+  if (2 * wide <= n) return INT_MIN;
+  return zmin + r;
 }
 
 }  // namespace
@@ -351,7 +383,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   // ---- horizontal planes: per band, cells dominated by the band, clustered on the floor ----
   std::vector<std::uint8_t> used(N, 0);
   std::vector<Component> horizontals;
-  std::vector<std::uint32_t> n_band(N ? ncell : 0, 0), n_near(N ? ncell : 0, 0);
+  std::vector<std::uint32_t> n_band(N ? ncell : 0, 0), n_near(N ? ncell : 0, 0), n_above(N ? ncell : 0, 0);
   std::vector<std::int32_t> cell_label(N ? ncell : 0, -1);
   std::vector<std::uint32_t> touched;
   const int win = static_cast<int>(std::lround(P.vertical_window_m / P.height_bin_m));
@@ -363,7 +395,12 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       const std::uint32_t c = K.cell[k];
       if (n_band[c] == 0 && n_near[c] == 0) touched.push_back(c);
       const int b = K.hbin[k];
-      if (b >= band.lo && b <= band.hi) ++n_band[c]; else ++n_near[c];
+      if (b >= band.lo && b <= band.hi) {
+        ++n_band[c];
+      } else {
+        ++n_near[c];
+        if (b > band.hi) ++n_above[c];
+      }
     }
     std::vector<detail::Cell> hcells;
     std::vector<std::uint32_t> hcell_id;
@@ -375,6 +412,23 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     std::vector<int> labels;
     const int nl = detail::label_cells(hcells, P.cluster_gap_cells, labels);
     for (std::size_t i = 0; i < hcell_id.size(); ++i) cell_label[hcell_id[i]] = labels[i];
+    // The surface's own border: band points in a rejected cell next to a surface cell belong to
+    // that surface when what outnumbers them lies below (a table's apron or front face), not
+    // above (a backrest rising from a seat's edge, a wall).
+    std::vector<std::pair<std::uint32_t, int>> border;
+    for (std::uint32_t c : touched) {
+      if (n_band[c] == 0 || cell_label[c] >= 0 || n_above[c] > n_band[c]) continue;
+      const int x = G.gx(c), y = G.gy(c);
+      int l = -1;
+      for (int dy = -1; dy <= 1 && l < 0; ++dy)
+        for (int dx = -1; dx <= 1 && l < 0; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          if (xx < 0 || yy < 0 || xx >= G.nx || yy >= G.ny) continue;
+          l = cell_label[static_cast<std::size_t>(yy) * G.nx + xx];
+        }
+      if (l >= 0) border.emplace_back(c, l);
+    }
+    for (const auto& [c, l] : border) cell_label[c] = l;
     std::vector<std::vector<std::uint32_t>> members(static_cast<std::size_t>(nl));
     std::vector<std::vector<std::uint32_t>> member_k(static_cast<std::size_t>(nl));
     for (std::uint32_t r = K.start[static_cast<std::size_t>(band.lo)]; r < K.start[static_cast<std::size_t>(band.hi) + 1]; ++r) {
@@ -396,7 +450,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       for (auto k : member_k[static_cast<std::size_t>(l)]) used[k] = 1;
       horizontals.push_back(std::move(c));
     }
-    for (std::uint32_t c : touched) { n_band[c] = 0; n_near[c] = 0; cell_label[c] = -1; }
+    for (std::uint32_t c : touched) { n_band[c] = 0; n_near[c] = 0; n_above[c] = 0; cell_label[c] = -1; }
   }
   stage("horizontal");
 
@@ -528,24 +582,50 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
           const float u = (p.x() - ax) * dx + (p.y() - ay) * dy;
           uz[j] = {static_cast<int>(std::floor(u * inv)), static_cast<int>(std::floor(p.z() * inv))};
         }
-        // Connected pieces with a gap tolerance.
+        // Connected pieces with a gap tolerance; a piece standing on legs is split where its
+        // width jumps, and its legs are separated again.
         std::vector<int> ul;
         const int npieces = detail::label_cells(uz, reach, ul);
+        struct Piece {
+          std::vector<std::uint32_t> ids;
+          std::vector<Eigen::Vector3f> pts;
+          std::vector<detail::Cell> uz;
+        };
+        std::vector<Piece> pieces(static_cast<std::size_t>(npieces));
         if (npieces == 1) {
-          emit(std::move(ids), pts);
-          continue;
+          pieces[0] = {std::move(ids), std::move(pts), std::move(uz)};
+        } else {
+          for (std::size_t j = 0; j < ns; ++j) {
+            Piece& pc = pieces[static_cast<std::size_t>(ul[j])];
+            pc.ids.push_back(ids[j]);
+            pc.pts.push_back(pts[j]);
+            pc.uz.push_back(uz[j]);
+          }
         }
-        std::vector<std::size_t> psize(static_cast<std::size_t>(npieces), 0);
-        for (int l : ul) ++psize[static_cast<std::size_t>(l)];
-        for (int l = 0; l < npieces; ++l) {
-          if (psize[static_cast<std::size_t>(l)] < P.min_leg_points) continue;
-          std::vector<std::uint32_t> pid;
-          std::vector<Eigen::Vector3f> ppt;
-          pid.reserve(psize[static_cast<std::size_t>(l)]);
-          ppt.reserve(psize[static_cast<std::size_t>(l)]);
-          for (std::size_t j = 0; j < ns; ++j)
-            if (ul[j] == l) { pid.push_back(ids[j]); ppt.push_back(pts[j]); }
-          emit(std::move(pid), ppt);
+        for (Piece& pc : pieces) {
+          if (pc.ids.size() < P.min_leg_points) continue;
+          const int row = leg_split_row(pc.uz, P);
+          if (row == INT_MIN) {
+            emit(std::move(pc.ids), pc.pts);
+            continue;
+          }
+          Piece upper, lower;
+          for (std::size_t j = 0; j < pc.ids.size(); ++j) {
+            Piece& dst = pc.uz[j].second < row ? lower : upper;
+            dst.ids.push_back(pc.ids[j]);
+            dst.pts.push_back(pc.pts[j]);
+            dst.uz.push_back(pc.uz[j]);
+          }
+          if (upper.ids.size() >= P.min_leg_points) emit(std::move(upper.ids), upper.pts);
+          std::vector<int> ll;
+          const int nlegs = detail::label_cells(lower.uz, reach, ll);
+          std::vector<Piece> legs_of(static_cast<std::size_t>(nlegs));
+          for (std::size_t j = 0; j < lower.ids.size(); ++j) {
+            legs_of[static_cast<std::size_t>(ll[j])].ids.push_back(lower.ids[j]);
+            legs_of[static_cast<std::size_t>(ll[j])].pts.push_back(lower.pts[j]);
+          }
+          for (Piece& lg : legs_of)
+            if (lg.ids.size() >= P.min_leg_points) emit(std::move(lg.ids), lg.pts);
         }
       }
     }

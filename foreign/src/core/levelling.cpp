@@ -182,6 +182,18 @@ FloorFit find_floor(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector
       for (std::size_t k = b + 1; k <= b + 2; ++k) if (hist[k] > hist[pb]) pb = k;
       const double h0 = lo + (static_cast<double>(pb) + 0.5) * bin;
       fit = refine_plane(pts, u.cast<double>(), h0, P.floor_inlier_m, refine_normal);
+      if (fit.ok) {
+        // A floor is a peak: denser than the slab of the same thickness just above it (a wall
+        // filling the view spreads its points evenly over height and has no such peak).
+        std::size_t above = 0;
+        const double t = P.floor_inlier_m;
+        for (const auto& p : pts) {
+          const double d = p.cast<double>().dot(fit.up) - fit.offset;
+          if (d > 2 * t && d <= 4 * t) ++above;
+        }
+        if (static_cast<double>(fit.support) < P.min_floor_contrast * static_cast<double>(above))
+          fit.ok = false;
+      }
       return fit;
     }
     below += hist[b];
@@ -254,6 +266,8 @@ Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& P) {
     throw Error(ErrorKind::domain, "max_samples must be in [100, 1000000]", "max_samples");
   if (!(P.prior_cone_deg > 0 && P.prior_cone_deg < 90))
     throw Error(ErrorKind::domain, "prior_cone_deg must be in (0, 90)", "prior_cone_deg");
+  if (!(P.min_floor_contrast >= 1))
+    throw Error(ErrorKind::domain, "min_floor_contrast must be >= 1", "min_floor_contrast");
   if (!(P.min_camera_height_m >= 0 && P.max_camera_height_m > P.min_camera_height_m))
     throw Error(ErrorKind::domain, "camera height bounds must satisfy 0 <= min < max", "min_camera_height_m");
   if (!(P.min_floor_fraction > 0 && P.min_floor_fraction < 1))
