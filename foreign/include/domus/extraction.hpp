@@ -33,7 +33,7 @@ struct ExtractionParams {
   double min_vertical_span_m = 0.12;  // a cell is vertical if its z extent reaches this [m]
   int min_cell_points = 3;            // and it holds at least this many points
   double leg_max_width_m = 0.12;      // a blob whose footprint is at most this wide is a spot [m]
-  double leg_max_radius_m = 0.06;     // sqrt of the 2nd PCA eigenvalue of a leg at most this [m]
+  double leg_max_radius_m = 0.035;    // sqrt of the 2nd PCA eigenvalue (cross-section spread) of a leg [m]
   double leg_min_vertical_cos = 0.90; // |first PCA axis . z| of a leg at least this
   double leg_min_length_m = 0.10;     // a leg is at least this tall [m]
   double corner_split_m = 0.08;       // a line whose blob bends this far from its chord is split [m]

@@ -273,7 +273,8 @@ ExtractionParams effective_params(const Cloud& cloud, const ExtractionParams& pa
   auto scale = [s](std::size_t n) { return std::max<std::size_t>(5, static_cast<std::size_t>(std::lround(n * s))); };
   P.min_horizontal_points = scale(P.min_horizontal_points);
   P.min_vertical_points = scale(P.min_vertical_points);
-  P.min_leg_points = scale(P.min_leg_points);
+  // A leg needs enough points for its PCA to mean something, however sparse the cloud.
+  P.min_leg_points = std::max<std::size_t>(40, scale(P.min_leg_points));
   P.min_cell_points = std::max(1, static_cast<int>(std::lround(P.min_cell_points * std::sqrt(s))));
   return P;
 }
