@@ -324,7 +324,11 @@ domus_live_clouds(Count) :-
 %
 %   Options (written Name(Value) or Name = Value; the first occurrence
 %   counts; numbers may be integers or floats unless an integer is asked
-%   for):
+%   for).  Apart from frame/1, transform/1, camera_height/1, pitch/1 and
+%   indices/1 they are the parameters of the C++ core (LevellingParams and
+%   ExtractionParams, the C++ name being the option name with its unit
+%   suffix, e.g. floor_cut_m); their types come from the core's table and
+%   their ranges are checked by the core.
 %
 %   *How the cloud is levelled* (sensor frame to base frame).  Without any
 %   of these the transform is estimated from the data (the floor is found):
@@ -337,17 +341,24 @@ domus_live_clouds(Count) :-
 %     - transform(+List): the sensor -> base transform as 16 numbers,
 %       row-major (p_base = T * p_sensor).  It must be a rigid motion.
 %     - camera_height(+M): the camera (optical frame) is M metres above the
-%       floor, in (0, 10].  Not together with transform/1.
+%       floor [m], in (0, 10].  Not together with transform/1.
 %     - pitch(+Deg): with camera_height/1: the camera looks down by Deg
-%       degrees (0 = horizontally), in [-90, 90].  Default 0.
+%       degrees (0 = horizontally) [deg], in [-90, 90].  Default 0.
+%
+%   *Floor estimation* (used only when the transform is estimated, which
+%   is also when their ranges are checked):
+%
 %     - max_samples(+N): at most N points, evenly spread, are used to
-%       estimate the floor; integer in [100, 1000000].  Default 20000.
+%       estimate the floor [points]; integer in [100, 1000000].  Default
+%       20000.
 %     - prior_cone(+Deg): the up direction lies within this angle of the
 %       frame's prior [deg], in (0, 90).  Default 50.
 %     - min_floor_fraction(+F): the floor holds at least this share of the
 %       samples, in (0, 1).  Default 0.02.
 %     - floor_inlier(+M): plane inlier distance of the floor search and fit
 %       [m], in (0, 1).  Default 0.03.
+%     - min_floor_contrast(+F): the floor holds at least F times the points
+%       of the slab of the same thickness just above it, >= 1.  Default 1.5.
 %     - min_camera_height(+M), max_camera_height(+M): for optical frames,
 %       the plausible heights of the sensor above the floor [m], 0 =< min <
 %       max.  Defaults 0.15 and 3.0.
@@ -381,7 +392,7 @@ domus_live_clouds(Count) :-
 %     - cell(+M): floor-grid and own-plane occupancy cell [m], in
 %       [0.005, 0.5].  Default 0.02.
 %     - cluster_gap_cells(+N): gap bridged when clustering [cells], integer
-%       in [1, 10].  Default 2.
+%       in [1, 10].  Default 3.
 %     - closing_cells(+N): radius of the closing before the area is counted
 %       [cells], integer in [0, 10].  Default 2.
 %     - min_horizontal_points(+N): smaller horizontal clusters are dropped,
@@ -398,11 +409,13 @@ domus_live_clouds(Count) :-
 %     - leg_max_width(+M): a blob at most this wide is a leg candidate
 %       [m], > 0.  Default 0.12.
 %     - leg_max_radius(+M): square root of a leg's 2nd PCA eigenvalue at
-%       most this [m], > 0.  Default 0.06.
+%       most this [m], > 0.  Default 0.035.
 %     - leg_min_vertical_cos(+F): |first PCA axis . z| of a leg at least
 %       this, in [0, 1].  Default 0.90.
 %     - leg_min_length(+M): a leg is at least this tall [m], >= 0.  Default
 %       0.10.
+%     - leg_max_bottom(+M): a leg reaches down to at most this height [m],
+%       >= 0.  Default 0.35.
 %     - corner_split(+M): a line whose blob bends this far from its chord is
 %       split [m], > 0.  Default 0.08.
 %     - vertical_gap(+M): gap on the own plane that separates two pieces
@@ -410,18 +423,35 @@ domus_live_clouds(Count) :-
 %     - max_plane_thickness(+M): square root of the smallest PCA eigenvalue
 %       of a vertical plane at most this [m], > 0.  Default 0.06.
 %     - min_vertical_points(+N), min_leg_points(+N): smaller vertical
-%       planes / legs are dropped, integers >= 0.  Defaults 300 and 30.
+%       planes / legs are dropped, integers >= 0.  Defaults 300 and 80.
 %     - min_vertical_area(+A): smaller vertical planes are dropped [m^2],
 %       >= 0.  Default 0.03.
+%
+%   *Sparse clouds*: the point-count thresholds are meant for a full
+%   640x480 frame.  An unorganized cloud with fewer valid points than
+%   reference_points has them scaled by s = valid / reference_points, and
+%   cell divided by sqrt(s) (at most max_adapted_cell).  Organized clouds
+%   are never adapted.
+%
+%     - adapt_density(+Bool): adapt sparse unorganized clouds.  Default
+%       `true`.
+%     - reference_points(+N): valid points of a full frame [points], >= 1
+%       (a number).  Default 300000.
+%     - max_adapted_cell(+M): the largest adapted cell [m], in
+%       [0.005, 0.5].  Default 0.06.
 %
 %   *Output*:
 %
 %     - indices(+Bool): add indices(List) to every component.  Default
 %       `false`.
 %
-%   domus_default_options/2 gives the defaults.  Ranges that involve two
-%   options (max_height above floor_cut, vertical_gap at least cell) are
-%   checked by the core and raise domain_error(Name, Value) too.
+%   domus_default_options/2 gives the defaults.  The core checks the
+%   ranges of its parameters, also those that involve two options
+%   (max_height above floor_cut, vertical_gap at least cell,
+%   min_camera_height below max_camera_height), raising
+%   domain_error(Name, Value).  tests/prolog/test_bindings.plt checks that
+%   this list names exactly the options of the core's table, with their
+%   units and defaults.
 %
 %   @error domain_error(floor, Cloud) when the cloud cannot be levelled (no
 %   floor found): give transform/1, camera_height/1 or frame/1.
@@ -540,6 +570,11 @@ domus_default_options(Kind, Options) :-
 %   Range: any | ge(L) | gt(L) | le(H) | [lo, hi] as range(LoKind, Lo, Hi, HiKind)
 %          with LoKind/HiKind in {incl, excl}
 %   Unit:  text for the message
+%
+%   The options that are parameters of the core (levelling and extraction) come from the
+%   core's own table, core_param/4; their ranges are checked by the core, which raises
+%   domain_error(Name, Value).  Written here are only the options that are not core
+%   parameters.
 
 option_spec(load, fx,             float, gt(0), "pixels").
 option_spec(load, fy,             float, gt(0), "pixels").
@@ -553,40 +588,27 @@ option_spec(extract, frame,              oneof([auto, optical, zup, base]), any,
 option_spec(extract, transform,          transform, any, "").
 option_spec(extract, camera_height,      float, range(excl, 0, 10, incl), "m").
 option_spec(extract, pitch,              float, range(incl, -90, 90, incl), "deg").
-option_spec(extract, max_samples,        integer, range(incl, 100, 1000000, incl), "points").
-option_spec(extract, prior_cone,         float, range(excl, 0, 90, excl), "deg").
-option_spec(extract, min_floor_fraction, float, range(excl, 0, 1, excl), "").
-option_spec(extract, floor_inlier,       float, range(excl, 0, 1, excl), "m").
-option_spec(extract, min_camera_height,  float, ge(0), "m").
-option_spec(extract, max_camera_height,  float, gt(0), "m").
-option_spec(extract, floor_cut,          float, range(incl, 0, 2, excl), "m").
-option_spec(extract, max_height,         float, range(excl, 0, 10, incl), "m").
-option_spec(extract, max_range,          float, range(excl, 0, 100, incl), "m").
-option_spec(extract, height_bin,         float, range(incl, 0.001, 0.2, incl), "m").
-option_spec(extract, thin_cell,          float, gt(0), "m").
-option_spec(extract, dp_epsilon_frac,    float, range(incl, 0, 1, excl), "").
-option_spec(extract, peak_min_prominence_frac, float, range(excl, 0, 1, excl), "").
-option_spec(extract, peak_half_width,    float, range(excl, 0, 0.5, incl), "m").
-option_spec(extract, vertical_window,    float, range(incl, 0, 1, incl), "m").
-option_spec(extract, horizontal_dominance, float, ge(0), "").
-option_spec(extract, cell,               float, range(incl, 0.005, 0.5, incl), "m").
-option_spec(extract, cluster_gap_cells,  integer, range(incl, 1, 10, incl), "cells").
-option_spec(extract, closing_cells,      integer, range(incl, 0, 10, incl), "cells").
-option_spec(extract, min_horizontal_points, integer, ge(0), "").
-option_spec(extract, min_horizontal_area, float, ge(0), "m^2").
-option_spec(extract, min_vertical_span,  float, gt(0), "m").
-option_spec(extract, min_cell_points,    integer, ge(1), "").
-option_spec(extract, leg_max_width,      float, gt(0), "m").
-option_spec(extract, leg_max_radius,     float, gt(0), "m").
-option_spec(extract, leg_min_vertical_cos, float, range(incl, 0, 1, incl), "").
-option_spec(extract, leg_min_length,     float, ge(0), "m").
-option_spec(extract, corner_split,       float, gt(0), "m").
-option_spec(extract, vertical_gap,       float, gt(0), "m").
-option_spec(extract, max_plane_thickness, float, gt(0), "m").
-option_spec(extract, min_vertical_points, integer, ge(0), "").
-option_spec(extract, min_vertical_area,  float, ge(0), "m^2").
-option_spec(extract, min_leg_points,     integer, ge(0), "").
+option_spec(extract, Name, Type, any, Unit) :-
+    core_param(Name, Kind, Unit, _),
+    param_kind_type(Kind, Type).
 option_spec(extract, indices,            bool, any, "").
+
+param_kind_type(real, float).
+param_kind_type(int,  integer).
+param_kind_type(size, integer).
+param_kind_type(bool, bool).
+
+% core_param(?Name, ?Kind, ?Unit, ?Default): the core's parameter table as exported by the
+% foreign library ('$domus_params'/1), loaded once.
+:- dynamic core_param/4.
+
+domus_load_params :-
+    '$domus_params'(Params),
+    retractall(core_param(_, _, _, _)),
+    forall(member(param(Name, Kind, Unit, Default), Params),
+           assertz(core_param(Name, Kind, Unit, Default))).
+
+:- initialization(domus_load_params, now).
 
 option_domain(load, domus_load_option).
 option_domain(extract, domus_extract_option).
@@ -609,7 +631,7 @@ check_option_list([Opt|Opts], Kind, PI, Seen, Pairs) :-
     option_name_value(Opt, Kind, PI, Name, Value),
     (   memberchk(Name, Seen)
     ->  Pairs = Pairs1
-    ;   option_spec(Kind, Name, Type, Range, Unit),
+    ;   once(option_spec(Kind, Name, Type, Range, Unit)),
         check_value(Type, Range, Unit, Name, Value, PI),
         Pairs = [Name-Value|Pairs1]
     ),
@@ -646,7 +668,10 @@ check_value(float, Range, Unit, Name, Value, PI) :-
     !,
     (   number(Value)
     ->  true
-    ;   format(string(Msg), "option ~w needs a number [~w]", [Name, Unit]),
+    ;   (   Unit == ""
+        ->  format(string(Msg), "option ~w needs a number", [Name])
+        ;   format(string(Msg), "option ~w needs a number [~w]", [Name, Unit])
+        ),
         throw(error(type_error(float, Value), context(PI, Msg)))
     ),
     (   float(Value), \+ finite_float(Value)

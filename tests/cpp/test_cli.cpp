@@ -381,6 +381,8 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
       {"extract " + t + " --param keep_indices=maybe", "keep_indices"},
       {"extract " + t + " --param cell_m", "cell_m"},
       {"extract " + t + " --param cell_m=-0.5", "cell_m"},
+      {"extract " + t + " --param floor_cut=0.1", "floor_cut"},  // C++ names only
+      {"extract " + t + " --param max_samples=-5", "max_samples"},
       {"extract x.png --fx 0", "--fx"},
       {"extract x.png --depth-encoding furlongs", "furlongs"},
       {"extract x.png --depth-encoding scale", "--depth-scale"},
@@ -416,27 +418,49 @@ TEST_F(Cli, HelpAndVersion) {
   EXPECT_NE(top.out.find("render"), std::string::npos);
 }
 
-// Every field of ExtractionParams (read from the header) can be set with --param.
-TEST_F(Cli, EveryExtractionParameterCanBeSet) {
-  std::ifstream f(std::string(DOMUS_SOURCE_DIR) + "/foreign/include/domus/extraction.hpp");
-  ASSERT_TRUE(f) << "extraction.hpp not found";
-  std::stringstream ss;
-  ss << f.rdbuf();
-  const std::string text = ss.str();
-  const auto begin = text.find("struct ExtractionParams {");
-  ASSERT_NE(begin, std::string::npos);
-  const auto end = text.find("\n};", begin);
-  const std::string body = text.substr(begin, end - begin);
-  const std::regex field(R"(\n\s*(double|int|std::size_t|bool)\s+(\w+)\s*=\s*([^;]+);)");
+// Every field of ExtractionParams and LevellingParams (read from the headers; not the enum
+// LevellingParams::frame, which is --frame) can be set with --param, by its C++ name.
+TEST_F(Cli, EveryParameterCanBeSet) {
   std::string args;
   int n = 0;
-  for (std::sregex_iterator it(body.begin(), body.end(), field), stop; it != stop; ++it, ++n) {
-    std::string value = (*it)[3];
-    value.erase(std::remove(value.begin(), value.end(), ' '), value.end());
-    args += " --param " + std::string((*it)[2]) + "=" + value;  // each at its default
+  for (const char* header : {"extraction.hpp", "levelling.hpp"}) {
+    std::ifstream f(std::string(DOMUS_SOURCE_DIR) + "/foreign/include/domus/" + header);
+    ASSERT_TRUE(f) << header << " not found";
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string text = ss.str();
+    const std::string head = std::string(header) == "extraction.hpp" ? "struct ExtractionParams {"
+                                                                      : "struct LevellingParams {";
+    const auto begin = text.find(head);
+    ASSERT_NE(begin, std::string::npos) << head;
+    const auto end = text.find("\n};", begin);
+    const std::string body = text.substr(begin, end - begin);
+    const std::regex field(R"(\n\s*(double|int|std::size_t|bool)\s+(\w+)\s*=\s*([^;]+);)");
+    for (std::sregex_iterator it(body.begin(), body.end(), field), stop; it != stop; ++it, ++n) {
+      std::string value = (*it)[3];
+      value.erase(std::remove(value.begin(), value.end(), ' '), value.end());
+      args += " --param " + std::string((*it)[2]) + "=" + value;  // each at its default
+    }
   }
-  ASSERT_GE(n, 20) << "parsed too few fields of ExtractionParams";
+  ASSERT_GE(n, 37) << "parsed too few fields of ExtractionParams and LevellingParams";
   const Outcome r = run_domus(dir_, "extract " + q(table_) + " --frame base --json" + args);
   ASSERT_EQ(r.code, 0) << args << "\n" << r.err;
   EXPECT_EQ(of_type(json::parse(r.out), "horizontal").size(), 1u);
+}
+
+// A levelling parameter set with --param reaches the levelling: out of its range, the floor
+// estimation rejects it (a processing error, exit code 1, naming the parameter).
+TEST_F(Cli, LevellingParameterReachesTheLevelling) {
+  // Out of range: a usage error, checked before the file is read (like extraction parameters).
+  const Outcome bad = run_domus(dir_, "extract " + q(table_) + " --frame zup --param max_samples=50");
+  EXPECT_EQ(bad.code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("max_samples"), std::string::npos) << bad.err;
+  // In range, and it reaches the levelling: a floor needing 99 % of the samples is not found.
+  const Outcome strict =
+      run_domus(dir_, "extract " + q(table_) + " --frame zup --param min_floor_fraction=0.99");
+  EXPECT_EQ(strict.code, 1) << strict.err;
+  EXPECT_NE(strict.err.find("no floor"), std::string::npos) << strict.err;
+  const Outcome ok = run_domus(dir_, "extract " + q(table_) + " --frame zup --json --param max_samples=5000");
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_EQ(of_type(json::parse(ok.out), "horizontal").size(), 1u);
 }

@@ -564,6 +564,163 @@ test(component_property_unbound, throws(error(instantiation_error, _))) :-
 :- end_tests(domus_extract).
 
                  /*******************************
+                 *    OPTIONS AND CORE TABLE    *
+                 *******************************/
+
+:- begin_tests(domus_option_table).
+
+% The options of domus_extract/3 that are not parameters of the core.
+own_extract_option(frame).
+own_extract_option(transform).
+own_extract_option(camera_height).
+own_extract_option(pitch).
+own_extract_option(indices).
+
+% doc_bullet(-Names, -Text): each bullet "- name(+X), ...: text" of the options list in the
+% pldoc comment of domus_extract/3 (read from prolog/domus.pl), with the option names it
+% documents and its whole text (continuation lines joined).
+doc_bullet(Names, Text) :-
+    repo_file('prolog/domus.pl', File),
+    read_file_to_string(File, Source, []),
+    sub_string(Source, Start, _, _, "%!  domus_extract("),
+    sub_string(Source, Start, _, 0, FromDoc),
+    sub_string(FromDoc, End, _, _, "\ndomus_extract("), !,
+    sub_string(FromDoc, 0, End, _, Doc),
+    split_string(Doc, "\n", "", Lines),
+    bullets(Lines, Bullets),
+    member(Text, Bullets),
+    bullet_names(Text, Names),
+    Names \== [].
+
+bullets([], []).
+bullets([L|Ls], [B|Bs]) :-
+    string_concat("%     - ", First, L),
+    !,
+    continuation(Ls, Cont, Rest),
+    atomic_list_concat([First|Cont], ' ', A),
+    atom_string(A, B),
+    bullets(Rest, Bs).
+bullets([_|Ls], Bs) :-
+    bullets(Ls, Bs).
+
+continuation([L|Ls], [C|Cs], Rest) :-
+    string_concat("%       ", C0, L),
+    !,
+    normalize_space(string(C), C0),
+    continuation(Ls, Cs, Rest).
+continuation(Ls, [], Ls).
+
+% The names N of "N(+" before the bullet's first ": ".
+bullet_names(Text, Names) :-
+    (   sub_string(Text, Colon, _, _, ": ")
+    ->  sub_string(Text, 0, Colon, _, Head)
+    ;   Head = Text
+    ),
+    findall(N,
+            ( sub_string(Head, B, _, A, "(+"),
+              sub_string(Head, 0, B, _, Before),
+              split_string(Before, " ,", " ,", Parts),
+              last(Parts, NS),
+              NS \== "",
+              atom_string(N, NS),
+              A >= 0
+            ),
+            Names).
+
+documented_options(Names) :-
+    findall(N, (doc_bullet(Ns, _), member(N, Ns)), Names0),
+    msort(Names0, Names).
+
+% The defaults a bullet states ("Default V." or "Defaults V1 and V2."), as terms.
+bullet_defaults(Text, Values) :-
+    (   sub_string(Text, B, _, _, "Defaults ")
+    ->  sub_string(Text, B, _, 0, S0), string_concat("Defaults ", S1, S0)
+    ;   sub_string(Text, B, _, _, "Default ")
+    ->  sub_string(Text, B, _, 0, S0), string_concat("Default ", S1, S0)
+    ),
+    !,
+    (   sub_string(S1, E, _, _, ".  ") -> true
+    ;   string_concat(S2, ".", S1), string_length(S2, E)
+    ),
+    sub_string(S1, 0, E, _, Vs),
+    split_string(Vs, "", " ", [Vs1]),
+    atomic_list_concat(Parts, ' and ', Vs1),
+    maplist(default_value, Parts, Values).
+
+default_value(P, V) :-
+    atom_string(P, S),
+    split_string(S, "", "` ", [S1]),
+    (   number_string(V, S1) -> true ; atom_string(V, S1) ).
+
+test(table_kinds) :-
+    domus:'$domus_params'(Params),
+    assertion(Params \== []),
+    forall(member(P, Params),
+           ( assertion(P = param(_, _, _, _)),
+             P = param(Name, Kind, Unit, Default),
+             assertion(atom(Name)),
+             assertion(string(Unit)),
+             assertion(memberchk(Kind, [real, int, size, bool])),
+             (   Kind == real -> assertion(float(Default))
+             ;   Kind == bool -> assertion(memberchk(Default, [true, false]))
+             ;   assertion(integer(Default))
+             )
+           )),
+    assertion(memberchk(param(floor_cut, real, "m", 0.1), Params)),
+    assertion(memberchk(param(min_horizontal_area, real, "m^2", _), Params)),
+    assertion(memberchk(param(prior_cone, real, "deg", 50.0), Params)),
+    assertion(memberchk(param(cluster_gap_cells, int, "cells", _), Params)),
+    assertion(memberchk(param(min_leg_points, size, "", _), Params)),
+    assertion(memberchk(param(adapt_density, bool, "", true), Params)),
+    assertion(\+ memberchk(param(keep_indices, _, _, _), Params)).
+
+% The extract options are the core's table plus the library's own, no more, no less.
+test(options_are_table_plus_own) :-
+    domus:'$domus_params'(Params),
+    findall(N, member(param(N, _, _, _), Params), TableNames),
+    findall(N, own_extract_option(N), Own),
+    append(Own, TableNames, All0), msort(All0, All),
+    findall(N, domus:option_spec(extract, N, _, _, _), Spec0), msort(Spec0, Spec),
+    assertion(Spec == All),
+    forall(member(param(N, Kind, Unit, _), Params),
+           ( domus:option_spec(extract, N, Type, Range, SpecUnit),
+             assertion(Range == any),           % ranges are the core's
+             assertion(SpecUnit == Unit),
+             assertion(memberchk(Kind-Type, [real-float, int-integer, size-integer, bool-bool]))
+           )).
+
+% The pldoc of domus_extract/3 documents exactly the options, each table parameter with its
+% unit as "[Unit]" and its default as in the core.
+test(documented_options_match_table) :-
+    documented_options(Doc),
+    domus:'$domus_params'(Params),
+    findall(N, member(param(N, _, _, _), Params), TableNames),
+    findall(N, own_extract_option(N), Own),
+    append(Own, TableNames, All0), msort(All0, All),
+    assertion(Doc == All),
+    forall(( doc_bullet(Names, Text), member(N, Names),
+             memberchk(param(N, _, Unit, _), Params), Unit \== "" ),
+           ( format(string(U), "[~w]", [Unit]),
+             assertion(sub_string(Text, _, _, _, U)) )),
+    forall(( doc_bullet(Names, Text), Names = [N|_], memberchk(param(N, _, _, _), Params) ),
+           ( assertion(bullet_defaults(Text, _)),
+             bullet_defaults(Text, Values),
+             assertion(same_length(Names, Values)),
+             forall(nth0(I, Names, Ni),
+                    ( nth0(I, Values, V),
+                      memberchk(param(Ni, _, _, D), Params),
+                      assertion(documented_default(Ni, V, D)) )) )).
+
+% documented_default(+Name, +Documented, +Core)
+documented_default(_, V, D) :-
+    (   number(D)
+    ->  number(V), abs(V - D) < 1.0e-9
+    ;   V == D
+    ).
+
+:- end_tests(domus_option_table).
+
+                 /*******************************
                  *       EXTRACTION ERRORS      *
                  *******************************/
 
@@ -700,9 +857,43 @@ test(camera_height_range, throws(error(domain_error(camera_height, 0), _))) :-
     office_cloud(C),
     domus_extract(C, _, [camera_height(0)]).
 
-test(error_message_is_string, Msg-PI == "option floor_cut must be in [0, 2) [m], got -1"-(domus_scene/3)) :-
+% The range is checked by the core; its message names the C++ parameter and its unit.
+test(error_message_is_string,
+     [Msg-PI == "extraction parameter floor_cut_m must be in [0, 2) m"-(domus_scene/3)]) :-
     office_cloud(C),
     catch(domus_scene(C, _, [floor_cut(-1)]), error(_, context(PI, Msg)), true).
+
+test(count_negative, throws(error(domain_error(min_leg_points, -3), context(domus_extract/3, _)))) :-
+    office_cloud(C),
+    domus_extract(C, _, [min_leg_points(-3)]).
+
+test(int_out_of_range, throws(error(domain_error(closing_cells, 10000000000), _))) :-
+    office_cloud(C),
+    domus_extract(C, _, [closing_cells(10000000000)]).
+
+test(table_option_bool_type, throws(error(type_error(bool, 1), _))) :-
+    office_cloud(C),
+    domus_extract(C, _, [adapt_density(1)]).
+
+test(table_option_float_type, throws(error(type_error(float, near), _))) :-
+    office_cloud(C),
+    domus_extract(C, _, [leg_max_bottom(near)]).
+
+test(table_option_core_range, throws(error(domain_error(leg_max_bottom, -0.1), _))) :-
+    office_cloud(C),
+    domus_extract(C, _, [leg_max_bottom(-0.1)]).
+
+test(levelling_option_core_range, throws(error(domain_error(min_floor_contrast, 0.5), _))) :-
+    office_cloud(C),
+    domus_extract(C, _, [min_floor_contrast(0.5)]).
+
+test(cpp_name_is_not_an_option, throws(error(domain_error(domus_extract_option, floor_cut_m(0.1)), _))) :-
+    office_cloud(C),
+    domus_extract(C, _, [floor_cut_m(0.1)]).
+
+test(keep_indices_is_not_an_option, throws(error(domain_error(domus_extract_option, keep_indices(true)), _))) :-
+    office_cloud(C),
+    domus_extract(C, _, [keep_indices(true)]).
 
 :- end_tests(domus_extract_errors).
 

@@ -26,6 +26,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include <Eigen/Core>
@@ -36,6 +37,7 @@
 #include "domus/extraction.hpp"
 #include "domus/input.hpp"
 #include "domus/levelling.hpp"
+#include "domus/params.hpp"
 #include "domus/pipeline.hpp"
 
 // Foreign predicates register themselves (static PlRegister objects) in module domus.
@@ -174,6 +176,13 @@ void put_pair(term_t t, double x, double y) {
   check(PL_cons_functor(t, functor("-", 2), a, a + 1));
 }
 
+// A parameter value: a float, an integer or true/false.
+void put_param_value(term_t t, const domus::ParamValue& v) {
+  if (const double* d = std::get_if<double>(&v)) put_float(t, *d);
+  else if (const long long* i = std::get_if<long long>(&v)) check(PL_put_int64(t, static_cast<int64_t>(*i)));
+  else check(PL_put_atom_chars(t, std::get<bool>(v) ? "true" : "false"));
+}
+
 // A file name: the text of an atom or string term in the locale's multibyte encoding, as
 // SWI-Prolog itself passes file names to the OS (nullopt when t is not text; a
 // representation error is pending when the locale cannot encode it).
@@ -242,63 +251,18 @@ std::string get_atom_text(term_t t) {
 }
 
 // ------------------------------------------------------------------ option tables
-// Prolog option names are the core field names without their unit suffix (_m, _m2, _deg);
-// prolog/domus.pl documents and range-checks them. Name-Value pairs arrive here already
-// checked; the conversions below still type-check them.
+// The parameters of levelling and extraction come from the core's table (domus/params.hpp):
+// the Prolog option name is ParamInfo::option (the C++ name without its unit suffix). The
+// exception is keep_indices, which Prolog spells indices(Bool) with default false; it is
+// handled with the other options that are not core parameters (frame, transform, ...).
+// Name-Value pairs arrive here already type-checked by prolog/domus.pl; the conversions below
+// still type-check them. Ranges are checked by the core (domus::Error(domain) -> map_error()).
 
-enum class Kind { real, integer, count, boolean };
-
-using PipelineField = void* (*)(domus::PipelineOptions&);
-struct PipelineOption {
-  const char* name;       // Prolog option name
-  const char* core_name;  // field name in the core (culprit of its domus::Error)
-  Kind kind;
-  PipelineField field;
-};
-
-#define DOMUS_EX(pname, fld, kind) \
-  PipelineOption { pname, #fld, kind, [](domus::PipelineOptions& o) -> void* { return &o.extraction.fld; } }
-#define DOMUS_LV(pname, fld, kind) \
-  PipelineOption { pname, #fld, kind, [](domus::PipelineOptions& o) -> void* { return &o.levelling.fld; } }
-
-const PipelineOption kPipelineOptions[] = {
-    // levelling
-    DOMUS_LV("max_samples", max_samples, Kind::count),
-    DOMUS_LV("prior_cone", prior_cone_deg, Kind::real),
-    DOMUS_LV("min_floor_fraction", min_floor_fraction, Kind::real),
-    DOMUS_LV("floor_inlier", floor_inlier_m, Kind::real),
-    DOMUS_LV("min_camera_height", min_camera_height_m, Kind::real),
-    DOMUS_LV("max_camera_height", max_camera_height_m, Kind::real),
-    // extraction
-    DOMUS_EX("floor_cut", floor_cut_m, Kind::real),
-    DOMUS_EX("max_height", max_height_m, Kind::real),
-    DOMUS_EX("max_range", max_range_m, Kind::real),
-    DOMUS_EX("height_bin", height_bin_m, Kind::real),
-    DOMUS_EX("thin_cell", thin_cell_m, Kind::real),
-    DOMUS_EX("dp_epsilon_frac", dp_epsilon_frac, Kind::real),
-    DOMUS_EX("peak_min_prominence_frac", peak_min_prominence_frac, Kind::real),
-    DOMUS_EX("peak_half_width", peak_half_width_m, Kind::real),
-    DOMUS_EX("vertical_window", vertical_window_m, Kind::real),
-    DOMUS_EX("horizontal_dominance", horizontal_dominance, Kind::real),
-    DOMUS_EX("cell", cell_m, Kind::real),
-    DOMUS_EX("cluster_gap_cells", cluster_gap_cells, Kind::integer),
-    DOMUS_EX("closing_cells", closing_cells, Kind::integer),
-    DOMUS_EX("min_horizontal_points", min_horizontal_points, Kind::count),
-    DOMUS_EX("min_horizontal_area", min_horizontal_area_m2, Kind::real),
-    DOMUS_EX("min_vertical_span", min_vertical_span_m, Kind::real),
-    DOMUS_EX("min_cell_points", min_cell_points, Kind::integer),
-    DOMUS_EX("leg_max_width", leg_max_width_m, Kind::real),
-    DOMUS_EX("leg_max_radius", leg_max_radius_m, Kind::real),
-    DOMUS_EX("leg_min_vertical_cos", leg_min_vertical_cos, Kind::real),
-    DOMUS_EX("leg_min_length", leg_min_length_m, Kind::real),
-    DOMUS_EX("corner_split", corner_split_m, Kind::real),
-    DOMUS_EX("vertical_gap", vertical_gap_m, Kind::real),
-    DOMUS_EX("max_plane_thickness", max_plane_thickness_m, Kind::real),
-    DOMUS_EX("min_vertical_points", min_vertical_points, Kind::count),
-    DOMUS_EX("min_vertical_area", min_vertical_area_m2, Kind::real),
-    DOMUS_EX("min_leg_points", min_leg_points, Kind::count),
-    DOMUS_EX("indices", keep_indices, Kind::boolean),
-};
+// The table entry of Prolog option `name`, nullptr if it is none.
+const domus::ParamInfo* prolog_param(const std::string& name) {
+  const domus::ParamInfo* p = domus::find_param_option(name);
+  return p && p->name != "keep_indices" ? p : nullptr;
+}
 
 using DepthField = void* (*)(domus::DepthImageParams&);
 struct DepthOption {
@@ -328,8 +292,8 @@ const std::pair<const char*, const char*> kCulpritAliases[] = {
 
 // The Prolog option name for a core culprit name ("" when it is none).
 std::string prolog_option_name(const std::string& culprit) {
-  for (const auto& o : kPipelineOptions)
-    if (culprit == o.core_name || culprit == o.name) return o.name;
+  if (const domus::ParamInfo* p = domus::find_param(culprit)) return p->name == "keep_indices" ? "indices" : p->option;
+  if (prolog_param(culprit)) return culprit;
   for (const auto& o : kDepthOptions)
     if (culprit == o.core_name || culprit == o.name) return o.name;
   for (const auto& a : kCulpritAliases)
@@ -406,26 +370,23 @@ void set_pipeline_option(domus::PipelineOptions& o, const std::string& name, ter
     o.transform = T;
     return;
   }
-  for (const auto& opt : kPipelineOptions) {
-    if (name != opt.name) continue;
-    void* f = opt.field(o);
-    switch (opt.kind) {
-      case Kind::real: *static_cast<double*>(f) = get_real(value, pred, opt.name); break;
-      case Kind::integer: {
-        const long long i = get_integer(value, pred, opt.name);
-        if (i < -1000000000LL || i > 1000000000LL)
-          throw_domain_error(opt.name, value, pred, std::string(opt.name) + " is out of range");
-        *static_cast<int*>(f) = static_cast<int>(i);
+  if (name == "indices") {
+    o.extraction.keep_indices = get_boolean(value, pred, "indices");
+    return;
+  }
+  if (const domus::ParamInfo* p = prolog_param(name)) {
+    const char* n = p->option.c_str();
+    switch (p->kind) {
+      case domus::ParamKind::real:
+        domus::set_param_value(*p, o.extraction, o.levelling, get_real(value, pred, n));
         break;
-      }
-      case Kind::count: {
-        const long long i = get_integer(value, pred, opt.name);
-        if (i < 0)
-          throw_domain_error(opt.name, value, pred, std::string(opt.name) + " must be >= 0");
-        *static_cast<std::size_t*>(f) = static_cast<std::size_t>(i);
+      case domus::ParamKind::integer:
+      case domus::ParamKind::size:
+        domus::set_param_value(*p, o.extraction, o.levelling, get_integer(value, pred, n));
         break;
-      }
-      case Kind::boolean: *static_cast<bool*>(f) = get_boolean(value, pred, opt.name); break;
+      case domus::ParamKind::boolean:
+        domus::set_param_value(*p, o.extraction, o.levelling, get_boolean(value, pred, n));
+        break;
     }
     return;
   }
@@ -800,21 +761,13 @@ NAMED_PREDICATE("$domus_defaults", domus_defaults, 2) {
       check(PL_cons_list(list, item, list));
     };
     check(PL_put_nil(list));
-    const std::size_t n = sizeof kPipelineOptions / sizeof kPipelineOptions[0];
-    for (std::size_t i = n; i-- > 0;) {
-      const auto& o = kPipelineOptions[i];
-      void* f = o.field(po);
-      switch (o.kind) {
-        case Kind::real: put_float(arg, *static_cast<double*>(f)); break;
-        case Kind::integer: check(PL_put_int64(arg, *static_cast<int*>(f))); break;
-        case Kind::count:
-          check(PL_put_int64(arg, static_cast<int64_t>(*static_cast<std::size_t*>(f))));
-          break;
-        case Kind::boolean:
-          check(PL_put_atom_chars(arg, *static_cast<bool*>(f) ? "true" : "false"));
-          break;
-      }
-      push(o.name);
+    check(PL_put_atom_chars(arg, po.extraction.keep_indices ? "true" : "false"));
+    push("indices");
+    const auto& table = domus::param_table();
+    for (std::size_t i = table.size(); i-- > 0;) {
+      if (!prolog_param(table[i].option)) continue;
+      put_param_value(arg, domus::get_param(table[i], po.extraction, po.levelling));
+      push(table[i].option.c_str());
     }
     check(PL_put_atom_chars(arg, domus::to_string(po.levelling.frame)));
     push("frame");
@@ -833,6 +786,38 @@ NAMED_PREDICATE("$domus_defaults", domus_defaults, 2) {
       push(kDepthOptions[i].name);
     }
     return PL_unify(A2.C_, list);
+  });
+}
+
+// '$domus_params'(-Params): the core's parameter table as Prolog sees it, a list of
+// param(Name, Kind, Unit, Default): Name the option name, Kind real, int, size or bool, Unit a
+// string ("" for none), Default the core's default. prolog/domus.pl derives its type checks
+// of these options from it. keep_indices is left out (Prolog's indices/1, default false).
+NAMED_PREDICATE("$domus_params", domus_params, 1) {
+  const term_t pred = new_ref();
+  check(PL_unify_term(pred, PL_FUNCTOR_CHARS, "/", 2, PL_CHARS, "$domus_params", PL_INT, 1));
+  const Subject s{pred, pred, 0};
+  return guard(s, [&]() -> foreign_t {
+    const domus::ExtractionParams ex;
+    const domus::LevellingParams lv;
+    const term_t list = new_ref();
+    const term_t item = new_ref();
+    const term_t a = PL_new_term_refs(4);
+    if (!a) throw PlFail();
+    const functor_t param = functor("param", 4);
+    check(PL_put_nil(list));
+    const auto& table = domus::param_table();
+    for (std::size_t i = table.size(); i-- > 0;) {
+      const domus::ParamInfo& p = table[i];
+      if (!prolog_param(p.option)) continue;
+      put_atom(a, p.option);
+      check(PL_put_atom_chars(a + 1, domus::to_string(p.kind)));
+      put_string(a + 2, p.unit);
+      put_param_value(a + 3, domus::get_param(p, ex, lv));
+      check(PL_cons_functor_v(item, param, a));
+      check(PL_cons_list(list, item, list));
+    }
+    return PL_unify(A1.C_, list);
   });
 }
 

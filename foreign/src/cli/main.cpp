@@ -90,7 +90,7 @@ Opts add_common(CLI::App* sub, Common& c) {
   o.depth.push_back(g->add_option("--max-depth", c.max_depth_m,
                                   "Readings farther than this are invalid [m] (default 10)"));
   sub->add_option("--param", c.params,
-                  "Extraction parameter name=value (repeatable); names:\n" + domus::cli::describe_params())
+                  "Extraction or levelling parameter name=value (repeatable); names:\n" + domus::cli::describe_params())
       ->expected(1)
       ->allow_extra_args(false)  // one value per --param: a following CLOUD stays positional
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
@@ -130,9 +130,10 @@ Prepared prepare(const Common& c, const Opts& o) {
     throw UsageError("--pitch must be in [-90, 90] deg");
   if (o.frame->count() > 0 && (o.transform->count() > 0 || o.height->count() > 0))
     warn("--frame is ignored with --transform or --camera-height");
-  for (const auto& a : c.params) domus::cli::set_param(p.pipeline.extraction, a);
+  for (const auto& a : c.params) domus::cli::set_param(p.pipeline.extraction, p.pipeline.levelling, a);
   try {
     domus::validate(p.pipeline.extraction);
+    domus::validate(p.pipeline.levelling);
   } catch (const domus::Error& e) {
     throw UsageError(std::string("--param: ") + e.what());
   }

@@ -1,10 +1,11 @@
-// Internal to the domus command: `--param name=value` for the fields of ExtractionParams.
+// Internal to the domus command: `--param name=value` for the parameters of the core's table
+// (domus/params.hpp: every field of ExtractionParams and LevellingParams, by C++ name).
 #pragma once
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "domus/extraction.hpp"
+#include "domus/levelling.hpp"
 
 namespace domus::cli {
 
@@ -13,14 +14,11 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Sets the field of ExtractionParams named by its C++ name from "name=value".
-// Throws UsageError naming the parameter (unknown name, malformed or out-of-type value).
-void set_param(ExtractionParams& params, const std::string& assignment);
+// Sets the parameter named by its C++ name from "name=value".
+// Throws UsageError naming the parameter (unknown name, malformed or out-of-kind value).
+void set_param(ExtractionParams& extraction, LevellingParams& levelling, const std::string& assignment);
 
-// Every settable name with its type and default, one per line, for --help.
+// Every settable name with its kind, unit, default and doc, one per line, for --help.
 std::string describe_params();
-
-// The settable names.
-std::vector<std::string> param_names();
 
 }  // namespace domus::cli
