@@ -44,6 +44,9 @@ struct Levelling {
 // floor below the camera.
 Eigen::Matrix4d transform_from_height_pitch(double height_m, double pitch_deg);
 
+// Checks every parameter; throws domus::Error(domain) naming the first bad one.
+void validate(const LevellingParams& params);
+
 // Estimates the transform from the data. Throws domus::Error(domain) when no floor is found.
 Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& params = {});
 

@@ -261,7 +261,7 @@ Eigen::Matrix4d transform_from_height_pitch(double height_m, double pitch_deg) {
   return T;
 }
 
-Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& P) {
+void validate(const LevellingParams& P) {
   if (P.max_samples < 100 || P.max_samples > 1000000)
     throw Error(ErrorKind::domain, "max_samples must be in [100, 1000000]", "max_samples");
   if (!(P.prior_cone_deg > 0 && P.prior_cone_deg < 90))
@@ -275,6 +275,10 @@ Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& P) {
   if (!(P.floor_inlier_m > 0 && P.floor_inlier_m < 1))
     throw Error(ErrorKind::domain, "floor_inlier_m must be in (0, 1) m", "floor_inlier_m");
 
+}
+
+Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& P) {
+  validate(P);
   Levelling L;
   if (P.frame == InputFrame::base) {
     L.method = "identity";

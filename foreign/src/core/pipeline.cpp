@@ -63,6 +63,7 @@ SceneResult process(const Cloud& sensor_cloud, const PipelineOptions& options) {
   if (options.camera_pitch_deg && !options.camera_height_m)
     throw Error(ErrorKind::domain, "a camera pitch needs a camera height", "camera_pitch_deg");
   validate(options.extraction);
+  validate(options.levelling);  // checked even when the transform is given: a bad value is a mistake
   if (sensor_cloud.xyz.size() != std::size_t(sensor_cloud.width) * sensor_cloud.height)
     throw Error(ErrorKind::domain,
                 "cloud size " + std::to_string(sensor_cloud.xyz.size()) + " is not width*height (" +
