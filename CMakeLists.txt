@@ -73,6 +73,10 @@ if(DOMUS_BUILD_BENCH AND NOT DOMUS_SANITIZE)
   add_subdirectory(bench)
 endif()
 
+# Installed as a SWI-Prolog pack lays itself out: prolog/domus.pl finds the foreign library in
+# <prefix>/lib/<arch> (the Prolog flag `arch`), next to <prefix>/prolog.
+execute_process(COMMAND ${SWIPL_PROGRAM} -q -g "current_prolog_flag(arch,A),write(A)" -t halt
+                OUTPUT_VARIABLE SWIPL_ARCH OUTPUT_STRIP_TRAILING_WHITESPACE)
 install(TARGETS domus RUNTIME DESTINATION bin)
-install(TARGETS domus_pl LIBRARY DESTINATION lib/domus)
-install(DIRECTORY prolog/ DESTINATION share/domus/prolog)
+install(TARGETS domus_pl LIBRARY DESTINATION lib/${SWIPL_ARCH})
+install(DIRECTORY prolog/ DESTINATION prolog)
