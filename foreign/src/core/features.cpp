@@ -76,38 +76,55 @@ void compute_shape(const std::vector<Eigen::Vector3f>& pts, Component& c) {
 
 // Pass 2: occupied area on the own plane and the floor footprint.
 void compute_extent(const std::vector<Eigen::Vector3f>& pts, Component& c, const ExtractionParams& P) {
-  const std::size_t n = pts.size();
+  // Own-plane axes: horizontal planes use (x, y); vertical planes and legs use (u, z) with u
+  // the horizontal direction of largest spread (perpendicular to normal_xy).
+  const bool horizontal = c.type == ComponentType::horizontal;
+  const float ux = horizontal ? 1.f : static_cast<float>(c.normal_xy.y());
+  const float uy = horizontal ? 0.f : static_cast<float>(-c.normal_xy.x());
+  auto own = [&](const Eigen::Vector3f& p, float& a, float& b) {
+    if (horizontal) { a = p.x(); b = p.y(); }
+    else { a = ux * p.x() + uy * p.y(); b = p.z(); }
+  };
+  // Pass 1: extents on the own plane and in x.
   float xmin = std::numeric_limits<float>::max(), xmax = -xmin;
+  float amin = xmin, amax = -xmin, bmin = xmin, bmax = -xmin;
   for (const Eigen::Vector3f& p : pts) {
     xmin = std::min(xmin, p.x());
     xmax = std::max(xmax, p.x());
+    float a, b;
+    own(p, a, b);
+    amin = std::min(amin, a); amax = std::max(amax, a);
+    bmin = std::min(bmin, b); bmax = std::max(bmax, b);
   }
-  // Own-plane axes: horizontal planes use (x, y); vertical planes and legs use (u, z) with u
-  // the horizontal direction of largest spread (perpendicular to normal_xy).
-  const Eigen::Vector2d u_dir(c.normal_xy.y(), -c.normal_xy.x());
   const double cell = P.cell_m;
-  // Pass 2: occupancy cells on the own plane and the floor-projection extremes per column.
-  std::vector<Cell> cells;
-  cells.reserve(std::min<std::size_t>(n, 1 << 16));
+  const float inv = static_cast<float>(1.0 / cell);
+  // Pass 2: the occupancy mask on the own plane (padded for the closing) and the
+  // floor-projection extremes per x column.
+  const int pad = std::max(P.closing_cells, 0) + 1;
+  const int a0 = static_cast<int>(std::floor(amin * inv)), b0 = static_cast<int>(std::floor(bmin * inv));
+  const int aw = static_cast<int>(std::floor(amax * inv)) - a0 + 1;
+  const int bh = static_cast<int>(std::floor(bmax * inv)) - b0 + 1;
+  Mask mask;
+  mask.reset(a0 - pad, b0 - pad, aw + 2 * pad, bh + 2 * pad);
   const int nxcol = static_cast<int>(std::floor((xmax - xmin) / cell)) + 1;
   std::vector<float> col_lo(static_cast<std::size_t>(nxcol), std::numeric_limits<float>::max());
   std::vector<float> col_hi(static_cast<std::size_t>(nxcol), -std::numeric_limits<float>::max());
-  // Consecutive duplicates are skipped cheaply; closed_cell_count tolerates repeats.
-  Cell last{INT_MIN, INT_MIN};
+  const float ao = static_cast<float>(a0 * cell), bo = static_cast<float>(b0 * cell);
   for (const Eigen::Vector3f& p : pts) {
-    Cell cc;
-    if (c.type == ComponentType::horizontal) {
-      cc = {static_cast<int>(std::floor(p.x() / cell)), static_cast<int>(std::floor(p.y() / cell))};
-    } else {
-      const double u = u_dir.x() * p.x() + u_dir.y() * p.y();
-      cc = {static_cast<int>(std::floor(u / cell)), static_cast<int>(std::floor(p.z() / cell))};
-    }
-    if (cc != last) { cells.push_back(cc); last = cc; }
+    float a, b;
+    own(p, a, b);
+    // a >= ao and b >= bo, so truncation is the floor (clamped against rounding at the top).
+    const int ia = std::min(aw - 1, static_cast<int>((a - ao) * inv));
+    const int ib = std::min(bh - 1, static_cast<int>((b - bo) * inv));
+    mask.m[static_cast<std::size_t>(ib + pad) * mask.w + (ia + pad)] = 1;
     const int col = std::min(nxcol - 1, static_cast<int>((p.x() - xmin) / cell));
     col_lo[static_cast<std::size_t>(col)] = std::min(col_lo[static_cast<std::size_t>(col)], p.y());
     col_hi[static_cast<std::size_t>(col)] = std::max(col_hi[static_cast<std::size_t>(col)], p.y());
   }
-  c.area = static_cast<double>(closed_cell_count(cells, P.closing_cells)) * cell * cell;
+  close_mask(mask, P.closing_cells);
+  std::size_t occupied = 0;
+  for (auto v : mask.m) occupied += v;
+  c.area = static_cast<double>(occupied) * cell * cell;
   std::vector<std::pair<double, double>> ext;
   ext.reserve(static_cast<std::size_t>(nxcol) * 2);
   for (int k = 0; k < nxcol; ++k) {

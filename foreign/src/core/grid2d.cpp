@@ -10,26 +10,22 @@
 namespace domus::detail {
 
 namespace {
-// One pass of a 1D max (dilate) or min (erode) filter of radius r along rows or columns.
+// One pass of a 1D max (dilate) or min (erode) filter of radius r along rows or columns, with
+// running sums over each line (cells outside the mask count as empty).
 void filter_pass(Mask& mk, int r, bool dilate, bool along_x) {
-  std::vector<std::uint8_t> out(mk.m.size());
   const int W = mk.w, H = mk.h;
-  for (int a = 0; a < (along_x ? H : W); ++a) {
-    const int n = along_x ? W : H;
-    auto get = [&](int i) -> std::uint8_t {
-      if (i < 0 || i >= n) return dilate ? 0 : 0;  // outside is empty for both operations
-      return along_x ? mk.m[static_cast<std::size_t>(a) * W + i]
-                     : mk.m[static_cast<std::size_t>(i) * W + a];
-    };
-    // Running count of set cells in the window [i-r, i+r].
-    int count = 0;
-    for (int i = -r; i <= r - 1; ++i) count += get(i) ? 1 : 0;
+  const int n = along_x ? W : H, lines = along_x ? H : W;
+  const std::size_t step = along_x ? 1 : static_cast<std::size_t>(W);
+  std::vector<std::uint8_t> out(mk.m.size());
+  std::vector<int> S(static_cast<std::size_t>(n) + 1);
+  for (int l = 0; l < lines; ++l) {
+    const std::size_t base = along_x ? static_cast<std::size_t>(l) * W : static_cast<std::size_t>(l);
+    S[0] = 0;
+    for (int i = 0; i < n; ++i) S[static_cast<std::size_t>(i) + 1] = S[static_cast<std::size_t>(i)] + mk.m[base + i * step];
     for (int i = 0; i < n; ++i) {
-      count += get(i + r) ? 1 : 0;
-      const bool v = dilate ? count > 0 : count == 2 * r + 1;
-      (along_x ? out[static_cast<std::size_t>(a) * W + i] : out[static_cast<std::size_t>(i) * W + a]) =
-          v ? 1 : 0;
-      count -= get(i - r) ? 1 : 0;
+      const int lo = std::max(0, i - r), hi = std::min(n - 1, i + r);
+      const int count = S[static_cast<std::size_t>(hi) + 1] - S[static_cast<std::size_t>(lo)];
+      out[base + i * step] = dilate ? count > 0 : count == 2 * r + 1;
     }
   }
   mk.m.swap(out);
@@ -42,23 +38,6 @@ void close_mask(Mask& mask, int r) {
   filter_pass(mask, r, true, false);
   filter_pass(mask, r, false, true);
   filter_pass(mask, r, false, false);
-}
-
-std::size_t closed_cell_count(const std::vector<Cell>& cells, int r) {
-  if (cells.empty()) return 0;
-  int xmin = INT_MAX, ymin = INT_MAX, xmax = INT_MIN, ymax = INT_MIN;
-  for (const auto& c : cells) {
-    xmin = std::min(xmin, c.first); xmax = std::max(xmax, c.first);
-    ymin = std::min(ymin, c.second); ymax = std::max(ymax, c.second);
-  }
-  Mask mk;
-  const int pad = std::max(r, 0) + 1;
-  mk.reset(xmin - pad, ymin - pad, xmax - xmin + 1 + 2 * pad, ymax - ymin + 1 + 2 * pad);
-  for (const auto& c : cells) mk.at(c.first, c.second) = 1;
-  close_mask(mk, r);
-  std::size_t n = 0;
-  for (auto v : mk.m) n += v;
-  return n;
 }
 
 // Labels on a dense grid over the cells' bounding box; labels[i] is the component of cells[i].

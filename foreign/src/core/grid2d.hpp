@@ -24,9 +24,6 @@ struct Mask {
 // Morphological closing (dilation then erosion) with a (2r+1)^2 square, separable.
 void close_mask(Mask& mask, int r);
 
-// Number of set cells of a cell set after a closing of radius r (cells may repeat).
-std::size_t closed_cell_count(const std::vector<Cell>& cells, int r);
-
 // Connected components of a set of cells (repeats allowed, e.g. one per point), where two cells are neighbours when they
 // are at most `reach` cells apart in x and in y (reach 1 = 8-connectivity). Returns one label
 // per input cell (0..n-1) and the number of labels.
