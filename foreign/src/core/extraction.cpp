@@ -581,7 +581,9 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         for (std::size_t j = 0; j < ns; ++j) {
           const Eigen::Vector3f& p = pts[j];
           const float u = (p.x() - ax) * dx + (p.y() - ay) * dy;
-          uz[j] = {static_cast<int>(std::floor(u * inv)), static_cast<int>(std::floor(p.z() * inv))};
+          // Truncation of a positive value is the floor (u shifted by 65536 cells, more than
+          // max_range_m allows; z >= floor_cut_m >= 0).
+          uz[j] = {static_cast<int>(u * inv + 65536.f) - 65536, static_cast<int>(p.z() * inv)};
         }
         // Connected pieces with a gap tolerance; a piece standing on legs is split where its
         // width jumps, and its legs are separated again.
