@@ -118,7 +118,8 @@ struct Kept {
   std::vector<std::uint32_t> idx;   // index in the cloud
   std::vector<std::uint16_t> hbin;  // height bin
   std::vector<std::uint32_t> cell;  // floor-grid cell (gy * nx + gx)
-  std::vector<float> z;             // height [m]
+  std::vector<Eigen::Vector3f> p;   // the point itself (compact, in height order) [m]
+  std::vector<float> z;             // its height [m]
   std::vector<std::uint32_t> start; // after the counting sort, [start[b], start[b+1]) is bin b
 };
 
@@ -364,12 +365,14 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     std::vector<std::uint32_t> idx(N), cell(N);
     std::vector<std::uint16_t> hbin(N);
     K.z.resize(N);
+    K.p.resize(N);
     for (std::size_t k = 0; k < N; ++k) {
       const std::uint32_t r = fill[K.hbin[k]]++;
       idx[r] = K.idx[k];
       cell[r] = K.cell[k];
       hbin[r] = K.hbin[k];
-      K.z[r] = cloud.xyz[K.idx[k]].z();
+      K.p[r] = cloud.xyz[K.idx[k]];
+      K.z[r] = K.p[r].z();
     }
     K.idx.swap(idx);
     K.cell.swap(cell);
@@ -516,7 +519,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         if (ci < 0) continue;
         const std::uint32_t r = fill[static_cast<std::size_t>(ci)]++;
         cpts[r] = K.idx[k];
-        cxyz[r] = cloud.xyz[K.idx[k]];
+        cxyz[r] = K.p[k];
       }
     }
     std::vector<std::vector<int>> blobs(static_cast<std::size_t>(nb));
