@@ -293,9 +293,12 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   // ---- binning: floor cut, height bins, floor-grid bounds --------------------------------
   Kept K;
   const int nbins = static_cast<int>(std::ceil((P.max_height_m - P.floor_cut_m) / P.height_bin_m));
-  K.idx.reserve(cloud.size());
-  K.hbin.reserve(cloud.size());
-  std::size_t valid = 0;
+  // Pass 1: the floor cut; kept points get their height bin and a compact copy.
+  K.idx.resize(cloud.size());
+  K.hbin.resize(cloud.size());
+  std::vector<Eigen::Vector3f> kp(cloud.size());
+  std::vector<std::uint32_t> all_hist(static_cast<std::size_t>(nbins), 0);
+  std::size_t valid = 0, n = 0;
   float xmin = std::numeric_limits<float>::max(), xmax = -xmin, ymin = xmin, ymax = -xmin;
   const float fcut = static_cast<float>(P.floor_cut_m), zmaxh = static_cast<float>(P.max_height_m);
   const float inv_bin = static_cast<float>(1.0 / P.height_bin_m);
@@ -307,11 +310,17 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     if (p.z() < fcut || p.z() >= zmaxh) continue;
     if (std::abs(p.x()) > range || std::abs(p.y()) > range) continue;
     const int b = std::min(nbins - 1, static_cast<int>((p.z() - fcut) * inv_bin));
-    K.idx.push_back(static_cast<std::uint32_t>(i));
-    K.hbin.push_back(static_cast<std::uint16_t>(b));
+    K.idx[n] = static_cast<std::uint32_t>(i);
+    K.hbin[n] = static_cast<std::uint16_t>(b);
+    kp[n] = p;
+    ++n;
+    ++all_hist[static_cast<std::size_t>(b)];
     xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
     ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
   }
+  K.idx.resize(n);
+  K.hbin.resize(n);
+  kp.resize(n);
   if (valid == 0)
     throw Error(ErrorKind::empty,
                 (cloud.source.empty() ? std::string("cloud") : cloud.source) + ": the cloud has no valid point",
@@ -335,7 +344,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   std::vector<float> czmin(N ? ncell : 0, std::numeric_limits<float>::max());
   std::vector<float> czmax(N ? ncell : 0, -std::numeric_limits<float>::max());
   for (std::size_t k = 0; k < N; ++k) {
-    const Eigen::Vector3f& p = cloud.xyz[K.idx[k]];
+    const Eigen::Vector3f& p = kp[k];
     const int ix = static_cast<int>((p.x() - gx0) * inv_cell);
     const int iy = static_cast<int>((p.y() - gy0) * inv_cell);
     const std::uint32_t c = static_cast<std::uint32_t>(iy) * static_cast<std::uint32_t>(G.nx) + static_cast<std::uint32_t>(ix);
@@ -347,14 +356,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   // vertical surfaces do not raise a broad baseline under the peaks of horizontal surfaces.
   // Counting sort by height bin over all points: each band of bins is a contiguous run.
   X.height_histogram.assign(static_cast<std::size_t>(nbins), 0);
-  std::vector<std::uint32_t> all_hist(static_cast<std::size_t>(nbins), 0);
   const float thin = static_cast<float>(P.thin_cell_m);
-  for (std::size_t k = 0; k < N; ++k) {
-    const auto b = K.hbin[k];
-    ++all_hist[b];
-    const std::uint32_t c = K.cell[k];
-    if (czmax[c] - czmin[c] <= thin) ++X.height_histogram[b];
-  }
   K.start.assign(static_cast<std::size_t>(nbins) + 1, 0);
   for (int b = 0; b < nbins; ++b)
     K.start[static_cast<std::size_t>(b) + 1] = K.start[static_cast<std::size_t>(b)] + all_hist[static_cast<std::size_t>(b)];
@@ -367,12 +369,15 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     K.z.resize(N);
     K.p.resize(N);
     for (std::size_t k = 0; k < N; ++k) {
-      const std::uint32_t r = fill[K.hbin[k]]++;
+      const std::uint16_t b = K.hbin[k];
+      const std::uint32_t r = fill[b]++;
+      const std::uint32_t c = K.cell[k];
       idx[r] = K.idx[k];
-      cell[r] = K.cell[k];
-      hbin[r] = K.hbin[k];
-      K.p[r] = cloud.xyz[K.idx[k]];
-      K.z[r] = K.p[r].z();
+      cell[r] = c;
+      hbin[r] = b;
+      K.p[r] = kp[k];
+      K.z[r] = kp[k].z();
+      if (czmax[c] - czmin[c] <= thin) ++X.height_histogram[b];
     }
     K.idx.swap(idx);
     K.cell.swap(cell);
@@ -435,12 +440,14 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     for (const auto& [c, l] : border) cell_label[c] = l;
     std::vector<std::vector<std::uint32_t>> members(static_cast<std::size_t>(nl));
     std::vector<std::vector<std::uint32_t>> member_k(static_cast<std::size_t>(nl));
+    std::vector<std::vector<Eigen::Vector3f>> member_p(static_cast<std::size_t>(nl));
     for (std::uint32_t r = K.start[static_cast<std::size_t>(band.lo)]; r < K.start[static_cast<std::size_t>(band.hi) + 1]; ++r) {
       const std::uint32_t k = r;
       const int l = cell_label[K.cell[k]];
       if (l >= 0 && !used[k]) {
         members[static_cast<std::size_t>(l)].push_back(K.idx[k]);
         member_k[static_cast<std::size_t>(l)].push_back(k);
+        member_p[static_cast<std::size_t>(l)].push_back(K.p[k]);
       }
     }
     for (int l = 0; l < nl; ++l) {
@@ -449,7 +456,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       Component c;
       c.type = ComponentType::horizontal;
       c.indices = std::move(m);
-      compute_features(cloud, c, P);
+      detail::compute_shape(member_p[static_cast<std::size_t>(l)], c);
+      detail::compute_extent(member_p[static_cast<std::size_t>(l)], c, P);
       if (c.area < P.min_horizontal_area_m2) continue;
       for (auto k : member_k[static_cast<std::size_t>(l)]) used[k] = 1;
       horizontals.push_back(std::move(c));
