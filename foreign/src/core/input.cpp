@@ -769,9 +769,10 @@ Cloud cloud_from_blob(const pcl::PCLPointCloud2& blob, const std::string& path) 
   return c;
 }
 
-Cloud load_pcd(const std::string& path, std::uintmax_t file_size) {
-  const PcdHeader h = check_pcd_header(path, file_size);
-  if (h.data == PcdData::ascii) check_pcd_ascii_body(path, h);
+// Reads a file already checked by our header checks with PCL's reader (console silenced);
+// any PCL failure becomes a format error naming `what` and, on a bad return code, `why`.
+template <typename Reader>
+pcl::PCLPointCloud2 read_with_pcl(const std::string& path, const char* what, const char* why) {
   pcl::PCLPointCloud2 blob;
   Eigen::Vector4f origin;
   Eigen::Quaternionf orientation;
@@ -779,12 +780,20 @@ Cloud load_pcd(const std::string& path, std::uintmax_t file_size) {
   int rc = -1;
   try {
     QuietPcl quiet;
-    pcl::PCDReader reader;
+    Reader reader;
     rc = reader.read(path, blob, origin, orientation, version, 0);
   } catch (const std::exception& e) {
-    bad_format(path, std::string("PCL could not read the PCD data (") + e.what() + ")");
+    bad_format(path, std::string("PCL could not read the ") + what + " data (" + e.what() + ")");
   }
-  if (rc < 0) bad_format(path, "PCL could not read the PCD data (corrupt data section)");
+  if (rc < 0) bad_format(path, std::string("PCL could not read the ") + what + " data (" + why + ")");
+  return blob;
+}
+
+Cloud load_pcd(const std::string& path, std::uintmax_t file_size) {
+  const PcdHeader h = check_pcd_header(path, file_size);
+  if (h.data == PcdData::ascii) check_pcd_ascii_body(path, h);
+  const pcl::PCLPointCloud2 blob =
+      read_with_pcl<pcl::PCDReader>(path, "PCD", "corrupt data section");
   if (std::uint64_t(blob.width) * blob.height != h.points)
     bad_format(path, "PCL read " + std::to_string(std::uint64_t(blob.width) * blob.height) +
                          " points, header declares " + std::to_string(h.points));
@@ -794,19 +803,8 @@ Cloud load_pcd(const std::string& path, std::uintmax_t file_size) {
 Cloud load_ply(const std::string& path, std::uintmax_t file_size) {
   const PlyHeader h = check_ply_header(path, file_size);
   if (h.format == "ascii") check_ply_ascii_body(path, h);
-  pcl::PCLPointCloud2 blob;
-  Eigen::Vector4f origin;
-  Eigen::Quaternionf orientation;
-  int version = 0;
-  int rc = -1;
-  try {
-    QuietPcl quiet;
-    pcl::PLYReader reader;
-    rc = reader.read(path, blob, origin, orientation, version, 0);
-  } catch (const std::exception& e) {
-    bad_format(path, std::string("PCL could not read the PLY data (") + e.what() + ")");
-  }
-  if (rc < 0) bad_format(path, "PCL could not read the PLY data (corrupt or truncated file)");
+  const pcl::PCLPointCloud2 blob =
+      read_with_pcl<pcl::PLYReader>(path, "PLY", "corrupt or truncated file");
   return cloud_from_blob(blob, path);
 }
 
