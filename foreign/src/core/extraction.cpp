@@ -509,6 +509,25 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         }
     std::vector<int> labels;
     const int nb = detail::label_cells(vcells, 1, labels);
+    // Renumber the cells blob by blob (counting sort on the label), so that the points of a
+    // blob form one contiguous run below.
+    {
+      std::vector<std::size_t> bfill(static_cast<std::size_t>(nb) + 1, 0);
+      for (int l : labels) ++bfill[static_cast<std::size_t>(l) + 1];
+      for (int b = 0; b < nb; ++b) bfill[static_cast<std::size_t>(b) + 1] += bfill[static_cast<std::size_t>(b)];
+      std::vector<detail::Cell> vc(vcells.size());
+      std::vector<std::uint32_t> vid(vcells.size());
+      std::vector<int> vl(vcells.size());
+      for (std::size_t i = 0; i < vcells.size(); ++i) {
+        const std::size_t j = bfill[static_cast<std::size_t>(labels[i])]++;
+        vc[j] = vcells[i];
+        vid[j] = vcell_id[i];
+        vl[j] = labels[i];
+      }
+      vcells.swap(vc);
+      vcell_id.swap(vid);
+      labels.swap(vl);
+    }
     std::vector<std::int32_t> cell_index(ncell, -1);  // cell -> index in vcells
     for (std::size_t i = 0; i < vcells.size(); ++i) cell_index[vcell_id[i]] = static_cast<std::int32_t>(i);
     // Points of each blob cell.
@@ -578,12 +597,20 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         if (ns < P.min_leg_points) continue;
         std::vector<std::uint32_t> ids;
         std::vector<Eigen::Vector3f> pts;
-        ids.reserve(ns);
-        pts.reserve(ns);
-        for (int i : s.cells) {
-          const std::uint32_t r0 = cstart[static_cast<std::size_t>(i)], r1 = cstart[static_cast<std::size_t>(i) + 1];
-          ids.insert(ids.end(), cpts.begin() + r0, cpts.begin() + r1);
-          pts.insert(pts.end(), cxyz.begin() + r0, cxyz.begin() + r1);
+        if (segs.size() == 1) {
+          // The whole blob: its cells are consecutive, and so are its points.
+          const std::uint32_t r0 = cstart[static_cast<std::size_t>(blob.front())];
+          const std::uint32_t r1 = cstart[static_cast<std::size_t>(blob.back()) + 1];
+          ids.assign(cpts.begin() + r0, cpts.begin() + r1);
+          pts.assign(cxyz.begin() + r0, cxyz.begin() + r1);
+        } else {
+          ids.reserve(ns);
+          pts.reserve(ns);
+          for (int i : s.cells) {
+            const std::uint32_t r0 = cstart[static_cast<std::size_t>(i)], r1 = cstart[static_cast<std::size_t>(i) + 1];
+            ids.insert(ids.end(), cpts.begin() + r0, cpts.begin() + r1);
+            pts.insert(pts.end(), cxyz.begin() + r0, cxyz.begin() + r1);
+          }
         }
         std::vector<detail::Cell> uz(ns);
         const float inv = static_cast<float>(1.0 / P.cell_m);
