@@ -136,23 +136,28 @@ Eigen::Vector3f around(const Eigen::Vector3f& axis, double theta, double phi) {
 }
 
 // The up direction within `cone_deg` of `axis` that makes the heights most concentrated,
-// searched coarse to fine (2.5 deg, 0.5 deg, 0.1 deg steps).
+// searched coarse to fine (2.5 deg on a third of the samples, then 0.5 deg and 0.1 deg).
 Eigen::Vector3f best_up(const std::vector<Eigen::Vector3f>& pts, const Eigen::Vector3f& axis,
                         double cone_deg, double bin) {
   std::vector<std::uint32_t> hist;
+  // The coarse stage scans the whole cone on every third sample; the finer ones use them all.
+  std::vector<Eigen::Vector3f> coarse;
+  coarse.reserve(pts.size() / 3 + 1);
+  for (std::size_t i = 0; i < pts.size(); i += 3) coarse.push_back(pts[i]);
   Eigen::Vector3f best = axis.normalized();
-  double best_s = concentration(pts, best, bin, hist);
   const double deg = kPi / 180.0;
   Eigen::Vector3f centre = best;
   double radius = cone_deg * deg;
   for (double step : {2.5 * deg, 0.5 * deg, 0.1 * deg}) {
+    const std::vector<Eigen::Vector3f>& sample = step > 1.0 * deg ? coarse : pts;
+    double best_s = concentration(sample, best, bin, hist);
     if (step > radius) step = radius;
     for (double th = step; th <= radius + 1e-9; th += step) {
       const int nphi = std::max(6, static_cast<int>(std::ceil(2 * kPi * std::sin(th) / step)));
       for (int k = 0; k < nphi; ++k) {
         const Eigen::Vector3f u = around(centre, th, 2 * kPi * k / nphi);
         if (u.dot(axis.normalized()) < std::cos(cone_deg * deg)) continue;
-        const double sc = concentration(pts, u, bin, hist);
+        const double sc = concentration(sample, u, bin, hist);
         if (sc > best_s) { best_s = sc; best = u; }
       }
     }
