@@ -440,6 +440,14 @@ domus_live_clouds(Count) :-
 %     - max_adapted_cell(+M): the largest adapted cell [m], in
 %       [0.005, 0.5].  Default 0.06.
 %
+%   *Organized clouds*:
+%
+%     - pixel_stride(+N): read every N-th pixel of every N-th row [pixels],
+%       integer in [1, 8]; the point-count thresholds are divided by N^2
+%       and min_cell_points by N.  Components hold the sampled points.
+%       Faster, but small legs are lost first; 1 reads every pixel.
+%       Default 1.
+%
 %   *Output*:
 %
 %     - indices(+Bool): add indices(List) to every component.  Default

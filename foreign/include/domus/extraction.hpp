@@ -44,6 +44,13 @@ struct ExtractionParams {
   std::size_t min_leg_points = 80;          // smaller legs are dropped
   double leg_max_bottom_m = 0.35;           // a leg reaches down to at most this height [m]
   bool keep_indices = true;                 // fill Component::indices
+  // Organized clouds (640x480 frames): only every pixel_stride-th pixel of every
+  // pixel_stride-th row is read, for speed (each pass reads 1/stride^2 of the points); the
+  // point-count thresholds (min_*_points) are divided by pixel_stride^2 and min_cell_points by
+  // pixel_stride. Component points and indices are those of the sampled pixels. Small legs
+  // and thin far planes are lost first (docs/extraction.md). 1 = every pixel (default).
+  // Unorganized clouds are never strided.
+  int pixel_stride = 1;                     // [pixels]
   // Sparse (unorganized, subsampled) clouds: the point-count thresholds above are meant for a
   // full 640x480 frame. When adapt_density is on and an unorganized cloud has fewer valid
   // points than reference_points, they are scaled by s = valid / reference_points and cell_m

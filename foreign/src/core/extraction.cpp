@@ -113,15 +113,38 @@ std::vector<Band> find_peaks(const std::vector<std::uint32_t>& hist, const Extra
   return bands;
 }
 
-// Points kept after the floor cut, with their height bin and floor-grid cell.
+// Points kept after the floor cut, in height order (counting sort by height bin).
 struct Kept {
   std::vector<std::uint32_t> idx;   // index in the cloud
-  std::vector<std::uint16_t> hbin;  // height bin
   std::vector<std::uint32_t> cell;  // floor-grid cell (gy * nx + gx)
-  std::vector<Eigen::Vector3f> p;   // the point itself (compact, in height order) [m]
-  std::vector<float> z;             // its height [m]
-  std::vector<std::uint32_t> start; // after the counting sort, [start[b], start[b+1]) is bin b
+  std::vector<Eigen::Vector3f> p;   // the point itself [m]
+  std::vector<std::uint32_t> start; // [start[b], start[b+1]) is height bin b
 };
+
+// Scratch memory of extract(), kept per thread between calls: a 640x480 frame needs about
+// 10 MB of arrays, and fresh pages from the kernel (a page fault and zeroing per 4 KB) cost
+// more than the passes that use them. Only capacity is kept; every call sets what it reads.
+struct Workspace {
+  std::vector<std::uint32_t> idx0, cell0, all_hist, fill, lstart, member_k, touched, hcell_id,
+      vcell_id, cstart, cpts, seg_ids;
+  std::vector<std::uint16_t> bin0;
+  std::vector<std::uint8_t> flag, used;
+  std::vector<float> czmin, czmax;
+  std::vector<std::uint32_t> n_band, n_near, n_above;
+  std::vector<std::int32_t> cell_label;
+  std::vector<detail::Cell> hcells, vcells, uz;
+  std::vector<int> labels, vlabels, ul;
+  std::vector<std::pair<std::uint32_t, int>> border;
+  std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts;
+  std::vector<Eigen::Vector2d> pos;
+  detail::Mask mask;
+  Kept kept;
+};
+
+Workspace& workspace() {
+  static thread_local Workspace w;
+  return w;
+}
 
 struct FloorGrid {
   double x0 = 0, y0 = 0, cell = 0.02;
@@ -259,6 +282,7 @@ void validate(const ExtractionParams& P) {
   need(fin(P.min_vertical_area_m2) && P.min_vertical_area_m2 >= 0, "min_vertical_area_m2", "must be >= 0");
   need(fin(P.max_range_m) && P.max_range_m > 0 && P.max_range_m <= 100, "max_range_m", "must be in (0, 100] m");
   need(fin(P.reference_points) && P.reference_points >= 1, "reference_points", "must be >= 1");
+  need(P.pixel_stride >= 1 && P.pixel_stride <= 8, "pixel_stride", "must be in [1, 8] pixels");
   need(fin(P.max_adapted_cell_m) && P.max_adapted_cell_m >= 0.005 && P.max_adapted_cell_m <= 0.5,
        "max_adapted_cell_m", "must be in [0.005, 0.5] m");
 }
@@ -266,7 +290,19 @@ void validate(const ExtractionParams& P) {
 ExtractionParams effective_params(const Cloud& cloud, const ExtractionParams& params) {
   validate(params);
   ExtractionParams P = params;
-  if (!P.adapt_density || cloud.organized()) return P;
+  if (cloud.organized()) {
+    if (P.pixel_stride > 1) {
+      const std::size_t k2 = static_cast<std::size_t>(P.pixel_stride) * static_cast<std::size_t>(P.pixel_stride);
+      auto scale = [k2](std::size_t n) { return std::max<std::size_t>(1, (n + k2 / 2) / k2); };
+      P.min_horizontal_points = scale(P.min_horizontal_points);
+      P.min_vertical_points = scale(P.min_vertical_points);
+      P.min_leg_points = scale(P.min_leg_points);
+      P.min_cell_points = std::max(1, static_cast<int>(std::lround(static_cast<double>(P.min_cell_points) / P.pixel_stride)));
+    }
+    return P;
+  }
+  P.pixel_stride = 1;
+  if (!P.adapt_density) return P;
   const double valid = static_cast<double>(cloud.count_valid());
   if (valid <= 0 || valid >= P.reference_points) return P;
   const double s = valid / P.reference_points;
@@ -291,42 +327,49 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   };
 
   // ---- binning: floor cut, height bins, floor-grid bounds --------------------------------
-  Kept K;
+  Workspace& W = workspace();
   const int nbins = static_cast<int>(std::ceil((P.max_height_m - P.floor_cut_m) / P.height_bin_m));
-  // Pass 1: the floor cut; kept points get their height bin and a compact copy.
-  K.idx.resize(cloud.size());
-  K.hbin.resize(cloud.size());
-  std::vector<Eigen::Vector3f> kp(cloud.size());
-  std::vector<std::uint32_t> all_hist(static_cast<std::size_t>(nbins), 0);
+  // Pass 1: the floor cut; kept points get their height bin.
+  W.idx0.resize(cloud.size());
+  W.bin0.resize(cloud.size());
+  std::vector<std::uint32_t>& all_hist = W.all_hist;
+  all_hist.assign(static_cast<std::size_t>(nbins), 0);
   std::size_t valid = 0, n = 0;
   float xmin = std::numeric_limits<float>::max(), xmax = -xmin, ymin = xmin, ymax = -xmin;
   const float fcut = static_cast<float>(P.floor_cut_m), zmaxh = static_cast<float>(P.max_height_m);
   const float inv_bin = static_cast<float>(1.0 / P.height_bin_m);
   const float range = static_cast<float>(P.max_range_m);
-  for (std::size_t i = 0; i < cloud.xyz.size(); ++i) {
-    const Eigen::Vector3f& p = cloud.xyz[i];
-    if (!Cloud::valid(p)) continue;
+  const Eigen::Vector3f* xyz = cloud.xyz.data();
+  auto visit = [&](std::size_t i) {
+    const Eigen::Vector3f& p = xyz[i];
+    if (!Cloud::valid(p)) return;
     ++valid;
-    if (p.z() < fcut || p.z() >= zmaxh) continue;
-    if (std::abs(p.x()) > range || std::abs(p.y()) > range) continue;
+    if (p.z() < fcut || p.z() >= zmaxh) return;
+    if (std::abs(p.x()) > range || std::abs(p.y()) > range) return;
     const int b = std::min(nbins - 1, static_cast<int>((p.z() - fcut) * inv_bin));
-    K.idx[n] = static_cast<std::uint32_t>(i);
-    K.hbin[n] = static_cast<std::uint16_t>(b);
-    kp[n] = p;
+    W.idx0[n] = static_cast<std::uint32_t>(i);
+    W.bin0[n] = static_cast<std::uint16_t>(b);
     ++n;
     ++all_hist[static_cast<std::size_t>(b)];
     xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
     ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
+  };
+  if (cloud.organized() && P.pixel_stride > 1) {
+    // Pixels (k*i, k*j) only.
+    const std::size_t k = static_cast<std::size_t>(P.pixel_stride), w = cloud.width;
+    for (std::size_t row = 0; row < cloud.height; row += k)
+      for (std::size_t col = 0; col < w; col += k) visit(row * w + col);
+    if (valid == 0)  // "no valid point" is about the whole cloud, not the sample
+      valid = static_cast<std::size_t>(std::count_if(cloud.xyz.begin(), cloud.xyz.end(), [](const Eigen::Vector3f& p) { return Cloud::valid(p); }));
+  } else {
+    for (std::size_t i = 0; i < cloud.xyz.size(); ++i) visit(i);
   }
-  K.idx.resize(n);
-  K.hbin.resize(n);
-  kp.resize(n);
   if (valid == 0)
     throw Error(ErrorKind::empty,
                 (cloud.source.empty() ? std::string("cloud") : cloud.source) + ": the cloud has no valid point",
                 cloud.source);
-  X.points_above_floor = K.idx.size();
-  const std::size_t N = K.idx.size();
+  const std::size_t N = n;
+  X.points_above_floor = N;
   FloorGrid G;
   G.cell = P.cell_m;
   if (N > 0) {
@@ -335,53 +378,55 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     G.nx = static_cast<int>((xmax - G.x0) / P.cell_m) + 3;
     G.ny = static_cast<int>((ymax - G.y0) / P.cell_m) + 3;
   }
-  // Floor cell of every point, and each cell's z extent (cells crossed by a vertical surface
-  // have a large one).
-  K.cell.resize(N);
+  // Pass 2: the floor cell of every kept point, and each cell's z extent (cells crossed by a
+  // vertical surface have a large one).
+  W.cell0.resize(N);
   const float gx0 = static_cast<float>(G.x0), gy0 = static_cast<float>(G.y0);
   const float inv_cell = static_cast<float>(1.0 / P.cell_m);
-  const std::size_t ncell = static_cast<std::size_t>(G.nx) * static_cast<std::size_t>(G.ny);
-  std::vector<float> czmin(N ? ncell : 0, std::numeric_limits<float>::max());
-  std::vector<float> czmax(N ? ncell : 0, -std::numeric_limits<float>::max());
+  const std::size_t ncell = N ? static_cast<std::size_t>(G.nx) * static_cast<std::size_t>(G.ny) : 0;
+  std::vector<float>& czmin = W.czmin;
+  std::vector<float>& czmax = W.czmax;
+  czmin.assign(ncell, std::numeric_limits<float>::max());
+  czmax.assign(ncell, -std::numeric_limits<float>::max());
   for (std::size_t k = 0; k < N; ++k) {
-    const Eigen::Vector3f& p = kp[k];
+    const Eigen::Vector3f& p = xyz[W.idx0[k]];
     const int ix = static_cast<int>((p.x() - gx0) * inv_cell);
     const int iy = static_cast<int>((p.y() - gy0) * inv_cell);
     const std::uint32_t c = static_cast<std::uint32_t>(iy) * static_cast<std::uint32_t>(G.nx) + static_cast<std::uint32_t>(ix);
-    K.cell[k] = c;
+    W.cell0[k] = c;
     czmin[c] = std::min(czmin[c], p.z());
     czmax[c] = std::max(czmax[c], p.z());
   }
   // The height histogram counts the points of "thin" cells only, so that walls and other
   // vertical surfaces do not raise a broad baseline under the peaks of horizontal surfaces.
-  // Counting sort by height bin over all points: each band of bins is a contiguous run.
-  X.height_histogram.assign(static_cast<std::size_t>(nbins), 0);
   const float thin = static_cast<float>(P.thin_cell_m);
+  std::vector<std::uint8_t>& thin_cell = W.flag;
+  thin_cell.resize(ncell);
+  for (std::size_t c = 0; c < ncell; ++c) thin_cell[c] = czmax[c] - czmin[c] <= thin;
+  // Pass 3, a counting sort by height bin: the kept points' index, cell and coordinates in
+  // height order. Later stages read memory sequentially, and a band of bins is the contiguous
+  // range [start[lo], start[hi + 1]).
+  X.height_histogram.assign(static_cast<std::size_t>(nbins), 0);
+  Kept& K = W.kept;
   K.start.assign(static_cast<std::size_t>(nbins) + 1, 0);
   for (int b = 0; b < nbins; ++b)
     K.start[static_cast<std::size_t>(b) + 1] = K.start[static_cast<std::size_t>(b)] + all_hist[static_cast<std::size_t>(b)];
   {
-    // Scatter every per-point array into height order: later stages then read memory
-    // sequentially, and a band of bins is the contiguous range [start[lo], start[hi + 1]).
-    std::vector<std::uint32_t> fill(K.start.begin(), K.start.end() - 1);
-    std::vector<std::uint32_t> idx(N), cell(N);
-    std::vector<std::uint16_t> hbin(N);
-    K.z.resize(N);
+    std::vector<std::uint32_t>& fill = W.fill;
+    fill.assign(K.start.begin(), K.start.end() - 1);
+    K.idx.resize(N);
+    K.cell.resize(N);
     K.p.resize(N);
     for (std::size_t k = 0; k < N; ++k) {
-      const std::uint16_t b = K.hbin[k];
+      const std::uint16_t b = W.bin0[k];
       const std::uint32_t r = fill[b]++;
-      const std::uint32_t c = K.cell[k];
-      idx[r] = K.idx[k];
-      cell[r] = c;
-      hbin[r] = b;
-      K.p[r] = kp[k];
-      K.z[r] = kp[k].z();
-      if (czmax[c] - czmin[c] <= thin) ++X.height_histogram[b];
+      const std::uint32_t c = W.cell0[k];
+      const std::uint32_t i = W.idx0[k];
+      K.idx[r] = i;
+      K.cell[r] = c;
+      K.p[r] = xyz[i];
+      X.height_histogram[b] += thin_cell[c];
     }
-    K.idx.swap(idx);
-    K.cell.swap(cell);
-    K.hbin.swap(hbin);
   }
   stage("binning");
 
@@ -390,41 +435,52 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   stage("height_peaks");
 
   // ---- horizontal planes: per band, cells dominated by the band, clustered on the floor ----
-  std::vector<std::uint8_t> used(N, 0);
+  std::vector<std::uint8_t>& used = W.used;
+  used.assign(N, 0);
   std::vector<Component> horizontals;
-  std::vector<std::uint32_t> n_band(N ? ncell : 0, 0), n_near(N ? ncell : 0, 0), n_above(N ? ncell : 0, 0);
-  std::vector<std::int32_t> cell_label(N ? ncell : 0, -1);
-  std::vector<std::uint32_t> touched;
+  std::vector<std::uint32_t>& n_band = W.n_band;
+  std::vector<std::uint32_t>& n_near = W.n_near;
+  std::vector<std::uint32_t>& n_above = W.n_above;
+  std::vector<std::int32_t>& cell_label = W.cell_label;
+  n_band.assign(ncell, 0);
+  n_near.assign(ncell, 0);
+  n_above.assign(ncell, 0);
+  cell_label.assign(ncell, -1);
+  std::vector<std::uint32_t>& touched = W.touched;
   const int win = static_cast<int>(std::lround(P.vertical_window_m / P.height_bin_m));
   for (const Band& band : bands) {
     const int wlo = std::max(0, band.lo - win), whi = std::min(nbins - 1, band.hi + win);
     touched.clear();
-    for (std::uint32_t r = K.start[static_cast<std::size_t>(wlo)]; r < K.start[static_cast<std::size_t>(whi) + 1]; ++r) {
-      const std::uint32_t k = r;
-      const std::uint32_t c = K.cell[k];
-      if (n_band[c] == 0 && n_near[c] == 0) touched.push_back(c);
-      const int b = K.hbin[k];
-      if (b >= band.lo && b <= band.hi) {
-        ++n_band[c];
-      } else {
-        ++n_near[c];
-        if (b > band.hi) ++n_above[c];
+    for (int b = wlo; b <= whi; ++b) {
+      const bool in_band = b >= band.lo && b <= band.hi, above = b > band.hi;
+      for (std::uint32_t r = K.start[static_cast<std::size_t>(b)]; r < K.start[static_cast<std::size_t>(b) + 1]; ++r) {
+        const std::uint32_t c = K.cell[r];
+        if (n_band[c] == 0 && n_near[c] == 0) touched.push_back(c);
+        if (in_band) {
+          ++n_band[c];
+        } else {
+          ++n_near[c];
+          n_above[c] += above;
+        }
       }
     }
-    std::vector<detail::Cell> hcells;
-    std::vector<std::uint32_t> hcell_id;
+    std::vector<detail::Cell>& hcells = W.hcells;
+    std::vector<std::uint32_t>& hcell_id = W.hcell_id;
+    hcells.clear();
+    hcell_id.clear();
     for (std::uint32_t c : touched)
       if (n_band[c] > 0 && static_cast<double>(n_band[c]) > P.horizontal_dominance * n_near[c]) {
         hcells.emplace_back(G.gx(c), G.gy(c));
         hcell_id.push_back(c);
       }
-    std::vector<int> labels;
+    std::vector<int>& labels = W.labels;
     const int nl = detail::label_cells(hcells, P.cluster_gap_cells, labels);
     for (std::size_t i = 0; i < hcell_id.size(); ++i) cell_label[hcell_id[i]] = labels[i];
     // The surface's own border: band points in a rejected cell next to a surface cell belong to
     // that surface when what outnumbers them lies below (a table's apron or front face), not
     // above (a backrest rising from a seat's edge, a wall).
-    std::vector<std::pair<std::uint32_t, int>> border;
+    std::vector<std::pair<std::uint32_t, int>>& border = W.border;
+    border.clear();
     for (std::uint32_t c : touched) {
       if (n_band[c] == 0 || cell_label[c] >= 0 || n_above[c] > n_band[c]) continue;
       const int x = G.gx(c), y = G.gy(c);
@@ -438,28 +494,44 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       if (l >= 0) border.emplace_back(c, l);
     }
     for (const auto& [c, l] : border) cell_label[c] = l;
-    std::vector<std::vector<std::uint32_t>> members(static_cast<std::size_t>(nl));
-    std::vector<std::vector<std::uint32_t>> member_k(static_cast<std::size_t>(nl));
-    std::vector<std::vector<Eigen::Vector3f>> member_p(static_cast<std::size_t>(nl));
-    for (std::uint32_t r = K.start[static_cast<std::size_t>(band.lo)]; r < K.start[static_cast<std::size_t>(band.hi) + 1]; ++r) {
-      const std::uint32_t k = r;
-      const int l = cell_label[K.cell[k]];
-      if (l >= 0 && !used[k]) {
-        members[static_cast<std::size_t>(l)].push_back(K.idx[k]);
-        member_k[static_cast<std::size_t>(l)].push_back(k);
-        member_p[static_cast<std::size_t>(l)].push_back(K.p[k]);
+    // Each label's points: count, then place (one contiguous run per label).
+    std::vector<std::uint32_t>& lstart = W.lstart;
+    lstart.assign(static_cast<std::size_t>(nl) + 1, 0);
+    const std::uint32_t r0 = K.start[static_cast<std::size_t>(band.lo)], r1 = K.start[static_cast<std::size_t>(band.hi) + 1];
+    for (std::uint32_t r = r0; r < r1; ++r) {
+      const int l = cell_label[K.cell[r]];
+      if (l >= 0 && !used[r]) ++lstart[static_cast<std::size_t>(l) + 1];
+    }
+    for (int l = 0; l < nl; ++l) lstart[static_cast<std::size_t>(l) + 1] += lstart[static_cast<std::size_t>(l)];
+    std::vector<std::uint32_t>& mk = W.member_k;
+    std::vector<Eigen::Vector3f>& mp = W.member_p;
+    mk.resize(lstart.back());
+    mp.resize(lstart.back());
+    {
+      std::vector<std::uint32_t>& lf = W.fill;
+      lf.assign(lstart.begin(), lstart.end() - 1);
+      for (std::uint32_t r = r0; r < r1; ++r) {
+        const int l = cell_label[K.cell[r]];
+        if (l < 0 || used[r]) continue;
+        const std::uint32_t j = lf[static_cast<std::size_t>(l)]++;
+        mk[j] = r;
+        mp[j] = K.p[r];
       }
     }
     for (int l = 0; l < nl; ++l) {
-      auto& m = members[static_cast<std::size_t>(l)];
-      if (m.size() < P.min_horizontal_points) continue;
+      const std::uint32_t a = lstart[static_cast<std::size_t>(l)], e = lstart[static_cast<std::size_t>(l) + 1];
+      if (e - a < P.min_horizontal_points) continue;
       Component c;
       c.type = ComponentType::horizontal;
-      c.indices = std::move(m);
-      detail::compute_shape(member_p[static_cast<std::size_t>(l)], c);
-      detail::compute_extent(member_p[static_cast<std::size_t>(l)], c, P);
+      const detail::PointSpan pts(mp.data() + a, e - a);
+      detail::compute_shape(pts, c);
+      detail::compute_extent(pts, c, P);
       if (c.area < P.min_horizontal_area_m2) continue;
-      for (auto k : member_k[static_cast<std::size_t>(l)]) used[k] = 1;
+      c.indices.resize(e - a);
+      for (std::uint32_t j = a; j < e; ++j) {
+        used[mk[j]] = 1;
+        c.indices[j - a] = K.idx[mk[j]];
+      }
       horizontals.push_back(std::move(c));
     }
     for (std::uint32_t c : touched) { n_band[c] = 0; n_near[c] = 0; n_above[c] = 0; cell_label[c] = -1; }
@@ -475,71 +547,80 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     for (std::size_t k = 0; k < N; ++k) {
       if (used[k]) continue;
       const std::uint32_t c = K.cell[k];
-      const float z = K.z[k];
+      const float z = K.p[k].z();
       ++count[c];
       czmin[c] = std::min(czmin[c], z);
       czmax[c] = std::max(czmax[c], z);
     }
     // Grey image: point count of cells with a vertical extent; 3x3 smoothing; threshold.
-    const int W = G.nx, H = G.ny;
-    std::vector<std::uint32_t> grey(ncell, 0);
+    const int GW = G.nx, GH = G.ny;
+    std::vector<std::uint32_t>& grey = n_near;  // reuse (all zero again)
     for (std::size_t c = 0; c < ncell; ++c)
       if (count[c] >= static_cast<std::uint32_t>(P.min_cell_points) && czmax[c] - czmin[c] >= P.min_vertical_span_m)
         grey[c] = count[c];
-    detail::Mask mk;
-    mk.reset(0, 0, W, H);
-    for (int y = 1; y + 1 < H; ++y)
-      for (int x = 1; x + 1 < W; ++x) {
-        std::uint32_t s = 0;
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) s += grey[static_cast<std::size_t>(y + dy) * W + (x + dx)];
-        // A cell is kept when the smoothed image is bright enough and the cell itself or a
-        // neighbour is vertical; the closing then joins broken lines.
-        if (s >= static_cast<std::uint32_t>(2 * P.min_cell_points) && grey[static_cast<std::size_t>(y) * W + x] > 0)
-          mk.at(x, y) = 1;
+    detail::Mask& mkv = W.mask;
+    mkv.reset(0, 0, GW, GH);
+    for (int y = 1; y + 1 < GH; ++y) {
+      const std::uint32_t* g0 = grey.data() + static_cast<std::size_t>(y - 1) * GW;
+      const std::uint32_t* g1 = g0 + GW;
+      const std::uint32_t* g2 = g1 + GW;
+      for (int x = 1; x + 1 < GW; ++x) {
+        if (g1[x] == 0) continue;
+        const std::uint32_t s = g0[x - 1] + g0[x] + g0[x + 1] + g1[x - 1] + g1[x] + g1[x + 1] + g2[x - 1] + g2[x] + g2[x + 1];
+        // A cell is kept when the smoothed image is bright enough and the cell itself is
+        // vertical; the closing then joins broken lines.
+        if (s >= static_cast<std::uint32_t>(2 * P.min_cell_points)) mkv.at(x, y) = 1;
       }
-    detail::close_mask(mk, 1);
-    std::vector<detail::Cell> vcells;
-    std::vector<std::uint32_t> vcell_id;
-    for (int y = 0; y < H; ++y)
-      for (int x = 0; x < W; ++x)
-        if (mk.at(x, y)) {
-          vcells.emplace_back(x, y);
-          vcell_id.push_back(static_cast<std::uint32_t>(y) * W + x);
+    }
+    detail::close_mask(mkv, 1);
+    std::vector<detail::Cell>& vcells0 = W.hcells;
+    std::vector<std::uint32_t>& vcell_id0 = W.hcell_id;
+    vcells0.clear();
+    vcell_id0.clear();
+    for (int y = 0; y < GH; ++y)
+      for (int x = 0; x < GW; ++x)
+        if (mkv.at(x, y)) {
+          vcells0.emplace_back(x, y);
+          vcell_id0.push_back(static_cast<std::uint32_t>(y) * GW + x);
         }
-    std::vector<int> labels;
-    const int nb = detail::label_cells(vcells, 1, labels);
+    std::vector<int>& labels0 = W.labels;
+    const int nb = detail::label_cells(vcells0, 1, labels0);
     // Renumber the cells blob by blob (counting sort on the label), so that the points of a
     // blob form one contiguous run below.
+    std::vector<detail::Cell>& vcells = W.vcells;
+    std::vector<std::uint32_t>& vcell_id = W.vcell_id;
+    std::vector<int>& labels = W.vlabels;
     {
-      std::vector<std::size_t> bfill(static_cast<std::size_t>(nb) + 1, 0);
-      for (int l : labels) ++bfill[static_cast<std::size_t>(l) + 1];
+      std::vector<std::uint32_t>& bfill = W.lstart;
+      bfill.assign(static_cast<std::size_t>(nb) + 1, 0);
+      for (int l : labels0) ++bfill[static_cast<std::size_t>(l) + 1];
       for (int b = 0; b < nb; ++b) bfill[static_cast<std::size_t>(b) + 1] += bfill[static_cast<std::size_t>(b)];
-      std::vector<detail::Cell> vc(vcells.size());
-      std::vector<std::uint32_t> vid(vcells.size());
-      std::vector<int> vl(vcells.size());
-      for (std::size_t i = 0; i < vcells.size(); ++i) {
-        const std::size_t j = bfill[static_cast<std::size_t>(labels[i])]++;
-        vc[j] = vcells[i];
-        vid[j] = vcell_id[i];
-        vl[j] = labels[i];
+      vcells.resize(vcells0.size());
+      vcell_id.resize(vcells0.size());
+      labels.resize(vcells0.size());
+      for (std::size_t i = 0; i < vcells0.size(); ++i) {
+        const std::size_t j = bfill[static_cast<std::size_t>(labels0[i])]++;
+        vcells[j] = vcells0[i];
+        vcell_id[j] = vcell_id0[i];
+        labels[j] = labels0[i];
       }
-      vcells.swap(vc);
-      vcell_id.swap(vid);
-      labels.swap(vl);
     }
-    std::vector<std::int32_t> cell_index(ncell, -1);  // cell -> index in vcells
+    std::vector<std::int32_t>& cell_index = cell_label;  // cell -> index in vcells (all -1 again)
     for (std::size_t i = 0; i < vcells.size(); ++i) cell_index[vcell_id[i]] = static_cast<std::int32_t>(i);
-    // Points of each blob cell.
-    std::vector<std::uint32_t> cstart(vcells.size() + 1, 0);
+    // Points of each blob cell, grouped by cell, with a compact copy of the points so later
+    // passes read memory in order.
+    std::vector<std::uint32_t>& cstart = W.cstart;
+    cstart.assign(vcells.size() + 1, 0);
     for (std::size_t k = 0; k < N; ++k)
       if (!used[k] && cell_index[K.cell[k]] >= 0) ++cstart[static_cast<std::size_t>(cell_index[K.cell[k]]) + 1];
     for (std::size_t i = 0; i < vcells.size(); ++i) cstart[i + 1] += cstart[i];
-    // Grouped by cell, with a compact copy of the points so later passes read memory in order.
-    std::vector<std::uint32_t> cpts(cstart.back());
-    std::vector<Eigen::Vector3f> cxyz(cstart.back());
+    std::vector<std::uint32_t>& cpts = W.cpts;
+    std::vector<Eigen::Vector3f>& cxyz = W.cxyz;
+    cpts.resize(cstart.back());
+    cxyz.resize(cstart.back());
     {
-      std::vector<std::uint32_t> fill(cstart.begin(), cstart.end() - 1);
+      std::vector<std::uint32_t>& fill = W.fill;
+      fill.assign(cstart.begin(), cstart.end() - 1);
       for (std::size_t k = 0; k < N; ++k) {
         if (used[k]) continue;
         const std::int32_t ci = cell_index[K.cell[k]];
@@ -551,17 +632,18 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     }
     std::vector<std::vector<int>> blobs(static_cast<std::size_t>(nb));
     for (std::size_t i = 0; i < vcells.size(); ++i) blobs[static_cast<std::size_t>(labels[i])].push_back(static_cast<int>(i));
-    std::vector<Eigen::Vector2d> pos(vcells.size());
+    std::vector<Eigen::Vector2d>& pos = W.pos;
+    pos.resize(vcells.size());
     for (std::size_t i = 0; i < vcells.size(); ++i)
       pos[i] = Eigen::Vector2d(G.x0 + (vcells[i].first + 0.5) * G.cell, G.y0 + (vcells[i].second + 0.5) * G.cell);
+    for (std::size_t i = 0; i < vcells.size(); ++i) cell_index[vcell_id[i]] = -1;
     stage("vertical_image");
 
     // A piece becomes a leg (first PCA axis vertical, the others small, tall enough) or a
     // vertical plane (thin, normal roughly horizontal, large enough); anything else is clutter.
-    auto emit = [&](std::vector<std::uint32_t>&& ids, const std::vector<Eigen::Vector3f>& pts) {
+    auto emit = [&](const std::uint32_t* ids, detail::PointSpan pts) {
       Component c;
       c.type = ComponentType::vertical;
-      c.indices = std::move(ids);
       detail::compute_shape(pts, c);
       const bool leg = c.points >= P.min_leg_points &&
                        std::abs(c.pca_vectors(0, 2)) >= P.leg_min_vertical_cos &&
@@ -572,19 +654,53 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
                          std::abs(c.pca_vectors(2, 2)) <= 0.5;
       if (!leg && !plane) return;
       detail::compute_extent(pts, c, P);
+      if (!leg && c.area < P.min_vertical_area_m2) return;
+      c.indices.assign(ids, ids + pts.size());
       if (leg) {
         c.type = ComponentType::leg;
         legs.push_back(std::move(c));
-      } else if (c.area >= P.min_vertical_area_m2) {
+      } else {
         verticals.push_back(std::move(c));
       }
     };
     const int reach = std::max(1, static_cast<int>(std::lround(P.vertical_gap_m / P.cell_m)) - 1);
+    struct Piece {
+      std::vector<std::uint32_t> ids;
+      std::vector<Eigen::Vector3f> pts;
+      std::vector<detail::Cell> uz;
+    };
+    // Splits a piece standing on legs and emits what it is made of.
+    auto emit_piece = [&](const std::uint32_t* ids, detail::PointSpan pts, const std::vector<detail::Cell>& uz) {
+      if (pts.size() < P.min_leg_points) return;
+      const int row = leg_split_row(uz, P);
+      if (row == INT_MIN) {
+        emit(ids, pts);
+        return;
+      }
+      Piece upper, lower;
+      for (std::size_t j = 0; j < pts.size(); ++j) {
+        Piece& dst = uz[j].second < row ? lower : upper;
+        dst.ids.push_back(ids[j]);
+        dst.pts.push_back(pts[j]);
+        dst.uz.push_back(uz[j]);
+      }
+      if (upper.ids.size() >= P.min_leg_points) emit(upper.ids.data(), upper.pts);
+      std::vector<int> ll;
+      const int nlegs = detail::label_cells(lower.uz, reach, ll);
+      std::vector<Piece> legs_of(static_cast<std::size_t>(nlegs));
+      for (std::size_t j = 0; j < lower.ids.size(); ++j) {
+        legs_of[static_cast<std::size_t>(ll[j])].ids.push_back(lower.ids[j]);
+        legs_of[static_cast<std::size_t>(ll[j])].pts.push_back(lower.pts[j]);
+      }
+      for (Piece& lg : legs_of)
+        if (lg.ids.size() >= P.min_leg_points) emit(lg.ids.data(), lg.pts);
+    };
+    std::vector<Segment> segs;
     for (auto& blob : blobs) {
       std::size_t npts = 0;
       for (int i : blob) npts += cstart[static_cast<std::size_t>(i) + 1] - cstart[static_cast<std::size_t>(i)];
       if (npts < P.min_leg_points) continue;
-      std::vector<Segment> segs;
+      segs.clear();
       split_lines(pos, blob, 0, P, segs);
       for (const Segment& s : segs) {
         // Own-plane clustering: (u along the chord, z) grid; separate pieces become separate
@@ -595,24 +711,28 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         std::size_t ns = 0;
         for (int i : s.cells) ns += cstart[static_cast<std::size_t>(i) + 1] - cstart[static_cast<std::size_t>(i)];
         if (ns < P.min_leg_points) continue;
-        std::vector<std::uint32_t> ids;
-        std::vector<Eigen::Vector3f> pts;
+        const std::uint32_t* ids = nullptr;
+        detail::PointSpan pts;
         if (segs.size() == 1) {
           // The whole blob: its cells are consecutive, and so are its points.
           const std::uint32_t r0 = cstart[static_cast<std::size_t>(blob.front())];
-          const std::uint32_t r1 = cstart[static_cast<std::size_t>(blob.back()) + 1];
-          ids.assign(cpts.begin() + r0, cpts.begin() + r1);
-          pts.assign(cxyz.begin() + r0, cxyz.begin() + r1);
+          ids = cpts.data() + r0;
+          pts = detail::PointSpan(cxyz.data() + r0, ns);
         } else {
-          ids.reserve(ns);
-          pts.reserve(ns);
+          std::vector<std::uint32_t>& sid = W.seg_ids;
+          std::vector<Eigen::Vector3f>& spt = W.seg_pts;
+          sid.clear();
+          spt.clear();
           for (int i : s.cells) {
             const std::uint32_t r0 = cstart[static_cast<std::size_t>(i)], r1 = cstart[static_cast<std::size_t>(i) + 1];
-            ids.insert(ids.end(), cpts.begin() + r0, cpts.begin() + r1);
-            pts.insert(pts.end(), cxyz.begin() + r0, cxyz.begin() + r1);
+            sid.insert(sid.end(), cpts.begin() + r0, cpts.begin() + r1);
+            spt.insert(spt.end(), cxyz.begin() + r0, cxyz.begin() + r1);
           }
+          ids = sid.data();
+          pts = detail::PointSpan(spt);
         }
-        std::vector<detail::Cell> uz(ns);
+        std::vector<detail::Cell>& uz = W.uz;
+        uz.resize(ns);
         const float inv = static_cast<float>(1.0 / P.cell_m);
         const float ax = static_cast<float>(s.a.x()), ay = static_cast<float>(s.a.y());
         const float dx = static_cast<float>(dir.x()), dy = static_cast<float>(dir.y());
@@ -625,49 +745,20 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         }
         // Connected pieces with a gap tolerance; a piece standing on legs is split where its
         // width jumps, and its legs are separated again.
-        std::vector<int> ul;
+        std::vector<int>& ul = W.ul;
         const int npieces = detail::label_cells(uz, reach, ul);
-        struct Piece {
-          std::vector<std::uint32_t> ids;
-          std::vector<Eigen::Vector3f> pts;
-          std::vector<detail::Cell> uz;
-        };
-        std::vector<Piece> pieces(static_cast<std::size_t>(npieces));
         if (npieces == 1) {
-          pieces[0] = {std::move(ids), std::move(pts), std::move(uz)};
-        } else {
-          for (std::size_t j = 0; j < ns; ++j) {
-            Piece& pc = pieces[static_cast<std::size_t>(ul[j])];
-            pc.ids.push_back(ids[j]);
-            pc.pts.push_back(pts[j]);
-            pc.uz.push_back(uz[j]);
-          }
+          emit_piece(ids, pts, uz);
+          continue;
         }
-        for (Piece& pc : pieces) {
-          if (pc.ids.size() < P.min_leg_points) continue;
-          const int row = leg_split_row(pc.uz, P);
-          if (row == INT_MIN) {
-            emit(std::move(pc.ids), pc.pts);
-            continue;
-          }
-          Piece upper, lower;
-          for (std::size_t j = 0; j < pc.ids.size(); ++j) {
-            Piece& dst = pc.uz[j].second < row ? lower : upper;
-            dst.ids.push_back(pc.ids[j]);
-            dst.pts.push_back(pc.pts[j]);
-            dst.uz.push_back(pc.uz[j]);
-          }
-          if (upper.ids.size() >= P.min_leg_points) emit(std::move(upper.ids), upper.pts);
-          std::vector<int> ll;
-          const int nlegs = detail::label_cells(lower.uz, reach, ll);
-          std::vector<Piece> legs_of(static_cast<std::size_t>(nlegs));
-          for (std::size_t j = 0; j < lower.ids.size(); ++j) {
-            legs_of[static_cast<std::size_t>(ll[j])].ids.push_back(lower.ids[j]);
-            legs_of[static_cast<std::size_t>(ll[j])].pts.push_back(lower.pts[j]);
-          }
-          for (Piece& lg : legs_of)
-            if (lg.ids.size() >= P.min_leg_points) emit(std::move(lg.ids), lg.pts);
+        std::vector<Piece> pieces(static_cast<std::size_t>(npieces));
+        for (std::size_t j = 0; j < ns; ++j) {
+          Piece& pc = pieces[static_cast<std::size_t>(ul[j])];
+          pc.ids.push_back(ids[j]);
+          pc.pts.push_back(pts[j]);
+          pc.uz.push_back(uz[j]);
         }
+        for (Piece& pc : pieces) emit_piece(pc.ids.data(), pc.pts, pc.uz);
       }
     }
     stage("vertical_segments");

@@ -24,7 +24,7 @@ namespace detail {
 
 // Pass 1 over the points: count, centre, height statistics, z extent, PCA. Sums are taken
 // relative to the first point (float products, double accumulators) for speed and precision.
-void compute_shape(const std::vector<Eigen::Vector3f>& pts, Component& c) {
+void compute_shape(PointSpan pts, Component& c) {
   const std::size_t n = pts.size();
   c.points = n;
   if (n == 0) throw Error(ErrorKind::domain, "a component needs at least one point", c.id);
@@ -75,7 +75,7 @@ void compute_shape(const std::vector<Eigen::Vector3f>& pts, Component& c) {
 }
 
 // Pass 2: occupied area on the own plane and the floor footprint.
-void compute_extent(const std::vector<Eigen::Vector3f>& pts, Component& c, const ExtractionParams& P) {
+void compute_extent(PointSpan pts, Component& c, const ExtractionParams& P) {
   // Own-plane axes: horizontal planes use (x, y); vertical planes and legs use (u, z) with u
   // the horizontal direction of largest spread (perpendicular to normal_xy).
   const bool horizontal = c.type == ComponentType::horizontal;

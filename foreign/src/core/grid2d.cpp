@@ -16,8 +16,11 @@ void filter_pass(Mask& mk, int r, bool dilate, bool along_x) {
   const int W = mk.w, H = mk.h;
   const int n = along_x ? W : H, lines = along_x ? H : W;
   const std::size_t step = along_x ? 1 : static_cast<std::size_t>(W);
-  std::vector<std::uint8_t> out(mk.m.size());
-  std::vector<int> S(static_cast<std::size_t>(n) + 1);
+  // Scratch kept per thread between calls (no fresh pages per call).
+  static thread_local std::vector<std::uint8_t> out;
+  static thread_local std::vector<int> S;
+  out.resize(mk.m.size());
+  S.resize(static_cast<std::size_t>(n) + 1);
   for (int l = 0; l < lines; ++l) {
     const std::size_t base = along_x ? static_cast<std::size_t>(l) * W : static_cast<std::size_t>(l);
     S[0] = 0;
@@ -51,11 +54,12 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
   }
   const int W = xmax - xmin + 1, H = ymax - ymin + 1;
   // Per grid position: -1 empty, -2 occupied and unlabelled, >= 0 its label.
-  std::vector<int> at(static_cast<std::size_t>(W) * H, -1);
+  static thread_local std::vector<int> at;  // scratch kept per thread between calls
+  at.assign(static_cast<std::size_t>(W) * H, -1);
   auto pos = [&](const Cell& c) { return static_cast<std::size_t>(c.second - ymin) * W + (c.first - xmin); };
   for (const auto& c : cells) at[pos(c)] = -2;
   int next = 0;
-  std::vector<std::pair<int, int>> stack;
+  static thread_local std::vector<std::pair<int, int>> stack;
   for (const auto& seed : cells) {
     const std::size_t ps = pos(seed);
     if (at[ps] != -2) continue;

@@ -39,11 +39,23 @@ struct Component;
 struct Cloud;
 struct ExtractionParams;
 namespace detail {
+// A read-only run of consecutive points (a compact copy of a component's points).
+struct PointSpan {
+  const Eigen::Vector3f* first = nullptr;
+  std::size_t n = 0;
+  PointSpan() = default;
+  PointSpan(const Eigen::Vector3f* f, std::size_t count) : first(f), n(count) {}
+  PointSpan(const std::vector<Eigen::Vector3f>& v) : first(v.data()), n(v.size()) {}  // NOLINT
+  const Eigen::Vector3f* begin() const { return first; }
+  const Eigen::Vector3f* end() const { return first + n; }
+  std::size_t size() const { return n; }
+  const Eigen::Vector3f& operator[](std::size_t i) const { return first[i]; }
+};
 // The two passes of compute_features: shape (count, centre, height statistics, z extent, PCA,
 // normal_xy) and extent (own-plane occupancy area, floor footprint; needs the shape).
-// Both work on a compact copy of the component's points (sequential memory).
-void compute_shape(const std::vector<Eigen::Vector3f>& pts, Component& c);
-void compute_extent(const std::vector<Eigen::Vector3f>& pts, Component& c, const ExtractionParams& P);
+// Both work on consecutive points (sequential memory).
+void compute_shape(PointSpan pts, Component& c);
+void compute_extent(PointSpan pts, Component& c, const ExtractionParams& P);
 // The points of `indices`; Error(domain) for an index outside the cloud.
 std::vector<Eigen::Vector3f> gather(const Cloud& cloud, const std::vector<std::uint32_t>& indices);
 }  // namespace detail
