@@ -121,6 +121,13 @@ struct Kept {
   std::vector<std::uint32_t> start; // [start[b], start[b+1]) is height bin b
 };
 
+// Points of one piece of a vertical segment, in segment order.
+struct Piece {
+  std::vector<std::uint32_t> ids;
+  std::vector<Eigen::Vector3f> pts;
+  std::vector<detail::Cell> uz;
+};
+
 // Scratch memory of extract(), kept per thread between calls: a 640x480 frame needs about
 // 10 MB of arrays, and fresh pages from the kernel (a page fault and zeroing per 4 KB) cost
 // more than the passes that use them. Only capacity is kept; every call sets what it reads.
@@ -138,6 +145,9 @@ struct Workspace {
   std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts;
   std::vector<Eigen::Vector2d> pos;
   detail::Mask mask;
+  detail::Moments moments;
+  std::vector<detail::Moments> piece_moments;
+  std::vector<Piece> pieces;
   Kept kept;
 };
 
@@ -340,30 +350,31 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   const float inv_bin = static_cast<float>(1.0 / P.height_bin_m);
   const float range = static_cast<float>(P.max_range_m);
   const Eigen::Vector3f* xyz = cloud.xyz.data();
-  auto visit = [&](std::size_t i) {
+  // The range tests reject NaN and infinite coordinates too, so the hot loop needs no
+  // validity test; the count of valid points only matters when nothing was kept.
+  auto visit = [&](std::size_t i) __attribute__((always_inline)) {
     const Eigen::Vector3f& p = xyz[i];
-    if (!Cloud::valid(p)) return;
-    ++valid;
-    if (p.z() < fcut || p.z() >= zmaxh) return;
-    if (std::abs(p.x()) > range || std::abs(p.y()) > range) return;
-    const int b = std::min(nbins - 1, static_cast<int>((p.z() - fcut) * inv_bin));
+    const float x = p.x(), y = p.y(), z = p.z();
+    if (!(z >= fcut && z < zmaxh && std::abs(x) <= range && std::abs(y) <= range)) return;
+    const int b = std::min(nbins - 1, static_cast<int>((z - fcut) * inv_bin));
     W.idx0[n] = static_cast<std::uint32_t>(i);
     W.bin0[n] = static_cast<std::uint16_t>(b);
     ++n;
     ++all_hist[static_cast<std::size_t>(b)];
-    xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
-    ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
+    xmin = std::min(xmin, x); xmax = std::max(xmax, x);
+    ymin = std::min(ymin, y); ymax = std::max(ymax, y);
   };
   if (cloud.organized() && P.pixel_stride > 1) {
     // Pixels (k*i, k*j) only.
     const std::size_t k = static_cast<std::size_t>(P.pixel_stride), w = cloud.width;
     for (std::size_t row = 0; row < cloud.height; row += k)
       for (std::size_t col = 0; col < w; col += k) visit(row * w + col);
-    if (valid == 0)  // "no valid point" is about the whole cloud, not the sample
-      valid = static_cast<std::size_t>(std::count_if(cloud.xyz.begin(), cloud.xyz.end(), [](const Eigen::Vector3f& p) { return Cloud::valid(p); }));
   } else {
     for (std::size_t i = 0; i < cloud.xyz.size(); ++i) visit(i);
   }
+  valid = n;
+  if (n == 0)  // "no valid point" is about the whole cloud, not the sample
+    valid = static_cast<std::size_t>(std::count_if(cloud.xyz.begin(), cloud.xyz.end(), [](const Eigen::Vector3f& p) { return Cloud::valid(p); }));
   if (valid == 0)
     throw Error(ErrorKind::empty,
                 (cloud.source.empty() ? std::string("cloud") : cloud.source) + ": the cloud has no valid point",
@@ -524,8 +535,9 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       Component c;
       c.type = ComponentType::horizontal;
       const detail::PointSpan pts(mp.data() + a, e - a);
-      detail::compute_shape(pts, c);
-      detail::compute_extent(pts, c, P);
+      const detail::Moments mo = detail::moments(pts);
+      detail::shape_from_moments(mo, c);
+      detail::compute_extent(pts, mo, c, P);
       if (c.area < P.min_horizontal_area_m2) continue;
       c.indices.resize(e - a);
       for (std::uint32_t j = a; j < e; ++j) {
@@ -641,10 +653,12 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
 
     // A piece becomes a leg (first PCA axis vertical, the others small, tall enough) or a
     // vertical plane (thin, normal roughly horizontal, large enough); anything else is clutter.
-    auto emit = [&](const std::uint32_t* ids, detail::PointSpan pts) {
+    // `known` holds the points' moments when the caller already has them.
+    auto emit = [&](const std::uint32_t* ids, detail::PointSpan pts, const detail::Moments* known = nullptr) {
       Component c;
       c.type = ComponentType::vertical;
-      detail::compute_shape(pts, c);
+      const detail::Moments mo = known ? *known : detail::moments(pts);
+      detail::shape_from_moments(mo, c);
       const bool leg = c.points >= P.min_leg_points &&
                        std::abs(c.pca_vectors(0, 2)) >= P.leg_min_vertical_cos &&
                        std::sqrt(c.pca_values(1)) <= P.leg_max_radius_m &&
@@ -653,7 +667,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
                          std::sqrt(c.pca_values(2)) <= P.max_plane_thickness_m &&
                          std::abs(c.pca_vectors(2, 2)) <= 0.5;
       if (!leg && !plane) return;
-      detail::compute_extent(pts, c, P);
+      detail::compute_extent(pts, mo, c, P);
       if (!leg && c.area < P.min_vertical_area_m2) return;
       c.indices.assign(ids, ids + pts.size());
       if (leg) {
@@ -664,17 +678,13 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       }
     };
     const int reach = std::max(1, static_cast<int>(std::lround(P.vertical_gap_m / P.cell_m)) - 1);
-    struct Piece {
-      std::vector<std::uint32_t> ids;
-      std::vector<Eigen::Vector3f> pts;
-      std::vector<detail::Cell> uz;
-    };
     // Splits a piece standing on legs and emits what it is made of.
-    auto emit_piece = [&](const std::uint32_t* ids, detail::PointSpan pts, const std::vector<detail::Cell>& uz) {
+    auto emit_piece = [&](const std::uint32_t* ids, detail::PointSpan pts, const std::vector<detail::Cell>& uz,
+                          const detail::Moments* known = nullptr) {
       if (pts.size() < P.min_leg_points) return;
       const int row = leg_split_row(uz, P);
       if (row == INT_MIN) {
-        emit(ids, pts);
+        emit(ids, pts, known);
         return;
       }
       Piece upper, lower;
@@ -736,8 +746,12 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         const float inv = static_cast<float>(1.0 / P.cell_m);
         const float ax = static_cast<float>(s.a.x()), ay = static_cast<float>(s.a.y());
         const float dx = static_cast<float>(dir.x()), dy = static_cast<float>(dir.y());
+        // The segment's moments on the way: a segment that is one piece needs no second pass.
+        detail::Moments& mo = W.moments;
+        mo.start(pts[0]);
         for (std::size_t j = 0; j < ns; ++j) {
           const Eigen::Vector3f& p = pts[j];
+          mo.add(p);
           const float u = (p.x() - ax) * dx + (p.y() - ay) * dy;
           // Truncation of a positive value is the floor (u shifted by 65536 cells, more than
           // max_range_m allows; z >= floor_cut_m >= 0).
@@ -748,17 +762,38 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         std::vector<int>& ul = W.ul;
         const int npieces = detail::label_cells(uz, reach, ul);
         if (npieces == 1) {
-          emit_piece(ids, pts, uz);
+          emit_piece(ids, pts, uz, &mo);
           continue;
         }
-        std::vector<Piece> pieces(static_cast<std::size_t>(npieces));
+        std::vector<Piece>& pieces = W.pieces;
+        if (pieces.size() < static_cast<std::size_t>(npieces)) pieces.resize(static_cast<std::size_t>(npieces));
+        std::vector<std::uint32_t>& psize = W.fill;
+        psize.assign(static_cast<std::size_t>(npieces), 0);
+        for (std::size_t j = 0; j < ns; ++j) ++psize[static_cast<std::size_t>(ul[j])];
+        std::vector<detail::Moments>& pm = W.piece_moments;
+        pm.resize(static_cast<std::size_t>(npieces));
+        for (int q = 0; q < npieces; ++q) {
+          Piece& pc = pieces[static_cast<std::size_t>(q)];
+          pc.ids.clear();
+          pc.pts.clear();
+          pc.uz.clear();
+          pc.ids.reserve(psize[static_cast<std::size_t>(q)]);
+          pc.pts.reserve(psize[static_cast<std::size_t>(q)]);
+          pc.uz.reserve(psize[static_cast<std::size_t>(q)]);
+        }
         for (std::size_t j = 0; j < ns; ++j) {
-          Piece& pc = pieces[static_cast<std::size_t>(ul[j])];
+          const std::size_t q = static_cast<std::size_t>(ul[j]);
+          Piece& pc = pieces[q];
+          if (pc.pts.empty()) pm[q].start(pts[j]);
+          pm[q].add(pts[j]);
           pc.ids.push_back(ids[j]);
           pc.pts.push_back(pts[j]);
           pc.uz.push_back(uz[j]);
         }
-        for (Piece& pc : pieces) emit_piece(pc.ids.data(), pc.pts, pc.uz);
+        for (int q = 0; q < npieces; ++q) {
+          const Piece& pc = pieces[static_cast<std::size_t>(q)];
+          emit_piece(pc.ids.data(), pc.pts, pc.uz, &pm[static_cast<std::size_t>(q)]);
+        }
       }
     }
     stage("vertical_segments");

@@ -22,23 +22,23 @@ const char* to_string(ComponentType t) {
 
 namespace detail {
 
-// Pass 1 over the points: count, centre, height statistics, z extent, PCA. Sums are taken
-// relative to the first point (float products, double accumulators) for speed and precision.
-void compute_shape(PointSpan pts, Component& c) {
-  const std::size_t n = pts.size();
+Moments moments(PointSpan pts) {
+  Moments m;
+  if (pts.size() == 0) return m;
+  m.start(pts[0]);
+  for (const Eigen::Vector3f& p : pts) m.add(p);
+  return m;
+}
+
+// Count, centre, height statistics, z extent, PCA and (vertical planes, legs) normal_xy.
+void shape_from_moments(const Moments& mo, Component& c) {
+  const std::size_t n = mo.n;
   c.points = n;
   if (n == 0) throw Error(ErrorKind::domain, "a component needs at least one point", c.id);
-  const Eigen::Vector3f ref = pts[0];
-  double sx = 0, sy = 0, sz = 0, sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
-  float zmin = std::numeric_limits<float>::max(), zmax = -zmin;
-  for (const Eigen::Vector3f& p : pts) {
-    const float dx = p.x() - ref.x(), dy = p.y() - ref.y(), dz = p.z() - ref.z();
-    sx += dx; sy += dy; sz += dz;
-    sxx += dx * dx; syy += dy * dy; szz += dz * dz;
-    sxy += dx * dy; sxz += dx * dz; syz += dy * dz;
-    zmin = std::min(zmin, p.z());
-    zmax = std::max(zmax, p.z());
-  }
+  const Eigen::Vector3f ref = mo.ref;
+  const double sx = mo.sx, sy = mo.sy, sz = mo.sz, sxx = mo.sxx, syy = mo.syy, szz = mo.szz,
+               sxy = mo.sxy, sxz = mo.sxz, syz = mo.syz;
+  const float zmin = mo.zmin, zmax = mo.zmax;
   const double inv = 1.0 / static_cast<double>(n);
   const Eigen::Vector3d m(sx * inv, sy * inv, sz * inv);
   Eigen::Matrix3d cov;
@@ -75,7 +75,7 @@ void compute_shape(PointSpan pts, Component& c) {
 }
 
 // Pass 2: occupied area on the own plane and the floor footprint.
-void compute_extent(PointSpan pts, Component& c, const ExtractionParams& P) {
+void compute_extent(PointSpan pts, const Moments& box, Component& c, const ExtractionParams& P) {
   // Own-plane axes: horizontal planes use (x, y); vertical planes and legs use (u, z) with u
   // the horizontal direction of largest spread (perpendicular to normal_xy).
   const bool horizontal = c.type == ComponentType::horizontal;
@@ -85,16 +85,19 @@ void compute_extent(PointSpan pts, Component& c, const ExtractionParams& P) {
     if (horizontal) { a = p.x(); b = p.y(); }
     else { a = ux * p.x() + uy * p.y(); b = p.z(); }
   };
-  // Pass 1: extents on the own plane and in x.
-  float xmin = std::numeric_limits<float>::max(), xmax = -xmin;
-  float amin = xmin, amax = -xmin, bmin = xmin, bmax = -xmin;
-  for (const Eigen::Vector3f& p : pts) {
-    xmin = std::min(xmin, p.x());
-    xmax = std::max(xmax, p.x());
-    float a, b;
-    own(p, a, b);
-    amin = std::min(amin, a); amax = std::max(amax, a);
-    bmin = std::min(bmin, b); bmax = std::max(bmax, b);
+  // Extents on the own plane and in x, from the bounding box: (x, y) for horizontal planes;
+  // for the others u over the box's corners (a little wider than the points' own u range,
+  // which only pads the mask) and z.
+  const float xmin = box.xmin, xmax = box.xmax;
+  float amin, amax, bmin, bmax;
+  if (horizontal) {
+    amin = box.xmin; amax = box.xmax; bmin = box.ymin; bmax = box.ymax;
+  } else {
+    const float c0 = ux * box.xmin + uy * box.ymin, c1 = ux * box.xmax + uy * box.ymin;
+    const float c2 = ux * box.xmin + uy * box.ymax, c3 = ux * box.xmax + uy * box.ymax;
+    amin = std::min(std::min(c0, c1), std::min(c2, c3));
+    amax = std::max(std::max(c0, c1), std::max(c2, c3));
+    bmin = box.zmin; bmax = box.zmax;
   }
   const double cell = P.cell_m;
   const float inv = static_cast<float>(1.0 / cell);
@@ -157,8 +160,9 @@ std::vector<Eigen::Vector3f> gather(const Cloud& cloud, const std::vector<std::u
 
 void compute_features(const Cloud& cloud, Component& c, const ExtractionParams& P) {
   const std::vector<Eigen::Vector3f> pts = detail::gather(cloud, c.indices);
-  detail::compute_shape(pts, c);
-  detail::compute_extent(pts, c, P);
+  const detail::Moments m = detail::moments(pts);
+  detail::shape_from_moments(m, c);
+  detail::compute_extent(pts, m, c, P);
 }
 
 }  // namespace domus

@@ -10,37 +10,96 @@
 namespace domus::detail {
 
 namespace {
-// One pass of a 1D max (dilate) or min (erode) filter of radius r along rows or columns, with
-// running sums over each line (cells outside the mask count as empty).
-void filter_pass(Mask& mk, int r, bool dilate, bool along_x) {
-  const int W = mk.w, H = mk.h;
-  const int n = along_x ? W : H, lines = along_x ? H : W;
-  const std::size_t step = along_x ? 1 : static_cast<std::size_t>(W);
-  // Scratch kept per thread between calls (no fresh pages per call).
-  static thread_local std::vector<std::uint8_t> out;
-  static thread_local std::vector<int> S;
-  out.resize(mk.m.size());
-  S.resize(static_cast<std::size_t>(n) + 1);
-  for (int l = 0; l < lines; ++l) {
-    const std::size_t base = along_x ? static_cast<std::size_t>(l) * W : static_cast<std::size_t>(l);
-    S[0] = 0;
-    for (int i = 0; i < n; ++i) S[static_cast<std::size_t>(i) + 1] = S[static_cast<std::size_t>(i)] + mk.m[base + i * step];
-    for (int i = 0; i < n; ++i) {
-      const int lo = std::max(0, i - r), hi = std::min(n - 1, i + r);
-      const int count = S[static_cast<std::size_t>(hi) + 1] - S[static_cast<std::size_t>(lo)];
-      out[base + i * step] = dilate ? count > 0 : count == 2 * r + 1;
+// The mask as bits, 64 cells per word, row by row (bit i of word j of a row = cell 64j + i).
+// Dilation and erosion along x are shifts of whole words, along y ORs / ANDs of whole rows:
+// about 64 times fewer operations than on bytes. Cells outside the mask count as empty.
+struct Bits {
+  int w = 0, h = 0, nw = 0;
+  std::vector<std::uint64_t> v, tmp;
+  std::uint64_t last_word_mask() const { return (w % 64) ? (~0ULL >> (64 - w % 64)) : ~0ULL; }
+  std::uint64_t* row(std::vector<std::uint64_t>& a, int y) { return a.data() + static_cast<std::size_t>(y) * nw; }
+};
+
+void pack(const Mask& mk, Bits& b) {
+  b.w = mk.w;
+  b.h = mk.h;
+  b.nw = (mk.w + 63) / 64;
+  b.v.assign(static_cast<std::size_t>(b.nw) * b.h, 0);
+  for (int y = 0; y < mk.h; ++y) {
+    const std::uint8_t* in = mk.m.data() + static_cast<std::size_t>(y) * mk.w;
+    std::uint64_t* out = b.row(b.v, y);
+    for (int x = 0; x < mk.w; ++x) out[x >> 6] |= static_cast<std::uint64_t>(in[x] != 0) << (x & 63);
+  }
+}
+
+void unpack(const Bits& b, Mask& mk) {
+  for (int y = 0; y < b.h; ++y) {
+    const std::uint64_t* in = b.v.data() + static_cast<std::size_t>(y) * b.nw;
+    std::uint8_t* out = mk.m.data() + static_cast<std::size_t>(y) * mk.w;
+    for (int x = 0; x < b.w; ++x) out[x] = static_cast<std::uint8_t>((in[x >> 6] >> (x & 63)) & 1U);
+  }
+}
+
+// Row bits moved so that bit x receives cell x + d (d in [-63, 63]); cells outside are 0.
+inline std::uint64_t shifted(const std::uint64_t* row, int nw, int j, int d) {
+  if (d == 0) return row[j];
+  if (d > 0) {
+    const std::uint64_t next = j + 1 < nw ? row[j + 1] : 0;
+    return (row[j] >> d) | (next << (64 - d));
+  }
+  const int e = -d;
+  const std::uint64_t prev = j > 0 ? row[j - 1] : 0;
+  return (row[j] << e) | (prev >> (64 - e));
+}
+
+void pass_x(Bits& b, int r, bool dilate) {
+  b.tmp.resize(b.v.size());
+  const std::uint64_t last = b.last_word_mask();
+  for (int y = 0; y < b.h; ++y) {
+    const std::uint64_t* in = b.row(b.v, y);
+    std::uint64_t* out = b.row(b.tmp, y);
+    for (int j = 0; j < b.nw; ++j) {
+      std::uint64_t acc = in[j];
+      for (int d = 1; d <= r; ++d) {
+        const std::uint64_t lo = shifted(in, b.nw, j, -d), hi = shifted(in, b.nw, j, d);
+        acc = dilate ? (acc | lo | hi) : (acc & lo & hi);
+      }
+      out[j] = acc;
+    }
+    out[b.nw - 1] &= last;  // cells beyond w stay empty
+  }
+  b.v.swap(b.tmp);
+}
+
+void pass_y(Bits& b, int r, bool dilate) {
+  b.tmp.assign(b.v.size(), 0);
+  for (int y = 0; y < b.h; ++y) {
+    std::uint64_t* out = b.row(b.tmp, y);
+    if (!dilate && (y - r < 0 || y + r >= b.h)) continue;  // the window leaves the mask: empty
+    const int k0 = std::max(0, y - r), k1 = std::min(b.h - 1, y + r);
+    const std::uint64_t* first = b.row(b.v, k0);
+    std::copy(first, first + b.nw, out);
+    for (int k = k0 + 1; k <= k1; ++k) {
+      const std::uint64_t* in = b.row(b.v, k);
+      if (dilate)
+        for (int j = 0; j < b.nw; ++j) out[j] |= in[j];
+      else
+        for (int j = 0; j < b.nw; ++j) out[j] &= in[j];
     }
   }
-  mk.m.swap(out);
+  b.v.swap(b.tmp);
 }
 }  // namespace
 
 void close_mask(Mask& mask, int r) {
   if (r <= 0 || mask.m.empty()) return;
-  filter_pass(mask, r, true, true);
-  filter_pass(mask, r, true, false);
-  filter_pass(mask, r, false, true);
-  filter_pass(mask, r, false, false);
+  static thread_local Bits b;  // scratch kept per thread between calls
+  pack(mask, b);
+  pass_x(b, std::min(r, 63), true);
+  pass_y(b, r, true);
+  pass_x(b, std::min(r, 63), false);
+  pass_y(b, r, false);
+  unpack(b, mask);
 }
 
 // Labels on a dense grid over the cells' bounding box; labels[i] is the component of cells[i].

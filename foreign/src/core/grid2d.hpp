@@ -1,6 +1,7 @@
 // Small 2D integer-grid helpers shared by extraction and features (internal header).
 #pragma once
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -54,8 +55,38 @@ struct PointSpan {
 // The two passes of compute_features: shape (count, centre, height statistics, z extent, PCA,
 // normal_xy) and extent (own-plane occupancy area, floor footprint; needs the shape).
 // Both work on consecutive points (sequential memory).
-void compute_shape(PointSpan pts, Component& c);
-void compute_extent(PointSpan pts, Component& c, const ExtractionParams& P);
+//
+// Moments accumulates pass 1 (sums relative to the first point: float products, double
+// accumulators, for speed and precision; and the bounding box), so that a caller already
+// walking the points can fill it on the way; shape_from_moments finishes it.
+struct Moments {
+  Eigen::Vector3f ref = Eigen::Vector3f::Zero();
+  std::size_t n = 0;
+  double sx = 0, sy = 0, sz = 0, sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
+  float xmin = 0, xmax = 0, ymin = 0, ymax = 0, zmin = 0, zmax = 0;
+  void start(const Eigen::Vector3f& first) {
+    *this = Moments();
+    ref = first;
+    xmin = xmax = first.x();
+    ymin = ymax = first.y();
+    zmin = zmax = first.z();
+  }
+  void add(const Eigen::Vector3f& p) {
+    const float dx = p.x() - ref.x(), dy = p.y() - ref.y(), dz = p.z() - ref.z();
+    ++n;
+    sx += dx; sy += dy; sz += dz;
+    sxx += dx * dx; syy += dy * dy; szz += dz * dz;
+    sxy += dx * dy; sxz += dx * dz; syz += dy * dz;
+    xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
+    ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
+    zmin = std::min(zmin, p.z()); zmax = std::max(zmax, p.z());
+  }
+};
+Moments moments(PointSpan pts);
+void shape_from_moments(const Moments& m, Component& c);
+inline void compute_shape(PointSpan pts, Component& c) { shape_from_moments(moments(pts), c); }
+// Pass 2; `box` gives the points' bounding box (from their Moments).
+void compute_extent(PointSpan pts, const Moments& box, Component& c, const ExtractionParams& P);
 // The points of `indices`; Error(domain) for an index outside the cloud.
 std::vector<Eigen::Vector3f> gather(const Cloud& cloud, const std::vector<std::uint32_t>& indices);
 }  // namespace detail
