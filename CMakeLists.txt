@@ -64,6 +64,33 @@ target_include_directories(domus_pl SYSTEM PRIVATE ${SWIPL_INCLUDE_DIR})
 target_link_libraries(domus_pl PRIVATE domus_core)
 set_target_properties(domus_pl PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
+# ---------------------------------------------------------------- embedded Prolog (domus_kb)
+# libdomus_kb.so: the knowledge base for C++ programs (foreign/include/domus/kb.hpp). It starts
+# SWI-Prolog through libswipl and loads prolog/domus.pl, which loads domus_pl.so; it does not
+# link domus_core (only the Prolog module does), so no core symbol exists twice in a process.
+execute_process(COMMAND ${SWIPL_PROGRAM} --dump-runtime-variables
+                OUTPUT_VARIABLE SWIPL_RUNTIME_VARIABLES)
+string(REGEX MATCH "PLBASE=\"([^\"]*)\"" _ "${SWIPL_RUNTIME_VARIABLES}")
+set(SWIPL_HOME "${CMAKE_MATCH_1}")
+string(REGEX MATCH "PLLIBSWIPL=\"([^\"]*)\"" _ "${SWIPL_RUNTIME_VARIABLES}")
+get_filename_component(SWIPL_LIBSWIPL_DIR "${CMAKE_MATCH_1}" DIRECTORY)
+find_library(SWIPL_LIBRARY NAMES swipl HINTS ${SWIPL_LIBSWIPL_DIR} /usr/lib/x86_64-linux-gnu REQUIRED)
+file(GLOB DOMUS_KB_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/foreign/src/kb/*.cpp)
+add_library(domus_kb SHARED ${DOMUS_KB_SOURCES})
+target_include_directories(domus_kb PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/foreign/include> $<INSTALL_INTERFACE:include>)
+target_include_directories(domus_kb SYSTEM PRIVATE ${SWIPL_INCLUDE_DIR})
+target_link_libraries(domus_kb PRIVATE ${SWIPL_LIBRARY})
+target_compile_definitions(domus_kb PRIVATE
+  DOMUS_KB_SOURCE_PROLOG_DIR="${CMAKE_SOURCE_DIR}/prolog"
+  DOMUS_KB_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"
+  DOMUS_KB_INSTALL_PROLOG_DIR="${CMAKE_INSTALL_PREFIX}/prolog"
+  DOMUS_KB_SWIPL_HOME="${SWIPL_HOME}")
+set_target_properties(domus_kb PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+add_dependencies(domus_kb domus_pl)  # loaded at run time by prolog/domus.pl
+target_link_libraries(domus PRIVATE domus_kb)
+
 # ---------------------------------------------------------------- tests and benchmarks
 if(DOMUS_BUILD_TESTS)
   enable_testing()
@@ -78,5 +105,6 @@ endif()
 execute_process(COMMAND ${SWIPL_PROGRAM} -q -g "current_prolog_flag(arch,A),write(A)" -t halt
                 OUTPUT_VARIABLE SWIPL_ARCH OUTPUT_STRIP_TRAILING_WHITESPACE)
 install(TARGETS domus RUNTIME DESTINATION bin)
+install(TARGETS domus_kb LIBRARY DESTINATION lib)
 install(TARGETS domus_pl LIBRARY DESTINATION lib/${SWIPL_ARCH})
 install(DIRECTORY prolog/ DESTINATION prolog)

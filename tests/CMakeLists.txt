@@ -18,6 +18,9 @@ foreach(src ${DOMUS_TEST_SOURCES})
   if(DOMUS_TEST_SUPPORT)
     target_link_libraries(${name} PRIVATE domus_test_support)
   endif()
+  if(name MATCHES "^test_kb")  # the embedded knowledge base (libdomus_kb)
+    target_link_libraries(${name} PRIVATE domus_kb)
+  endif()
   target_compile_definitions(${name} PRIVATE
     DOMUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     DOMUS_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"

@@ -1,0 +1,233 @@
+// The embedded knowledge base (libdomus_kb): solutions, typed values, errors, threads.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "domus/kb.hpp"
+
+using domus::kb::KnowledgeBase;
+using domus::kb::Point;
+using domus::kb::PrologError;
+using domus::kb::Value;
+using domus::kb::Var;
+
+namespace {
+
+KnowledgeBase& kb() {
+  static KnowledgeBase k;  // SWI-Prolog and library(domus), once for the whole test program
+  return k;
+}
+
+}  // namespace
+
+TEST(KnowledgeBase, LoadsDomusFromTheSourceTree) {
+  EXPECT_EQ(kb().prolog_dir(), std::string(DOMUS_SOURCE_DIR) + "/prolog");
+  // library(domus) is loaded with its foreign library: a foreign predicate answers.
+  auto s = kb().once("domus_live_clouds(N)");
+  ASSERT_TRUE(s);
+  EXPECT_TRUE((*s)["N"].is_integer());
+  EXPECT_GE((*s)["N"].as_integer(), 0);
+}
+
+TEST(KnowledgeBase, AllSolutionsInOrder) {
+  auto sols = kb().ask("member(X-Y, [1-a, 2-b, 3-c])");
+  ASSERT_EQ(sols.size(), 3u);
+  EXPECT_EQ(sols[0]["X"].as_integer(), 1);
+  EXPECT_EQ(sols[1]["Y"].as_atom(), "b");
+  EXPECT_EQ(sols[2]["X"].as_integer(), 3);
+  ASSERT_EQ(sols[0].size(), 2u);
+  EXPECT_EQ(sols[0].bindings()[0].first, "X");  // order of first appearance
+  EXPECT_EQ(sols[0].bindings()[1].first, "Y");
+}
+
+TEST(KnowledgeBase, FailureIsNoSolutionAndUnderscoreVariablesAreHidden) {
+  EXPECT_TRUE(kb().ask("member(_, [])").empty());
+  EXPECT_FALSE(kb().once("fail."));
+  auto s = kb().once("_Hidden = 1, Shown = 2");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->size(), 1u);
+  EXPECT_FALSE(s->has("_Hidden"));
+  EXPECT_EQ((*s)["Shown"].as_integer(), 2);
+  EXPECT_THROW((*s)["Missing"], std::out_of_range);
+  // A goal without variables that succeeds: one empty solution.
+  auto yes = kb().ask("true");
+  ASSERT_EQ(yes.size(), 1u);
+  EXPECT_TRUE(yes[0].empty());
+}
+
+TEST(KnowledgeBase, MaxSolutionsStopsEarly) {
+  auto sols = kb().ask("between(1, inf, X)", 4);
+  ASSERT_EQ(sols.size(), 4u);
+  EXPECT_EQ(sols[3]["X"].as_integer(), 4);
+}
+
+TEST(KnowledgeBase, TypedValues) {
+  auto s = kb().once(
+      "I = -7, F = 2.5, A = 'hello world', S = \"text\", P = point(1, 2.5, -3), "
+      "L = [1, [], [a]], C = footprint([0.5-1]), V = _, B = 123456789012345678901234567890, "
+      "U = 'ünïcode'");
+  ASSERT_TRUE(s);
+  const auto& r = *s;
+  EXPECT_EQ(r["I"].as_integer(), -7);
+  EXPECT_DOUBLE_EQ(r["F"].as_number(), 2.5);
+  EXPECT_TRUE(r["F"].is_float());
+  EXPECT_EQ(r["A"].as_atom(), "hello world");
+  EXPECT_EQ(r["S"].as_string(), "text");
+  EXPECT_EQ(r["P"].as_point(), (Point{1, 2.5, -3}));
+  ASSERT_TRUE(r["L"].is_list());
+  ASSERT_EQ(r["L"].as_list().size(), 3u);
+  EXPECT_TRUE(r["L"].as_list()[1].is_list());
+  EXPECT_TRUE(r["L"].as_list()[1].as_list().empty());
+  EXPECT_EQ(r["L"].as_list()[2].as_list()[0].as_atom(), "a");
+  ASSERT_TRUE(r["C"].is_compound());
+  EXPECT_EQ(r["C"].name(), "footprint");
+  EXPECT_EQ(r["C"].arity(), 1u);
+  const Value& pair = r["C"].args()[0].as_list()[0];
+  EXPECT_EQ(pair.name(), "-");
+  EXPECT_DOUBLE_EQ(pair.args()[0].as_number(), 0.5);
+  EXPECT_EQ(pair.args()[1].as_integer(), 1);
+  EXPECT_TRUE(r["V"].is_variable());
+  EXPECT_EQ(r["B"].kind(), Value::Kind::Other);  // beyond 64 bits
+  EXPECT_EQ(r["B"].text(), "123456789012345678901234567890");
+  EXPECT_EQ(r["U"].as_atom(), "\xC3\xBCn\xC3\xAF" "code");
+  // Asking for the wrong kind says what it is.
+  try {
+    r["A"].as_integer();
+    FAIL() << "no TypeMismatch";
+  } catch (const domus::kb::TypeMismatch& e) {
+    EXPECT_NE(std::string(e.what()).find("found atom 'hello world'"), std::string::npos) << e.what();
+  }
+  // point/3 with a non-number argument is an ordinary compound.
+  auto q = kb().once("P = point(a, 1, 2)");
+  EXPECT_TRUE((*q)["P"].is_compound());
+}
+
+TEST(KnowledgeBase, ValuesWriteBackAsProlog) {
+  Value v = Value::list({Value::atom("it's"), Value::string("a \"b\""), Value::point(1, 2, 3.25),
+                         Value::compound("-", {Value(1), Value(0.1)}), Value::atom("plain")});
+  EXPECT_EQ(v.to_text(), "['it\\'s',\"a \\\"b\\\"\",point(1.0,2.0,3.25),'-'(1,0.1),plain]");
+  // ... and Prolog reads that text back to an equal term.
+  auto s = kb().once("X = " + v.to_text());
+  ASSERT_TRUE(s);
+  EXPECT_EQ((*s)["X"], v);
+  EXPECT_EQ(domus::kb::quoted("data/a b.pcd"), "'data/a b.pcd'");
+}
+
+TEST(KnowledgeBase, TypedQueryWithVariables) {
+  auto sols = kb().ask("nth1", {Var{"I"}, Value::list({Value::atom("a"), Value::point(0, 0, 1)}), Var{"E"}});
+  ASSERT_EQ(sols.size(), 2u);
+  EXPECT_EQ(sols[0]["I"].as_integer(), 1);
+  EXPECT_EQ(sols[0]["E"].as_atom(), "a");
+  EXPECT_EQ(sols[1]["E"].as_point(), (Point{0, 0, 1}));
+  // A variable named twice is one variable.
+  auto same = kb().ask("=", {Value::compound("f", {Var{"X"}, Value(3)}), Value::compound("f", {Value(2), Var{"X"}})});
+  EXPECT_TRUE(same.empty());
+  // A real domus predicate with the typed form.
+  auto opts = kb().once("domus_default_options", {Value::atom("extract"), Var{"Options"}});
+  ASSERT_TRUE(opts);
+  ASSERT_TRUE((*opts)["Options"].is_list());
+  bool found_floor_cut = false;
+  for (const auto& o : (*opts)["Options"].as_list())
+    if (o.is_compound() && o.name() == "floor_cut") {
+      found_floor_cut = true;
+      EXPECT_DOUBLE_EQ(o.args()[0].as_number(), 0.10);
+    }
+  EXPECT_TRUE(found_floor_cut) << (*opts)["Options"].to_text();
+  // Module-qualified predicate names.
+  auto len = kb().once("lists:max_list", {Value::list({Value(3), Value(9), Value(4)}), Var{"M"}});
+  EXPECT_EQ((*len)["M"].as_integer(), 9);
+}
+
+TEST(KnowledgeBase, PrologErrorsBecomePrologError) {
+  try {
+    kb().ask("domus_load_cloud('/nonexistent/x.pcd', C)");
+    FAIL() << "no PrologError";
+  } catch (const PrologError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("/nonexistent/x.pcd"), std::string::npos) << what;
+    EXPECT_NE(what.find("not exist"), std::string::npos) << what;
+    ASSERT_TRUE(e.term().is_compound());
+    EXPECT_EQ(e.term().name(), "error");
+    EXPECT_EQ(e.term().args()[0].name(), "existence_error");
+    EXPECT_EQ(e.term().args()[0].args()[0].as_atom(), "file");
+    EXPECT_EQ(e.term_text().rfind("error(existence_error(file,'/nonexistent/x.pcd')", 0), 0u) << e.term_text();
+  }
+  try {
+    kb().ask("atom_length(X, L)");
+    FAIL() << "no PrologError";
+  } catch (const PrologError& e) {
+    EXPECT_NE(std::string(e.what()).find("not sufficiently instantiated"), std::string::npos) << e.what();
+  }
+  try {
+    kb().ask("member(X, [1,2)");
+    FAIL() << "no PrologError";
+  } catch (const PrologError& e) {
+    EXPECT_EQ(e.term().args()[0].name(), "syntax_error") << e.term_text();
+  }
+  EXPECT_THROW(kb().ask("no_such_predicate_anywhere(1)"), PrologError);
+  EXPECT_THROW(kb().ask("   "), PrologError);
+  // A user's throw/1 with any ball.
+  try {
+    kb().ask("throw(my_ball(42))");
+    FAIL() << "no PrologError";
+  } catch (const PrologError& e) {
+    EXPECT_EQ(e.term(), Value::compound("my_ball", {Value(42)}));
+  }
+  // After errors the engine still answers.
+  EXPECT_EQ(kb().ask("X = 1").size(), 1u);
+}
+
+TEST(KnowledgeBase, MissingHooksAndFilesAreErrors) {
+  domus::kb::Options o;
+  o.map_file = "/tmp/some_map.pl";
+  try {
+    KnowledgeBase k(o);
+    FAIL() << "no PrologError";
+  } catch (const PrologError& e) {
+    EXPECT_NE(std::string(e.what()).find("domus_kb:load_map/1"), std::string::npos) << e.what();
+  }
+  domus::kb::Options f;
+  f.files = {"/nonexistent/rules.pl"};
+  EXPECT_THROW(KnowledgeBase k(f), PrologError);
+  domus::kb::Options d;
+  d.prolog_dir = "/nonexistent";
+  EXPECT_THROW(KnowledgeBase k(d), PrologError);
+}
+
+TEST(KnowledgeBase, FourThreadsQueryAtOnce) {
+  kb();
+  constexpr int kThreads = 4, kRounds = 200;
+  std::atomic<int> ok{0}, bad{0};
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([t, &ok, &bad] {
+      for (int i = 0; i < kRounds; ++i) {
+        const int n = t * 1000 + i;
+        try {
+          auto sols = kb().ask("between(1, " + std::to_string(n % 7 + 1) + ", X), Y is X * " + std::to_string(n));
+          bool good = sols.size() == static_cast<std::size_t>(n % 7 + 1);
+          for (std::size_t k = 0; good && k < sols.size(); ++k)
+            good = sols[k]["Y"].as_integer() == static_cast<std::int64_t>(k + 1) * n;
+          // errors on one thread do not disturb the others
+          if (i % 10 == 0) {
+            try {
+              kb().ask("atom_length(1, a)");
+              good = false;
+            } catch (const PrologError&) {
+            }
+          }
+          (good ? ok : bad)++;
+        } catch (...) {
+          bad++;
+        }
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(bad.load(), 0);
+  EXPECT_EQ(ok.load(), kThreads * kRounds);
+}
