@@ -3,6 +3,8 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -188,7 +190,7 @@ TEST(KnowledgeBase, MissingHooksAndFilesAreErrors) {
     KnowledgeBase k(o);
     FAIL() << "no PrologError";
   } catch (const PrologError& e) {
-    EXPECT_NE(std::string(e.what()).find("domus_kb:load_map/1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("domus_embed:load_map/1"), std::string::npos) << e.what();
   }
   domus::kb::Options f;
   f.files = {"/nonexistent/rules.pl"};
@@ -196,6 +198,28 @@ TEST(KnowledgeBase, MissingHooksAndFilesAreErrors) {
   domus::kb::Options d;
   d.prolog_dir = "/nonexistent";
   EXPECT_THROW(KnowledgeBase k(d), PrologError);
+}
+
+TEST(KnowledgeBase, FilesAndTheMapHook) {
+  kb();
+  const std::string file = ::testing::TempDir() + "domus_test_kb_rules.pl";
+  {
+    std::ofstream out(file);
+    out << ":- multifile domus_embed:load_map/1.\n"
+           "domus_embed:load_map(F) :- assertz(user:test_kb_map(F)).\n"
+           "test_kb_rule(X, Y) :- Y is X * 2.\n";
+  }
+  domus::kb::Options o;
+  o.files = {file};
+  o.map_file = "/some/where/map.db";
+  KnowledgeBase k(o);  // shares the running Prolog with kb()
+  auto m = kb().once("test_kb_map(F)");
+  ASSERT_TRUE(m);
+  EXPECT_EQ((*m)["F"].as_atom(), "/some/where/map.db");
+  auto r = kb().once("test_kb_rule", {Value(21), Var{"Y"}});
+  ASSERT_TRUE(r);
+  EXPECT_EQ((*r)["Y"].as_integer(), 42);
+  std::remove(file.c_str());
 }
 
 TEST(KnowledgeBase, FourThreadsQueryAtOnce) {

@@ -162,9 +162,9 @@ struct Options {
   std::string lib_dir;
   // Prolog files loaded into module user after library(domus), in order (e.g. a KB's rules).
   std::vector<std::string> files;
-  // Model directories and a map file, handed to the hooks domus_kb:load_models(+Dir) and
-  // domus_kb:load_map(+File) that the knowledge-base modules (loaded via `files`) define.
-  // Given without a hook defined: PrologError (existence_error(domus_kb_hook, ...)).
+  // Model directories and a map file, handed to the hooks domus_embed:load_models(+Dir) and
+  // domus_embed:load_map(+File) that the knowledge-base modules (loaded via `files`) define.
+  // Given without a hook defined: PrologError (existence_error(domus_embed_hook, ...)).
   std::vector<std::string> model_dirs;
   std::string map_file;
 };

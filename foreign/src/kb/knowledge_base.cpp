@@ -1,6 +1,6 @@
 // domus::kb::KnowledgeBase: SWI-Prolog embedded through its C API (one engine per thread).
 //
-// The Prolog side of the embedding is the small module domus_kb below (kEmbeddedModule),
+// The Prolog side of the embedding is the small module domus_embed below (kEmbeddedModule),
 // loaded from a string when Prolog starts: it parses goal text with the variable names,
 // formats exception messages as SWI-Prolog prints them and loads library(domus). Terms are
 // converted to domus::kb::Value in C, on the calling thread's engine.
@@ -34,7 +34,7 @@ namespace domus::kb {
 namespace {
 
 const char* const kEmbeddedModule = R"PL(
-:- module(domus_kb, []).
+:- module(domus_embed, []).
 /** <module> Support of the C++ embedding (domus::kb::KnowledgeBase)
 
 Loaded from a string by libdomus_kb when SWI-Prolog starts inside a C++ program.
@@ -57,7 +57,7 @@ solve(Text, Module, Names, Values) :-
 
 % An unknown procedure called by the goal itself is reported without our own frames' names.
 rethrow(Formal, Ctx, Msg) :-
-    (   memberchk(Ctx, [domus_kb:solve/4, system:catch/3])
+    (   memberchk(Ctx, [domus_embed:solve/4, system:catch/3])
     ->  throw(error(Formal, context(_, Msg)))
     ;   throw(error(Formal, context(Ctx, Msg)))
     ).
@@ -103,19 +103,19 @@ load_file(File) :-
     load_files(user:File, [if(not_loaded)]).
 
 %!  hook(+Name, +Arg) is det.
-%   Calls the hook domus_kb:Name(Arg) (load_models/1, load_map/1) that a KB module defines.
+%   Calls the hook domus_embed:Name(Arg) (load_models/1, load_map/1) that a KB module defines.
 hook(Name, Arg) :-
     Goal =.. [Name, Arg],
-    (   predicate_property(domus_kb:Goal, number_of_clauses(N)), N > 0
-    ->  (   call(domus_kb:Goal)
+    (   predicate_property(domus_embed:Goal, number_of_clauses(N)), N > 0
+    ->  (   call(domus_embed:Goal)
         ->  true
-        ;   format(string(Msg), "domus_kb:~w/1 failed for ~q", [Name, Arg]),
-            throw(error(domain_error(Name, Arg), context(domus_kb:Name/1, Msg)))
+        ;   format(string(Msg), "domus_embed:~w/1 failed for ~q", [Name, Arg]),
+            throw(error(domain_error(Name, Arg), context(domus_embed:Name/1, Msg)))
         )
-    ;   format(string(Msg), "no loader for ~q: no loaded file defines the hook domus_kb:~w/1 \c
+    ;   format(string(Msg), "no loader for ~q: no loaded file defines the hook domus_embed:~w/1 \c
                              (load the knowledge-base module that provides it first)",
                [Arg, Name]),
-        throw(error(existence_error(domus_kb_hook, domus_kb:Name/1), context(domus_kb:Name/1, Msg)))
+        throw(error(existence_error(domus_embed_hook, domus_embed:Name/1), context(domus_embed:Name/1, Msg)))
     ).
 )PL";
 
@@ -388,7 +388,7 @@ PrologError error_from_term(term_t ex) {
   return PrologError(message, std::move(term), std::move(text));
 }
 
-// Runs a det helper of module domus_kb with text arguments.
+// Runs a det helper of module domus_embed with text arguments.
 void call_helper(predicate_t pred, const std::vector<std::string>& texts) {
   ensure_engine();
   Frame f;
@@ -425,7 +425,7 @@ void start_prolog() {
     term_t g = PL_new_term_ref();
     check(PL_chars_to_term(
               "g(Src, setup_call_cleanup(open_string(Src, S), "
-              "load_files(domus_kb_embedded, [stream(S), silent(true)]), close(S)))",
+              "load_files(domus_embed, [stream(S), silent(true)]), close(S)))",
               g),
           "loader");
     term_t src = PL_new_term_ref(), goal = PL_new_term_ref();
@@ -437,11 +437,11 @@ void start_prolog() {
     if (!ok) throw plain_error("domus::kb: cannot load the embedding's Prolog module");
   }
   static Handles h;
-  h.solve = PL_predicate("solve", 4, "domus_kb");
-  h.message = PL_predicate("message", 3, "domus_kb");
-  h.boot = PL_predicate("boot", 1, "domus_kb");
-  h.load_file = PL_predicate("load_file", 1, "domus_kb");
-  h.hook = PL_predicate("hook", 2, "domus_kb");
+  h.solve = PL_predicate("solve", 4, "domus_embed");
+  h.message = PL_predicate("message", 3, "domus_embed");
+  h.boot = PL_predicate("boot", 1, "domus_embed");
+  h.load_file = PL_predicate("load_file", 1, "domus_embed");
+  h.hook = PL_predicate("hook", 2, "domus_embed");
   h.call1 = PL_predicate("call", 1, "system");
   h.point3 = PL_new_functor(PL_new_atom("point"), 3);
   h.colon2 = PL_new_functor(PL_new_atom(":"), 2);
