@@ -31,6 +31,9 @@ find_package(Boost 1.70 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+# The simulator (issue 3): Embree 3 ray casting, assimp mesh import.
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
 find_program(SWIPL_PROGRAM swipl REQUIRED)
 find_path(SWIPL_INCLUDE_DIR SWI-cpp2.h PATHS /usr/lib/swi-prolog/include REQUIRED)
 
@@ -43,6 +46,7 @@ target_include_directories(domus_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_compile_definitions(domus_core PRIVATE ${PCL_DEFINITIONS})
 target_link_libraries(domus_core PUBLIC Eigen3::Eigen PRIVATE ${PCL_LIBRARIES}
   nlohmann_json::nlohmann_json PNG::PNG)
+target_link_libraries(domus_core PRIVATE embree assimp::assimp)  # simulator (sim_*.cpp)
 
 # ---------------------------------------------------------------- the domus command
 file(GLOB DOMUS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/foreign/src/cli/*.cpp)

@@ -1,0 +1,130 @@
+// `domus eval-extract DIR`: the extraction on a simulated dataset (scene_*.pcd + .json from
+// `domus simulate --random`) against its ground truth: per component type precision, recall,
+// height and area errors, and recall against distance and occlusion (docs/evaluation.md).
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "domus/error.hpp"
+#include "domus/input.hpp"
+#include "domus/sim_eval.hpp"
+
+namespace domus::cli {
+namespace {
+
+class EvalExtractCommand : public Command {
+ public:
+  CLI::App* setup(CLI::App& app) override {
+    auto* sub = app.add_subcommand("eval-extract",
+                                   "Evaluate the extraction on a simulated dataset (DIR from `domus simulate --random`)");
+    sub->add_option("DIR", dir_, "Directory with STEM.pcd + STEM.json pairs")->required();
+    sub->add_option("--levelling", levelling_,
+                    "given (the true transform), estimated (from the data), or both")
+        ->check(CLI::IsMember({"given", "estimated", "both"}))
+        ->capture_default_str();
+    sub->add_option("--plots", plots_, "Write recall/height-error charts (PNG) into this directory");
+    sub->add_option("--limit", limit_, "Evaluate at most this many scenes")->check(CLI::Range(1, 100000000));
+    sub->add_flag("--json", json_, "Print one JSON object (and nothing else) on stdout");
+    sub->add_flag("-q,--quiet", quiet_, "No progress on stderr");
+    sub->add_option("--param", params_, "Extraction or levelling parameter name=value (repeatable)")
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    return sub;
+  }
+
+  int run() override {
+    PipelineOptions base;
+    for (const auto& a : params_) set_param(base.extraction, base.levelling, a);
+    validate(base.extraction);
+    validate(base.levelling);
+    namespace fs = std::filesystem;
+    if (!fs::is_directory(dir_)) throw Error(ErrorKind::existence, "'" + dir_ + "' is not a directory", dir_);
+    std::vector<std::string> stems;
+    for (const auto& e : fs::directory_iterator(dir_)) {
+      const auto p = e.path();
+      if (p.extension() == ".json" && p.stem().extension() != ".scene" && fs::exists(fs::path(p).replace_extension(".pcd")))
+        stems.push_back(fs::path(p).replace_extension("").string());
+    }
+    std::sort(stems.begin(), stems.end());
+    if (limit_ > 0 && stems.size() > std::size_t(limit_)) stems.resize(std::size_t(limit_));
+    if (stems.empty()) throw Error(ErrorKind::empty, "no STEM.pcd + STEM.json pair in '" + dir_ + "'", dir_);
+
+    std::vector<std::string> modes;
+    if (levelling_ != "estimated") modes.push_back("given");
+    if (levelling_ != "given") modes.push_back("estimated");
+    std::vector<std::vector<sim::SceneEvaluation>> evals(modes.size());
+    {
+      std::optional<StdoutToStderr> guard;
+      if (json_) guard.emplace();
+      for (std::size_t i = 0; i < stems.size(); ++i) {
+        const sim::GroundTruth truth = sim::load_truth(stems[i] + ".json");
+        const Cloud cloud = load_cloud(stems[i] + ".pcd");
+        for (std::size_t m = 0; m < modes.size(); ++m) {
+          PipelineOptions o = base;
+          if (modes[m] == "given") o.transform = truth.sensor_to_base;
+          else o.levelling.frame = InputFrame::optical;  // the simulator's clouds are optical
+          evals[m].push_back(sim::evaluate_scene(cloud, truth, o));
+        }
+        if (!quiet_) std::cerr << "\rdomus eval-extract: " << (i + 1) << "/" << stems.size() << " scenes" << std::flush;
+      }
+      if (!quiet_) std::cerr << std::endl;
+    }
+    std::vector<sim::EvalSummary> sums;
+    for (std::size_t m = 0; m < modes.size(); ++m) sums.push_back(sim::summarise(evals[m], modes[m]));
+    if (!plots_.empty()) {
+      fs::create_directories(plots_);
+      sim::plot_recall(sums, true, (fs::path(plots_) / "sim_recall_distance.png").string());
+      sim::plot_recall(sums, false, (fs::path(plots_) / "sim_recall_occlusion.png").string());
+      sim::plot_height_error(sums, (fs::path(plots_) / "sim_height_error.png").string());
+    }
+    if (json_) {
+      std::string out = "{\"dataset\":\"" + dir_ + "\",\"results\":[";
+      for (std::size_t m = 0; m < sums.size(); ++m) out += (m ? "," : "") + sim::to_json(sums[m]);
+      std::cout << out << "]}" << std::endl;
+      return 0;
+    }
+    for (const auto& s : sums) print(s);
+    return 0;
+  }
+
+ private:
+  static void print(const sim::EvalSummary& s) {
+    std::printf("levelling %s: %zu scenes (%zu failed), process() median %.1f ms\n", s.levelling.c_str(), s.scenes,
+                s.failed, s.ms_median);
+    std::printf("  %-10s %6s %6s %6s %6s %6s %6s %6s %6s %9s %9s %8s %8s\n", "type", "comps", "prec", "purity",
+                "recall", "found", "detect", "dup", "wrong", "h.med[cm]", "h.p90[cm]", "a.med", "a.p90");
+    for (const auto& t : s.types)
+      std::printf("  %-10s %6zu %6.3f %6.3f %6.3f %6zu %6zu %6zu %6zu %9.2f %9.2f %8.3f %8.3f\n", t.type.c_str(),
+                  t.components, t.precision, t.purity, t.recall, t.found, t.detectable, t.duplicate,
+                  t.wrong_type + t.floor + t.mixed, 100 * t.height_err_m.median, 100 * t.height_err_m.p90,
+                  t.area_rel_err.median, t.area_rel_err.p90);
+    std::printf("  recall by distance [m]:");
+    for (const auto& t : s.types) {
+      std::printf("\n    %-10s", t.type.c_str());
+      for (const auto& b : t.by_distance)
+        if (b.detectable) std::printf("  %.1f-%.1f %.2f (%zu)", b.lo, std::min(b.hi, 9.9), b.recall, b.detectable);
+    }
+    std::printf("\n  recall by occlusion:");
+    for (const auto& t : s.types) {
+      std::printf("\n    %-10s", t.type.c_str());
+      for (const auto& b : t.by_occlusion)
+        if (b.detectable) std::printf("  %.1f-%.1f %.2f (%zu)", b.lo, std::min(b.hi, 1.0), b.recall, b.detectable);
+    }
+    std::printf("\n");
+  }
+  std::string dir_, levelling_ = "both", plots_;
+  long limit_ = 0;
+  bool json_ = false, quiet_ = false;
+  std::vector<std::string> params_;
+};
+
+}  // namespace
+
+DOMUS_REGISTER_COMMAND(EvalExtractCommand);
+
+}  // namespace domus::cli

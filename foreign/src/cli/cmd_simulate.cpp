@@ -1,0 +1,97 @@
+// `domus simulate`: a labelled cloud and its ground truth from a scene description, or a
+// random dataset from a seed (docs/simulation.md).
+#include <filesystem>
+#include <iostream>
+#include <string>
+
+#include "command.hpp"
+#include "domus/error.hpp"
+#include "domus/simulate.hpp"
+
+namespace domus::cli {
+namespace {
+
+std::string strip_extension(const std::string& out) {
+  const std::string e = lower_extension(out);
+  if (e == "pcd" || e == "json") return out.substr(0, out.size() - e.size() - 1);
+  return out;
+}
+
+class SimulateCommand : public Command {
+ public:
+  CLI::App* setup(CLI::App& app) override {
+    auto* sub = app.add_subcommand(
+        "simulate",
+        "Render a labelled Kinect-like cloud (PCD with label) and its ground truth (JSON) from a "
+        "scene description, or a random dataset");
+    scene_opt_ = sub->add_option("SCENE", scene_, "Scene description (JSON, see docs/simulation.md)");
+    out_opt_ = sub->add_option("-o,--output", out_,
+                               "Output stem: writes STEM.pcd and STEM.json (a .pcd/.json extension is dropped)");
+    random_opt_ = sub->add_option("--random", random_, "Make this many random scenes instead")
+                      ->check(CLI::Range(1, 1000000));
+    sub->add_option("--seed", seed_, "Seed of the random dataset (scene i uses seed S*1000003+i)")
+        ->capture_default_str();
+    dir_opt_ = sub->add_option("--out", dir_, "Directory of the random dataset (scene_NNNN.pcd/.json)");
+    sub->add_flag("--no-noise", no_noise_, "Switch the sensor model off (exact depths, range limits kept)");
+    sub->add_flag("--write-scene", write_scene_, "Also write the description as STEM.scene.json");
+    sub->add_flag("-q,--quiet", quiet_, "No progress on stderr");
+    random_opt_->excludes(scene_opt_);
+    random_opt_->needs(dir_opt_);
+    dir_opt_->needs(random_opt_);
+    out_opt_->excludes(random_opt_);
+    return sub;
+  }
+
+  int run() override {
+    if (random_opt_->count() == 0) {
+      if (scene_.empty()) throw UsageError("simulate needs SCENE (a JSON description) or --random N --out DIR");
+      if (out_.empty()) throw UsageError("simulate SCENE needs -o STEM");
+      sim::SceneDescription s = sim::load_scene(scene_);
+      if (no_noise_) s.sensor.enabled = false;
+      const auto r = sim::simulate(s);
+      const std::string stem = strip_extension(out_);
+      make_parent_dir(stem + ".pcd");
+      sim::write_outputs(r, stem);
+      if (write_scene_) write_text(stem + ".scene.json", sim::to_json(s));
+      std::cout << "wrote " << stem << ".pcd and " << stem << ".json (" << r.cloud.count_valid() << " valid points, "
+                << fmt("%.1f", r.render_ms) << " ms render, " << fmt("%.1f", r.truth_ms) << " ms truth)" << std::endl;
+      return 0;
+    }
+    std::filesystem::create_directories(dir_);
+    for (long i = 0; i < random_; ++i) {
+      sim::SceneDescription s = sim::random_scene(std::uint64_t(seed_) * 1000003ull + std::uint64_t(i));
+      char name[32];
+      std::snprintf(name, sizeof name, "scene_%04ld", i);
+      s.name = name;
+      if (no_noise_) s.sensor.enabled = false;
+      const auto r = sim::simulate(s);
+      const std::string stem = (std::filesystem::path(dir_) / name).string();
+      sim::write_outputs(r, stem);
+      if (write_scene_) write_text(stem + ".scene.json", sim::to_json(s));
+      if (!quiet_) std::cerr << "\rdomus simulate: " << (i + 1) << "/" << random_ << " scenes" << std::flush;
+    }
+    if (!quiet_) std::cerr << std::endl;
+    std::cout << "wrote " << random_ << " scenes to " << dir_ << std::endl;
+    return 0;
+  }
+
+ private:
+  static void write_text(const std::string& path, const std::string& text) {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) throw Error(ErrorKind::permission, "cannot write '" + path + "'", path);
+    std::fputs(text.c_str(), f);
+    std::fputc('\n', f);
+    std::fclose(f);
+  }
+  std::string scene_, out_, dir_;
+  long random_ = 0;
+  long seed_ = 1;
+  bool no_noise_ = false, write_scene_ = false, quiet_ = false;
+  CLI::Option *scene_opt_ = nullptr, *out_opt_ = nullptr, *random_opt_ = nullptr, *dir_opt_ = nullptr;
+};
+
+}  // namespace
+
+DOMUS_REGISTER_COMMAND(SimulateCommand);
+
+}  // namespace domus::cli

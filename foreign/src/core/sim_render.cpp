@@ -1,0 +1,401 @@
+// The simulator's camera: Embree ray casting, the Kinect v1 sensor model, the ground truth of
+// every part, and the output files (docs/simulation.md).
+#include <embree3/rtcore.h>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "domus/error.hpp"
+#include "domus/output.hpp"
+#include "sim_model.hpp"
+
+namespace domus::sim {
+
+nlohmann::json scene_json(const SceneDescription& s);  // sim_scene.cpp
+
+using detail::ModelInstance;
+using detail::Rng;
+
+namespace {
+
+// One Embree scene: one triangle geometry per labelled part.
+class RayScene {
+ public:
+  explicit RayScene(const std::vector<ModelInstance>& model) {
+    // one build thread: the BVH (and so the order of equal-distance hits) does not depend on
+    // the machine's load
+    dev_ = rtcNewDevice("threads=1");
+    if (!dev_) throw Error(ErrorKind::internal, "Embree: cannot create a device");
+    scene_ = rtcNewScene(dev_);
+    for (const auto& inst : model)
+      for (const auto& part : inst.parts) {
+        if (part.mesh.triangles.empty()) continue;
+        RTCGeometry g = rtcNewGeometry(dev_, RTC_GEOMETRY_TYPE_TRIANGLE);
+        auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                              3 * sizeof(float), part.mesh.vertices.size()));
+        auto* ix = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                                  3 * sizeof(unsigned), part.mesh.triangles.size()));
+        for (std::size_t i = 0; i < part.mesh.vertices.size(); ++i)
+          for (int k = 0; k < 3; ++k) v[3 * i + k] = part.mesh.vertices[i][k];
+        for (std::size_t i = 0; i < part.mesh.triangles.size(); ++i)
+          for (int k = 0; k < 3; ++k) ix[3 * i + k] = part.mesh.triangles[i][k];
+        rtcCommitGeometry(g);
+        const unsigned id = rtcAttachGeometry(scene_, g);
+        rtcReleaseGeometry(g);
+        if (labels_.size() <= id) labels_.resize(id + 1, 0);
+        labels_[id] = part.label;
+      }
+    rtcCommitScene(scene_);
+  }
+  ~RayScene() {
+    rtcReleaseScene(scene_);
+    rtcReleaseDevice(dev_);
+  }
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  // First hit along o + t d (t > 0): t, the label and |cos| of the incidence angle.
+  bool cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float& t, std::uint32_t& label, float& cos_inc) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh;
+    rh.ray.org_x = o.x(); rh.ray.org_y = o.y(); rh.ray.org_z = o.z();
+    rh.ray.dir_x = d.x(); rh.ray.dir_y = d.y(); rh.ray.dir_z = d.z();
+    rh.ray.tnear = 0.f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.flags = 0;
+    rh.ray.time = 0.f;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(scene_, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    t = rh.ray.tfar;
+    label = labels_[rh.hit.geomID];
+    const Eigen::Vector3f n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+    cos_inc = std::abs(n.dot(d)) / (n.norm() * d.norm());
+    return true;
+  }
+  // Is anything between o and o + d (t in (0, tfar))?
+  bool occluded(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float tfar) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay r;
+    r.org_x = o.x(); r.org_y = o.y(); r.org_z = o.z();
+    r.dir_x = d.x(); r.dir_y = d.y(); r.dir_z = d.z();
+    r.tnear = 0.f;
+    r.tfar = tfar;
+    r.mask = 0xFFFFFFFFu;
+    r.flags = 0;
+    r.time = 0.f;
+    rtcOccluded1(scene_, &ctx, &r);
+    return r.tfar < 0;
+  }
+
+ private:
+  RTCDevice dev_ = nullptr;
+  RTCScene scene_ = nullptr;
+  std::vector<std::uint32_t> labels_;
+};
+
+template <class F>
+void parallel_rows(int rows, F&& f) {
+  const int nt = std::max(1, std::min(4, int(std::thread::hardware_concurrency())));
+  std::vector<std::thread> th;
+  for (int k = 0; k < nt; ++k)
+    th.emplace_back([&, k] {
+      for (int r = k; r < rows; r += nt) f(r);
+    });
+  for (auto& t : th) t.join();
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+const PartTruth* GroundTruth::find(std::uint32_t label) const {
+  const auto inst = label_instance(label);
+  for (const auto& i : instances)
+    if (i.instance == inst)
+      for (const auto& p : i.parts)
+        if (p.label == label) return &p;
+  return nullptr;
+}
+
+SimResult simulate(const SceneDescription& scene) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto model = detail::build_model(scene);
+  const RayScene rs(model);
+  const auto& cam = scene.camera;
+  const auto& sm = scene.sensor;
+  if (cam.width < 8 || cam.height < 8 || cam.width > 8192 || cam.height > 8192)
+    throw Error(ErrorKind::domain, "camera width/height must be in [8, 8192] pixels", "width");
+  const Eigen::Matrix4d T = cam.sensor_to_base();
+  const Eigen::Matrix3f R = T.block<3, 3>(0, 0).cast<float>();
+  const Eigen::Vector3f o = T.block<3, 1>(0, 3).cast<float>();
+  const int W = cam.width, H = cam.height;
+  const std::size_t N = std::size_t(W) * H;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+
+  // pass 1: the exact first hit of each pixel's (jittered) ray
+  std::vector<float> depth(N, nan), cosi(N, 0.f), hit_z(N, nan);
+  std::vector<std::uint32_t> hit_label(N, 0);
+  const bool jitter = sm.enabled && sm.lateral_noise && sm.lateral_sigma_px > 0;
+  parallel_rows(H, [&](int v) {
+    Rng rng(detail::mix_seed(scene.seed, std::uint64_t(v)));
+    for (int u = 0; u < W; ++u) {
+      double du = 0, dv = 0;
+      if (jitter) {
+        du = sm.lateral_sigma_px * rng.normal();
+        dv = sm.lateral_sigma_px * rng.normal();
+      }
+      const Eigen::Vector3f dopt(float((u + du - cam.cx) / cam.fx), float((v + dv - cam.cy) / cam.fy), 1.f);
+      const Eigen::Vector3f d = R * dopt;  // t along d is the optical depth z
+      float t, c;
+      std::uint32_t lab;
+      const std::size_t i = std::size_t(v) * W + u;
+      if (rs.cast(o, d, t, lab, c)) {
+        depth[i] = t;
+        cosi[i] = c;
+        hit_label[i] = lab;
+        hit_z[i] = o.z() + t * d.z();
+      }
+    }
+  });
+
+  // pass 2: the sensor model
+  SimResult res;
+  Cloud& cl = res.cloud;
+  cl.width = std::uint32_t(W);
+  cl.height = std::uint32_t(H);
+  cl.xyz.assign(N, Eigen::Vector3f(nan, nan, nan));
+  cl.label.assign(N, 0);
+  cl.source = scene.name;
+  const double k_disp = cam.fx * sm.baseline_m * sm.disparity_subpixel;  // z * disparity [m * steps]
+  const double cos_start = std::cos(sm.grazing_start_deg * M_PI / 180.0);
+  parallel_rows(H, [&](int v) {
+    Rng rng(detail::mix_seed(scene.seed ^ 0xA5A5A5A5ull, std::uint64_t(v)));
+    for (int u = 0; u < W; ++u) {
+      const std::size_t i = std::size_t(v) * W + u;
+      double z = depth[i];
+      if (!std::isfinite(z) || z < sm.min_range_m || z > sm.max_range_m) continue;
+      if (sm.enabled) {
+        if (sm.grazing_dropout && cosi[i] < cos_start) {
+          const double ang = std::acos(std::min(1.0, double(cosi[i]))) * 180.0 / M_PI;
+          const double span = sm.grazing_max_deg - sm.grazing_start_deg;
+          const double p = span > 0 ? (ang - sm.grazing_start_deg) / span : 1.0;
+          if (rng.uniform() < p) continue;
+        }
+        if (sm.edge_dropout) {
+          bool edge = false;
+          const double jump = sm.edge_jump_m + 0.02 * z;
+          const int nb[4][2] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+          for (const auto& q : nb) {
+            const int uu = u + q[0], vv = v + q[1];
+            if (uu < 0 || vv < 0 || uu >= W || vv >= H) continue;
+            const float zn = depth[std::size_t(vv) * W + uu];
+            if (std::isfinite(zn) && zn < z - jump) edge = true;
+          }
+          if (edge && rng.uniform() < sm.edge_dropout_prob) continue;
+        }
+        if (sm.axial_noise) {
+          const double s = sm.axial_a_m + sm.axial_b_per_m * (z - sm.axial_c_m) * (z - sm.axial_c_m);
+          z += s * rng.normal();
+        }
+        if (sm.quantisation) {
+          const double d = std::round(k_disp / z);
+          if (d < 1) continue;
+          z = k_disp / d;
+        }
+        if (z < sm.min_range_m || z > sm.max_range_m) continue;
+      }
+      cl.xyz[i] = Eigen::Vector3f(float((u - cam.cx) * z / cam.fx), float((v - cam.cy) * z / cam.fy), float(z));
+      cl.label[i] = hit_label[i];
+    }
+  });
+  res.sensor_to_base = T;
+  res.render_ms = ms_since(t0);
+
+  // ground truth
+  const auto t1 = std::chrono::steady_clock::now();
+  GroundTruth& gt = res.truth;
+  gt.name = scene.name;
+  gt.sensor_to_base = T;
+  gt.width = W;
+  gt.height = H;
+  gt.camera_height_m = T(2, 3);
+  gt.pitch_deg = std::asin(std::clamp(-T(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
+  gt.seed = scene.seed;
+  gt.scene = scene;
+  std::map<std::uint32_t, std::pair<std::size_t, double>> per_label;  // points, sum of true z
+  for (std::size_t i = 0; i < N; ++i)
+    if (cl.label[i]) {
+      auto& e = per_label[cl.label[i]];
+      ++e.first;
+      e.second += hit_z[i];
+    }
+  const Eigen::Matrix4d Tinv = T.inverse();
+  for (const auto& inst : model) {
+    InstanceTruth it;
+    it.instance = inst.instance;
+    it.cls = inst.cls;
+    it.position_m = inst.position_m;
+    it.yaw_deg = inst.yaw_deg;
+    it.dims = inst.dims;
+    for (const auto& part : inst.parts) {
+      PartTruth pt;
+      pt.label = part.label;
+      pt.kind = part.kind;
+      pt.name = part.name;
+      pt.expected_type = expected_component_type(part.kind);
+      pt.center_m = part.bbox.center();
+      pt.distance_m = (pt.center_m - o.cast<double>()).norm();
+      double facing = 0, in_view = 0, visible = 0;
+      for (const auto& s : part.samples) {
+        const Eigen::Vector3f to_cam = o - s.p;
+        if (s.n.dot(to_cam) <= 0) continue;
+        facing += s.area;
+        const Eigen::Vector3d q = (Tinv * s.p.cast<double>().homogeneous()).head<3>();
+        if (q.z() < sm.min_range_m || q.z() > sm.max_range_m) continue;
+        const double pu = cam.fx * q.x() / q.z() + cam.cx, pv = cam.fy * q.y() / q.z() + cam.cy;
+        if (pu < -0.5 || pv < -0.5 || pu >= W - 0.5 || pv >= H - 0.5) continue;
+        in_view += s.area;
+        const Eigen::Vector3f target = s.p + 0.002f * s.n;
+        if (!rs.occluded(o, target - o, 0.9999f)) visible += s.area;
+      }
+      pt.surface_area_m2 = facing;
+      pt.visible_fraction = facing > 0 ? visible / facing : 0;
+      pt.in_view_fraction = facing > 0 ? in_view / facing : 0;
+      pt.occluded_fraction = in_view > 0 ? (in_view - visible) / in_view : 0;
+      pt.visible_area_m2 = visible;
+      const auto pl = per_label.find(part.label);
+      pt.points = pl == per_label.end() ? 0 : pl->second.first;
+      if (part.horizontal) pt.height_m = part.top_z_m;
+      else if (pt.points) pt.height_m = pl->second.second / double(pt.points);
+      else pt.height_m = pt.center_m.z();
+      it.parts.push_back(pt);
+    }
+    gt.instances.push_back(std::move(it));
+  }
+  res.truth_ms = ms_since(t1);
+  return res;
+}
+
+// ---------------------------------------------------------------- truth JSON
+using nlohmann::json;
+
+std::string to_json(const GroundTruth& g, int indent) {
+  json j;
+  j["format"] = "domus-sim-truth/1";
+  j["label_encoding"] = "instance << 16 | part_index << 8 | part_kind; 0 = no return";
+  j["name"] = g.name;
+  j["seed"] = g.seed;
+  j["width"] = g.width;
+  j["height"] = g.height;
+  j["camera_height_m"] = g.camera_height_m;
+  j["pitch_deg"] = g.pitch_deg;
+  json T = json::array();
+  for (int i = 0; i < 16; ++i) T.push_back(g.sensor_to_base(i / 4, i % 4));
+  j["sensor_to_base"] = T;
+  j["instances"] = json::array();
+  for (const auto& in : g.instances) {
+    json ji{{"instance", in.instance}, {"class", in.cls}, {"position_m", {in.position_m.x(), in.position_m.y()}},
+            {"yaw_deg", in.yaw_deg}, {"dims", json::object()}, {"parts", json::array()}};
+    for (const auto& [k, v] : in.dims) ji["dims"][k] = v;
+    for (const auto& p : in.parts)
+      ji["parts"].push_back({{"label", p.label},
+                             {"name", p.name},
+                             {"kind", to_string(p.kind)},
+                             {"expected_type", p.expected_type},
+                             {"surface_area_m2", p.surface_area_m2},
+                             {"visible_fraction", p.visible_fraction},
+                             {"in_view_fraction", p.in_view_fraction},
+                             {"occluded_fraction", p.occluded_fraction},
+                             {"visible_area_m2", p.visible_area_m2},
+                             {"height_m", p.height_m},
+                             {"points", p.points},
+                             {"distance_m", p.distance_m},
+                             {"center_m", {p.center_m.x(), p.center_m.y(), p.center_m.z()}}});
+    j["instances"].push_back(ji);
+  }
+  j["scene"] = scene_json(g.scene);
+  return j.dump(indent);
+}
+
+GroundTruth parse_truth(const std::string& text, const std::string& src) {
+  GroundTruth g;
+  try {
+    const json j = json::parse(text);
+    if (j.value("format", std::string()) != "domus-sim-truth/1")
+      throw Error(ErrorKind::format, src + ": not a domus-sim-truth/1 file", src);
+    g.name = j.at("name").get<std::string>();
+    g.seed = j.at("seed").get<std::uint64_t>();
+    g.width = j.at("width").get<int>();
+    g.height = j.at("height").get<int>();
+    g.camera_height_m = j.at("camera_height_m").get<double>();
+    g.pitch_deg = j.at("pitch_deg").get<double>();
+    const auto& T = j.at("sensor_to_base");
+    if (!T.is_array() || T.size() != 16) throw Error(ErrorKind::format, src + ": sensor_to_base needs 16 numbers", src);
+    for (int i = 0; i < 16; ++i) g.sensor_to_base(i / 4, i % 4) = T[i].get<double>();
+    for (const auto& ji : j.at("instances")) {
+      InstanceTruth in;
+      in.instance = ji.at("instance").get<std::uint32_t>();
+      in.cls = ji.at("class").get<std::string>();
+      in.position_m = {ji.at("position_m")[0].get<double>(), ji.at("position_m")[1].get<double>()};
+      in.yaw_deg = ji.at("yaw_deg").get<double>();
+      for (auto it = ji.at("dims").begin(); it != ji.at("dims").end(); ++it) in.dims[it.key()] = it->get<double>();
+      for (const auto& jp : ji.at("parts")) {
+        PartTruth p;
+        p.label = jp.at("label").get<std::uint32_t>();
+        p.name = jp.at("name").get<std::string>();
+        p.kind = parse_part_kind(jp.at("kind").get<std::string>());
+        p.expected_type = jp.at("expected_type").get<std::string>();
+        p.surface_area_m2 = jp.at("surface_area_m2").get<double>();
+        p.visible_fraction = jp.at("visible_fraction").get<double>();
+        p.in_view_fraction = jp.at("in_view_fraction").get<double>();
+        p.occluded_fraction = jp.at("occluded_fraction").get<double>();
+        p.visible_area_m2 = jp.at("visible_area_m2").get<double>();
+        p.height_m = jp.at("height_m").get<double>();
+        p.points = jp.at("points").get<std::size_t>();
+        p.distance_m = jp.at("distance_m").get<double>();
+        const auto& c = jp.at("center_m");
+        p.center_m = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
+        in.parts.push_back(p);
+      }
+      g.instances.push_back(std::move(in));
+    }
+    if (j.contains("scene")) g.scene = parse_scene(j["scene"].dump(), src);
+  } catch (const json::exception& e) {
+    throw Error(ErrorKind::format, src + ": bad ground-truth JSON: " + e.what(), src);
+  }
+  return g;
+}
+
+GroundTruth load_truth(const std::string& path) {
+  if (!std::filesystem::exists(path)) throw Error(ErrorKind::existence, "'" + path + "' does not exist", path);
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorKind::permission, "cannot open '" + path + "'", path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_truth(ss.str(), path);
+}
+
+void write_outputs(const SimResult& r, const std::string& stem) {
+  save_pcd(r.cloud, stem + ".pcd");
+  std::ofstream out(stem + ".json");
+  if (!out) throw Error(ErrorKind::permission, "cannot write '" + stem + ".json'", stem + ".json");
+  out << to_json(r.truth) << "\n";
+  if (!out) throw Error(ErrorKind::permission, "cannot write '" + stem + ".json'", stem + ".json");
+}
+
+}  // namespace domus::sim
