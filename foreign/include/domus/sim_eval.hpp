@@ -76,6 +76,7 @@ struct TypeSummary {
   Stat height_err_m;     // |found - true| height of found parts [m]
   Stat area_rel_err;     // |found - true| / true visible area of found parts
   std::vector<Bin> by_distance, by_occlusion;
+  std::map<std::string, std::size_t> errors;  // "verdict on kind" (e.g. "wrong_type on wall") -> count
 };
 
 struct EvalSummary {

@@ -157,7 +157,8 @@ struct PartTruth {
   double occluded_fraction = 0; // share in view but hidden by something else
   double visible_area_m2 = 0;   // visible_fraction * surface_area_m2 [m^2]
   double height_m = 0;          // horizontal parts: height of the top face; others: mean z of
-                                //   the noise-free points hit [m]
+                                //   the noise-free points hit above 0.10 m (the papers' floor
+                                //   cut; the centre's z when none) [m]
   std::size_t points = 0;       // pixels labelled with this part
   double distance_m = 0;        // from the camera's optical centre to the part's centre [m]
   Eigen::Vector3d center_m = Eigen::Vector3d::Zero();  // centre of the part's bounding box [m]
@@ -201,5 +202,10 @@ SimResult simulate(const SceneDescription& scene);
 // Writes an organized binary PCD with x y z label (NaN for no return), then TRUTH as JSON:
 // OUT.pcd and OUT.json (OUT without extension). Throws domus::Error(permission).
 void write_outputs(const SimResult& result, const std::string& out_stem);
+
+// A picture of the simulated frame: the depth image (grey, near = light; black = no return)
+// beside the label image (one hue per instance, lighter and darker per part; floor grey, walls
+// beige, clutter white). 2*width x height pixels. Throws domus::Error(permission).
+void write_label_png(const SimResult& result, const std::string& path);
 
 }  // namespace domus::sim

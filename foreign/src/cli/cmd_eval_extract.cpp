@@ -103,7 +103,12 @@ class EvalExtractCommand : public Command {
                   t.components, t.precision, t.purity, t.recall, t.found, t.detectable, t.duplicate,
                   t.wrong_type + t.floor + t.mixed, 100 * t.height_err_m.median, 100 * t.height_err_m.p90,
                   t.area_rel_err.median, t.area_rel_err.p90);
-    std::printf("  recall by distance [m]:");
+    std::printf("  not correct:");
+    for (const auto& t : s.types) {
+      std::printf("\n    %-10s", t.type.c_str());
+      for (const auto& [k, n] : t.errors) std::printf("  %s %zu", k.c_str(), n);
+    }
+    std::printf("\n  recall by distance [m]:");
     for (const auto& t : s.types) {
       std::printf("\n    %-10s", t.type.c_str());
       for (const auto& b : t.by_distance)

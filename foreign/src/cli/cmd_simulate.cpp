@@ -34,6 +34,7 @@ class SimulateCommand : public Command {
     dir_opt_ = sub->add_option("--out", dir_, "Directory of the random dataset (scene_NNNN.pcd/.json)");
     sub->add_flag("--no-noise", no_noise_, "Switch the sensor model off (exact depths, range limits kept)");
     sub->add_flag("--write-scene", write_scene_, "Also write the description as STEM.scene.json");
+    sub->add_flag("--png", png_, "Also write STEM.png: the depth image beside the label image");
     sub->add_flag("-q,--quiet", quiet_, "No progress on stderr");
     random_opt_->excludes(scene_opt_);
     random_opt_->needs(dir_opt_);
@@ -53,6 +54,7 @@ class SimulateCommand : public Command {
       make_parent_dir(stem + ".pcd");
       sim::write_outputs(r, stem);
       if (write_scene_) write_text(stem + ".scene.json", sim::to_json(s));
+      if (png_) sim::write_label_png(r, stem + ".png");
       std::cout << "wrote " << stem << ".pcd and " << stem << ".json (" << r.cloud.count_valid() << " valid points, "
                 << fmt("%.1f", r.render_ms) << " ms render, " << fmt("%.1f", r.truth_ms) << " ms truth)" << std::endl;
       return 0;
@@ -68,6 +70,7 @@ class SimulateCommand : public Command {
       const std::string stem = (std::filesystem::path(dir_) / name).string();
       sim::write_outputs(r, stem);
       if (write_scene_) write_text(stem + ".scene.json", sim::to_json(s));
+      if (png_) sim::write_label_png(r, stem + ".png");
       if (!quiet_) std::cerr << "\rdomus simulate: " << (i + 1) << "/" << random_ << " scenes" << std::flush;
     }
     if (!quiet_) std::cerr << std::endl;
@@ -86,7 +89,7 @@ class SimulateCommand : public Command {
   std::string scene_, out_, dir_;
   long random_ = 0;
   long seed_ = 1;
-  bool no_noise_ = false, write_scene_ = false, quiet_ = false;
+  bool no_noise_ = false, write_scene_ = false, quiet_ = false, png_ = false;
   CLI::Option *scene_opt_ = nullptr, *out_opt_ = nullptr, *random_opt_ = nullptr, *dir_opt_ = nullptr;
 };
 

@@ -199,6 +199,8 @@ EvalSummary summarise(const std::vector<SceneEvaluation>& scenes, const std::str
         else if (c.verdict == "wrong_type") ++t.wrong_type;
         else if (c.verdict == "mixed") ++t.mixed;
         else if (c.verdict == "clutter") ++t.clutter;
+        if (c.verdict != "correct" && c.verdict != "clutter")
+          ++t.errors[c.verdict + " on " + (c.verdict == "mixed" ? std::string("-") : to_string(label_kind(c.label)))];
       }
       for (const auto& p : e.parts) {
         if (p.type != type || !p.detectable) continue;
@@ -245,7 +247,7 @@ std::string to_json(const EvalSummary& s, int indent) {
                           {"clutter", t.clutter}, {"detectable", t.detectable}, {"found", t.found},
                           {"precision", t.precision}, {"purity", t.purity}, {"recall", t.recall}, {"height_err_m", st(t.height_err_m)},
                           {"area_rel_err", st(t.area_rel_err)}, {"by_distance_m", bs(t.by_distance)},
-                          {"by_occlusion", bs(t.by_occlusion)}};
+                          {"by_occlusion", bs(t.by_occlusion)}, {"errors", t.errors}};
   j["recall_by_part"] = json::object();
   for (const auto& [k, v] : s.recall_by_kind)
     j["recall_by_part"][k] = {{"found", v.first}, {"detectable", v.second},

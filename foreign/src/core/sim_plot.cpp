@@ -86,11 +86,11 @@ struct Series {
 
 void chart(const std::string& title, const std::string& ylabel, const std::vector<std::string>& xlabels,
            const std::string& xtitle, double ymax, const std::vector<Series>& series, const std::string& path) {
-  const int W = 900, H = 520, L = 90, R = 230, T = 50, B = 80;
+  const int W = 1040, H = 520, L = 90, R = 330, T = 70, B = 80;
   Img im(W, H);
   const Rgb black{0, 0, 0}, grey{215, 215, 215};
   const int pw = W - L - R, ph = H - T - B;
-  im.text(L, 15, title, black, 2);
+  im.text(L + pw / 2 - font::text_width(title, 2) / 2, 15, title, black, 2);
   for (int k = 0; k <= 5; ++k) {
     const int y = T + ph - ph * k / 5;
     im.line(L, y, L + pw, y, grey);
@@ -106,7 +106,7 @@ void chart(const std::string& title, const std::string& ylabel, const std::vecto
     im.text(xpos(i) - font::text_width(xlabels[i], 2) / 2, T + ph + 12, xlabels[i], black, 2);
   }
   im.text(L + pw / 2 - font::text_width(xtitle, 2) / 2, T + ph + 40, xtitle, black, 2);
-  im.text(10, T - 25, ylabel, black, 2);
+  im.text(10, T - 26, ylabel, black, 2);
   int ly = T + 10;
   for (const auto& s : series) {
     int px = -1, py = -1;
@@ -141,10 +141,15 @@ void chart(const std::string& title, const std::string& ylabel, const std::vecto
   im.save(path);
 }
 
-std::vector<std::string> bin_labels(const std::vector<Bin>& b, int decimals) {
+std::string short_num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", std::round(v * 100) / 100);
+  return b;
+}
+
+std::vector<std::string> bin_labels(const std::vector<Bin>& b) {
   std::vector<std::string> out;
-  for (const auto& x : b)
-    out.push_back(x.hi > 5 ? ">" + num(x.lo, decimals) : num(x.lo, decimals) + "-" + num(std::min(x.hi, 1.0 * 99), decimals));
+  for (const auto& x : b) out.push_back(short_num(x.lo) + "-" + short_num(std::min(x.hi, 1e9)));
   return out;
 }
 
@@ -162,10 +167,10 @@ void plot_recall(const std::vector<EvalSummary>& sums, bool by_distance, const s
       series.push_back(se);
     }
   const auto& ref = by_distance ? sums[0].types[0].by_distance : sums[0].types[0].by_occlusion;
-  auto labels = bin_labels(ref, by_distance ? 1 : 1);
-  if (!by_distance && !labels.empty()) labels.back() = num(ref.back().lo, 1) + "-1.0";
+  auto labels = bin_labels(ref);
+  if (!by_distance && !labels.empty()) labels.back() = short_num(ref.back().lo) + "-1";
   chart(by_distance ? "Recall against distance" : "Recall against occlusion", "recall", labels,
-        by_distance ? "camera to part centre [m]" : "occlusion = 1 - visible fraction", 1.0, series, path);
+        by_distance ? "camera to part centre (m)" : "occlusion = 1 - visible fraction", 1.0, series, path);
 }
 
 void plot_height_error(const std::vector<EvalSummary>& sums, const std::string& path) {
@@ -183,8 +188,47 @@ void plot_height_error(const std::vector<EvalSummary>& sums, const std::string& 
       series.push_back(se);
     }
   ymax = std::ceil(ymax * 1.1);
-  chart("Median height error against distance", "|error| [cm]", bin_labels(sums[0].types[0].by_distance, 1),
-        "camera to part centre [m]", ymax, series, path);
+  chart("Median height error against distance", "abs. error (cm)", bin_labels(sums[0].types[0].by_distance),
+        "camera to part centre (m)", ymax, series, path);
+}
+
+void write_label_png(const SimResult& r, const std::string& path) {
+  const Cloud& c = r.cloud;
+  const int W = int(c.width), H = int(c.height);
+  Img im(2 * W, H);
+  float zmin = 1e9f, zmax = 0;
+  for (const auto& p : c.xyz)
+    if (Cloud::valid(p)) {
+      zmin = std::min(zmin, p.z());
+      zmax = std::max(zmax, p.z());
+    }
+  const Rgb hues[8] = {{31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189},
+                       {255, 127, 14}, {23, 190, 207}, {227, 119, 194}, {188, 189, 34}};
+  for (int v = 0; v < H; ++v)
+    for (int u = 0; u < W; ++u) {
+      const std::size_t i = std::size_t(v) * W + u;
+      const auto& p = c.xyz[i];
+      if (!Cloud::valid(p)) {
+        im.set(u, v, {0, 0, 0});
+        im.set(W + u, v, {0, 0, 0});
+        continue;
+      }
+      const double g = zmax > zmin ? 1.0 - 0.8 * (p.z() - zmin) / (zmax - zmin) : 1.0;
+      const auto gg = std::uint8_t(std::lround(255 * g));
+      im.set(u, v, {gg, gg, gg});
+      const std::uint32_t l = c.label[i];
+      const PartKind k = label_kind(l);
+      Rgb col{128, 128, 128};
+      if (k == PartKind::wall) col = {222, 205, 170};
+      else if (k == PartKind::clutter) col = {250, 250, 250};
+      else if (k != PartKind::floor) {
+        const Rgb h = hues[(label_instance(l) - 1) % 8];
+        const double f = 0.55 + 0.45 * double((label_part(l) * 5) % 8) / 7.0;  // per part
+        col = {std::uint8_t(h.r * f), std::uint8_t(h.g * f), std::uint8_t(h.b * f)};
+      }
+      im.set(W + u, v, col);
+    }
+  im.save(path);
 }
 
 }  // namespace domus::sim

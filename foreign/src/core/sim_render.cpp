@@ -237,9 +237,14 @@ SimResult simulate(const SceneDescription& scene) {
   gt.pitch_deg = std::asin(std::clamp(-T(2, 2), -1.0, 1.0)) * 180.0 / M_PI;
   gt.seed = scene.seed;
   gt.scene = scene;
-  std::map<std::uint32_t, std::pair<std::size_t, double>> per_label;  // points, sum of true z
+  std::map<std::uint32_t, std::size_t> points;
   for (std::size_t i = 0; i < N; ++i)
-    if (cl.label[i]) {
+    if (cl.label[i]) ++points[cl.label[i]];
+  // mean true z of the points above the papers' floor cut (what the extraction keeps)
+  constexpr double kTruthFloorCut_m = 0.10;
+  std::map<std::uint32_t, std::pair<std::size_t, double>> per_label;  // points above, sum of true z
+  for (std::size_t i = 0; i < N; ++i)
+    if (cl.label[i] && hit_z[i] >= kTruthFloorCut_m) {
       auto& e = per_label[cl.label[i]];
       ++e.first;
       e.second += hit_z[i];
@@ -279,9 +284,10 @@ SimResult simulate(const SceneDescription& scene) {
       pt.occluded_fraction = in_view > 0 ? (in_view - visible) / in_view : 0;
       pt.visible_area_m2 = visible;
       const auto pl = per_label.find(part.label);
-      pt.points = pl == per_label.end() ? 0 : pl->second.first;
+      const auto np = points.find(part.label);
+      pt.points = np == points.end() ? 0 : np->second;
       if (part.horizontal) pt.height_m = part.top_z_m;
-      else if (pt.points) pt.height_m = pl->second.second / double(pt.points);
+      else if (pl != per_label.end()) pt.height_m = pl->second.second / double(pl->second.first);
       else pt.height_m = pt.center_m.z();
       it.parts.push_back(pt);
     }
