@@ -1,0 +1,715 @@
+:- module(domus_models,
+          [ domus_load_models/1,          % +Dir
+            domus_load_model_file/1,      % +File
+            domus_unload_model/1,         % +Name
+            domus_model/1,                % ?Name
+            domus_model_property/2,       % ?Name, ?Property
+            domus_model_vertex/6,         % ?Name, ?Vertex, ?Type, ?Role, ?Features, ?Placement
+            domus_model_main/2,           % ?Name, ?Vertex
+            domus_model_edge/3,           % ?Name, ?A, ?B
+            domus_model_weights/3,        % ?Name, ?View, ?Weights
+            domus_model_term/2,           % +Name, -Term
+            domus_models_dir/1,           % -Dir
+            domus_models_json/2,          % +Names, -JSON
+            export_json/1,                % +File
+            domus_instance_model/4,       % +Category, +Name, +Measured, +Options
+            domus_write_model/2           % +Name, +File
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(pairs)).
+:- use_module(library(readutil)).
+:- use_module(library(http/json)).
+:- use_module(domus_views).
+
+/** <module> Furniture graph models: loading, checking, listing
+
+A furniture model is a graph (core paper §3.1): its vertices are geometric
+components (horizontal plane, vertical plane, leg) with features and their
+uncertainty epsilon (§3.4, §5.2), one vertex is the main node (the horizontal
+plane most used by people), edges join adjacent components, and every vertex
+says which side of the piece it faces and which vertices are opposite to it
+(§4.3; the earlier paper's §3.4), from which the partial views are derived
+(library(domus_views)).
+
+A model is one Prolog file of plain facts (no module header), see
+docs/models.md and models/README.md for the format:
+
+```
+model(chair, [kind(category), description("...")]).
+main(chair, seat).
+vertex(chair, seat, horizontal, seat,
+       [height(0.46, 0.04), height_dev(0.010, 0.010), area(0.18, 0.10)],
+       [faces(up)]).
+vertex(chair, backrest, vertical, backrest, [...], [at(back), faces(any), relation(above)]).
+edge(chair, seat, backrest).
+```
+
+Files are READ (read_term/3), never consulted: a model file cannot run code.
+All facts of a file are checked before any is stored, so a bad model is never
+half-loaded; the error is
+
+```
+error(domain_error(domus_model, model_fault(File, Model, Fault)),
+      context(Predicate, Message))
+```
+
+with Fault a term naming the problem (e.g. `unknown_type(seat, horizonal)`)
+and Message a string saying the same in words; print_message/2 prints it as
+"domus model <Model> in <File>: <Message>".
+
+The models of the repository's models/ directory are loaded when this module
+is loaded (when the directory exists).
+*/
+
+:- dynamic
+    m_model/3,          % Name, Props, File
+    m_main/2,           % Name, Vertex
+    m_vertex/6,         % Name, Vertex, Type, Role, Features, Placement
+    m_edge/3,           % Name, A, B
+    m_weights/3.        % Name, View, [Vertex-Weight]
+
+:- dynamic models_root/1.
+:- prolog_load_context(directory, Dir),
+   file_directory_name(Dir, Root),
+   retractall(models_root(_)),
+   assertz(models_root(Root)).
+
+%!  domus_models_dir(-Dir) is det.
+%
+%   Dir is the repository's models/ directory (next to prolog/), the default
+%   model directory, loaded when this module is loaded.
+
+domus_models_dir(Dir) :-
+    models_root(Root),
+    atomic_list_concat([Root, models], /, Dir).
+
+                 /*******************************
+                 *           LOADING            *
+                 *******************************/
+
+%!  domus_load_models(+Dir) is det.
+%
+%   Loads every `*.pl` file of directory Dir with domus_load_model_file/1,
+%   in alphabetical order.  A model with the name of one already loaded
+%   replaces it.
+%
+%   @error existence_error(directory, Dir) if Dir is not a directory.
+%   @error domain_error(domus_model, model_fault(File, Model, Fault)) for the
+%   first bad file; the files before it stay loaded, the bad one and those
+%   after it are not.
+
+domus_load_models(Dir) :-
+    must_be(atomic, Dir),
+    (   exists_directory(Dir)
+    ->  true
+    ;   format(string(Msg), "no such model directory: ~w", [Dir]),
+        throw(error(existence_error(directory, Dir), context(domus_load_models/1, Msg)))
+    ),
+    directory_files(Dir, Entries0),
+    msort(Entries0, Entries),
+    forall(( member(E, Entries),
+             file_name_extension(_, pl, E),
+             \+ sub_atom(E, 0, _, _, '.'),
+             directory_file_path(Dir, E, File),
+             exists_file(File)
+           ),
+           load_model_file(File, domus_load_models/1)).
+
+%!  domus_load_model_file(+File) is det.
+%
+%   Reads and checks the model in File (exactly one model per file) and, when
+%   it is sound, stores it, replacing a model of the same name.
+%
+%   @error existence_error(file, File) if File does not exist.
+%   @error syntax_error(...) when File is not valid Prolog text.
+%   @error domain_error(domus_model, model_fault(File, Model, Fault)) when
+%   the model is not sound; nothing of it is stored.  Faults:
+%     - no_model, several_models(Names): not exactly one model/2 fact;
+%     - unknown_fact(Term): a term that is not a model fact;
+%     - other_model(Term): a fact about another model than the file's;
+%     - missing_main, several_mains(Vs), main_not_vertex(V),
+%       main_not_horizontal(V);
+%     - duplicate_vertex(V), unknown_type(V, Type), bad_role(V, Role);
+%     - missing_feature(V, Name), bad_feature(V, Term) (a value that is not a
+%       finite number, or a negative epsilon or area);
+%     - bad_placement(V, Term), unknown_opposite(V, O),
+%       asymmetric_opposites(V, O) (V lists O but O does not list V),
+%       opposites_same_side(V, O), opposites_seen_together(V, O) (one of
+%       them faces up or any side, so a view would show both);
+%     - edge_to_unknown_vertex(A, B), self_edge(V), duplicate_edge(A, B),
+%       unconnected_vertex(V) (no edge reaches it from the main node);
+%     - bad_weights(View, Term), unknown_view(View),
+%       weights_not_summing_to_one(View, Sum) (tolerance 0.005),
+%       weights_vertices(View, Vs) (not exactly the view's vertices).
+
+domus_load_model_file(File) :-
+    load_model_file(File, domus_load_model_file/1).
+
+load_model_file(File0, PI) :-
+    must_be(atomic, File0),
+    absolute_file_name(File0, File),
+    (   exists_file(File)
+    ->  true
+    ;   format(string(Msg), "no such model file: ~w", [File]),
+        throw(error(existence_error(file, File), context(PI, Msg)))
+    ),
+    read_file_terms(File, Terms),
+    check_model_terms(File, Terms, PI, Model),
+    store_model(Model, File).
+
+read_file_terms(File, Terms) :-
+    setup_call_cleanup(
+        open(File, read, In),
+        read_terms(In, Terms),
+        close(In)).
+
+read_terms(In, Terms) :-
+    read_term(In, T, [syntax_errors(error)]),
+    (   T == end_of_file
+    ->  Terms = []
+    ;   Terms = [T|Rest],
+        read_terms(In, Rest)
+    ).
+
+fault(File, Model, Fault, PI) :-
+    fault_text(Fault, Text),
+    format(string(Msg), "domus model ~w in ~w: ~w", [Model, File, Text]),
+    throw(error(domain_error(domus_model, model_fault(File, Model, Fault)),
+                context(PI, Msg))).
+
+% check_model_terms(+File, +Terms, +PI, -Model): Model = model(Name, Props, Main, Vertices,
+% Edges, Weights), Vertices a list vertex(V, Type, Role, Features, Placement).
+check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Weights)) :-
+    include([T]>>(T = model(_, _)), Terms, ModelFacts),
+    (   ModelFacts = [model(Name, Props)]
+    ->  true
+    ;   ModelFacts == []
+    ->  fault(File, '?', no_model, PI)
+    ;   findall(N, member(model(N, _), ModelFacts), Ns),
+        fault(File, '?', several_models(Ns), PI)
+    ),
+    (   atom(Name)
+    ->  true
+    ;   fault(File, Name, bad_model_name(Name), PI)
+    ),
+    (   is_list(Props)
+    ->  true
+    ;   fault(File, Name, bad_model_properties(Props), PI)
+    ),
+    forall(member(T, Terms), check_fact(File, Name, T, PI)),
+    findall(vertex(V, Ty, R, F, P), member(vertex(Name, V, Ty, R, F, P), Terms), Vertices),
+    findall(A-B, member(edge(Name, A, B), Terms), Edges),
+    findall(View-Ws, member(weights(Name, View, Ws), Terms), Weights),
+    findall(M, member(main(Name, M), Terms), Mains),
+    (   Mains = [Main]
+    ->  true
+    ;   Mains == []
+    ->  fault(File, Name, missing_main, PI)
+    ;   fault(File, Name, several_mains(Mains), PI)
+    ),
+    check_vertices(File, Name, Vertices, PI),
+    (   memberchk(vertex(Main, MainType, _, _, _), Vertices)
+    ->  (   MainType == horizontal
+        ->  true
+        ;   fault(File, Name, main_not_horizontal(Main), PI)
+        )
+    ;   fault(File, Name, main_not_vertex(Main), PI)
+    ),
+    check_edges(File, Name, Vertices, Edges, PI),
+    check_connected(File, Name, Main, Vertices, Edges, PI),
+    check_opposites(File, Name, Vertices, PI),
+    check_weights(File, Name, model(Name, Props, Main, Vertices, Edges, []), Weights, PI).
+
+check_fact(File, Name, T, PI) :-
+    (   fact_model(T, M)
+    ->  (   M == Name
+        ->  true
+        ;   fault(File, Name, other_model(T), PI)
+        )
+    ;   fault(File, Name, unknown_fact(T), PI)
+    ).
+
+fact_model(model(M, _), M).
+fact_model(main(M, _), M).
+fact_model(vertex(M, _, _, _, _, _), M).
+fact_model(edge(M, _, _), M).
+fact_model(weights(M, _, _), M).
+
+component_type(horizontal).
+component_type(vertical).
+component_type(leg).
+
+check_vertices(File, Name, Vertices, PI) :-
+    findall(V, member(vertex(V, _, _, _, _), Vertices), Vs),
+    (   msort(Vs, Sorted), sort(Vs, Set), Sorted \== Set
+    ->  append(_, [D, D|_], Sorted),
+        fault(File, Name, duplicate_vertex(D), PI)
+    ;   true
+    ),
+    forall(member(vertex(V, Type, Role, Features, Placement), Vertices),
+           check_vertex(File, Name, V, Type, Role, Features, Placement, PI)).
+
+check_vertex(File, Name, V, Type, Role, Features, Placement, PI) :-
+    (   atom(V)
+    ->  true
+    ;   fault(File, Name, bad_vertex_name(V), PI)
+    ),
+    (   atom(Type), component_type(Type)
+    ->  true
+    ;   fault(File, Name, unknown_type(V, Type), PI)
+    ),
+    (   atom(Role)
+    ->  true
+    ;   fault(File, Name, bad_role(V, Role), PI)
+    ),
+    (   is_list(Features)
+    ->  true
+    ;   fault(File, Name, bad_feature(V, Features), PI)
+    ),
+    forall(member(F, Features), check_feature(File, Name, V, F, PI)),
+    forall(member(Req, [height, height_dev, area]),
+           (   ( member(F, Features), functor(F, Req, 2) )
+           ->  true
+           ;   fault(File, Name, missing_feature(V, Req), PI)
+           )),
+    (   is_list(Placement)
+    ->  true
+    ;   fault(File, Name, bad_placement(V, Placement), PI)
+    ),
+    forall(member(P, Placement), check_placement(File, Name, V, P, PI)).
+
+check_feature(File, Name, V, F, PI) :-
+    (   F =.. [FN, Val, Eps],
+        memberchk(FN, [height, height_dev, area]),
+        finite(Val), finite(Eps), Eps >= 0,
+        ( FN == height -> true ; Val >= 0 )
+    ->  true
+    ;   F = center(X, Y, Z, Eps),
+        finite(X), finite(Y), finite(Z), finite(Eps), Eps >= 0
+    ->  true
+    ;   fault(File, Name, bad_feature(V, F), PI)
+    ).
+
+finite(X) :-
+    number(X),
+    X =:= X,
+    abs(X) =\= inf.
+
+side(front).
+side(back).
+side(left).
+side(right).
+
+check_placement(File, Name, V, P, PI) :-
+    (   P = faces(S), atom(S), ( side(S) ; memberchk(S, [up, any]) )
+    ->  true
+    ;   P = at(S), atom(S), ( side(S) ; S == centre )
+    ->  true
+    ;   P = relation(R), atom(R), memberchk(R, [above, below, across, under])
+    ->  true
+    ;   P = opposites(Os), is_list(Os), maplist(atom, Os)
+    ->  true
+    ;   fault(File, Name, bad_placement(V, P), PI)
+    ).
+
+check_edges(File, Name, Vertices, Edges, PI) :-
+    forall(member(A-B, Edges),
+           (   (   memberchk(vertex(A, _, _, _, _), Vertices),
+                   memberchk(vertex(B, _, _, _, _), Vertices)
+               ->  true
+               ;   fault(File, Name, edge_to_unknown_vertex(A, B), PI)
+               ),
+               (   A == B
+               ->  fault(File, Name, self_edge(A), PI)
+               ;   true
+               )
+           )),
+    findall(K, (member(A-B, Edges), msort([A, B], K)), Keys),
+    (   msort(Keys, Sorted), sort(Keys, Set), Sorted \== Set
+    ->  append(_, [[X, Y], [X, Y]|_], Sorted),
+        fault(File, Name, duplicate_edge(X, Y), PI)
+    ;   true
+    ).
+
+check_connected(File, Name, Main, Vertices, Edges, PI) :-
+    reachable([Main], Edges, [Main], Reached),
+    forall(member(vertex(V, _, _, _, _), Vertices),
+           (   memberchk(V, Reached)
+           ->  true
+           ;   fault(File, Name, unconnected_vertex(V), PI)
+           )).
+
+reachable([], _, Seen, Seen).
+reachable([V|Vs], Edges, Seen, Reached) :-
+    findall(W, ( ( member(V-W, Edges) ; member(W-V, Edges) ), \+ memberchk(W, Seen) ), New0),
+    sort(New0, New),
+    append(Seen, New, Seen1),
+    append(Vs, New, Queue),
+    reachable(Queue, Edges, Seen1, Reached).
+
+vertex_opposites(Vertices, V, Os) :-
+    memberchk(vertex(V, _, _, _, P), Vertices),
+    (   memberchk(opposites(Os0), P) -> Os = Os0 ; Os = [] ).
+
+vertex_faces(Vertices, V, S) :-
+    memberchk(vertex(V, _, _, _, P), Vertices),
+    (   memberchk(faces(S0), P) -> S = S0 ; S = any ).
+
+check_opposites(File, Name, Vertices, PI) :-
+    forall(( member(vertex(V, _, _, _, _), Vertices),
+             vertex_opposites(Vertices, V, Os),
+             member(O, Os) ),
+           (   memberchk(vertex(O, _, _, _, _), Vertices)
+           ->  (   vertex_opposites(Vertices, O, Back), memberchk(V, Back)
+               ->  true
+               ;   fault(File, Name, asymmetric_opposites(V, O), PI)
+               ),
+               vertex_faces(Vertices, V, SV),
+               vertex_faces(Vertices, O, SO),
+               (   SV == SO, side(SV)
+               ->  fault(File, Name, opposites_same_side(V, O), PI)
+               ;   ( \+ side(SV) ; \+ side(SO) )
+               ->  fault(File, Name, opposites_seen_together(V, O), PI)
+               ;   true
+               )
+           ;   fault(File, Name, unknown_opposite(V, O), PI)
+           )).
+
+check_weights(File, Name, Model, Weights, PI) :-
+    forall(member(View-Ws, Weights),
+           (   (   is_list(Ws),
+                   forall(member(E, Ws), ( E = V-W, atom(V), finite(W), W >= 0 ))
+               ->  true
+               ;   fault(File, Name, bad_weights(View, Ws), PI)
+               ),
+               (   model_views(Model, Views), memberchk(view(View, VVs, _), Views)
+               ->  true
+               ;   fault(File, Name, unknown_view(View), PI)
+               ),
+               pairs_keys_values(Ws, Keys, Vals),
+               sum_list(Vals, Sum),
+               (   abs(Sum - 1.0) =< 0.005
+               ->  true
+               ;   fault(File, Name, weights_not_summing_to_one(View, Sum), PI)
+               ),
+               msort(Keys, SK), msort(VVs, SV),
+               (   SK == SV
+               ->  true
+               ;   fault(File, Name, weights_vertices(View, Keys), PI)
+               )
+           )).
+
+store_model(model(Name, Props, Main, Vertices, Edges, Weights), File) :-
+    retract_model(Name),
+    assertz(m_model(Name, Props, File)),
+    assertz(m_main(Name, Main)),
+    forall(member(vertex(V, T, R, F, P), Vertices), assertz(m_vertex(Name, V, T, R, F, P))),
+    forall(member(A-B, Edges), assertz(m_edge(Name, A, B))),
+    forall(member(View-Ws, Weights), assertz(m_weights(Name, View, Ws))).
+
+retract_model(Name) :-
+    retractall(m_model(Name, _, _)),
+    retractall(m_main(Name, _)),
+    retractall(m_vertex(Name, _, _, _, _, _)),
+    retractall(m_edge(Name, _, _)),
+    retractall(m_weights(Name, _, _)).
+
+%!  domus_unload_model(+Name) is det.
+%
+%   Forgets model Name (nothing happens when it is not loaded).
+
+domus_unload_model(Name) :-
+    must_be(atom, Name),
+    retract_model(Name).
+
+                 /*******************************
+                 *           QUERIES            *
+                 *******************************/
+
+%!  domus_model(?Name) is nondet.
+%
+%   Name is a loaded model.
+
+domus_model(Name) :-
+    m_model(Name, _, _).
+
+%!  domus_model_property(?Name, ?Property) is nondet.
+%
+%   Property of a loaded model: file(File), kind(Kind) (category or
+%   instance), description(Text), main(Vertex), vertices(N), edges(N),
+%   views(ViewNames) or any other property of its model/2 fact.
+
+domus_model_property(Name, Property) :-
+    m_model(Name, Props, File),
+    (   Property = file(File)
+    ;   m_main(Name, M), Property = main(M)
+    ;   aggregate_all(count, m_vertex(Name, _, _, _, _, _), N), Property = vertices(N)
+    ;   aggregate_all(count, m_edge(Name, _, _), N), Property = edges(N)
+    ;   domus_model_term(Name, T), model_views(T, Vs),
+        findall(V, member(view(V, _, _), Vs), VNs), Property = views(VNs)
+    ;   member(Property, Props)
+    ).
+
+%!  domus_model_vertex(?Name, ?Vertex, ?Type, ?Role, ?Features, ?Placement) is nondet.
+%
+%   A vertex of a loaded model as written in its file: Type horizontal,
+%   vertical or leg; Features a list height(V, Eps), height_dev(V, Eps),
+%   area(V, Eps) [m, m, m^2] and optionally center(DX, DY, DZ, Eps) [m];
+%   Placement a list of faces(Side), at(Side), relation(R), opposites(Vs).
+
+domus_model_vertex(Name, V, T, R, F, P) :-
+    m_vertex(Name, V, T, R, F, P).
+
+%!  domus_model_main(?Name, ?Vertex) is nondet.
+%
+%   Vertex is the main node of model Name.
+
+domus_model_main(Name, V) :-
+    m_main(Name, V).
+
+%!  domus_model_edge(?Name, ?A, ?B) is nondet.
+%
+%   A and B are adjacent vertices of model Name, as written in the file
+%   (the graph is undirected: each edge is given once).
+
+domus_model_edge(Name, A, B) :-
+    m_edge(Name, A, B).
+
+%!  domus_model_weights(?Name, ?View, ?Weights) is nondet.
+%
+%   Weights (a list Vertex-Weight summing to 1) given explicitly in the file
+%   of model Name for View, overriding the area shares of library(domus_views).
+
+domus_model_weights(Name, View, Ws) :-
+    m_weights(Name, View, Ws).
+
+%!  domus_model_term(+Name, -Term) is semidet.
+%
+%   Term is the whole of loaded model Name:
+%   model(Name, Props, Main, Vertices, Edges, Weights) with Vertices a list
+%   vertex(V, Type, Role, Features, Placement), Edges a list A-B and Weights
+%   a list View-[Vertex-Weight].  Fails when Name is not loaded.
+
+domus_model_term(Name, model(Name, Props, Main, Vertices, Edges, Weights)) :-
+    m_model(Name, Props, _),
+    m_main(Name, Main),
+    findall(vertex(V, T, R, F, P), m_vertex(Name, V, T, R, F, P), Vertices),
+    findall(A-B, m_edge(Name, A, B), Edges),
+    findall(View-Ws, m_weights(Name, View, Ws), Weights).
+
+                 /*******************************
+                 *            JSON              *
+                 *******************************/
+
+%!  domus_models_json(+Names, -JSON) is det.
+%
+%   JSON is a string: the models Names (a list, or `all`) with their views and
+%   view weights, as read by the C++ core (domus::models_from_json, see
+%   docs/models.md "JSON form").  For the `domus` command and the benchmark.
+
+domus_models_json(Names0, JSON) :-
+    (   Names0 == all
+    ->  findall(N, m_model(N, _, _), Names)
+    ;   must_be(list(atom), Names0),
+        Names = Names0
+    ),
+    maplist(model_dict, Names, Dicts),
+    with_output_to(string(JSON),
+                   json_write_dict(current_output, _{models: Dicts}, [width(0)])).
+
+model_dict(Name, Dict) :-
+    (   domus_model_term(Name, T)
+    ->  true
+    ;   existence_error(domus_model, Name)
+    ),
+    T = model(Name, _, Main, Vertices, Edges, _),
+    maplist(vertex_dict, Vertices, VDs),
+    findall([A, B], member(A-B, Edges), EL),
+    model_views(T, Views),
+    maplist(view_dict, Views, VwDs),
+    Dict = _{name: Name, main: Main, vertices: VDs, edges: EL, views: VwDs}.
+
+vertex_dict(vertex(V, Type, Role, F, P), D) :-
+    memberchk(height(H, HE), F),
+    memberchk(height_dev(S, SE), F),
+    memberchk(area(A, AE), F),
+    ( memberchk(faces(Fa), P) -> true ; Fa = any ),
+    ( memberchk(at(At), P) -> true ; At = centre ),
+    ( memberchk(relation(R), P) -> true ; default_relation(Type, R) ),
+    D0 = _{name: V, type: Type, role: Role, height: [H, HE], height_dev: [S, SE],
+           area: [A, AE], faces: Fa, at: At, relation: R},
+    (   memberchk(center(X, Y, Z, CE), F)
+    ->  D = D0.put(center, [X, Y, Z, CE])
+    ;   D = D0
+    ).
+
+default_relation(horizontal, main).
+default_relation(vertical, touching).
+default_relation(leg, under).
+
+view_dict(view(Name, Vs, Ws), _{name: Name, vertices: Vs, weights: Ws}).
+
+% model_views(+ModelTerm, -Views): views with weights, from library(domus_views)
+model_views(T, Views) :-
+    domus_views:model_term_views(T, Views).
+
+%!  export_json(+File) is det.
+%
+%   Writes domus_models_json(all, JSON) to File.
+
+export_json(File) :-
+    domus_models_json(all, JSON),
+    setup_call_cleanup(open(File, write, S), write(S, JSON), close(S)).
+
+                 /*******************************
+                 *       INSTANCE MODELS        *
+                 *******************************/
+
+%!  domus_instance_model(+Category, +Name, +Measured, +Options) is det.
+%
+%   Makes an instance model Name of one particular piece from category model
+%   Category (core paper §4: "the particular model of each piece of
+%   furniture"): the same graph, with the feature values of the vertices in
+%   Measured replaced by measured ones and their epsilon narrowed.  Measured
+%   is a list Vertex-Features, Features a list of height(V), height_dev(V),
+%   area(V) (e.g. from a recognition's matched components, see
+%   domus_recognise:domus_instance_from_furniture/3).  Vertices not in
+%   Measured keep the category's values.  The new model is checked like a
+%   loaded one and stored (kind(instance), category(Category)).
+%
+%   Options:
+%     - tolerance(+F): epsilon of a measured feature = F * value, with a floor
+%       of min_epsilon (default 0.15, the measurement spread of one piece
+%       across views reported in §5.2 is of that order);
+%     - min_epsilon(+M): default 0.01 [m or m^2];
+%     - file(+File): also write the model to File (domus_write_model/2).
+
+domus_instance_model(Category, Name, Measured, Options) :-
+    must_be(atom, Category),
+    must_be(atom, Name),
+    must_be(list, Measured),
+    must_be(list, Options),
+    forall(member(O, Options), check_instance_option(O)),
+    option_value(Options, tolerance, 0.15, Tol),
+    option_value(Options, min_epsilon, 0.01, MinE),
+    (   domus_model_term(Category, model(_, Props0, Main, Vs0, Edges, _))
+    ->  true
+    ;   existence_error(domus_model, Category)
+    ),
+    maplist(instance_vertex(Measured, Tol, MinE), Vs0, Vs),
+    exclude([P]>>(P = kind(_) ; P = category(_) ; P = description(_)), Props0, Props1),
+    format(string(D), "instance of ~w", [Category]),
+    Props = [kind(instance), category(Category), description(D)|Props1],
+    Terms0 = [model(Name, Props), main(Name, Main)],
+    findall(vertex(Name, V, T, R, F, P), member(vertex(V, T, R, F, P), Vs), VTs),
+    findall(edge(Name, A, B), member(A-B, Edges), ETs),
+    append([Terms0, VTs, ETs], Terms),
+    File = instance(Category),
+    check_model_terms(File, Terms, domus_instance_model/4, Model),
+    store_model(Model, File),
+    (   memberchk(file(Out), Options)
+    ->  domus_write_model(Name, Out)
+    ;   true
+    ).
+
+check_instance_option(Opt) :-
+    (   compound(Opt), compound_name_arity(Opt, N, 1), memberchk(N, [tolerance, min_epsilon, file])
+    ->  true
+    ;   throw(error(domain_error(domus_instance_option, Opt),
+                    context(domus_instance_model/4, "options: tolerance(F), min_epsilon(M), file(F)")))
+    ).
+
+option_value(Options, Name, Default, Value) :-
+    Opt =.. [Name, V],
+    (   memberchk(Opt, Options) -> Value = V ; Value = Default ).
+
+instance_vertex(Measured, Tol, MinE, vertex(V, T, R, F0, P), vertex(V, T, R, F, P)) :-
+    (   memberchk(V-MF, Measured)
+    ->  maplist(instance_feature(MF, Tol, MinE), F0, F)
+    ;   F = F0
+    ).
+
+instance_feature(MF, Tol, MinE, F0, F) :-
+    F0 =.. [N, _, _],
+    M =.. [N, X],
+    memberchk(M, MF),
+    !,
+    E is max(MinE, Tol * abs(X)),
+    F =.. [N, X, E].
+instance_feature(_, _, _, F, F).
+
+%!  domus_write_model(+Name, +File) is det.
+%
+%   Writes loaded model Name to File in the model file format (so that it is
+%   loaded again by domus_load_models/1).
+
+domus_write_model(Name, File) :-
+    (   domus_model_term(Name, model(_, Props, Main, Vs, Edges, Ws))
+    ->  true
+    ;   existence_error(domus_model, Name)
+    ),
+    setup_call_cleanup(
+        open(File, write, S),
+        ( format(S, "% Model ~q, written by domus_write_model/2.~n~n", [Name]),
+          portray_clause(S, model(Name, Props)),
+          portray_clause(S, main(Name, Main)),
+          forall(member(vertex(V, T, R, F, P), Vs),
+                 portray_clause(S, vertex(Name, V, T, R, F, P))),
+          forall(member(A-B, Edges), portray_clause(S, edge(Name, A, B))),
+          forall(member(View-W, Ws), portray_clause(S, weights(Name, View, W)))
+        ),
+        close(S)).
+
+                 /*******************************
+                 *           MESSAGES           *
+                 *******************************/
+
+fault_text(no_model, "the file defines no model(Name, Properties) fact").
+fault_text(several_models(Ns), T) :- format(string(T), "the file defines several models ~w (one per file)", [Ns]).
+fault_text(bad_model_name(N), T) :- format(string(T), "the model name ~q is not an atom", [N]).
+fault_text(bad_model_properties(P), T) :- format(string(T), "model properties ~q are not a list", [P]).
+fault_text(unknown_fact(F), T) :- format(string(T), "~q is not a model fact (model/2, main/2, vertex/6, edge/3, weights/3)", [F]).
+fault_text(other_model(F), T) :- format(string(T), "~q is about another model", [F]).
+fault_text(missing_main, "no main(Model, Vertex) fact: the main node is missing").
+fault_text(several_mains(Vs), T) :- format(string(T), "several main nodes ~w", [Vs]).
+fault_text(main_not_vertex(V), T) :- format(string(T), "the main node ~q is not a vertex", [V]).
+fault_text(main_not_horizontal(V), T) :- format(string(T), "the main node ~q is not a horizontal plane", [V]).
+fault_text(duplicate_vertex(V), T) :- format(string(T), "vertex ~q is defined twice", [V]).
+fault_text(bad_vertex_name(V), T) :- format(string(T), "vertex name ~q is not an atom", [V]).
+fault_text(unknown_type(V, Ty), T) :- format(string(T), "vertex ~q has unknown component type ~q (horizontal, vertical or leg)", [V, Ty]).
+fault_text(bad_role(V, R), T) :- format(string(T), "vertex ~q has role ~q, not an atom", [V, R]).
+fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks feature ~w(Value, Epsilon)", [V, F]).
+fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers, epsilon >= 0, height_dev and area >= 0)", [V, F]).
+fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|under), opposites(List))", [V, P]).
+fault_text(unknown_opposite(V, O), T) :- format(string(T), "vertex ~q lists opposite ~q, which is not a vertex", [V, O]).
+fault_text(asymmetric_opposites(V, O), T) :- format(string(T), "vertex ~q lists ~q as opposite but ~q does not list ~q", [V, O, O, V]).
+fault_text(opposites_seen_together(V, O), T) :- format(string(T), "opposite vertices ~q and ~q must each face a side (faces(front|back|left|right)), else a view would show both", [V, O]).
+fault_text(opposites_same_side(V, O), T) :- format(string(T), "opposite vertices ~q and ~q face the same side", [V, O]).
+fault_text(edge_to_unknown_vertex(A, B), T) :- format(string(T), "edge ~q-~q joins an unknown vertex", [A, B]).
+fault_text(self_edge(V), T) :- format(string(T), "edge ~q-~q joins a vertex to itself", [V, V]).
+fault_text(duplicate_edge(A, B), T) :- format(string(T), "edge ~q-~q is given twice", [A, B]).
+fault_text(unconnected_vertex(V), T) :- format(string(T), "vertex ~q is not connected to the main node", [V]).
+fault_text(bad_weights(View, W), T) :- format(string(T), "weights of view ~q are not a list Vertex-Weight: ~q", [View, W]).
+fault_text(unknown_view(View), T) :- format(string(T), "weights for view ~q, which the model does not have", [View]).
+fault_text(weights_not_summing_to_one(View, S), T) :- format(string(T), "weights of view ~q sum to ~4f, not 1 (tolerance 0.005)", [View, S]).
+fault_text(weights_vertices(View, Vs), T) :- format(string(T), "weights of view ~q name ~w, not exactly the view's vertices", [View, Vs]).
+
+:- multifile prolog:message//1.
+prolog:message(error(domain_error(domus_model, model_fault(File, Model, Fault)), _)) -->
+    { fault_text(Fault, Text) },
+    [ 'domus model ~w in ~w: ~w'-[Model, File, Text] ].
+
+                 /*******************************
+                 *        DEFAULT MODELS        *
+                 *******************************/
+
+load_default_models :-
+    domus_models_dir(Dir),
+    (   exists_directory(Dir)
+    ->  catch(domus_load_models(Dir), E, print_message(error, E))
+    ;   true
+    ).
+
+:- initialization(load_default_models, now).

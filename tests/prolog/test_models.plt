@@ -1,0 +1,172 @@
+/*  Tests of library(domus_models): the model files of models/ and the checks made when a
+    model is loaded.  Run: scripts/run-plunit tests/prolog/test_models.plt
+*/
+:- use_module(library(plunit)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+
+:- prolog_load_context(directory, Dir),
+   file_directory_name(Dir, Tests),
+   file_directory_name(Tests, Root),
+   atomic_list_concat([Root, prolog], /, Lib),
+   (   user:file_search_path(library, Lib) -> true
+   ;   asserta(user:file_search_path(library, Lib))
+   ).
+:- use_module(library(domus_models)).
+:- use_module(library(domus_views)).
+
+:- dynamic tmp_dir/1.
+tmp_path(Name, Path) :-
+    (   tmp_dir(Dir) -> true
+    ;   tmp_file(domus_models_plt, Dir), make_directory(Dir), assertz(tmp_dir(Dir))
+    ),
+    directory_file_path(Dir, Name, Path).
+
+write_model(Name, Text, Path) :-
+    tmp_path(Name, Path),
+    setup_call_cleanup(open(Path, write, S), write(S, Text), close(S)).
+
+% A sound two-vertex model; Fault-free text, used as the base of the bad ones.
+good_text("model(stool, [kind(category)]).
+main(stool, top).
+vertex(stool, top, horizontal, seat, [height(0.6, 0.05), height_dev(0.01, 0.01), area(0.1, 0.05)], [faces(up)]).
+vertex(stool, leg1, leg, leg, [height(0.3, 0.05), height_dev(0.1, 0.03), area(0.02, 0.01)], [relation(under)]).
+edge(stool, top, leg1).
+").
+
+% fault_of(+Text, -Fault): loading Text raises a model fault Fault, stores nothing.
+fault_of(Text, Fault) :-
+    domus_unload_model(stool),
+    write_model('bad.pl', Text, Path),
+    catch(domus_load_model_file(Path), E, true),
+    nonvar(E),
+    E = error(domain_error(domus_model, model_fault(File, _, Fault)), context(_, Msg)),
+    string(Msg),
+    sub_atom(File, _, _, 0, 'bad.pl'),
+    \+ domus_model(stool).
+
+replace(Text, Old, New, Out) :-
+    sub_string(Text, B, _, A, Old), !,
+    sub_string(Text, 0, B, _, Pre),
+    sub_string(Text, _, A, 0, Post),
+    string_concat(Pre, New, T1),
+    string_concat(T1, Post, Out).
+
+:- begin_tests(domus_models).
+
+test(six_category_models) :-
+    findall(M, domus_model(M), Ms0), msort(Ms0, Ms),
+    forall(member(M, [bed, centre_table, chair, chest_of_drawers, couch, dining_table]),
+           memberchk(M, Ms)),
+    forall(member(M, [bed, centre_table, chair, chest_of_drawers, couch, dining_table]),
+           domus_model_property(M, kind(category))).
+
+test(chair_graph, [nondet]) :-
+    domus_model_main(chair, seat),
+    domus_model_vertex(chair, backrest, vertical, backrest, F, P),
+    memberchk(height(H, _), F), H > 0.5,
+    memberchk(relation(above), P),
+    aggregate_all(count, domus_model_vertex(chair, _, leg, _, _, _), 4),
+    domus_model_property(chair, edges(5)).
+
+test(good_model_loads, [nondet]) :-
+    good_text(T),
+    write_model('stool.pl', T, Path),
+    domus_load_model_file(Path),
+    domus_model_property(stool, file(F)), sub_atom(F, _, _, 0, 'stool.pl'),
+    domus_model_property(stool, vertices(2)),
+    domus_unload_model(stool),
+    \+ domus_model(stool).
+
+test(unknown_type) :-
+    good_text(T), replace(T, "leg1, leg, leg", "leg1, pole, leg", B),
+    fault_of(B, unknown_type(leg1, pole)).
+test(missing_main) :-
+    good_text(T), replace(T, "main(stool, top).", "", B),
+    fault_of(B, missing_main).
+test(main_not_vertex) :-
+    good_text(T), replace(T, "main(stool, top)", "main(stool, seat)", B),
+    fault_of(B, main_not_vertex(seat)).
+test(edge_to_unknown_vertex) :-
+    good_text(T), string_concat(T, "edge(stool, top, leg2).\n", B),
+    fault_of(B, edge_to_unknown_vertex(top, leg2)).
+test(asymmetric_opposites) :-
+    good_text(T0),
+    string_concat(T0, "vertex(stool, front, vertical, front, [height(0.3, 0.05), height_dev(0.1, 0.03), area(0.1, 0.05)], [faces(front), opposites([back])]).
+vertex(stool, back, vertical, back, [height(0.3, 0.05), height_dev(0.1, 0.03), area(0.1, 0.05)], [faces(back)]).
+edge(stool, top, front).
+edge(stool, top, back).
+", B),
+    fault_of(B, asymmetric_opposites(front, back)).
+test(weights_not_summing_to_one) :-
+    good_text(T), string_concat(T, "weights(stool, full, [top-0.8, leg1-0.3]).\n", B),
+    fault_of(B, weights_not_summing_to_one(full, S)),
+    abs(S - 1.1) < 1e-9.
+test(explicit_weights_used) :-
+    domus_unload_model(stool),
+    good_text(T), string_concat(T, "weights(stool, full, [top-0.75, leg1-0.25]).\n", B),
+    write_model('w.pl', B, Path),
+    domus_load_model_file(Path),
+    domus_model_view(stool, full, [top, leg1], [0.75, 0.25]),
+    domus_unload_model(stool).
+test(missing_feature) :-
+    good_text(T), replace(T, ", area(0.02, 0.01)", "", B),
+    fault_of(B, missing_feature(leg1, area)).
+test(negative_epsilon) :-
+    good_text(T), replace(T, "height(0.6, 0.05)", "height(0.6, -0.05)", B),
+    fault_of(B, bad_feature(top, height(0.6, -0.05))).
+test(no_model) :-
+    fault_of("main(stool, top).\n", no_model).
+test(unknown_fact) :-
+    good_text(T), string_concat(T, "colour(stool, red).\n", B),
+    fault_of(B, unknown_fact(colour(stool, red))).
+test(unconnected_vertex) :-
+    good_text(T), replace(T, "edge(stool, top, leg1).", "", B),
+    fault_of(B, unconnected_vertex(leg1)).
+test(not_half_loaded, [nondet]) :-
+    % a sound stool is loaded; a bad file for the same model leaves it as it was
+    good_text(T), write_model('stool.pl', T, P1), domus_load_model_file(P1),
+    replace(T, "leg1, leg, leg", "leg1, pole, leg", B),
+    write_model('stool2.pl', B, P2),
+    catch(domus_load_model_file(P2), error(domain_error(domus_model, _), _), true),
+    domus_model_property(stool, file(F)), sub_atom(F, _, _, 0, 'stool.pl'),
+    aggregate_all(count, domus_model_vertex(stool, _, _, _, _, _), 2),
+    domus_unload_model(stool).
+test(message_names_file_model_fault, [nondet]) :-
+    good_text(T), replace(T, "leg1, leg, leg", "leg1, pole, leg", B),
+    write_model('msg.pl', B, Path),
+    catch(domus_load_model_file(Path), E, true),
+    message_to_codes(E, Codes),
+    string_codes(S, Codes),
+    sub_string(S, _, _, _, "stool"),
+    sub_string(S, _, _, _, "msg.pl"),
+    sub_string(S, _, _, _, "pole").
+test(syntax_error, [throws(error(syntax_error(_), _))]) :-
+    write_model('syn.pl', "model(stool, [kind(category)]\n", Path),
+    domus_load_model_file(Path).
+test(missing_file, [throws(error(existence_error(file, _), _))]) :-
+    domus_load_model_file('/no/such/model.pl').
+test(instance_model, [nondet]) :-
+    domus_instance_model(chair, my_chair, [seat-[height(0.47), area(0.20)]], []),
+    domus_model_property(my_chair, kind(instance)),
+    domus_model_vertex(my_chair, seat, horizontal, seat, F, _),
+    memberchk(height(0.47, E), F), abs(E - 0.0705) < 1e-9,
+    memberchk(area(0.2, EA), F), abs(EA - 0.03) < 1e-9,
+    tmp_path('my_chair.pl', Out),
+    domus_write_model(my_chair, Out),
+    domus_unload_model(my_chair),
+    domus_load_model_file(Out),
+    domus_model_vertex(my_chair, seat, _, _, F2, _), F2 == F,
+    domus_unload_model(my_chair).
+test(json_export, [nondet]) :-
+    domus_models_json([chest_of_drawers], J),
+    sub_string(J, _, _, _, "\"front_left\""),
+    sub_string(J, _, _, _, "\"chest_of_drawers\"").
+
+message_to_codes(E, Codes) :-
+    message_to_codes(E, [], Codes0), !, Codes = Codes0.
+message_to_codes(E, _, Codes) :-
+    '$messages':translate_message(E, Lines, []),
+    with_output_to(codes(Codes), print_message_lines(current_output, '', Lines)).
+
+:- end_tests(domus_models).
