@@ -545,7 +545,7 @@ vertex_dict(vertex(V, Type, Role, F, P), D) :-
     ;   D = D0
     ).
 
-default_relation(horizontal, main).
+default_relation(horizontal, touching).
 default_relation(vertical, touching).
 default_relation(leg, under).
 

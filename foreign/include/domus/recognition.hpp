@@ -1,0 +1,100 @@
+// Recognition (core paper §6): extracted components -> labelled furniture, with the
+// explanation of every answer. See docs/recognition.md.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "domus/component.hpp"
+#include "domus/model.hpp"
+#include "domus/similarity.hpp"
+
+namespace domus {
+
+struct RecognitionParams {
+  SimilarityParams similarity;
+  double candidate_threshold = 0.6;  // main-node similarity for a model to be a candidate (§6)
+  double min_score = 0.3;            // best graph similarity below this -> class "unknown"
+  double touch_distance_m = 0.15;    // a vertical plane's footprint within this of the main
+                                     //   plane's footprint is adjacent to it [m]
+  double leg_margin_m = 0.10;        // a leg's centre within the main footprint grown by this [m]
+  double level_tolerance_m = 0.10;   // "rises above" = z_max > H + this; "below" = z_max <= H + this [m]
+  double reach_m = 0.25;             // an adjacent vertical reaches within this of H (z_min <= H + reach
+                                     //   and z_max >= H - reach); "above" starts no lower than H - reach [m]
+  double yaw_tolerance_deg = 45;     // vertical vertices placed front/back/left/right must agree on the
+                                     //   piece's yaw within this [deg]
+  double view_slack_m = 0.10;        // the robot may be this far on the wrong side of a quadrant [m]
+  double min_match_similarity = 0.05;// a scene component matches a vertex only above this similarity
+};
+
+// Throws domus::Error(domain) for out-of-range parameters.
+void validate(const RecognitionParams& p);
+
+struct VertexMatch {
+  int vertex = -1;          // index into Model::vertices
+  int component = -1;       // index into the scene's components; -1 = unmatched
+  double similarity = 0;    // s_Gc (0 when unmatched)
+  double weight = 0;        // w_Fj of the view
+};
+
+// One model view tried against one candidate scene graph.
+struct Hypothesis {
+  int model = -1;                // index into the models
+  int view = -1;                 // index into Model::views
+  double main_similarity = 0;
+  double score = 0;              // Eq. 9
+  bool consistent = false;       // false: a leg under the plane or a plane rising above it has
+                                 //   no vertex it could be (the paper's "No match")
+  std::string reason;            // why not consistent
+  std::vector<VertexMatch> matches;  // one per vertex of the view, in view order
+  double yaw = 0;                // the piece's yaw in the base frame [rad]
+  bool yaw_from_vertices = false;// yaw fixed by matched vertical vertices (else: main plane PCA)
+};
+
+struct Candidate {
+  int model = -1;
+  double main_similarity = 0;
+  double score = 0;              // best consistent hypothesis of the model (0 if none)
+  int best_hypothesis = -1;      // index into Detection::hypotheses, -1 if none consistent
+};
+
+struct Detection {
+  int main_component = -1;          // index into the scene's components
+  std::vector<int> adjacent;        // adjacent components (indices), the scene graph
+  std::string label;                // best model name, or "unknown"
+  int model = -1;                   // index of the best model, -1 for unknown
+  double score = 0;
+  int best_hypothesis = -1;         // index into hypotheses (-1 for unknown without any)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // main plane centre, base frame [m]
+  double yaw = 0;                   // [rad]
+  std::vector<Candidate> candidates;    // models above candidate_threshold, best score first
+  std::vector<Hypothesis> hypotheses;   // every model view tried
+};
+
+struct Recognition {
+  std::vector<Detection> detections;  // one per horizontal component with a candidate
+  double ms = 0;                       // time spent [ms]
+};
+
+// The components adjacent to horizontal component `main` (its scene graph, §6): legs under
+// it and vertical planes touching its footprint that reach its height.
+std::vector<int> adjacent_components(const std::vector<Component>& components, int main,
+                                     const RecognitionParams& params);
+
+// Best assignment of the adjacent components to the vertices of one model view, scored with
+// Eq. 9 (type and geometry must agree: docs/recognition.md §3).
+Hypothesis match_view(const std::vector<Component>& components, int main,
+                      const std::vector<int>& adjacent, const std::vector<Model>& models,
+                      int model, int view, const RecognitionParams& params);
+
+// The whole §6 procedure on every horizontal component.
+Recognition recognise(const std::vector<Component>& components, const std::vector<Model>& models,
+                      const RecognitionParams& params);
+
+// Recognition of one given horizontal component against the given models only (every model is
+// tried, whatever its main-node similarity).
+Detection recognise_main(const std::vector<Component>& components, int main,
+                         const std::vector<Model>& models, const RecognitionParams& params,
+                         bool apply_threshold = true);
+
+}  // namespace domus

@@ -1,0 +1,451 @@
+// Recognition (core paper §6), see domus/recognition.hpp and docs/recognition.md.
+#include "domus/recognition.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "domus/error.hpp"
+
+namespace domus {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+using Vec2 = Eigen::Vector2d;
+using Poly = std::vector<Vec2>;
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+
+bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
+  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
+  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
+  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
+}
+
+// Even-odd test; works for any simple polygon.
+bool inside(const Vec2& p, const Poly& poly) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[j];
+    if ((a.y() > p.y()) != (b.y() > p.y()) &&
+        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
+      in = !in;
+  }
+  return in;
+}
+
+double point_polygon_distance(const Vec2& p, const Poly& poly) {
+  if (poly.empty()) return std::numeric_limits<double>::infinity();
+  if (poly.size() >= 3 && inside(p, poly)) return 0.0;
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < poly.size(); ++i)
+    d = std::min(d, point_segment_distance(p, poly[i], poly[(i + 1) % poly.size()]));
+  return d;
+}
+
+double polygon_distance(const Poly& a, const Poly& b) {
+  if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
+  double d = std::numeric_limits<double>::infinity();
+  for (const Vec2& p : a) d = std::min(d, point_polygon_distance(p, b));
+  for (const Vec2& p : b) d = std::min(d, point_polygon_distance(p, a));
+  if (d == 0) return 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j)
+      if (segments_cross(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()])) return 0;
+  return d;
+}
+
+// A component's floor projection (the footprint, or its centre when it has none).
+Poly footprint_of(const Component& c) {
+  if (!c.footprint.empty()) return c.footprint;
+  return {c.center.head<2>()};
+}
+
+double wrap(double a) {
+  while (a > kPi) a -= 2 * kPi;
+  while (a <= -kPi) a += 2 * kPi;
+  return a;
+}
+
+bool is_side(Placement p) { return p != Placement::centre; }
+bool is_side(Facing f) { return f != Facing::any && f != Facing::up; }
+
+Vec2 direction(Placement p) {
+  switch (p) {
+    case Placement::front: return {1, 0};
+    case Placement::back: return {-1, 0};
+    case Placement::left: return {0, 1};
+    case Placement::right: return {0, -1};
+    case Placement::centre: break;
+  }
+  return {0, 0};
+}
+Vec2 direction(Facing f) {
+  switch (f) {
+    case Facing::front: return {1, 0};
+    case Facing::back: return {-1, 0};
+    case Facing::left: return {0, 1};
+    case Facing::right: return {0, -1};
+    default: break;
+  }
+  return {0, 0};
+}
+Vec2 rotate(const Vec2& v, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+// How an adjacent component relates to the main plane of height H.
+struct Relations {
+  bool leg_under = false, above = false, below = false, across = false, vertical = false;
+};
+
+Relations relations_of(const Component& c, double H, const RecognitionParams& p) {
+  Relations r;
+  if (c.type == ComponentType::leg) {
+    r.leg_under = c.z_max <= H + p.level_tolerance_m;
+  } else if (c.type == ComponentType::vertical) {
+    r.vertical = true;
+    r.above = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
+    r.below = c.z_max <= H + p.level_tolerance_m;
+    r.across = c.z_min < H - p.level_tolerance_m && c.z_max > H + p.level_tolerance_m;
+  }
+  return r;
+}
+
+bool relation_ok(Relation want, const Relations& r, ComponentType type) {
+  switch (want) {
+    case Relation::under: return type == ComponentType::leg && r.leg_under;
+    case Relation::above: return r.above;
+    case Relation::below: return r.below;
+    case Relation::across: return r.across;
+    case Relation::touching: return type == ComponentType::leg ? r.leg_under : r.vertical;
+    case Relation::main: return false;
+  }
+  return false;
+}
+
+bool same_vertex_kind(const ModelVertex& a, const ModelVertex& b) {
+  return a.type == b.type && a.role == b.role && a.faces == b.faces && a.at == b.at &&
+         a.relation == b.relation && a.height.value == b.height.value && a.height.eps == b.height.eps &&
+         a.height_dev.value == b.height_dev.value && a.height_dev.eps == b.height_dev.eps &&
+         a.area.value == b.area.value && a.area.eps == b.area.eps && a.has_center == b.has_center &&
+         (!a.has_center || (a.center == b.center && a.center_eps == b.center_eps));
+}
+
+struct Search {
+  const std::vector<Component>& comps;
+  const Component& main;
+  const std::vector<int>& adjacent;
+  const Model& model;
+  const ModelView& view;
+  const RecognitionParams& p;
+  Vec2 robot;                          // robot direction from the main centre (base frame)
+  std::vector<int> order;              // positions in the view of the non-main vertices
+  std::vector<std::vector<double>> sim;// [order index][adjacent index], < 0 = not allowed
+  std::vector<std::vector<double>> yaw_of;  // implied yaw, NaN when none
+  std::vector<int> twin;               // order index of the previous identical vertex, -1
+  std::vector<double> rest;            // sum of the weights from order index k on
+  std::vector<int> assign, best_assign;
+  double best = -1;
+  double main_term = 0;
+  bool best_yaw_known = false;
+  double best_yaw = 0;
+
+  void run(std::size_t k, double score, bool yaw_known, double yaw, std::vector<char>& used) {
+    if (score + rest[k] <= best + 1e-12) return;
+    if (k == order.size()) {
+      leaf(score, yaw_known, yaw);
+      return;
+    }
+    const int vi = view.vertices[static_cast<std::size_t>(order[k])];
+    const double w = view.weights[static_cast<std::size_t>(order[k])];
+    const int tw = twin[k];
+    for (std::size_t a = 0; a < adjacent.size(); ++a) {
+      const double s = sim[k][a];
+      if (s < 0 || used[a]) continue;
+      if (tw >= 0 && (assign[static_cast<std::size_t>(tw)] < 0 ||
+                      assign[static_cast<std::size_t>(tw)] >= static_cast<int>(a)))
+        continue;  // identical vertices take components in increasing order (no permutations)
+      bool yk = yaw_known;
+      double y = yaw;
+      const double implied = yaw_of[k][a];
+      if (!std::isnan(implied)) {
+        if (yk) {
+          if (std::abs(wrap(implied - yaw)) > p.yaw_tolerance_deg * kPi / 180) continue;
+        } else {
+          yk = true;
+          y = implied;
+        }
+      }
+      (void)vi;
+      used[a] = 1;
+      assign[k] = static_cast<int>(a);
+      run(k + 1, score + w * s, yk, y, used);
+      used[a] = 0;
+      assign[k] = -1;
+    }
+    assign[k] = -1;
+    run(k + 1, score, yaw_known, yaw, used);
+  }
+
+  void leaf(double score, bool yaw_known, double yaw) {
+    const double rn = robot.norm();
+    if (yaw_known && rn > 0) {
+      // every matched vertex that faces a side must face the robot
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        if (assign[k] < 0) continue;
+        const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(order[k])])];
+        if (is_side(v.faces) && rotate(direction(v.faces), yaw).dot(robot) <= 0) return;
+      }
+    }
+    if (!yaw_known) yaw = pca_yaw();
+    if (view.name != "full" && rn > 0) {
+      const Vec2 r = rotate(robot, -yaw);
+      const double sl = p.view_slack_m;
+      const std::string& n = view.name;
+      if (n.rfind("front", 0) == 0 && r.x() < -sl) return;
+      if (n.rfind("back", 0) == 0 && r.x() > sl) return;
+      if (n.find("left") != std::string::npos && r.y() < -sl) return;
+      if (n.find("right") != std::string::npos && r.y() > sl) return;
+    }
+    best = score;
+    best_assign = assign;
+    best_yaw_known = yaw_known;
+    best_yaw = yaw;
+  }
+
+  // The main plane's short axis, turned towards the robot (its front faces the robot).
+  double pca_yaw() const {
+    Vec2 f(main.pca_vectors(1, 0), main.pca_vectors(1, 1));
+    if (f.norm() < 1e-9) f = Vec2(1, 0);
+    if (f.dot(robot) < 0) f = -f;
+    return std::atan2(f.y(), f.x());
+  }
+};
+
+}  // namespace
+
+void validate(const RecognitionParams& p) {
+  validate(p.similarity);
+  auto check = [](bool ok, const char* name) {
+    if (!ok) throw Error(ErrorKind::domain, std::string("recognition parameter ") + name + " out of range", name);
+  };
+  check(p.candidate_threshold >= 0 && p.candidate_threshold <= 1, "candidate_threshold");
+  check(p.min_score >= 0 && p.min_score <= 1, "min_score");
+  check(p.touch_distance_m >= 0 && std::isfinite(p.touch_distance_m), "touch_distance_m");
+  check(p.leg_margin_m >= 0 && std::isfinite(p.leg_margin_m), "leg_margin_m");
+  check(p.level_tolerance_m >= 0 && std::isfinite(p.level_tolerance_m), "level_tolerance_m");
+  check(p.reach_m >= 0 && std::isfinite(p.reach_m), "reach_m");
+  check(p.yaw_tolerance_deg > 0 && p.yaw_tolerance_deg <= 180, "yaw_tolerance_deg");
+  check(p.view_slack_m >= 0 && std::isfinite(p.view_slack_m), "view_slack_m");
+  check(p.min_match_similarity >= 0 && p.min_match_similarity <= 1, "min_match_similarity");
+}
+
+std::vector<int> adjacent_components(const std::vector<Component>& comps, int main,
+                                     const RecognitionParams& p) {
+  std::vector<int> out;
+  if (main < 0 || main >= static_cast<int>(comps.size())) return out;
+  const Component& h = comps[static_cast<std::size_t>(main)];
+  const double H = h.height;
+  const Poly mf = footprint_of(h);
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    if (static_cast<int>(i) == main) continue;
+    const Component& c = comps[i];
+    if (c.type == ComponentType::leg) {
+      if (c.z_max <= H + p.level_tolerance_m &&
+          point_polygon_distance(c.center.head<2>(), mf) <= p.leg_margin_m)
+        out.push_back(static_cast<int>(i));
+    } else if (c.type == ComponentType::vertical) {
+      if (c.z_min <= H + p.reach_m && c.z_max >= H - p.reach_m &&
+          polygon_distance(footprint_of(c), mf) <= p.touch_distance_m)
+        out.push_back(static_cast<int>(i));
+    }
+  }
+  return out;
+}
+
+Hypothesis match_view(const std::vector<Component>& comps, int main, const std::vector<int>& adjacent,
+                      const std::vector<Model>& models, int model_index, int view_index,
+                      const RecognitionParams& p) {
+  const Model& model = models.at(static_cast<std::size_t>(model_index));
+  const ModelView& view = model.views.at(static_cast<std::size_t>(view_index));
+  const Component& h = comps.at(static_cast<std::size_t>(main));
+  Hypothesis hyp;
+  hyp.model = model_index;
+  hyp.view = view_index;
+  hyp.main_similarity = component_similarity(model.main_vertex(), h, p.similarity).similarity;
+
+  Search s{comps, h, adjacent, model, view, p, -h.center.head<2>(), {}, {}, {}, {}, {}, {}, {}};
+  std::size_t main_pos = 0;
+  for (std::size_t j = 0; j < view.vertices.size(); ++j) {
+    if (view.vertices[j] == model.main) {
+      main_pos = j;
+      s.main_term = view.weights[j] * hyp.main_similarity;
+    } else {
+      s.order.push_back(static_cast<int>(j));
+    }
+  }
+
+  // The paper's "No match": a leg under the plane, or a plane rising above it, that no vertex
+  // of the view could be.
+  std::vector<Relations> rel(adjacent.size());
+  for (std::size_t a = 0; a < adjacent.size(); ++a) {
+    const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
+    rel[a] = relations_of(c, h.height, p);
+    const bool distinctive = (c.type == ComponentType::leg && rel[a].leg_under) || rel[a].above;
+    if (!distinctive) continue;
+    bool fits = false;
+    for (int pos : s.order) {
+      const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
+      if (v.type == c.type && relation_ok(v.relation, rel[a], c.type)) fits = true;
+    }
+    if (!fits) {
+      hyp.reason = "component " + c.id + (c.type == ComponentType::leg ? " (a leg under the plane)" : " (a plane rising above it)") +
+                   " matches no vertex of the view";
+      break;
+    }
+  }
+
+  const std::size_t n = s.order.size();
+  s.sim.assign(n, std::vector<double>(adjacent.size(), -1));
+  s.yaw_of.assign(n, std::vector<double>(adjacent.size(), std::numeric_limits<double>::quiet_NaN()));
+  s.twin.assign(n, -1);
+  s.rest.assign(n + 1, 0);
+  s.assign.assign(n, -1);
+  for (std::size_t k = 0; k < n; ++k) {
+    const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(s.order[k])])];
+    for (std::size_t k2 = k; k2-- > 0;) {
+      const ModelVertex& u = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(s.order[k2])])];
+      if (same_vertex_kind(u, v)) {
+        s.twin[k] = static_cast<int>(k2);
+        break;
+      }
+    }
+    for (std::size_t a = 0; a < adjacent.size(); ++a) {
+      const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
+      if (c.type != v.type || !relation_ok(v.relation, rel[a], c.type)) continue;
+      const Vec2 d = c.center.head<2>() - h.center.head<2>();
+      if (v.has_center) {
+        const double dz = c.center.z() - h.center.z();
+        if (std::abs(d.norm() - v.center.head<2>().norm()) > v.center_eps ||
+            std::abs(dz - v.center.z()) > v.center_eps)
+          continue;
+      }
+      const double sc = component_similarity(v, c, p.similarity).similarity;
+      if (sc <= p.min_match_similarity) continue;
+      s.sim[k][a] = sc;
+      if (is_side(v.at) && v.type == ComponentType::vertical && d.norm() > 0.05) {
+        const Vec2 m = direction(v.at);
+        s.yaw_of[k][a] = wrap(std::atan2(d.y(), d.x()) - std::atan2(m.y(), m.x()));
+      }
+    }
+  }
+  for (std::size_t k = n; k-- > 0;)
+    s.rest[k] = s.rest[k + 1] + view.weights[static_cast<std::size_t>(s.order[k])];
+
+  std::vector<char> used(adjacent.size(), 0);
+  s.run(0, 0.0, false, 0.0, used);
+
+  hyp.matches.resize(view.vertices.size());
+  for (std::size_t j = 0; j < view.vertices.size(); ++j) {
+    hyp.matches[j].vertex = view.vertices[j];
+    hyp.matches[j].weight = view.weights[j];
+  }
+  hyp.matches[main_pos].component = main;
+  hyp.matches[main_pos].similarity = hyp.main_similarity;
+  if (s.best < 0) {  // no assignment passes the view checks
+    if (hyp.reason.empty()) hyp.reason = "the robot is not on the side of the view";
+    hyp.score = s.main_term;
+    hyp.consistent = false;
+    hyp.yaw = s.pca_yaw();
+    return hyp;
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    const int a = s.best_assign[k];
+    if (a < 0) continue;
+    VertexMatch& m = hyp.matches[static_cast<std::size_t>(s.order[k])];
+    m.component = adjacent[static_cast<std::size_t>(a)];
+    m.similarity = s.sim[k][static_cast<std::size_t>(a)];
+  }
+  std::vector<double> w, sims;
+  for (const VertexMatch& m : hyp.matches) {
+    w.push_back(m.weight);
+    sims.push_back(m.similarity);
+  }
+  hyp.score = graph_similarity(w, sims);
+  hyp.consistent = hyp.reason.empty();
+  hyp.yaw = wrap(s.best_yaw);
+  hyp.yaw_from_vertices = s.best_yaw_known;
+  return hyp;
+}
+
+Detection recognise_main(const std::vector<Component>& comps, int main, const std::vector<Model>& models,
+                         const RecognitionParams& p, bool apply_threshold) {
+  Detection d;
+  d.main_component = main;
+  const Component& h = comps.at(static_cast<std::size_t>(main));
+  d.position = h.center;
+  d.adjacent = adjacent_components(comps, main, p);
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    const double ms = component_similarity(models[m].main_vertex(), h, p.similarity).similarity;
+    if (apply_threshold && ms < p.candidate_threshold) continue;
+    Candidate c;
+    c.model = static_cast<int>(m);
+    c.main_similarity = ms;
+    for (std::size_t v = 0; v < models[m].views.size(); ++v) {
+      Hypothesis hyp = match_view(comps, main, d.adjacent, models, static_cast<int>(m), static_cast<int>(v), p);
+      if (hyp.consistent && (c.best_hypothesis < 0 || hyp.score > c.score)) {
+        c.score = hyp.score;
+        c.best_hypothesis = static_cast<int>(d.hypotheses.size());
+      }
+      d.hypotheses.push_back(std::move(hyp));
+    }
+    d.candidates.push_back(c);
+  }
+  std::stable_sort(d.candidates.begin(), d.candidates.end(), [](const Candidate& a, const Candidate& b) {
+    return a.score > b.score || (a.score == b.score && a.main_similarity > b.main_similarity);
+  });
+  d.label = "unknown";
+  if (!d.candidates.empty() && d.candidates[0].best_hypothesis >= 0) {
+    const Candidate& best = d.candidates[0];
+    const Hypothesis& hyp = d.hypotheses[static_cast<std::size_t>(best.best_hypothesis)];
+    d.yaw = hyp.yaw;
+    d.best_hypothesis = best.best_hypothesis;
+    if (best.score >= p.min_score) {
+      d.label = models[static_cast<std::size_t>(best.model)].name;
+      d.model = best.model;
+      d.score = best.score;
+    } else {
+      d.score = best.score;
+    }
+  }
+  return d;
+}
+
+Recognition recognise(const std::vector<Component>& comps, const std::vector<Model>& models,
+                      const RecognitionParams& p) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate(p);
+  Recognition r;
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    if (comps[i].type != ComponentType::horizontal) continue;
+    Detection d = recognise_main(comps, static_cast<int>(i), models, p, true);
+    if (d.candidates.empty()) continue;
+    r.detections.push_back(std::move(d));
+  }
+  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace domus

@@ -1,0 +1,245 @@
+:- module(domus_recognise,
+          [ domus_recognise/3,              % +CloudOrScene, -Recognition, +Options
+            domus_component_similarity/4,   % +Component, +Model, +Vertex, -Similarity
+            domus_component_similarity/5,   % +Component, +Model, +Vertex, -Similarity, +Options
+            domus_score_graph/5,            % +Components, +MainId, +Model, -Result, +Options
+            domus_furniture_property/2,     % +Furniture, ?Property
+            domus_recognition_dict/2,       % +Recognition, -Dict
+            domus_instance_from_furniture/3 % +Furniture, +Name, +Options
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(domus)).
+:- use_module(library(domus_models)).
+:- use_module(library(domus_views)).
+
+/** <module> Recognising furniture from extracted components (core paper §6)
+
+domus_recognise/3 compares every extracted horizontal component with the main
+node of every loaded model (library(domus_models)); models whose main-node
+similarity reaches the candidate threshold (0.6) are candidates.  For each
+candidate the scene graph is built (the main plane plus its adjacent
+components: legs under it, vertical planes touching it that reach its height)
+and matched against each partial view of the model: the best assignment of
+scene components to view vertices (same type, geometrically consistent) is
+scored with Eq. 9.  The best class and view is kept, or `unknown` below
+min_score.  The search runs in the C++ core (domus/recognition.hpp); see
+docs/recognition.md.
+
+```
+?- domus_load_cloud('data/pcl/office1.pcd', C),
+   domus_recognise(C, recognition(_, Furniture), []),
+   member(furniture(Id, Class, Score, _), Furniture).
+```
+*/
+
+rec_option(candidate_threshold, float).
+rec_option(min_score, float).
+rec_option(touch_distance, float).
+rec_option(leg_margin, float).
+rec_option(level_tolerance, float).
+rec_option(reach, float).
+rec_option(yaw_tolerance, float).
+rec_option(view_slack, float).
+rec_option(min_match_similarity, float).
+rec_option(height_range, float).
+rec_option(method, oneof([graph_paper, earlier_paper])).
+
+%!  domus_recognise(+CloudOrScene, -Recognition, +Options) is det.
+%
+%   Recognises the furniture of a cloud (a `domus_cloud` blob, levelled and
+%   extracted with domus_scene/3) or of a scene/4 term of domus_scene/3.
+%   Recognition is recognition(Scene, Furniture) (docs/INTERFACES §2):
+%   Furniture a list of furniture(Id, Class, Score, Props), Id f0, f1, ...,
+%   one per horizontal component with at least one candidate model; Class a
+%   model name or `unknown`; Score the Eq. 9 similarity in [0, 1]; Props:
+%
+%     - view(View): full, front_left, front_right, back_left, back_right
+%       (`none` when no view of any candidate is consistent);
+%     - main(ComponentId);
+%     - matches([match(Vertex, ComponentId, Similarity), ...]): the matched
+%       vertices of the best view (main first);
+%     - position(point(X, Y, Z)): the main plane's centre, base frame [m];
+%     - yaw(Rad): the piece's front direction (its x axis) in the base frame;
+%     - candidates([candidate(Class, Score), ...]): every candidate model, best
+%       first, Score its best graph similarity;
+%     - components(Cs): the matched scene components (component/3 terms);
+%     - main_similarities([Class-S, ...]): the main-node similarities;
+%     - adjacent(Ids): the scene graph's other components;
+%     - explanation(Hypotheses): every view tried, as
+%       hypothesis(Class, View, MainSim, Score, Consistent, Reason,
+%       [match(Vertex, ComponentId|none, Similarity, Weight)], Yaw, YawFrom).
+%
+%   Options (Name(Value)); the others are passed to domus_scene/3 for a cloud:
+%
+%     - models(+Names): the models to use, a list or `all` (default);
+%     - candidate_threshold(+S): main-node similarity of a candidate, default 0.6;
+%     - min_score(+S): below it the class is `unknown`, default 0.3;
+%     - method(+M): `graph_paper` (Eq. 6-8, default) or `earlier_paper` (its
+%       Eq. 1-4);
+%     - touch_distance(+M) 0.15, leg_margin(+M) 0.10, level_tolerance(+M) 0.10,
+%       reach(+M) 0.25, yaw_tolerance(+Deg) 45, view_slack(+M) 0.10,
+%       min_match_similarity(+S) 0.05, height_range(+M) 1.0: see
+%       docs/recognition.md (RecognitionParams).
+
+domus_recognise(Input, recognition(Scene, Furniture), Options) :-
+    must_be(list, Options),
+    split_options(Options, RecPairs, Models, SceneOpts),
+    (   var(Input)
+    ->  instantiation_error(Input)
+    ;   Input = scene(_, _, _, _)
+    ->  Scene = Input
+    ;   domus_is_cloud(Input)
+    ->  domus_scene(Input, Scene, SceneOpts)
+    ;   type_error(domus_cloud_or_scene, Input)
+    ),
+    Scene = scene(_, _, Components, _),
+    must_be(list, Components),
+    domus_models_json(Models, JSON),
+    domus:'$domus_rec_recognise'(Components, JSON, RecPairs, -1, Detections),
+    numbered_furniture(Detections, Components, 0, Furniture).
+
+split_options([], [], all, []).
+split_options([O|Os], Rec, Models, Scene) :-
+    (   var(O)
+    ->  instantiation_error(O)
+    ;   O = models(M)
+    ->  Models = M, split_options(Os, Rec, _, Scene)
+    ;   compound(O), compound_name_arity(O, N, 1), rec_option(N, Type)
+    ->  arg(1, O, V),
+        check_rec_value(Type, N, V),
+        Rec = [N-V|Rec1],
+        split_options(Os, Rec1, Models, Scene)
+    ;   Scene = [O|Scene1],
+        split_options(Os, Rec, Models, Scene1)
+    ),
+    (   var(Models) -> Models = all ; true ).
+
+check_rec_value(float, N, V) :-
+    (   number(V) -> true
+    ;   var(V) -> instantiation_error(V)
+    ;   throw(error(type_error(float, V), context(domus_recognise/3, N)))
+    ).
+check_rec_value(oneof(L), N, V) :-
+    (   atom(V), memberchk(V, L) -> true
+    ;   throw(error(domain_error(N, V), context(domus_recognise/3, L)))
+    ).
+
+numbered_furniture([], _, _, []).
+numbered_furniture([D|Ds], Cs, I, [F|Fs]) :-
+    detection_furniture(D, Cs, I, F),
+    I1 is I + 1,
+    numbered_furniture(Ds, Cs, I1, Fs).
+
+detection_furniture(detection(Main, Label, Score, View, Pos, Yaw, Adj, Cands, Hyps, Best),
+                    Components, I, furniture(Id, Label, Score, Props)) :-
+    atom_concat(f, I, Id),
+    findall(match(V, C, S), ( member(match(V, C, S, _), Best), C \== none ), Matches0),
+    Matches = Matches0,
+    findall(C, member(match(_, C, _), Matches), MatchedIds),
+    findall(Comp, ( member(CId, MatchedIds),
+                    member(Comp, Components), Comp = component(CId, _, _) ), MatchedComps),
+    findall(candidate(Cl, GS), member(candidate(Cl, _, GS), Cands), CandTerms),
+    findall(Cl-MS, member(candidate(Cl, MS, _), Cands), MainSims),
+    Props = [ view(View), main(Main), matches(Matches), position(Pos), yaw(Yaw),
+              candidates(CandTerms), components(MatchedComps), main_similarities(MainSims),
+              adjacent(Adj), explanation(Hyps) ].
+
+%!  domus_furniture_property(+Furniture, ?Property) is nondet.
+%
+%   Reads a furniture/4 term of domus_recognise/3: id(Id), class(Class),
+%   score(S), or any of its properties.
+
+domus_furniture_property(furniture(Id, Class, Score, Props), P) :-
+    (   P = id(Id)
+    ;   P = class(Class)
+    ;   P = score(Score)
+    ;   member(P, Props)
+    ).
+
+%!  domus_component_similarity(+Component, +Model, +Vertex, -Similarity) is det.
+%!  domus_component_similarity(+Component, +Model, +Vertex, -Similarity, +Options) is det.
+%
+%   Similarity (Eq. 6-8, or the earlier paper's Eq. 1-4 with option
+%   method(earlier_paper)) of a component/3 term to vertex Vertex of loaded
+%   model Model; 0 when the types differ.  Option terms(-Terms) unifies
+%   Terms with [D_height, D_height_dev, D_area] (graph_paper) or
+%   [P_h, P_sigma, P_a] (earlier_paper).
+
+domus_component_similarity(C, M, V, S) :-
+    domus_component_similarity(C, M, V, S, []).
+
+domus_component_similarity(C, M, V, S, Options) :-
+    must_be(list, Options),
+    (   memberchk(method(Method), Options) -> true ; Method = graph_paper ),
+    must_be(oneof([graph_paper, earlier_paper]), Method),
+    (   domus_model_vertex(M, V, Type, _, F, _)
+    ->  true
+    ;   existence_error(domus_model_vertex, M:V)
+    ),
+    memberchk(height(H, HE), F),
+    memberchk(height_dev(D, DE), F),
+    memberchk(area(A, AE), F),
+    domus:'$domus_rec_similarity'(Type, [H, HE, D, DE, A, AE], C, Method, S, Terms),
+    (   memberchk(terms(T), Options) -> T = Terms ; true ).
+
+%!  domus_score_graph(+Components, +MainId, +Model, -Result, +Options) is det.
+%
+%   Scores the scene graph of component MainId (a horizontal component of
+%   Components) against every view of loaded model Model, whatever its
+%   main-node similarity.  Result is the furniture/4 term domus_recognise/3
+%   would make (Class = Model, or unknown below min_score).  Options are the
+%   recognition options of domus_recognise/3.
+
+domus_score_graph(Components, MainId, Model, Result, Options) :-
+    must_be(list, Components),
+    must_be(atom, Model),
+    split_options(Options, Pairs, _, Rest),
+    (   Rest == [] -> true ; domain_error(domus_recognise_option, Rest) ),
+    (   nth0(I, Components, component(MainId, _, _)) -> true
+    ;   existence_error(domus_component, MainId)
+    ),
+    domus_models_json([Model], JSON),
+    domus:'$domus_rec_recognise'(Components, JSON, Pairs, I, [D]),
+    detection_furniture(D, Components, 0, Result).
+
+%!  domus_recognition_dict(+Recognition, -Dict) is det.
+%
+%   The JSON form of a recognition's furniture (INTERFACES §2): a dict
+%   _{furniture: [...]} with per piece id, class, score, view, main,
+%   matches [{vertex, component, similarity}], position [x,y,z], yaw,
+%   candidates [{class, score}].
+
+domus_recognition_dict(recognition(_, Furniture), _{furniture: Ds}) :-
+    maplist(furniture_dict, Furniture, Ds).
+
+furniture_dict(furniture(Id, Class, Score, Props), D) :-
+    memberchk(view(View), Props),
+    memberchk(main(Main), Props),
+    memberchk(matches(Ms), Props),
+    memberchk(position(point(X, Y, Z)), Props),
+    memberchk(yaw(Yaw), Props),
+    memberchk(candidates(Cs), Props),
+    maplist([match(V, C, S), _{vertex: V, component: C, similarity: S}]>>true, Ms, MDs),
+    maplist([candidate(Cl, CS), _{class: Cl, score: CS}]>>true, Cs, CDs),
+    D = _{id: Id, class: Class, score: Score, view: View, main: Main, matches: MDs,
+          position: [X, Y, Z], yaw: Yaw, candidates: CDs}.
+
+%!  domus_instance_from_furniture(+Furniture, +Name, +Options) is det.
+%
+%   Makes instance model Name of the recognised piece Furniture (a
+%   furniture/4 term whose class is a loaded model): the matched components'
+%   height, height_dev and area become the vertices' values
+%   (domus_instance_model/4; Options are its options).
+
+domus_instance_from_furniture(furniture(_, Class, _, Props), Name, Options) :-
+    (   Class == unknown -> domain_error(recognised_furniture, unknown) ; true ),
+    memberchk(matches(Ms), Props),
+    memberchk(components(Cs), Props),
+    findall(V-[height(H), height_dev(D), area(A)],
+            ( member(match(V, CId, _), Ms),
+              memberchk(component(CId, _, P), Cs),
+              memberchk(height(H), P), memberchk(height_dev(D), P), memberchk(area(A), P) ),
+            Measured),
+    domus_instance_model(Class, Name, Measured, Options).

@@ -1,0 +1,197 @@
+/*  Tests of library(domus_recognise): similarity from Prolog, the paper's worked example
+    (Table 4: a dining table and a chair), errors, and a real frame.
+    Run: DOMUS_LIB_DIR=build/lib scripts/run-plunit tests/prolog/test_recognition.plt
+*/
+:- use_module(library(plunit)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+
+:- dynamic test_root/1.
+:- prolog_load_context(directory, Dir),
+   file_directory_name(Dir, Tests),
+   file_directory_name(Tests, Root),
+   retractall(test_root(_)), assertz(test_root(Root)),
+   atomic_list_concat([Root, prolog], /, Lib),
+   (   user:file_search_path(library, Lib) -> true
+   ;   asserta(user:file_search_path(library, Lib))
+   ).
+:- use_module(library(domus)).
+:- use_module(library(domus_models)).
+:- use_module(library(domus_recognise)).
+
+rect(CX, CY, SX, SY, [X0-Y0, X1-Y0, X1-Y1, X0-Y1]) :-
+    X0 is CX - SX / 2, X1 is CX + SX / 2, Y0 is CY - SY / 2, Y1 is CY + SY / 2.
+
+pca_y_long([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]).
+
+% The scene of Table 4 / Fig. 14a as extracted components: the table's top H0 with one leg
+% seen (V02 in the paper, a leg), the chair's seat H01 with its backrest V01 rising above it.
+% The robot stands at the base origin, the table 2 m ahead, the chair to its front right.
+table4_components([H0, H1, V1, L0]) :-
+    pca_y_long(P),
+    rect(2.0, 0.3, 1.4, 0.8, F0), rect(1.8, -0.9, 0.42, 0.42, F1),
+    rect(2.02, -0.9, 0.03, 0.42, FV), rect(1.4, -0.05, 0.04, 0.04, FL),
+    H0 = component(h0, horizontal, [height(0.75), height_dev(0.006), area(1.1),
+                   center(point(2.0, 0.3, 0.75)), z_min(0.73), z_max(0.77),
+                   pca_vectors(P), footprint(F0)]),
+    H1 = component(h1, horizontal, [height(0.46), height_dev(0.012), area(0.17),
+                   center(point(1.8, -0.9, 0.46)), z_min(0.44), z_max(0.48),
+                   pca_vectors(P), footprint(F1)]),
+    V1 = component(v0, vertical, [height(0.69), height_dev(0.12), area(0.16),
+                   center(point(2.02, -0.9, 0.69)), z_min(0.48), z_max(0.90), footprint(FV)]),
+    L0 = component(l0, leg, [height(0.40), height_dev(0.17), area(0.04),
+                   center(point(1.4, -0.05, 0.40)), z_min(0.10), z_max(0.70), footprint(FL)]).
+
+table4_scene(scene([], given, Cs, [])) :- table4_components(Cs).
+
+% Instance models of the six pieces of the paper's lab (§4: one model per piece). The paper
+% gives no feature values; these are ordinary pieces (docs/recognition.md, "Table 4"): a
+% 0.75 m dining table, a 1.0 m chest of drawers, a 0.46 m chair, a 0.45 m centre table, a
+% 0.42 m couch and a low 0.35 m platform bed. Epsilon = 10 % of each value.
+lab_models([lab_table, lab_chest, lab_chair, lab_centre_table, lab_couch, lab_bed]).
+make_lab_models :-
+    Legs = [leg1-[height(0.40), height_dev(0.17), area(0.04)],
+            leg2-[height(0.40), height_dev(0.17), area(0.04)],
+            leg3-[height(0.40), height_dev(0.17), area(0.04)],
+            leg4-[height(0.40), height_dev(0.17), area(0.04)]],
+    Opts = [tolerance(0.1), min_epsilon(0.002)],
+    domus_instance_model(dining_table, lab_table,
+                         [top-[height(0.75), height_dev(0.006), area(1.1)]|Legs], Opts),
+    domus_instance_model(chest_of_drawers, lab_chest,
+                         [top-[height(1.0), height_dev(0.006), area(0.6)]], Opts),
+    domus_instance_model(chair, lab_chair,
+                         [seat-[height(0.46), height_dev(0.012), area(0.17)],
+                          backrest-[height(0.69), height_dev(0.12), area(0.16)]], Opts),
+    domus_instance_model(centre_table, lab_centre_table,
+                         [top-[height(0.45), height_dev(0.006), area(0.5)]], Opts),
+    domus_instance_model(couch, lab_couch,
+                         [seat-[height(0.42), height_dev(0.02), area(0.9)]], Opts),
+    domus_instance_model(bed, lab_bed,
+                         [mattress-[height(0.35), height_dev(0.05), area(3.0)]], Opts).
+
+piece(Fs, Main, F) :-
+    member(F, Fs),
+    F = furniture(_, _, _, P),
+    memberchk(main(Main), P), !.
+
+candidate_classes(furniture(_, _, _, P), Classes) :-
+    memberchk(candidates(Cs), P),
+    findall(C, member(candidate(C, _), Cs), Cl0),
+    msort(Cl0, Classes).
+
+hypotheses(furniture(_, _, _, P), Class, Hs) :-
+    memberchk(explanation(E), P),
+    findall(h(V, S, Ok, R), member(hypothesis(Class, V, _, S, Ok, R, _, _, _), E), Hs).
+
+:- begin_tests(domus_recognise).
+
+test(component_similarity_eq6_8) :-
+    % d_height = (|0.46 - 0.56| - 0.04) / 0.46; weights of Table 1 normalised by 1.05
+    C = component(x, horizontal, [height(0.56), height_dev(0.01), area(0.18), center(point(0, 0, 0.56))]),
+    domus_component_similarity(C, chair, seat, S, [terms(T)]),
+    Dh is 0.06 / 0.46,
+    Expected is 1 - (0.65 / 1.05) * Dh,
+    abs(S - Expected) < 1e-9,
+    T = [D1, D2, D3], abs(D1 - Dh) < 1e-9, D2 =:= 0, D3 =:= 0.
+
+test(component_similarity_earlier_paper) :-
+    C = component(x, horizontal, [height(0.56), height_dev(0.01), area(0.18), center(point(0, 0, 0.56))]),
+    domus_component_similarity(C, chair, seat, S, [method(earlier_paper)]),
+    % 1/2 (1 - 0.10 / 1.0) + 1/4 * 1 + 1/4 * 1
+    abs(S - 0.95) < 1e-9.
+
+test(type_mismatch_is_zero) :-
+    C = component(x, vertical, [height(0.46), height_dev(0.01), area(0.18), center(point(0, 0, 0.46))]),
+    domus_component_similarity(C, chair, seat, S),
+    S =:= 0.
+
+test(table4_lab_models, [setup(make_lab_models)]) :-
+    table4_scene(Scene),
+    lab_models(Ms),
+    domus_recognise(Scene, recognition(Scene, Fs), [models(Ms)]),
+    length(Fs, 2),
+    piece(Fs, h0, T), piece(Fs, h1, C),
+    % node similarity: H0 is a candidate for the table and the chest of drawers only,
+    % H01 for the chair, the centre table and the couch only
+    candidate_classes(T, [lab_chest, lab_table]),
+    candidate_classes(C, [lab_centre_table, lab_chair, lab_couch]),
+    % G0 has a leg: no view of the chest of drawers can hold it ("No match")
+    hypotheses(T, lab_chest, HC), HC \== [],
+    forall(member(h(_, _, Ok, _), HC), Ok == false),
+    % G1's vertical plane rises above the seat: no match with the centre table
+    hypotheses(C, lab_centre_table, HT),
+    forall(member(h(_, _, Ok2, _), HT), Ok2 == false),
+    % ... and matches the backrest of the chair and of the couch; the chair scores higher
+    T = furniture(_, lab_table, ST, TP),
+    C = furniture(_, lab_chair, SC, CP),
+    memberchk(matches(TM), TP), memberchk(match(top, h0, _), TM), memberchk(match(_, l0, SL), TM), SL > 0.5,
+    memberchk(matches(CM), CP), memberchk(match(seat, h1, _), CM), memberchk(match(backrest, v0, _), CM),
+    memberchk(candidates([candidate(lab_chair, SC), candidate(lab_couch, SCouch)|_]), CP),
+    SCouch > 0, SCouch < SC,
+    ST > 0.6, SC > 0.5,
+    memberchk(view(full), TP),
+    memberchk(position(point(2.0, 0.3, 0.75)), TP).
+
+test(table4_category_models) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, recognition(_, Fs), [models([dining_table, chair, couch, centre_table, bed, chest_of_drawers])]),
+    piece(Fs, h0, furniture(f0, dining_table, _, TP)),
+    piece(Fs, h1, furniture(f1, chair, _, CP)),
+    % with the wider category tolerances more models pass the 0.6 node threshold, but the
+    % graphs decide the same
+    candidate_classes(furniture(_, _, _, TP), TC), memberchk(chest_of_drawers, TC),
+    candidate_classes(furniture(_, _, _, CP), CC), subtract([chair, centre_table, couch], CC, []),
+    memberchk(yaw(Yaw), CP), abs(abs(Yaw) - pi) < 0.2.   % the chair's front faces the robot
+
+test(threshold_option) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, recognition(_, Fs), [candidate_threshold(0.99), models([chair])]),
+    Fs = [furniture(f0, chair, _, P)],
+    memberchk(main(h1), P).
+
+test(unknown_below_min_score) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, recognition(_, Fs), [min_score(0.95), models([chair])]),
+    Fs = [furniture(_, unknown, _, P)],
+    memberchk(candidates([candidate(chair, S)]), P), S < 0.95.
+
+test(score_graph) :-
+    table4_components(Cs),
+    domus_score_graph(Cs, h1, couch, furniture(_, couch, S, P), []),
+    S > 0, memberchk(view(V), P), V \== full.
+
+test(json_dict, [nondet]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, R, []),
+    domus_recognition_dict(R, _{furniture: [D|_]}),
+    _{id: f0, class: _, score: _, view: _, main: _, matches: [_|_], position: [_, _, _],
+      yaw: _, candidates: [_|_]} :< D.
+
+test(instance_from_furniture) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, recognition(_, Fs), [models([chair])]),
+    Fs = [F],
+    domus_instance_from_furniture(F, this_chair, []),
+    domus_model_vertex(this_chair, seat, _, _, Feat, _),
+    memberchk(height(0.46, _), Feat),
+    domus_unload_model(this_chair).
+
+test(bad_option, [throws(error(type_error(float, abc), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [min_score(abc)]).
+
+test(bad_range, [throws(error(domain_error(min_score, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [min_score(2.0)]).
+
+test(bad_component, [throws(error(type_error(domus_component, foo), _))]) :-
+    domus_recognise(scene([], given, [foo], []), _, []).
+
+test(not_a_cloud, [throws(error(type_error(domus_cloud_or_scene, 42), _))]) :-
+    domus_recognise(42, _, []).
+
+test(unknown_model, [throws(error(existence_error(domus_model, no_such), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [models([no_such])]).
+
+:- end_tests(domus_recognise).
