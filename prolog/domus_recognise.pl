@@ -36,6 +36,7 @@ docs/recognition.md.
 
 rec_option(candidate_threshold, float).
 rec_option(min_score, float).
+rec_option(max_occlusion, float).
 rec_option(touch_distance, float).
 rec_option(leg_margin, float).
 rec_option(level_tolerance, float).
@@ -75,7 +76,10 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %
 %     - models(+Names): the models to use, a list or `all` (default);
 %     - candidate_threshold(+S): main-node similarity of a candidate, default 0.6;
-%     - min_score(+S): below it the class is `unknown`, default 0.3;
+%     - min_score(+S): below it the class is `unknown`, default 0.5;
+%     - max_occlusion(+F): a candidate's main plane shows at least 1 - F of
+%       the model's smallest main area (area value - epsilon), default 0.5
+%       (§6: occlusions up to 50 % of the main plane);
 %     - method(+M): `graph_paper` (Eq. 6-8, default) or `earlier_paper` (its
 %       Eq. 1-4);
 %     - touch_distance(+M) 0.15, leg_margin(+M) 0.10, level_tolerance(+M) 0.10,

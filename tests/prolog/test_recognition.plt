@@ -108,7 +108,8 @@ test(type_mismatch_is_zero) :-
 test(table4_lab_models, [setup(make_lab_models)]) :-
     table4_scene(Scene),
     lab_models(Ms),
-    domus_recognise(Scene, recognition(Scene, Fs), [models(Ms)]),
+    % max_occlusion(1.0): no main-area gate, the paper's procedure (the gate is ours)
+    domus_recognise(Scene, recognition(Scene, Fs), [models(Ms), max_occlusion(1.0)]),
     length(Fs, 2),
     piece(Fs, h0, T), piece(Fs, h1, C),
     % node similarity: H0 is a candidate for the table and the chest of drawers only,
@@ -134,7 +135,8 @@ test(table4_lab_models, [setup(make_lab_models)]) :-
 
 test(table4_category_models) :-
     table4_scene(Scene),
-    domus_recognise(Scene, recognition(_, Fs), [models([dining_table, chair, couch, centre_table, bed, chest_of_drawers])]),
+    domus_recognise(Scene, recognition(_, Fs), [models([dining_table, chair, couch, centre_table, bed, chest_of_drawers]),
+                                                max_occlusion(1.0)]),
     piece(Fs, h0, furniture(f0, dining_table, _, TP)),
     piece(Fs, h1, furniture(f1, chair, _, CP)),
     % with the wider category tolerances more models pass the 0.6 node threshold, but the
@@ -142,6 +144,15 @@ test(table4_category_models) :-
     candidate_classes(furniture(_, _, _, TP), TC), memberchk(chest_of_drawers, TC),
     candidate_classes(furniture(_, _, _, CP), CC), subtract([chair, centre_table, couch], CC, []),
     memberchk(yaw(Yaw), CP), abs(abs(Yaw) - pi) < 0.2.   % the chair's front faces the robot
+
+test(area_gate_drops_large_models) :-
+    % by default a 0.17 m2 seat cannot be a couch (smallest main area 0.4 m2, at most 50 %
+    % of it hidden): only models whose main plane may be that small stay candidates
+    table4_scene(Scene),
+    domus_recognise(Scene, recognition(_, Fs), []),
+    piece(Fs, h1, furniture(_, chair, _, P)),
+    candidate_classes(furniture(_, _, _, P), Cl),
+    \+ memberchk(couch, Cl), \+ memberchk(bed, Cl), memberchk(chair, Cl).
 
 test(threshold_option) :-
     table4_scene(Scene),

@@ -14,7 +14,10 @@ namespace domus {
 struct RecognitionParams {
   SimilarityParams similarity;
   double candidate_threshold = 0.6;  // main-node similarity for a model to be a candidate (§6)
-  double min_score = 0.3;            // best graph similarity below this -> class "unknown"
+  double min_score = 0.5;            // best graph similarity below this -> class "unknown"
+  double max_occlusion = 0.5;        // a candidate's main plane shows at least (1 - this) of the
+                                     //   model's smallest main area (value - epsilon): §6 states
+                                     //   occlusions up to 50 % of the main plane
   double touch_distance_m = 0.15;    // a vertical plane's footprint within this of the main
                                      //   plane's footprint is adjacent to it [m]
   double leg_margin_m = 0.10;        // a leg's centre within the main footprint grown by this [m]
@@ -54,6 +57,7 @@ struct Hypothesis {
 struct Candidate {
   int model = -1;
   double main_similarity = 0;
+  bool large_enough = true;      // the main plane passes the max_occlusion area test
   double score = 0;              // best consistent hypothesis of the model (0 if none)
   int best_hypothesis = -1;      // index into Detection::hypotheses, -1 if none consistent
 };

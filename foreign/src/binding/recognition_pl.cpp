@@ -271,6 +271,7 @@ void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, t
   auto num = [&]() { return get_number(v, pred, name.c_str()); };
   if (name == "candidate_threshold") p.candidate_threshold = num();
   else if (name == "min_score") p.min_score = num();
+  else if (name == "max_occlusion") p.max_occlusion = num();
   else if (name == "touch_distance") p.touch_distance_m = num();
   else if (name == "leg_margin") p.leg_margin_m = num();
   else if (name == "level_tolerance") p.level_tolerance_m = num();

@@ -243,6 +243,7 @@ void validate(const RecognitionParams& p) {
   };
   check(p.candidate_threshold >= 0 && p.candidate_threshold <= 1, "candidate_threshold");
   check(p.min_score >= 0 && p.min_score <= 1, "min_score");
+  check(p.max_occlusion >= 0 && p.max_occlusion <= 1, "max_occlusion");
   check(p.touch_distance_m >= 0 && std::isfinite(p.touch_distance_m), "touch_distance_m");
   check(p.leg_margin_m >= 0 && std::isfinite(p.leg_margin_m), "leg_margin_m");
   check(p.level_tolerance_m >= 0 && std::isfinite(p.level_tolerance_m), "level_tolerance_m");
@@ -398,11 +399,14 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
   d.position = h.center;
   d.adjacent = adjacent_components(comps, main, p);
   for (std::size_t m = 0; m < models.size(); ++m) {
-    const double ms = component_similarity(models[m].main_vertex(), h, p.similarity).similarity;
-    if (apply_threshold && ms < p.candidate_threshold) continue;
+    const ModelVertex& mv = models[m].main_vertex();
+    const double ms = component_similarity(mv, h, p.similarity).similarity;
+    const bool large = h.area >= (1.0 - p.max_occlusion) * (mv.area.value - mv.area.eps);
+    if (apply_threshold && (ms < p.candidate_threshold || !large)) continue;
     Candidate c;
     c.model = static_cast<int>(m);
     c.main_similarity = ms;
+    c.large_enough = large;
     for (std::size_t v = 0; v < models[m].views.size(); ++v) {
       Hypothesis hyp = match_view(comps, main, d.adjacent, models, static_cast<int>(m), static_cast<int>(v), p);
       if (hyp.consistent && (c.best_hypothesis < 0 || hyp.score > c.score)) {

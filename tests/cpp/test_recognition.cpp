@@ -1,0 +1,181 @@
+// Recognition (core paper §6) on ray-cast scenes, through the whole pipeline (render ->
+// level -> extract -> recognise), with the repository's category models exported by
+// library(domus_models) (swipl; the tests skip when swipl cannot be run).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "domus/error.hpp"
+#include "domus/extraction.hpp"
+#include "domus/levelling.hpp"
+#include "domus/model.hpp"
+#include "domus/recognition.hpp"
+#include "support/synthetic_scene.hpp"
+
+namespace {
+
+using domus::ComponentType;
+using domus::test::box_from_z;
+using domus::test::Camera;
+using domus::test::Scene;
+
+constexpr double kPi = 3.14159265358979323846;
+
+// The models of models/ as JSON, from Prolog ("" when swipl cannot be run).
+std::string exported_models() {
+  const std::string cmd = std::string("swipl -q -p library=") + DOMUS_SOURCE_DIR +
+                          "/prolog -g \"use_module(library(domus_models)),domus_models_json(all,J),write(J)\" -t halt 2>/dev/null";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  if (!pipe) return {};
+  std::string out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe.get())) > 0) out.append(buf, n);
+  return out;
+}
+
+const std::vector<domus::Model>& models() {
+  static const std::vector<domus::Model> ms = [] {
+    const std::string j = exported_models();
+    return j.empty() ? std::vector<domus::Model>{} : domus::models_from_json(j);
+  }();
+  return ms;
+}
+
+#define REQUIRE_MODELS()                                                     \
+  do {                                                                       \
+    if (models().empty()) GTEST_SKIP() << "swipl could not export the models"; \
+  } while (0)
+
+domus::Extraction render_extract(const Scene& s, const Camera& cam) {
+  const domus::Cloud base = domus::transform_cloud(s.render(cam), cam.sensor_to_world);
+  return domus::extract(base);
+}
+
+// A chair facing the robot: seat 0.45 x 0.45 at 0.46 m on four legs, a backrest on its back
+// edge (away from the robot) up to 0.90 m.
+void add_chair(Scene& s, double cx, double cy, double yaw_deg) {
+  const double a = yaw_deg * kPi / 180.0;
+  s.add_table(cx, cy, 0.45, 0.45, 0.46, 0.04, 0.03, 0.0, yaw_deg);
+  const double bx = 0.45 / 2 - 0.015;
+  s.add_box(box_from_z(cx + bx * std::cos(a), cy + bx * std::sin(a), 0.03, 0.45, 0.46, 0.90, yaw_deg));
+}
+
+const domus::Detection* detection_at(const domus::Recognition& r, const domus::Extraction& x,
+                                     const Eigen::Vector2d& xy, double max_m = 0.3) {
+  for (const auto& d : r.detections)
+    if ((x.components[static_cast<std::size_t>(d.main_component)].center.head<2>() - xy).norm() < max_m) return &d;
+  return nullptr;
+}
+
+std::string explain(const domus::Recognition& r, const domus::Extraction& x) {
+  std::string s;
+  for (const auto& d : r.detections) {
+    s += x.components[static_cast<std::size_t>(d.main_component)].id + " -> " + d.label + " " +
+         std::to_string(d.score) + " [";
+    for (const auto& c : d.candidates) s += models()[static_cast<std::size_t>(c.model)].name + ":" + std::to_string(c.score) + " ";
+    s += "]\n";
+  }
+  return s;
+}
+
+// Table 4's scene (Fig. 14a): a dining table and a chair. The table (1.4 x 0.8 m, 0.75 m) stands
+// 2.6 m ahead; the chair stands to its right, nearer the robot, its back away from the robot.
+TEST(Recognition, Table4DiningTableAndChair) {
+  REQUIRE_MODELS();
+  Scene s;
+  s.add_table(2.8, 0.4, 0.8, 1.4, 0.75, 0.05, 0.03, 0.03);
+  add_chair(s, 2.0, -0.8, 0.0);
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  const domus::Extraction x = render_extract(s, cam);
+  domus::RecognitionParams p;
+  p.max_occlusion = 1.0;  // the paper's procedure: no main-area gate
+  const domus::Recognition r = domus::recognise(x.components, models(), p);
+  SCOPED_TRACE(explain(r, x));
+  const domus::Detection* table = detection_at(r, x, {2.8, 0.4});
+  const domus::Detection* chair = detection_at(r, x, {2.0, -0.8});
+  ASSERT_NE(table, nullptr);
+  ASSERT_NE(chair, nullptr);
+  EXPECT_EQ(table->label, "dining_table");
+  EXPECT_EQ(chair->label, "chair");
+  auto has = [&](const domus::Detection* d, const std::string& name) {
+    for (const auto& c : d->candidates)
+      if (models()[static_cast<std::size_t>(c.model)].name == name) return true;
+    return false;
+  };
+  // Node similarity: the table's plane is a candidate for the chest of drawers too; the chair's
+  // for the centre table and the couch.
+  EXPECT_TRUE(has(table, "chest_of_drawers"));
+  EXPECT_TRUE(has(chair, "centre_table"));
+  EXPECT_TRUE(has(chair, "couch"));
+  // The graphs decide: the table's legs rule out the chest of drawers, the backrest the
+  // centre table.
+  for (const auto& h : table->hypotheses) {
+    if (models()[static_cast<std::size_t>(h.model)].name == "chest_of_drawers") { EXPECT_FALSE(h.consistent); }
+  }
+  for (const auto& h : chair->hypotheses) {
+    if (models()[static_cast<std::size_t>(h.model)].name == "centre_table") { EXPECT_FALSE(h.consistent); }
+  }
+  // The chair's backrest is matched, and the chair faces the robot (its front is -x: yaw pi).
+  const domus::Hypothesis& hc = chair->hypotheses[static_cast<std::size_t>(chair->best_hypothesis)];
+  bool backrest = false;
+  for (const auto& m : hc.matches)
+    if (models()[static_cast<std::size_t>(hc.model)].vertices[static_cast<std::size_t>(m.vertex)].role == "backrest" &&
+        m.component >= 0 && x.components[static_cast<std::size_t>(m.component)].type == ComponentType::vertical)
+      backrest = true;
+  EXPECT_TRUE(backrest);
+  EXPECT_LT(std::abs(std::abs(chair->yaw) - kPi), 0.2);
+  // At least two table legs matched.
+  const domus::Hypothesis& ht = table->hypotheses[static_cast<std::size_t>(table->best_hypothesis)];
+  int legs = 0;
+  for (const auto& m : ht.matches)
+    if (m.component >= 0 && x.components[static_cast<std::size_t>(m.component)].type == ComponentType::leg) ++legs;
+  EXPECT_GE(legs, 2);
+  EXPECT_NEAR(table->position.z(), 0.75, 0.02);
+}
+
+// A chest of drawers seen from its front left: the front and the left side are matched and
+// the view is front_left or front_right (mirror images score the same; the robot's side
+// decides).
+TEST(Recognition, ChestOfDrawersFrontView) {
+  REQUIRE_MODELS();
+  Scene s;
+  s.add_box(box_from_z(2.5, 0.3, 0.45, 0.9, 0.0, 0.85, 20.0));
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  const domus::Extraction x = render_extract(s, cam);
+  const domus::Recognition r = domus::recognise(x.components, models(), {});
+  SCOPED_TRACE(explain(r, x));
+  const domus::Detection* d = detection_at(r, x, {2.5, 0.3});
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->label, "chest_of_drawers");
+  const domus::Hypothesis& h = d->hypotheses[static_cast<std::size_t>(d->best_hypothesis)];
+  const std::string view = models()[static_cast<std::size_t>(h.model)].views[static_cast<std::size_t>(h.view)].name;
+  EXPECT_TRUE(view == "front_left" || view == "front_right") << view;
+  EXPECT_TRUE(h.yaw_from_vertices);
+}
+
+// Nothing above the candidate threshold: no detection at all (a shelf at 1.8 m).
+TEST(Recognition, HighShelfIsNotFurniture) {
+  REQUIRE_MODELS();
+  Scene s;
+  s.add_box(box_from_z(2.5, 0.0, 0.4, 1.0, 1.78, 1.80));
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 0.0, 0.0);
+  const domus::Extraction x = render_extract(s, cam);
+  const domus::Recognition r = domus::recognise(x.components, models(), {});
+  for (const auto& d : r.detections)
+    EXPECT_LT(x.components[static_cast<std::size_t>(d.main_component)].height, 1.5);
+}
+
+TEST(Recognition, ParamsValidated) {
+  domus::RecognitionParams p;
+  p.candidate_threshold = 1.5;
+  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  p = {};
+  p.yaw_tolerance_deg = 0;
+  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+}
+
+}  // namespace
