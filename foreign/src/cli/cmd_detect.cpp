@@ -1,0 +1,275 @@
+// `domus detect CLOUD [--models DIR]... [--json] [--render PNG]`: extraction + recognition
+// (core paper §6) of one cloud; docs/recognition.md §5.
+//
+// The models are Prolog files (models/*.pl) checked by library(domus_models); this command
+// asks Prolog for them as JSON (domus_models_json/2) and recognises in the C++ core, so the
+// answer is the same as domus_recognise/3's. Until the embedded Prolog (domus_kb, INTERFACES
+// §1) is on this branch, Prolog is run as a child process: `swipl` (or $DOMUS_SWIPL) with
+// library(domus_models) from $DOMUS_PROLOG_DIR, else <exe>/../../prolog (a build tree) or
+// <exe>/../prolog (an install). A new model file is picked up at the next run, no rebuild.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "domus/error.hpp"
+#include "domus/model.hpp"
+#include "domus/recognition.hpp"
+#include "domus/render.hpp"
+
+namespace domus::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A Prolog-quoted atom.
+std::string quoted_atom(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "'";
+}
+
+std::string shell_quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+std::string prolog_dir() {
+  if (const char* e = std::getenv("DOMUS_PROLOG_DIR"); e && *e) return e;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (const fs::path& cand : {exe.parent_path().parent_path().parent_path() / "prolog",
+                                 exe.parent_path().parent_path() / "prolog"})
+      if (fs::exists(cand / "domus_models.pl")) return cand.string();
+  }
+  throw Error(ErrorKind::existence,
+              "cannot find library(domus_models): set DOMUS_PROLOG_DIR to the directory holding domus_models.pl");
+}
+
+// The models as JSON, from library(domus_models) in a child swipl. Throws domus::Error with
+// Prolog's message (e.g. a bad model file) when it fails.
+std::string models_json(const std::vector<std::string>& dirs, bool defaults) {
+  const char* sw = std::getenv("DOMUS_SWIPL");
+  const std::string swipl = sw && *sw ? sw : "swipl";
+  std::string goal = "use_module(library(domus_models)),";
+  if (!defaults) goal += "forall(domus_model(M),domus_unload_model(M)),";
+  for (const std::string& d : dirs) goal += "domus_load_models(" + quoted_atom(d) + "),";
+  goal += "domus_models_json(all,J),write(J)";
+  const std::string cmd = shell_quoted(swipl) + " -q --on-error=status -p library=" + shell_quoted(prolog_dir()) +
+                          " -g " + shell_quoted(goal) + " -t halt 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  if (!pipe) throw Error(ErrorKind::internal, "cannot run " + swipl);
+  std::string out;
+  char buf[8192];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe.get())) > 0) out.append(buf, n);
+  const int status = pclose(pipe.release());
+  const std::size_t brace = out.find("{\"models\"");
+  if (status != 0 || brace == std::string::npos) {
+    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+    throw Error(ErrorKind::format, "loading the models failed: " + (out.empty() ? "cannot run " + swipl : out));
+  }
+  if (brace > 0) warn(out.substr(0, brace));  // Prolog warnings before the JSON
+  return out.substr(brace);
+}
+
+struct Piece {
+  std::string id;
+  const Detection* d;
+  const Hypothesis* h;  // best hypothesis, may be null
+};
+
+class DetectCommand : public Command {
+ public:
+  CLI::App* setup(CLI::App& app) override {
+    auto* sub = app.add_subcommand("detect", "Level a cloud, extract its components and recognise its furniture");
+    opts_ = add_cloud_options(sub, args_);
+    sub->add_option("--models", model_dirs_,
+                    "Also load the model files (*.pl) of this directory (repeatable; a model of the same name replaces "
+                    "the shipped one)");
+    sub->add_flag("--no-default-models", no_defaults_, "Do not use the shipped models (only --models DIR)");
+    sub->add_flag("--json", json_, "Print one JSON object (and nothing else) on stdout");
+    sub->add_option("--indent", indent_, "Indent the JSON by this many spaces (default: one line)")
+        ->check(CLI::Range(0, 16));
+    sub->add_option("--render", render_, "Also write a PNG with the components coloured by recognised piece");
+    sub->add_option("--candidate-threshold", rp_.candidate_threshold,
+                    "Main-node similarity for a model to be a candidate")
+        ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    sub->add_option("--min-score", rp_.min_score, "Graph similarity below which a piece is 'unknown'")
+        ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    sub->add_option("--max-occlusion", rp_.max_occlusion,
+                    "Largest hidden share of a model's smallest main plane (1 = no area test)")
+        ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+    sub->add_option("--method", method_, "Component similarity: graph_paper (Eq. 6-8) or earlier_paper (Eq. 1-4)")
+        ->check(CLI::IsMember({"graph_paper", "earlier_paper"}))->capture_default_str();
+    return sub;
+  }
+
+  int run() override {
+    Prepared p = prepare(args_, opts_);
+    if (no_defaults_ && model_dirs_.empty()) throw UsageError("--no-default-models needs --models DIR");
+    for (const std::string& d : model_dirs_)
+      if (!fs::is_directory(d)) throw Error(ErrorKind::existence, "no such model directory: " + d, d);
+    rp_.similarity.method = method_ == "earlier_paper" ? SimilarityMethod::earlier_paper : SimilarityMethod::graph_paper;
+    validate(rp_);
+    if (!render_.empty()) p.pipeline.extraction.keep_indices = true;
+
+    std::string text;
+    {
+      std::unique_ptr<StdoutToStderr> guard;
+      if (json_) guard = std::make_unique<StdoutToStderr>();
+      const std::vector<Model> models = models_from_json(models_json(model_dirs_, !no_defaults_));
+      const SceneResult r = run_pipeline(args_, p);
+      const Recognition rec = recognise(r.extraction.components, models, rp_);
+      if (!render_.empty()) render(r, rec);
+      text = json_ ? to_json_text(r, rec, models) : to_text(r, rec, models);
+    }
+    std::cout << text << std::endl;
+    return 0;
+  }
+
+ private:
+  static std::vector<Piece> pieces(const Recognition& rec) {
+    std::vector<Piece> out;
+    for (std::size_t i = 0; i < rec.detections.size(); ++i) {
+      const Detection& d = rec.detections[i];
+      out.push_back({"f" + std::to_string(i), &d,
+                     d.best_hypothesis >= 0 ? &d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)] : nullptr});
+    }
+    return out;
+  }
+
+  static std::string view_name(const Piece& pc, const std::vector<Model>& ms) {
+    if (!pc.h) return "none";
+    return ms[static_cast<std::size_t>(pc.h->model)].views[static_cast<std::size_t>(pc.h->view)].name;
+  }
+
+  std::string to_json_text(const SceneResult& r, const Recognition& rec, const std::vector<Model>& ms) const {
+    nlohmann::json j = nlohmann::json::parse(to_json(r));
+    nlohmann::json fs = nlohmann::json::array();
+    const auto& cs = r.extraction.components;
+    for (const Piece& pc : pieces(rec)) {
+      const Detection& d = *pc.d;
+      nlohmann::json f;
+      f["id"] = pc.id;
+      f["class"] = d.label;
+      f["score"] = d.score;
+      f["view"] = view_name(pc, ms);
+      f["main"] = cs[static_cast<std::size_t>(d.main_component)].id;
+      nlohmann::json matches = nlohmann::json::array();
+      if (pc.h) {
+        const Model& m = ms[static_cast<std::size_t>(pc.h->model)];
+        for (const VertexMatch& vm : pc.h->matches) {
+          if (vm.component < 0) continue;
+          matches.push_back({{"vertex", m.vertices[static_cast<std::size_t>(vm.vertex)].name},
+                             {"component", cs[static_cast<std::size_t>(vm.component)].id},
+                             {"similarity", vm.similarity}});
+        }
+      }
+      f["matches"] = matches;
+      f["position"] = {d.position.x(), d.position.y(), d.position.z()};
+      f["yaw"] = d.yaw;
+      nlohmann::json cands = nlohmann::json::array();
+      for (const Candidate& c : d.candidates)
+        cands.push_back({{"class", ms[static_cast<std::size_t>(c.model)].name},
+                         {"score", c.score},
+                         {"main_similarity", c.main_similarity}});
+      f["candidates"] = cands;
+      nlohmann::json adj = nlohmann::json::array();
+      for (int a : d.adjacent) adj.push_back(cs[static_cast<std::size_t>(a)].id);
+      f["adjacent"] = adj;
+      fs.push_back(f);
+    }
+    j["furniture"] = fs;
+    j["timing_ms"]["recognition"] = rec.ms;
+    return j.dump(indent_);
+  }
+
+  static std::string to_text(const SceneResult& r, const Recognition& rec, const std::vector<Model>& ms) {
+    std::ostringstream os;
+    print_summary(os, r);
+    const auto& cs = r.extraction.components;
+    os << "furniture (" << rec.detections.size() << ", recognised in " << fmt("%.2f", rec.ms) << " ms):\n";
+    for (const Piece& pc : pieces(rec)) {
+      const Detection& d = *pc.d;
+      os << "  " << pc.id << " " << d.label << " " << fmt("%.3f", d.score) << " view " << view_name(pc, ms)
+         << ", main " << cs[static_cast<std::size_t>(d.main_component)].id << " at (" << fmt("%.2f", d.position.x())
+         << ", " << fmt("%.2f", d.position.y()) << ", " << fmt("%.2f", d.position.z()) << ") m, yaw "
+         << fmt("%.2f", d.yaw) << " rad\n";
+      if (pc.h) {
+        const Model& m = ms[static_cast<std::size_t>(pc.h->model)];
+        os << "     matches:";
+        for (const VertexMatch& vm : pc.h->matches) {
+          os << " " << m.vertices[static_cast<std::size_t>(vm.vertex)].name << "="
+             << (vm.component >= 0 ? cs[static_cast<std::size_t>(vm.component)].id : std::string("-"));
+          if (vm.component >= 0) os << " (" << fmt("%.2f", vm.similarity) << ")";
+        }
+        os << "\n";
+      }
+      os << "     candidates:";
+      for (const Candidate& c : d.candidates) {
+        os << " " << ms[static_cast<std::size_t>(c.model)].name << " " << fmt("%.3f", c.score) << " (node "
+           << fmt("%.2f", c.main_similarity) << ")";
+        if (c.best_hypothesis < 0) os << " no match";
+      }
+      os << "\n";
+    }
+    std::string s = os.str();
+    if (!s.empty() && s.back() == '\n') s.pop_back();
+    return s;
+  }
+
+  // One merged component per recognised piece, labelled "f0 chair", so that render_png paints
+  // each piece in its own colour; unmatched components are left grey.
+  void render(const SceneResult& r, const Recognition& rec) const {
+    Extraction x = r.extraction;
+    x.components.clear();
+    for (const Piece& pc : pieces(rec)) {
+      if (!pc.h || pc.d->label == "unknown") continue;
+      Component merged = r.extraction.components[static_cast<std::size_t>(pc.d->main_component)];
+      merged.id = pc.id + " " + pc.d->label;
+      for (const VertexMatch& vm : pc.h->matches) {
+        if (vm.component < 0 || vm.component == pc.d->main_component) continue;
+        const Component& c = r.extraction.components[static_cast<std::size_t>(vm.component)];
+        merged.indices.insert(merged.indices.end(), c.indices.begin(), c.indices.end());
+      }
+      x.components.push_back(std::move(merged));
+    }
+    make_parent_dir(render_);
+    render_png(r.base, x, render_);
+  }
+
+  CloudArgs args_;
+  CloudOptions opts_;
+  std::vector<std::string> model_dirs_;
+  bool no_defaults_ = false;
+  bool json_ = false;
+  int indent_ = -1;
+  std::string render_;
+  std::string method_ = "graph_paper";
+  RecognitionParams rp_;
+};
+
+}  // namespace
+
+DOMUS_REGISTER_COMMAND(DetectCommand);
+
+}  // namespace domus::cli
