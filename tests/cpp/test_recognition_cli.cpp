@@ -1,0 +1,120 @@
+// `domus detect` as a user runs it: JSON shape (INTERFACES §2), a model file added at run time
+// with --models, bad model files, usage errors. Skips when swipl cannot be run.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+  const fs::path dir = fs::temp_directory_path() / ("domus_detect_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string err_file = (dir / "stderr").string();
+  const std::string cmd = std::string(DOMUS_CLI) + " " + args + " 2>" + err_file;
+  CliRun r;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  char buf[8192];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe.get())) > 0) r.out.append(buf, n);
+  const int st = pclose(pipe.release());
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream in(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  return r;
+}
+
+bool have_swipl() { return std::system("swipl --version >/dev/null 2>&1") == 0; }
+
+std::string office1() { return std::string(DOMUS_SOURCE_DIR) + "/data/pcl/office1.pcd"; }
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("domus_detect_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+TEST(DetectCli, JsonOnOffice1) {
+  if (!have_swipl()) GTEST_SKIP() << "no swipl";
+  const CliRun r = run("detect " + office1() + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // exactly one object
+  ASSERT_TRUE(j.contains("components"));
+  ASSERT_TRUE(j["furniture"].is_array());
+  bool chair = false, desk_as_table = false;
+  for (const auto& f : j["furniture"]) {
+    for (const char* k : {"id", "class", "score", "view", "main", "matches", "position", "yaw", "candidates"})
+      EXPECT_TRUE(f.contains(k)) << k;
+    EXPECT_EQ(f["position"].size(), 3u);
+    for (const auto& m : f["matches"])
+      for (const char* k : {"vertex", "component", "similarity"}) EXPECT_TRUE(m.contains(k));
+    // the chair seat (h4, 0.50 m, centre (2.47, 0.82)) and the desk (h0, 0.81 m)
+    const double x = f["position"][0], y = f["position"][1], z = f["position"][2];
+    if (f["class"] == "chair" && std::abs(x - 2.47) < 0.2 && std::abs(y - 0.82) < 0.2 && std::abs(z - 0.50) < 0.05)
+      chair = true;
+    if (f["class"] == "dining_table" && std::abs(z - 0.81) < 0.05 && std::abs(y - 1.43) < 0.2) desk_as_table = true;
+  }
+  EXPECT_TRUE(chair) << r.out;
+  EXPECT_TRUE(desk_as_table) << r.out;
+}
+
+TEST(DetectCli, NewModelFilePickedUp) {
+  if (!have_swipl()) GTEST_SKIP() << "no swipl";
+  const fs::path dir = temp_dir("desk");
+  std::ofstream(dir / "desk.pl") << R"(model(desk, [kind(category), description("office desk")]).
+main(desk, top).
+vertex(desk, top, horizontal, top, [height(0.74, 0.05), height_dev(0.015, 0.01), area(0.8, 0.4)], [faces(up)]).
+vertex(desk, side, vertical, side, [height(0.40, 0.1), height_dev(0.18, 0.06), area(0.4, 0.2)], [at(left), faces(left), relation(below)]).
+edge(desk, top, side).
+)";
+  const CliRun r = run("detect " + office1() + " --json --models " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  bool desk = false;
+  for (const auto& f : j["furniture"])
+    for (const auto& c : f["candidates"])
+      if (c["class"] == "desk") desk = true;
+  EXPECT_TRUE(desk) << r.out;
+}
+
+TEST(DetectCli, BadModelFile) {
+  if (!have_swipl()) GTEST_SKIP() << "no swipl";
+  const fs::path dir = temp_dir("bad");
+  std::ofstream(dir / "stool.pl") << R"(model(stool, []).
+main(stool, top).
+vertex(stool, top, horizonal, seat, [height(0.6, 0.05), height_dev(0.01, 0.01), area(0.1, 0.05)], []).
+)";
+  const CliRun r = run("detect " + office1() + " --models " + dir.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("stool"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("horizonal"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("stool.pl"), std::string::npos) << r.err;
+}
+
+TEST(DetectCli, UsageErrors) {
+  EXPECT_EQ(run("detect " + office1() + " --min-score 2").code, 2);
+  EXPECT_EQ(run("detect " + office1() + " --no-default-models").code, 2);
+  EXPECT_EQ(run("detect " + office1() + " --method magic").code, 2);
+  EXPECT_EQ(run("detect /no/such/file.pcd").code, 1);
+  EXPECT_EQ(run("detect " + office1() + " --models /no/such/dir").code, 1);
+}
+
+}  // namespace
