@@ -304,7 +304,10 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   for (std::size_t a = 0; a < adjacent.size(); ++a) {
     const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
     rel[a] = relations_of(c, h.height, p);
-    const bool distinctive = (c.type == ComponentType::leg && rel[a].leg_under) || rel[a].above;
+    // Only a plane rising clearly above (more than reach_m: a backrest) counts; pillows on a
+    // bed or a cushion on a seat rise less.
+    const bool distinctive = (c.type == ComponentType::leg && rel[a].leg_under) ||
+                             (rel[a].above && c.z_max > h.height + p.reach_m);
     if (!distinctive) continue;
     bool fits = false;
     for (int pos : s.order) {
