@@ -1,0 +1,430 @@
+:- module(domus_kb,
+          [ kb_load_ontology/1,         % +File
+            kb_ontology_loaded/1,       % -Files
+            kb_class_iri/2,             % ?Class, ?IRI
+            kb_furniture_class/1,       % ?Class
+            kb_known_class/1,           % +Class
+            kb_is_a/2,                  % ?Class, ?Super
+            kb_class_affords/2,         % ?Class, ?Affordance
+            kb_class_affords/3,         % ?Class, ?Affordance, -Via
+            kb_main_role/2,             % ?Class, ?Role
+            kb_soft_role/1,             % ?Role
+            kb_affordance/1,            % ?Affordance
+            kb_component_class/2,       % ?Type, ?Class
+            kb_external_class/2,        % ?Class, ?ExternalIRI
+            object_footprint/2,         % ?Object, ?Shape
+            object_radius/2,            % +Object, -RadiusM
+            kb_setting/2,               % ?Name, ?Value
+            kb_set_setting/2,           % +Name, +Value
+            kb_reset_settings/0
+          ]).
+:- use_module(library(semweb/rdf11)).
+:- use_module(library(semweb/turtle)).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+
+/** <module> Domus knowledge base: the ontology and the robot's settings
+
+The ontology (ontology/domus.ttl, OWL in Turtle) is loaded into the semweb
+RDF store when this module is loaded.  Class local names are the model names
+used by recognition (`dining_table`, `chair`, `couch`, `centre_table`, `bed`,
+`chest_of_drawers`, `unknown`), so the recognised class atom `C` is the OWL
+class `domus:C`.
+
+Every rule of the knowledge base that depends on what a class *is* asks this
+graph through the predicates below; no rule lists furniture classes.  A new
+class in a Turtle file loaded with kb_load_ontology/1, e.g.
+
+```
+domus:bench a owl:Class ; rdfs:subClassOf domus:seating ;
+    rdfs:subClassOf [ a owl:Restriction ; owl:onProperty domus:mainPart ;
+                      owl:someValuesFrom domus:seat_part ] .
+```
+
+makes benches answer can_sit/3 with no rule changed.
+
+```
+?- kb_is_a(centre_table, table).
+true.
+?- findall(C, kb_class_affords(C, sitting), Cs).
+Cs = [chair, couch, bed].
+```
+
+Settings (kb_setting/2) are the robot's defaults used by the map and the
+queries; every query also accepts them as options.
+*/
+
+:- rdf_register_prefix(domus, 'http://domus-project.org/ontology/domus#', [force(true)]).
+:- rdf_register_prefix(soma, 'http://www.ease-crc.org/ont/SOMA.owl#', [force(true)]).
+:- rdf_register_prefix(knowrob, 'http://knowrob.org/kb/knowrob.owl#', [force(true)]).
+:- rdf_register_prefix(dul, 'http://www.ontologydesignpatterns.org/ont/dul/DUL.owl#', [force(true)]).
+
+:- dynamic loaded_ontology/1.
+
+%!  kb_load_ontology(+File) is det.
+%
+%   Loads an extra ontology file (Turtle, `.ttl`, or RDF/XML, `.owl`/`.rdf`)
+%   into the RDF store, e.g. a file declaring a new furniture class.  The
+%   project ontology ontology/domus.ttl is loaded when this module is
+%   loaded.  Loading a file twice is harmless (semweb keeps one graph per
+%   file).
+%
+%   @error existence_error(file, File) if File does not exist.
+
+kb_load_ontology(File) :-
+    must_be(atomic, File),
+    (   exists_file(File)
+    ->  true
+    ;   throw(error(existence_error(file, File),
+                    context(kb_load_ontology/1, "no such ontology file")))
+    ),
+    absolute_file_name(File, Abs),
+    rdf_load(Abs, [silent(true)]),
+    (   loaded_ontology(Abs) -> true ; assertz(loaded_ontology(Abs)) ).
+
+%!  kb_ontology_loaded(-Files) is det.
+%
+%   Files are the absolute paths of the ontology files loaded, in order.
+
+kb_ontology_loaded(Files) :-
+    findall(F, loaded_ontology(F), Files).
+
+load_project_ontology :-
+    prolog_load_context(directory, Dir),
+    file_directory_name(Dir, Root),
+    atomic_list_concat([Root, ontology, 'domus.ttl'], /, File),
+    kb_load_ontology(File).
+
+:- load_project_ontology.
+
+                 /*******************************
+                 *            CLASSES           *
+                 *******************************/
+
+%!  kb_class_iri(?Class, ?IRI) is semidet.
+%
+%   Class is the local name (an atom) of the Domus IRI IRI.
+
+kb_class_iri(Class, IRI) :-
+    (   atom(Class)
+    ->  rdf_global_id(domus:Class, IRI)
+    ;   atom(IRI),
+        rdf_global_id(domus:Class, IRI)
+    ).
+
+%!  kb_furniture_class(?Class) is nondet.
+%
+%   Class is a furniture class of the ontology (a subclass of
+%   domus:furniture, furniture itself excluded).
+
+kb_furniture_class(Class) :-
+    rdf_global_id(domus:furniture, F),
+    (   atom(Class)
+    ->  kb_class_iri(Class, C),
+        C \== F,
+        rdf_reachable(C, rdfs:subClassOf, F)
+    ;   rdf_reachable(C, rdfs:subClassOf, F),
+        C \== F,
+        rdf_global_id(domus:Class, C)
+    ).
+
+%!  kb_known_class(+Class) is semidet.
+%
+%   True when Class is declared as an OWL class in the loaded ontologies.
+
+kb_known_class(Class) :-
+    kb_class_iri(Class, C),
+    rdf(C, rdf:type, owl:'Class'),
+    !.
+
+%!  kb_is_a(?Class, ?Super) is nondet.
+%
+%   Class is Super or one of its subclasses (rdfs:subClassOf, reflexive and
+%   transitive, named classes only).  `kb_is_a(centre_table, table)` is
+%   true; `kb_is_a(chair, table)` is false.
+
+kb_is_a(Class, Super) :-
+    (   atom(Class)
+    ->  kb_class_iri(Class, C),
+        rdf_reachable(C, rdfs:subClassOf, S),
+        \+ rdf_is_bnode(S),
+        rdf_global_id(domus:Super, S)
+    ;   atom(Super)
+    ->  kb_class_iri(Super, S),
+        rdf_reachable(C, rdfs:subClassOf, S),
+        \+ rdf_is_bnode(C),
+        rdf_global_id(domus:Class, C)
+    ;   instantiation_error(kb_is_a(Class, Super))
+    ).
+
+% restriction(+ClassIRI, +PropertyIRI, -ValueIRI): an owl:someValuesFrom restriction on
+% Property (or a subproperty) on Class or one of its superclasses.
+restriction(C, P, V) :-
+    rdf_reachable(C, rdfs:subClassOf, S),
+    rdf(S, rdfs:subClassOf, R),
+    rdf_is_bnode(R),
+    rdf(R, owl:onProperty, P0),
+    rdf_reachable(P0, rdfs:subPropertyOf, P),
+    rdf(R, owl:someValuesFrom, V).
+
+%!  kb_main_role(?Class, ?Role) is nondet.
+%
+%   Role is the part role of the main part (the main vertex of the graph
+%   model) of furniture of Class, from the ontology's domus:mainPart
+%   restrictions, e.g. `kb_main_role(dining_table, top)`.
+
+kb_main_role(Class, Role) :-
+    kb_furniture_class(Class),
+    kb_class_iri(Class, C),
+    rdf_global_id(domus:mainPart, MP),
+    restriction(C, MP, R),
+    rdf_global_id(domus:Role, R).
+
+%!  kb_soft_role(?Role) is nondet.
+%
+%   Role is a soft part role (a subclass of domus:soft_part: mattress,
+%   cushion): not a supporting surface whatever its measured flatness.
+
+kb_soft_role(Role) :-
+    rdf_global_id(domus:soft_part, Soft),
+    (   atom(Role)
+    ->  kb_class_iri(Role, R),
+        rdf_reachable(R, rdfs:subClassOf, Soft)
+    ;   rdf_reachable(R, rdfs:subClassOf, Soft),
+        R \== Soft,
+        rdf_global_id(domus:Role, R)
+    ).
+
+%!  kb_affordance(?Affordance) is nondet.
+%
+%   Affordance is an affordance class (subclass of domus:affordance):
+%   `supporting`, `sitting`, `lying`, ...
+
+kb_affordance(A) :-
+    rdf_global_id(domus:affordance, Top),
+    rdf_reachable(I, rdfs:subClassOf, Top),
+    I \== Top,
+    rdf_global_id(domus:A, I).
+
+%!  kb_class_affords(?Class, ?Affordance) is nondet.
+%!  kb_class_affords(?Class, ?Affordance, -Via) is nondet.
+%
+%   Furniture of Class affords Affordance: the ontology gives the class (or
+%   a superclass) a main part whose role has a domus:hasAffordance
+%   restriction of Affordance or a subclass of it (Via = role(Role)), or
+%   the class itself has such a restriction (Via = class).  Each pair is
+%   given once.
+
+kb_class_affords(Class, Affordance) :-
+    kb_class_affords(Class, Affordance, _).
+
+kb_class_affords(Class, Affordance, Via) :-
+    kb_furniture_class(Class),
+    kb_class_iri(Class, C),
+    findall(A-V, class_affords_iri(C, A, V), Pairs0),
+    sort(1, @<, Pairs0, Pairs),      % one Via per affordance
+    member(AI-Via, Pairs),
+    rdf_global_id(domus:Affordance, AI).
+
+class_affords_iri(C, A, Via) :-
+    rdf_global_id(domus:hasAffordance, HA),
+    rdf_global_id(domus:mainPart, MP),
+    (   restriction(C, MP, R),
+        restriction(R, HA, A0),
+        rdf_global_id(domus:Role, R),
+        Via = role(Role)
+    ;   restriction(C, HA, A0),
+        Via = class
+    ),
+    rdf_reachable(A0, rdfs:subClassOf, A),
+    rdf_global_id(domus:affordance, Top),
+    A \== Top.
+
+%!  kb_component_class(?Type, ?Class) is nondet.
+%
+%   Type is a component type of domus_extract/3 (`horizontal`, `vertical`,
+%   `leg`) and Class its ontology class (`horizontal_plane`, ...).
+
+kb_component_class(Type, Class) :-
+    rdf_global_id(domus:componentType, P),
+    rdf(C, P, TypeLit),
+    TypeLit = TypeS^^_,
+    atom_string(Type, TypeS),
+    rdf_global_id(domus:Class, C).
+
+%!  kb_external_class(?Class, ?IRI) is nondet.
+%
+%   IRI is a KnowRob / SOMA / DUL class that the Domus class Class is
+%   declared equivalent to (owl:equivalentClass) or related to
+%   (rdfs:seeAlso).
+
+kb_external_class(Class, IRI) :-
+    (   atom(Class) -> kb_class_iri(Class, C) ; true ),
+    (   rdf(C, owl:equivalentClass, IRI)
+    ;   rdf(C, rdfs:seeAlso, IRI)
+    ),
+    \+ rdf_is_bnode(IRI),
+    rdf_global_id(domus:Class, C).
+
+                 /*******************************
+                 *      OBJECT FOOTPRINTS       *
+                 *******************************/
+
+%!  object_footprint(?Object, ?Shape) is nondet.
+%
+%   The footprint of a household object the robot puts down, on the
+%   supporting surface: `circle(DiameterM)` or `box(WidthM, DepthM)`
+%   [m].  Extensible: add clauses to the multifile, dynamic predicate
+%   domus_kb:footprint/2, e.g.
+%
+%   ```
+%   :- multifile domus_kb:footprint/2.
+%   domus_kb:footprint(vase, circle(0.15)).
+%   ```
+
+:- multifile footprint/2.
+:- dynamic footprint/2.
+
+footprint(glass,  circle(0.08)).
+footprint(cup,    circle(0.09)).
+footprint(plate,  circle(0.27)).
+footprint(book,   box(0.17, 0.24)).
+footprint(laptop, box(0.34, 0.24)).
+
+object_footprint(Object, Shape) :-
+    footprint(Object, Shape).
+
+%!  object_radius(+Object, -RadiusM) is det.
+%
+%   RadiusM is the radius of the smallest disc holding Object's footprint
+%   [m].  A free spot for Object is a disc of that radius (plus the
+%   clearance) with no clutter.
+%
+%   @error existence_error(object_footprint, Object) for an object without
+%   a footprint fact.
+
+object_radius(Object, R) :-
+    must_be(atom, Object),
+    (   footprint(Object, Shape)
+    ->  shape_radius(Shape, R)
+    ;   throw(error(existence_error(object_footprint, Object),
+                    context(object_radius/2,
+                            "no footprint for this object; add domus_kb:footprint/2")))
+    ).
+
+shape_radius(circle(D), R) :- R is D / 2.
+shape_radius(box(W, D), R) :- R is sqrt(W*W + D*D) / 2.
+
+                 /*******************************
+                 *           SETTINGS           *
+                 *******************************/
+
+% setting_spec(Name, Type, Default, Doc)
+setting_spec(max_tilt_deg,       float_range(0, 90),  10.0,
+             "a supporting surface's normal is within this angle of vertical [deg]").
+setting_spec(max_flat_dev,       float_range(0, 1),   0.012,
+             "largest noise-corrected height deviation of a flat surface [m]").
+setting_spec(reach_min,          float_range(0, 5),   0.30,
+             "lowest surface the robot puts things on [m above the floor]").
+setting_spec(reach_max,          float_range(0, 5),   1.30,
+             "highest surface the robot puts things on [m above the floor]").
+setting_spec(clutter_margin,     float_range(0, 1),   0.03,
+             "free gap kept between a put-down object and clutter [m]").
+setting_spec(edge_margin,        float_range(0, 1),   0.05,
+             "free gap kept between a put-down object and a surface edge [m]").
+setting_spec(occupancy_cell,     float_range(0.005, 0.2), 0.02,
+             "cell of the occupancy grid above surfaces [m]").
+setting_spec(clutter_min,        float_range(0, 1),   0.01,
+             "points at least this far above a surface are clutter [m]").
+setting_spec(clutter_max,        float_range(0, 2),   0.30,
+             "points at most this far above a surface are clutter [m]").
+setting_spec(gate,               float_range(0, 10),  0.5,
+             "a detection of the same class within this distance is the same instance [m]").
+setting_spec(missing_after,      int_range(1, 1000),  2,
+             "unseen while expected in view this many times: missing [observations]").
+setting_spec(remove_after,       int_range(1, 1000),  4,
+             "unseen while expected in view this many times: removed [observations]").
+setting_spec(fov_h_deg,          float_range(1, 180), 57.0,
+             "horizontal field of view of the sensor [deg]").
+setting_spec(fov_v_deg,          float_range(1, 180), 43.0,
+             "vertical field of view of the sensor [deg]").
+setting_spec(view_min_range,     float_range(0, 100), 0.5,
+             "nearest range at which furniture is expected to be seen [m]").
+setting_spec(view_max_range,     float_range(0, 100), 4.5,
+             "farthest range at which furniture is expected to be seen [m]").
+
+:- dynamic setting_value/2.
+
+%!  kb_setting(?Name, ?Value) is nondet.
+%
+%   The current value of a setting of the knowledge base.  Settings (units
+%   in the name or listed here):
+%
+%     - max_tilt_deg: 10.  Supporting surface normal within this angle of
+%       vertical [deg] (cad-decomposition paper, VII.C).
+%     - max_flat_dev: 0.012.  Flatness: the surface's height deviation,
+%       less the depth noise expected at its range, at most this [m].
+%     - reach_min, reach_max: 0.30, 1.30.  The surface heights the robot
+%       can put things on [m].
+%     - clutter_margin, edge_margin: 0.03, 0.05.  Gaps kept around a
+%       put-down object to clutter and to the surface's edge [m].
+%     - occupancy_cell: 0.02.  Cell of the grid above surfaces [m].
+%     - clutter_min, clutter_max: 0.01, 0.30.  Points this high above a
+%       surface are clutter [m].
+%     - gate: 0.5.  Same-class detections within this distance are one
+%       instance [m].
+%     - missing_after, remove_after: 2, 4.  Observations in which an
+%       instance is expected in view but not seen before it is marked
+%       missing / removed.
+%     - fov_h_deg, fov_v_deg: 57, 43.  Sensor field of view [deg].
+%     - view_min_range, view_max_range: 0.5, 4.5.  Ranges at which
+%       furniture is expected to be seen [m].
+
+kb_setting(Name, Value) :-
+    setting_spec(Name, _, Default, _),
+    (   setting_value(Name, V0)
+    ->  Value = V0
+    ;   Value = Default
+    ).
+
+%!  kb_set_setting(+Name, +Value) is det.
+%
+%   Changes a setting for this process.
+%
+%   @error domain_error(kb_setting, Name) for an unknown setting.
+%   @error type_error(float, Value), domain_error(Name, Value) for a bad
+%   value.
+
+kb_set_setting(Name, Value) :-
+    must_be(atom, Name),
+    (   setting_spec(Name, Type, _, _)
+    ->  check_setting_value(Type, Name, Value, V),
+        retractall(setting_value(Name, _)),
+        assertz(setting_value(Name, V))
+    ;   throw(error(domain_error(kb_setting, Name),
+                    context(kb_set_setting/2, "unknown setting")))
+    ).
+
+%!  kb_reset_settings is det.
+%
+%   Back to the defaults.
+
+kb_reset_settings :-
+    retractall(setting_value(_, _)).
+
+check_setting_value(float_range(L, H), Name, Value, V) :-
+    must_be(number, Value),
+    V is float(Value),
+    (   V >= L, V =< H
+    ->  true
+    ;   format(string(Msg), "setting ~w must be in [~w, ~w]", [Name, L, H]),
+        throw(error(domain_error(Name, Value), context(kb_set_setting/2, Msg)))
+    ).
+check_setting_value(int_range(L, H), Name, Value, Value) :-
+    must_be(integer, Value),
+    (   Value >= L, Value =< H
+    ->  true
+    ;   format(string(Msg), "setting ~w must be in [~w, ~w]", [Name, L, H]),
+        throw(error(domain_error(Name, Value), context(kb_set_setting/2, Msg)))
+    ).
