@@ -7,7 +7,11 @@
             domus_scene/3,              % +Cloud, -Scene, +Options
             domus_component_property/2, % +Component, ?Property
             domus_default_options/2,    % ?Kind, -Options
-            domus_live_clouds/1         % -Count
+            domus_live_clouds/1,        % -Count
+            % knowledge base (issue 5): free space above surfaces
+            domus_surface_occupancy/5,  % +Cloud, +Transform, +Plane, -Grid, +Options
+            domus_free_spot/4,          % +Grid, +RadiusM, -Spot, +Options
+            domus_clutter_blobs/2       % +Grid, -Blobs
           ]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
@@ -754,3 +758,81 @@ range_text(range(LK, L, H, HK), T) :-
     ( LK == incl -> LB = '[' ; LB = '(' ),
     ( HK == incl -> HB = ']' ; HB = ')' ),
     format(string(T), "in ~w~w, ~w~w", [LB, L, H, HB]).
+
+                 /*******************************
+                 *  FREE SPACE ABOVE SURFACES   *
+                 *******************************/
+
+% Added for the knowledge base (prolog/domus_map.pl, prolog/domus_queries.pl); the C++ is
+% foreign/src/core/occupancy.cpp.
+
+%!  domus_surface_occupancy(+Cloud, +Transform, +Plane, -Grid, +Options) is det.
+%
+%   Grid is the occupancy grid of the points of Cloud that stand above a
+%   horizontal surface.  Transform (16 numbers, row-major) maps Cloud's
+%   points into the frame of Plane (e.g. base <- sensor, the transform of
+%   domus_scene/3, or map <- sensor).  Plane is
+%   `plane(point(X,Y,Z), normal(NX,NY,NZ), Polygon)`: a point of the plane,
+%   its upward normal and its footprint, a list of X-Y [m].  Grid is
+%
+%   ```
+%   occupancy_grid(X0, Y0, Cell, Cols, Rows, RowStrings, ClutterFrom)
+%   ```
+%
+%   X0, Y0 the lower-left corner of the first cell [m], Cell the cell size
+%   [m], RowStrings a list of Rows strings of Cols characters, row 0 the
+%   lowest y: `' '` outside the polygon, `'?'` inside but not seen (no
+%   point: occluded or too sparse), `'.'` surface seen and free, `'#'`
+%   clutter (points between ClutterFrom and max_above above the plane).
+%   Options:
+%
+%     - cell(+M): grid cell [m], in [0.005, 0.2].  Default 0.02.
+%     - min_above(+M), max_above(+M): clutter heights above the plane [m].
+%       Defaults 0.01 and 0.30.
+%     - plane_dev(+M), noise_factor(+F): the lower bound is raised to
+%       F * M when that is higher (a noisy plane's own points are not
+%       clutter).  Defaults 0 and 2.5.
+%     - min_clutter_points(+N): points a clutter cell needs.  Default 2.
+%     - closing_cells(+N): holes of the seen surface up to 2N cells are
+%       closed [cells], in [0, 5].  Default 1.
+%
+%   @error domain_error(Name, Value) for a bad option or plane.
+
+domus_surface_occupancy(Cloud, Transform, Plane, Grid, Options) :-
+    PI = domus_surface_occupancy/5,
+    check_cloud(Cloud, PI),
+    must_be(list, Transform),
+    must_be(list, Options),
+    findall(N-V, ( member(O, Options), O =.. [N, V] ), Pairs),
+    '$domus_occupancy'(Cloud, Transform, Plane, Pairs, PI, Grid).
+
+%!  domus_free_spot(+Grid, +RadiusM, -Spot, +Options) is semidet.
+%
+%   Spot is the free spot of Grid (domus_surface_occupancy/5) deepest in
+%   the region where a disc of RadiusM [m] fits, keeping the margins:
+%   `spot(point(X,Y), ClutterClearance, EdgeClearance, FreeArea, Cells)`,
+%   the clearances from the centre to the nearest clutter/unseen cell and
+%   to the polygon's edge [m], FreeArea [m^2] the area of all Cells where
+%   the disc's centre fits.  Fails when the disc fits nowhere.  Options:
+%   clutter_margin(+M) (default 0.03), edge_margin(+M) (default 0.05),
+%   prefer(+point(X,Y)): among equally deep spots the nearest to it.
+
+domus_free_spot(Grid, Radius, Spot, Options) :-
+    must_be(list, Options),
+    option_value(clutter_margin, Options, 0.03, CM),
+    option_value(edge_margin, Options, 0.05, EM),
+    option_value(prefer, Options, none, Prefer),
+    '$domus_free_spot'(Grid, Radius, CM, EM, Prefer, domus_free_spot/4, Spot).
+
+option_value(Name, Options, Default, Value) :-
+    Opt =.. [Name, V],
+    (   memberchk(Opt, Options) -> Value = V ; Value = Default ).
+
+%!  domus_clutter_blobs(+Grid, -Blobs) is det.
+%
+%   Blobs are the 8-connected groups of clutter cells of Grid, largest
+%   first: `blob(point(X,Y), AreaM2, Cells, box(MinX, MinY, MaxX, MaxY))`
+%   [m, m^2].
+
+domus_clutter_blobs(Grid, Blobs) :-
+    '$domus_clutter_blobs'(Grid, domus_clutter_blobs/2, Blobs).

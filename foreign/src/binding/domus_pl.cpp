@@ -37,6 +37,7 @@
 #include "domus/extraction.hpp"
 #include "domus/input.hpp"
 #include "domus/levelling.hpp"
+#include "domus/occupancy.hpp"  // knowledge base: free space above surfaces
 #include "domus/params.hpp"
 #include "domus/pipeline.hpp"
 
@@ -824,4 +825,224 @@ NAMED_PREDICATE("$domus_params", domus_params, 1) {
 // '$domus_live_clouds'(-N): clouds not yet released by atom GC.
 NAMED_PREDICATE("$domus_live_clouds", domus_live_clouds, 1) {
   return A1.unify_integer(static_cast<long>(g_live_clouds.load()));
+}
+
+// ------------------------------------------------------------------ occupancy (knowledge base)
+// Free space above supporting surfaces for prolog/domus_kb_*.pl and domus_queries.pl (see
+// domus/occupancy.hpp). The grid travels as
+//   occupancy_grid(X0, Y0, Cell, Cols, Rows, RowStrings, ClutterFrom)
+// X0, Y0 the lower-left corner of cell (0,0) [m], Cell [m], RowStrings a list of Rows strings
+// of Cols characters (' ' outside, '?' unseen, '.' free, '#' clutter), row 0 = lowest y, and
+// ClutterFrom the lower clutter bound used [m]. Never point lists.
+
+namespace {
+
+double get_number(term_t t, term_t pred, const char* what) {
+  double d = 0;
+  if (!PL_get_float(t, &d)) throw_type_error("float", t, pred, std::string(what) + " needs a number");
+  if (!std::isfinite(d)) throw_domain_error(what, t, pred, std::string(what) + " needs a finite number");
+  return d;
+}
+
+// Arg i (1-based) of t, which must be Name/Arity.
+term_t get_arg_of(term_t t, const char* name, size_t arity, size_t i, term_t pred, const char* what) {
+  if (!PL_is_functor(t, functor(name, arity)))
+    throw_type_error(what, t, pred, std::string("expected ") + name + "/" + std::to_string(arity));
+  const term_t a = new_ref();
+  check(PL_get_arg(i, t, a));
+  return a;
+}
+
+Eigen::Vector3d get_xyz(term_t t, const char* name, term_t pred) {
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = get_number(get_arg_of(t, name, 3, i + 1, pred, name), pred, name);
+  return v;
+}
+
+std::vector<Eigen::Vector2d> get_polygon(term_t list, term_t pred) {
+  std::vector<Eigen::Vector2d> poly;
+  const term_t tail = PL_copy_term_ref(list);
+  const term_t head = new_ref();
+  while (PL_get_list(tail, head, tail)) {
+    const double x = get_number(get_arg_of(head, "-", 2, 1, pred, "polygon_vertex"), pred, "polygon");
+    const double y = get_number(get_arg_of(head, "-", 2, 2, pred, "polygon_vertex"), pred, "polygon");
+    poly.emplace_back(x, y);
+  }
+  if (!PL_get_nil(tail)) throw_type_error("list", list, pred, "a polygon is a list of X-Y");
+  return poly;
+}
+
+Eigen::Matrix4d get_transform16(term_t list, term_t pred) {
+  Eigen::Matrix4d T;
+  const term_t tail = PL_copy_term_ref(list);
+  const term_t head = new_ref();
+  int n = 0;
+  while (n < 16 && PL_get_list(tail, head, tail)) {
+    T(n / 4, n % 4) = get_number(head, pred, "transform");
+    ++n;
+  }
+  if (n != 16 || !PL_get_nil(tail))
+    throw_domain_error("transform", list, pred, "a transform is a list of 16 numbers, row-major");
+  return T;
+}
+
+domus::OccupancyGrid get_grid(term_t t, term_t pred) {
+  const char* what = "occupancy_grid";
+  domus::OccupancyGrid g;
+  g.x0_m = get_number(get_arg_of(t, what, 7, 1, pred, what), pred, what);
+  g.y0_m = get_number(get_arg_of(t, what, 7, 2, pred, what), pred, what);
+  g.cell_m = get_number(get_arg_of(t, what, 7, 3, pred, what), pred, what);
+  int cols = 0, rows = 0;
+  if (!PL_get_integer(get_arg_of(t, what, 7, 4, pred, what), &cols) ||
+      !PL_get_integer(get_arg_of(t, what, 7, 5, pred, what), &rows))
+    throw_type_error("integer", t, pred, "occupancy_grid cols and rows are integers");
+  g.cols = cols;
+  g.rows = rows;
+  const term_t tail = PL_copy_term_ref(get_arg_of(t, what, 7, 6, pred, what));
+  const term_t head = new_ref();
+  while (PL_get_list(tail, head, tail)) {
+    char* s = nullptr;
+    size_t len = 0;
+    if (!PL_get_nchars(head, &len, &s, CVT_STRING | CVT_ATOM | REP_UTF8 | BUF_STACK))
+      throw_type_error("string", head, pred, "occupancy_grid rows are strings");
+    g.cells.emplace_back(s, len);
+  }
+  if (!PL_get_nil(tail)) throw_type_error("list", t, pred, "occupancy_grid rows are a list of strings");
+  g.clutter_from_m = get_number(get_arg_of(t, what, 7, 7, pred, what), pred, what);
+  domus::validate_grid(g);
+  return g;
+}
+
+void put_int(term_t t, long long v) { check(PL_put_int64(t, static_cast<int64_t>(v))); }
+
+void put_grid(term_t t, const domus::OccupancyGrid& g) {
+  const term_t a = PL_new_term_refs(7);
+  if (!a) throw PlFail();
+  put_float(a, g.x0_m);
+  put_float(a + 1, g.y0_m);
+  put_float(a + 2, g.cell_m);
+  put_int(a + 3, g.cols);
+  put_int(a + 4, g.rows);
+  const term_t h = new_ref();
+  check(PL_put_nil(a + 5));
+  for (std::size_t i = g.cells.size(); i-- > 0;) {
+    put_string(h, g.cells[i]);
+    check(PL_cons_list(a + 5, h, a + 5));
+  }
+  put_float(a + 6, g.clutter_from_m);
+  check(PL_cons_functor_v(t, functor("occupancy_grid", 7), a));
+}
+
+void put_point2(term_t t, const Eigen::Vector2d& p) {
+  const term_t a = PL_new_term_refs(2);
+  if (!a) throw PlFail();
+  put_float(a, p.x());
+  put_float(a + 1, p.y());
+  check(PL_cons_functor(t, functor("point", 2), a, a + 1));
+}
+
+}  // namespace
+
+// '$domus_occupancy'(+Cloud, +Transform16, +plane(point(X,Y,Z), normal(NX,NY,NZ), Polygon),
+//                    +Pairs, +Pred, -Grid)
+// Pairs: cell, min_above, max_above, plane_dev, noise_factor (numbers), min_clutter_points,
+// closing_cells (integers), as Name-Value.
+NAMED_PREDICATE("$domus_occupancy", domus_occupancy, 6) {
+  const Subject s{A5.C_, A1.C_, A4.C_};
+  return guard(s, [&]() -> foreign_t {
+    const CloudBox* b = require_cloud(A1.C_, A5.C_);
+    const Eigen::Matrix4d T = get_transform16(A2.C_, A5.C_);
+    domus::SurfacePlane plane;
+    plane.point = get_xyz(get_arg_of(A3.C_, "plane", 3, 1, A5.C_, "plane"), "point", A5.C_);
+    plane.normal = get_xyz(get_arg_of(A3.C_, "plane", 3, 2, A5.C_, "plane"), "normal", A5.C_);
+    plane.polygon = get_polygon(get_arg_of(A3.C_, "plane", 3, 3, A5.C_, "plane"), A5.C_);
+    domus::OccupancyParams p;
+    for_each_pair(A4.C_, A5.C_, "domus_occupancy_option",
+                  [&](const std::string& name, term_t, term_t value, term_t pair) {
+                    if (name == "cell") p.cell_m = get_real(value, A5.C_, "cell");
+                    else if (name == "min_above") p.min_above_m = get_real(value, A5.C_, "min_above");
+                    else if (name == "max_above") p.max_above_m = get_real(value, A5.C_, "max_above");
+                    else if (name == "plane_dev") p.plane_dev_m = get_real(value, A5.C_, "plane_dev");
+                    else if (name == "noise_factor") p.noise_factor = get_real(value, A5.C_, "noise_factor");
+                    else if (name == "min_clutter_points") {
+                      const long long v = get_integer(value, A5.C_, "min_clutter_points");
+                      if (v < 1) throw_domain_error("min_clutter_points", value, A5.C_, "min_clutter_points must be >= 1");
+                      p.min_clutter_points = static_cast<std::size_t>(v);
+                    } else if (name == "closing_cells") {
+                      const long long v = get_integer(value, A5.C_, "closing_cells");
+                      if (v < 0 || v > 5) throw_domain_error("closing_cells", value, A5.C_, "closing_cells must be in [0, 5]");
+                      p.closing_cells = static_cast<int>(v);
+                    } else
+                      throw_domain_error("domus_occupancy_option", pair, A5.C_, "unknown option " + name);
+                  });
+    const domus::OccupancyGrid g = domus::surface_occupancy(b->cloud, T, plane, p);
+    const term_t out = new_ref();
+    put_grid(out, g);
+    return PL_unify(A6.C_, out);
+  });
+}
+
+// '$domus_free_spot'(+Grid, +RadiusM, +ClutterMarginM, +EdgeMarginM, +Prefer, +Pred, -Spot)
+// Prefer: none or point(X,Y). Spot = spot(point(X,Y), ClutterClearance, EdgeClearance,
+// FreeArea, FittingCells); fails when no spot fits.
+NAMED_PREDICATE("$domus_free_spot", domus_free_spot, 7) {
+  const Subject s{A6.C_, A1.C_, 0};
+  return guard(s, [&]() -> foreign_t {
+    const domus::OccupancyGrid g = get_grid(A1.C_, A6.C_);
+    domus::FreeSpotParams p;
+    p.object_radius_m = get_number(A2.C_, A6.C_, "radius");
+    p.clutter_margin_m = get_number(A3.C_, A6.C_, "clutter_margin");
+    p.edge_margin_m = get_number(A4.C_, A6.C_, "edge_margin");
+    if (PL_is_functor(A5.C_, functor("point", 2))) {
+      p.prefer = Eigen::Vector2d(get_number(get_arg_of(A5.C_, "point", 2, 1, A6.C_, "point"), A6.C_, "prefer"),
+                                 get_number(get_arg_of(A5.C_, "point", 2, 2, A6.C_, "point"), A6.C_, "prefer"));
+    } else {
+      char* a = nullptr;
+      if (!PL_get_atom_chars(A5.C_, &a) || std::string(a) != "none")
+        throw_domain_error("prefer", A5.C_, A6.C_, "prefer is none or point(X, Y)");
+    }
+    const auto spot = domus::find_free_spot(g, p);
+    if (!spot) return false;
+    const term_t a = PL_new_term_refs(5);
+    if (!a) throw PlFail();
+    put_point2(a, spot->point);
+    put_float(a + 1, spot->clutter_clearance_m);
+    put_float(a + 2, spot->edge_clearance_m);
+    put_float(a + 3, spot->free_area_m2);
+    put_int(a + 4, static_cast<long long>(spot->fitting_cells));
+    const term_t out = new_ref();
+    check(PL_cons_functor_v(out, functor("spot", 5), a));
+    return PL_unify(A7.C_, out);
+  });
+}
+
+// '$domus_clutter_blobs'(+Grid, +Pred, -Blobs): Blobs = [blob(point(X,Y), AreaM2, Cells,
+// box(MinX, MinY, MaxX, MaxY)), ...] largest first.
+NAMED_PREDICATE("$domus_clutter_blobs", domus_clutter_blobs, 3) {
+  const Subject s{A2.C_, A1.C_, 0};
+  return guard(s, [&]() -> foreign_t {
+    const domus::OccupancyGrid g = get_grid(A1.C_, A2.C_);
+    const auto blobs = domus::clutter_blobs(g);
+    const term_t list = new_ref();
+    const term_t item = new_ref();
+    check(PL_put_nil(list));
+    for (std::size_t i = blobs.size(); i-- > 0;) {
+      const auto& b = blobs[i];
+      const term_t a = PL_new_term_refs(4);
+      if (!a) throw PlFail();
+      put_point2(a, b.centre);
+      put_float(a + 1, b.area_m2);
+      put_int(a + 2, static_cast<long long>(b.cells));
+      const term_t box = PL_new_term_refs(4);
+      if (!box) throw PlFail();
+      put_float(box, b.min.x());
+      put_float(box + 1, b.min.y());
+      put_float(box + 2, b.max.x());
+      put_float(box + 3, b.max.y());
+      check(PL_cons_functor_v(a + 3, functor("box", 4), box));
+      check(PL_cons_functor_v(item, functor("blob", 4), a));
+      check(PL_cons_list(list, item, list));
+    }
+    return PL_unify(A3.C_, list);
+  });
 }
