@@ -1,0 +1,822 @@
+:- module(domus_map,
+          [ perceive/2,                 % +Recognition, +MapFromBase
+            perceive/3,                 % +Recognition, +MapFromBase, +Options
+            perceive_cloud/3,           % +Cloud, +MapFromBase, +Options
+            scene_recognition/3,        % +Scene, -Recognition, +Options
+            map_attach/1,               % +File
+            map_attach/2,               % +File, +Options
+            map_detach/0,
+            map_attached/1,             % -File
+            map_clear/0,
+            map_snapshot/1,             % +File
+            map_compact/0,
+            map_instance/3,             % ?Id, ?Class, ?Status
+            map_instance_property/2,    % ?Id, ?Property
+            map_pose/3,                 % ?Id, -Point, -Yaw
+            map_pose_history/2,         % ?Id, -Poses
+            map_surface/3,              % ?Surface, ?Instance, -Properties
+            map_observation/2,          % ?N, -Properties
+            map_last_observation/1,     % -N
+            map_updates/2,              % ?N, -Updates
+            map_robot_position/1        % -Point
+          ]).
+:- use_module(library(persistency)).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(pairs)).
+:- use_module(library(readutil)).
+:- use_module(library(domus)).
+:- use_module(library(domus_kb)).
+
+:- if(exists_source(library(domus_recognise))).
+:- use_module(library(domus_recognise)).
+:- endif.
+
+/** <module> Domus world map: furniture instances that follow the furniture
+
+The map holds the furniture the robot has recognised, in the map frame
+(metres, z up, the floor at z = 0).  perceive/3 takes one recognised scene
+(the recognition/2 term of domus_recognise/3) and the robot's pose map <-
+base and updates the map:
+
+  - a detection of the same class within the gate (kb_setting gate, 0.5 m)
+    of an instance is that instance: its pose is updated and the old pose
+    kept in its history (closest pairs first);
+  - any other detection is a new instance, named Class_K (`chair_1`);
+  - an instance that was expected in view (its position inside the
+    sensor's field of view and range) but not seen is counted; after
+    missing_after such observations it is `missing`, after remove_after
+    it is removed.
+
+Per surface (every horizontal component of a piece of furniture) the map
+stores its measurements in the map frame and, when the scene's cloud is
+given, the occupancy grid of what stands on it (domus_surface_occupancy/5),
+which place_for/3 needs.
+
+*Persistence.*  The map is event-sourced: every perceive/3 is ONE fact
+`event(Seq, Stamp, observation(...))` of library(persistency), written to
+the journal and flushed before perceive/3 returns, and the map is the fold
+of the events in order.  A perceive that returned is therefore on disk (a
+kill -9 loses nothing acknowledged); a perceive cut short by a crash is
+either wholly there or wholly absent: map_attach/1 drops an incomplete last
+line of the journal (saving it to File.partial) before loading.
+map_compact/0 replaces the events by one checkpoint, map_snapshot/1 writes
+the current map as a journal another process can attach, map_clear/0
+empties it.  Without map_attach/1 the map lives in memory only.
+
+```
+?- domus_load_cloud('data/pcl/office1.pcd', C),
+   perceive_cloud(C, identity, []),
+   map_instance(Id, Class, Status).
+```
+*/
+
+:- persistent
+    event(seq:nonneg, stamp:number, event:any).
+
+% The map: derived from the events (never written directly).
+:- dynamic
+    st_instance/7,          % Id, Class, Score, Status, FirstObs, LastSeenObs, Unseen
+    st_pose/4,              % Id, Obs, point(X,Y,Z), Yaw
+    st_surface/4,           % SurfaceId, InstanceId, Role, Props
+    st_observation/2,       % N, Props
+    st_update/2,            % N, Updates
+    st_counter/2.           % Class, LastK
+
+                 /*******************************
+                 *           PERCEIVE           *
+                 *******************************/
+
+%!  perceive(+Recognition, +MapFromBase) is det.
+%!  perceive(+Recognition, +MapFromBase, +Options) is det.
+%
+%   Updates the map with Recognition, a term recognition(Scene, Furniture)
+%   (INTERFACES.md §2: Scene the scene/4 term of domus_scene/3, Furniture
+%   a list of furniture(Id, Class, Score, Props)).  MapFromBase is the
+%   robot's pose, `identity` or 16 numbers (row-major 4x4, p_map = T *
+%   p_base); it must keep z up.  When perceive returns the observation is
+%   in the journal (if a map file is attached).  Options:
+%
+%     - cloud(+Cloud): the scene's cloud (sensor frame, as given to
+%       domus_scene/3).  With it every surface gets an occupancy grid;
+%       without it place_for/3 has no free space to offer on the surfaces
+%       of this observation.
+%     - view(+View): where furniture is expected to be seen: `auto`
+%       (default: the sensor's frustum, fov_h_deg x fov_v_deg and
+%       view_min_range..view_max_range, the optical axis from the scene's
+%       transform; for base/z-up inputs x is taken as forward), `all`
+%       (everything in the map) or `none`.
+%     - gate(+M), missing_after(+N), remove_after(+N): override the
+%       settings of the same name (kb_setting/2).
+%     - cell(+M), clutter_min(+M), clutter_max(+M): override the
+%       occupancy settings occupancy_cell, clutter_min, clutter_max.
+%     - stamp(+T): the time of the observation (default: now) [s].
+%
+%   @error type_error(recognition, Recognition) if it is not a
+%   recognition/2 term.
+%   @error domain_error(map_from_base, T) for a transform that is not 16
+%   numbers or does not keep z up.
+%   @error domain_error(perceive_option, O) for an unknown option.
+
+perceive(Recognition, MapFromBase) :-
+    perceive(Recognition, MapFromBase, []).
+
+perceive(Recognition, MapFromBase, Options) :-
+    check_perceive_options(Options),
+    check_recognition(Recognition),
+    map_from_base_matrix(MapFromBase, M),
+    Recognition = recognition(scene(T, Method, _Comps, _Timing), Furniture),
+    matrix_list(MB, T),
+    mat_mul(M, MB, MS),                               % map <- sensor
+    matrix_list(MS, MSList),
+    opt(gate, Options, gate, Gate),
+    opt(missing_after, Options, missing_after, MA),
+    opt(remove_after, Options, remove_after, RA),
+    occupancy_options(Options, OccOpts),
+    (   option_given(cloud(Cloud), Options)
+    ->  check_cloud_arg(Cloud)
+    ;   Cloud = none
+    ),
+    maplist(detection(M, MSList, Cloud, OccOpts), Furniture, Dets),
+    (   option_given(view(V0), Options) -> true ; V0 = auto ),
+    view_spec(V0, Method, MS, View),
+    (   option_given(stamp(Stamp), Options)
+    ->  must_be(number, Stamp)
+    ;   get_time(Stamp)
+    ),
+    matrix_list(M, MList),
+    Event = observation(MList, View, Dets, params(Gate, MA, RA)),
+    with_mutex(domus_map, record_event(Stamp, Event)).
+
+record_event(Stamp, Event) :-
+    next_seq(Seq),
+    (   db_attached(_)
+    ->  assert_event(Seq, Stamp, Event)
+    ;   assertz(event(Seq, Stamp, Event))
+    ),
+    apply_event(Seq, Stamp, Event).
+
+next_seq(Seq) :-
+    (   aggregate_all(max(S), event(S, _, _), Max)
+    ->  Seq is Max + 1
+    ;   Seq = 1
+    ).
+
+perceive_option(cloud(_)).
+perceive_option(view(_)).
+perceive_option(gate(_)).
+perceive_option(missing_after(_)).
+perceive_option(remove_after(_)).
+perceive_option(cell(_)).
+perceive_option(clutter_min(_)).
+perceive_option(clutter_max(_)).
+perceive_option(stamp(_)).
+
+check_perceive_options(Options) :-
+    must_be(list, Options),
+    forall(member(O, Options),
+           (   var(O)
+           ->  instantiation_error(O)
+           ;   \+ \+ perceive_option(O)
+           ->  true
+           ;   throw(error(domain_error(perceive_option, O),
+                           context(perceive/3, "unknown option")))
+           )),
+    (   option_given(view(V), Options),
+        \+ memberchk(V, [auto, all, none])
+    ->  throw(error(domain_error(view, V), context(perceive/3, "view is auto, all or none")))
+    ;   true
+    ).
+
+option_given(Opt, Options) :-
+    memberchk(Opt, Options).
+
+% opt(+Name, +Options, +Setting, -Value): option Name(V) or the setting.
+opt(Name, Options, Setting, Value) :-
+    Opt =.. [Name, V],
+    (   memberchk(Opt, Options)
+    ->  must_be(number, V),
+        Value = V
+    ;   kb_setting(Setting, Value)
+    ).
+
+occupancy_options(Options, [cell(Cell), min_above(Min), max_above(Max)]) :-
+    opt(cell, Options, occupancy_cell, Cell),
+    opt(clutter_min, Options, clutter_min, Min),
+    opt(clutter_max, Options, clutter_max, Max).
+
+check_recognition(R) :-
+    (   var(R)
+    ->  instantiation_error(R)
+    ;   R = recognition(scene(T, Method, Cs, _), F),
+        is_list(T), atom(Method), is_list(Cs), is_list(F)
+    ->  true
+    ;   throw(error(type_error(recognition, R),
+                    context(perceive/3, "expected recognition(scene(T, Method, Components, Timing), Furniture)")))
+    ).
+
+check_cloud_arg(C) :-
+    (   domus_is_cloud(C)
+    ->  true
+    ;   throw(error(type_error(domus_cloud, C), context(perceive/3, "cloud(C) needs a cloud")))
+    ).
+
+%!  perceive_cloud(+Cloud, +MapFromBase, +Options) is det.
+%
+%   Extracts the components of Cloud (domus_scene/3), recognises the
+%   furniture (scene_recognition/3) and perceives it with the cloud
+%   (perceive/3).  Options: scene(+SceneOptions) for domus_scene/3 (e.g.
+%   [camera_height(1.2), pitch(30)]), recognise(+RecOptions) for
+%   recognition, and the options of perceive/3.
+
+perceive_cloud(Cloud, MapFromBase, Options) :-
+    must_be(list, Options),
+    (   select(scene(SO), Options, O1) -> true ; SO = [], O1 = Options ),
+    (   select(recognise(RO), O1, O2) -> true ; RO = [], O2 = O1 ),
+    domus_scene(Cloud, Scene, SO),
+    scene_recognition(Scene, Rec, RO),
+    perceive(Rec, MapFromBase, [cloud(Cloud)|O2]).
+
+%!  scene_recognition(+Scene, -Recognition, +Options) is det.
+%
+%   Recognition of the furniture of Scene.  With library(domus_recognise)
+%   (the recognition issue) present it is domus_recognise/3.  Without it
+%   every horizontal component becomes a piece of furniture of class
+%   `unknown` (score 0), which the queries treat by its measurements alone
+%   (place_for/3 works, can_sit/3 and can_lie/3 need classes).
+
+:- if(current_predicate(domus_recognise:domus_recognise/3)).
+scene_recognition(Scene, Recognition, Options) :-
+    domus_recognise:domus_recognise(Scene, Recognition, Options).
+:- else.
+scene_recognition(Scene, recognition(Scene, Furniture), _Options) :-
+    Scene = scene(_, _, Components, _),
+    findall(C, ( member(C, Components), C = component(_, horizontal, _) ), Hs),
+    foldl(unknown_furniture, Hs, Furniture, 0, _).
+
+unknown_furniture(C, furniture(Id, unknown, 0.0, Props), K0, K) :-
+    K is K0 + 1,
+    format(atom(Id), 'f~d', [K0]),
+    C = component(CId, _, CP),
+    memberchk(center(P), CP),
+    memberchk(pca_vectors([[X1,Y1,_]|_]), CP),
+    Yaw is atan2(Y1, X1),
+    Props = [ view(full), main(CId), matches([]), position(P), yaw(Yaw),
+              candidates([]), components([C]) ].
+:- endif.
+
+                 /*******************************
+                 *          DETECTIONS          *
+                 *******************************/
+
+% detection(+M, +MapFromSensor16, +Cloud, +OccOpts, +Furniture, -Det)
+detection(M, MS, Cloud, OccOpts, furniture(FId, Class, Score, Props), Det) :-
+    must_be(atom, Class),
+    must_be(number, Score),
+    (   memberchk(position(P0), Props) -> true
+    ;   throw(error(domain_error(furniture_props, Props),
+                    context(perceive/3, "furniture needs position(point(X,Y,Z))")))
+    ),
+    transform_point(M, P0, P),
+    (   memberchk(yaw(Yaw0), Props) -> true ; Yaw0 = 0.0 ),
+    matrix_yaw(M, DYaw),
+    Yaw is atan2(sin(Yaw0 + DYaw), cos(Yaw0 + DYaw)),
+    (   memberchk(main(Main), Props) -> true ; Main = none ),
+    (   memberchk(components(Cs), Props) -> true ; Cs = [] ),
+    include(is_horizontal, Cs, Hs0),
+    (   select(component(Main, horizontal, MP), Hs0, Rest)
+    ->  Hs = [component(Main, horizontal, MP)|Rest]
+    ;   Hs = Hs0
+    ),
+    sensor_origin(MS, Origin),
+    maplist(surface_measure(M, MS, Origin, Cloud, OccOpts, Class, Main), Hs, Surfaces),
+    Det = det(Class, Score, P, Yaw, Surfaces, source(FId, Main)).
+
+is_horizontal(component(_, horizontal, _)).
+
+surface_measure(M, MS, Origin, Cloud, OccOpts, Class, Main,
+                component(CId, horizontal, CP), surface(Role, CId, Props)) :-
+    (   CId == Main, kb_main_role(Class, R) -> Role = R
+    ;   CId == Main -> Role = main
+    ;   Role = other
+    ),
+    memberchk(center(C0), CP),
+    transform_point(M, C0, C),
+    C = point(_, _, Z),
+    memberchk(height_dev(Dev), CP),
+    memberchk(area(Area), CP),
+    memberchk(footprint(F0), CP),
+    maplist(transform_xy(M), F0, Poly),
+    (   memberchk(pca_vectors([_, _, N0]), CP)
+    ->  N0 = [NX0, NY0, NZ0],
+        ( NZ0 < 0 -> NB = [-NX0, -NY0, -NZ0] ; NB = N0 ),
+        rotate(M, NB, [NX, NY, NZ])
+    ;   NX = 0.0, NY = 0.0, NZ = 1.0
+    ),
+    Tilt is acos(min(1.0, abs(NZ))) * 180 / pi,
+    point_distance(Origin, C, Range),
+    Props0 = [ height(Z), height_dev(Dev), area(Area), tilt_deg(Tilt),
+               center(C), normal(NX, NY, NZ), polygon(Poly), range(Range) ],
+    (   Cloud == none
+    ->  Props = Props0
+    ;   domus_surface_occupancy(Cloud, MS, plane(C, normal(NX, NY, NZ), Poly), Grid,
+                                [plane_dev(Dev)|OccOpts])
+    ->  append(Props0, [occupancy(Grid)], Props)
+    ;   Props = Props0
+    ).
+
+sensor_origin(MS, point(X, Y, Z)) :-
+    nth0(3, MS, X), nth0(7, MS, Y), nth0(11, MS, Z).
+
+% view_spec(+View, +Method, +MapFromSensor, -Spec)
+view_spec(all, _, _, all) :- !.
+view_spec(none, _, _, none) :- !.
+view_spec(auto, Method, MS, frustum(Origin, F, R, D, H, V, Min, Max)) :-
+    matrix_list(MS, L),
+    sensor_origin(L, Origin),
+    column(MS, 1, CX), column(MS, 2, CY), column(MS, 3, CZ),
+    (   memberchk(Method, [identity, estimated_zup])
+    ->  F = CX, neg(CY, R), neg(CZ, D)             % z-up sensor: x forward, y left
+    ;   F = CZ, R = CX, D = CY                     % optical: z forward, x right, y down
+    ),
+    kb_setting(fov_h_deg, H), kb_setting(fov_v_deg, V),
+    kb_setting(view_min_range, Min), kb_setting(view_max_range, Max).
+
+neg([X,Y,Z], [NX,NY,NZ]) :- NX is -X, NY is -Y, NZ is -Z.
+
+expected_in_view(all, _).
+expected_in_view(frustum(point(OX,OY,OZ), [FX,FY,FZ], [RX,RY,RZ], [DX,DY,DZ], H, V, Min, Max),
+                 point(X,Y,Z)) :-
+    VX is X-OX, VY is Y-OY, VZ is Z-OZ,
+    Depth is VX*FX + VY*FY + VZ*FZ,
+    Depth >= Min, Depth =< Max,
+    Right is VX*RX + VY*RY + VZ*RZ,
+    Down is VX*DX + VY*DY + VZ*DZ,
+    abs(atan2(Right, Depth)) * 180 / pi =< H / 2,
+    abs(atan2(Down, Depth)) * 180 / pi =< V / 2.
+
+                 /*******************************
+                 *        APPLYING EVENTS       *
+                 *******************************/
+
+apply_event(N, Stamp, observation(MList, View, Dets, params(Gate, MA, RA))) :-
+    !,
+    nth0(3, MList, RX), nth0(7, MList, RY), nth0(11, MList, RZ),
+    length(Dets, NDets),
+    assertz(st_observation(N, [stamp(Stamp), map_from_base(MList),
+                               robot(point(RX, RY, RZ)), detections(NDets), view(View)])),
+    numlist_dets(Dets, Indexed),
+    findall(D-(I-Id),
+            ( member(I-det(Class, _, P, _, _, _), Indexed),
+              st_instance(Id, Class, _, _, _, _, _),
+              current_pose(Id, P0, _),
+              xy_distance(P, P0, D),
+              D =< Gate
+            ), Pairs0),
+    keysort(Pairs0, Pairs),
+    greedy_match(Pairs, [], [], Matches),
+    foldl(apply_detection(N, Matches), Indexed, [], Ups1),
+    findall(Id, st_instance(Id, _, _, _, _, _, _), Ids),
+    pairs_values(Matches, MatchedIds0),
+    pairs_values(MatchedIds0, MatchedIds),
+    foldl(apply_unseen(N, View, MatchedIds, MA, RA), Ids, Ups1, Ups2),
+    reverse(Ups2, Ups),
+    assertz(st_update(N, Ups)).
+apply_event(N, _Stamp, checkpoint(State)) :-
+    !,
+    clear_state,
+    State = state(Is, Ps, Ss, Os, Us, Cs),
+    forall(member(X, Is), assertz(X)),
+    forall(member(X, Ps), assertz(X)),
+    forall(member(X, Ss), assertz(X)),
+    forall(member(X, Os), assertz(X)),
+    forall(member(X, Us), assertz(X)),
+    forall(member(X, Cs), assertz(X)),
+    debug(domus_map, 'checkpoint at event ~w restored', [N]).
+apply_event(_, _, Event) :-
+    print_message(warning, format("domus_map: unknown event ~q ignored", [Event])).
+
+numlist_dets(Dets, Indexed) :-
+    length(Dets, Len),
+    (   Len =:= 0 -> Indexed = []
+    ;   numlist(1, Len, Is), pairs_keys_values(Indexed, Is, Dets)
+    ).
+
+% greedy_match(+SortedPairs, +UsedDets, +UsedIds, -Matches): Matches = [Dist-(I-Id)], nearest first.
+greedy_match([], _, _, []).
+greedy_match([D-(I-Id)|Ps], UD, UI, Ms) :-
+    (   ( memberchk(I, UD) ; memberchk(Id, UI) )
+    ->  greedy_match(Ps, UD, UI, Ms)
+    ;   Ms = [D-(I-Id)|Ms1],
+        greedy_match(Ps, [I|UD], [Id|UI], Ms1)
+    ).
+
+apply_detection(N, Matches, I-det(Class, Score, P, Yaw, Surfaces, _Src), Ups0, Ups) :-
+    (   memberchk(D-(I-Id), Matches)
+    ->  retract(st_instance(Id, Class, _, _, First, _, _)),
+        assertz(st_instance(Id, Class, Score, present, First, N, 0)),
+        assertz(st_pose(Id, N, P, Yaw)),
+        store_surfaces(Id, Surfaces),
+        Ups = [updated(Id, D)|Ups0]
+    ;   new_instance_id(Class, Id),
+        assertz(st_instance(Id, Class, Score, present, N, N, 0)),
+        assertz(st_pose(Id, N, P, Yaw)),
+        store_surfaces(Id, Surfaces),
+        Ups = [added(Id, Class)|Ups0]
+    ).
+
+new_instance_id(Class, Id) :-
+    (   retract(st_counter(Class, K0)) -> true ; K0 = 0 ),
+    K is K0 + 1,
+    assertz(st_counter(Class, K)),
+    format(atom(Id), '~w_~d', [Class, K]).
+
+store_surfaces(Id, Surfaces) :-
+    retractall(st_surface(_, Id, _, _)),
+    foldl(store_surface(Id), Surfaces, 1, _).
+
+store_surface(Id, surface(Role, CId, Props), K0, K) :-
+    K is K0 + 1,
+    (   K0 =:= 1, Role \== other
+    ->  SId = Id
+    ;   format(atom(SId), '~w_s~d', [Id, K0])
+    ),
+    assertz(st_surface(SId, Id, Role, [component(CId)|Props])).
+
+apply_unseen(N, View, Matched, MA, RA, Id, Ups0, Ups) :-
+    (   memberchk(Id, Matched)
+    ->  Ups = Ups0
+    ;   st_instance(Id, Class, Score, Status, First, Last, Unseen0),
+        Last \== N,                     % not added by this observation
+        current_pose(Id, P, _),
+        expected_in_view(View, P)
+    ->  Unseen is Unseen0 + 1,
+        (   Unseen >= RA
+        ->  retractall(st_instance(Id, _, _, _, _, _, _)),
+            retractall(st_pose(Id, _, _, _)),
+            retractall(st_surface(_, Id, _, _)),
+            Ups = [removed(Id)|Ups0]
+        ;   Unseen >= MA
+        ->  retract(st_instance(Id, Class, Score, Status, First, Last, Unseen0)),
+            assertz(st_instance(Id, Class, Score, missing, First, Last, Unseen)),
+            Ups = [missing(Id, Unseen)|Ups0]
+        ;   retract(st_instance(Id, Class, Score, Status, First, Last, Unseen0)),
+            assertz(st_instance(Id, Class, Score, Status, First, Last, Unseen)),
+            Ups = [unseen(Id, Unseen)|Ups0]
+        )
+    ;   Ups = Ups0
+    ).
+
+clear_state :-
+    retractall(st_instance(_, _, _, _, _, _, _)),
+    retractall(st_pose(_, _, _, _)),
+    retractall(st_surface(_, _, _, _)),
+    retractall(st_observation(_, _)),
+    retractall(st_update(_, _)),
+    retractall(st_counter(_, _)).
+
+rebuild :-
+    clear_state,
+    findall(S-(St-E), event(S, St, E), Es0),
+    keysort(Es0, Es),
+    forall(member(S-(St-E), Es), apply_event(S, St, E)).
+
+current_state(state(Is, Ps, Ss, Os, Us, Cs)) :-
+    findall(st_instance(A,B,C,D,E,F,G), st_instance(A,B,C,D,E,F,G), Is),
+    findall(st_pose(A,B,C,D), st_pose(A,B,C,D), Ps),
+    findall(st_surface(A,B,C,D), st_surface(A,B,C,D), Ss),
+    findall(st_observation(A,B), st_observation(A,B), Os),
+    findall(st_update(A,B), st_update(A,B), Us),
+    findall(st_counter(A,B), st_counter(A,B), Cs).
+
+                 /*******************************
+                 *          PERSISTENCE         *
+                 *******************************/
+
+%!  map_attach(+File) is det.
+%!  map_attach(+File, +Options) is det.
+%
+%   Makes File the map's journal: the map is rebuilt from it (an empty map
+%   if File does not exist) and every later perceive/3 is appended to it.
+%   An incomplete last line (a crash while writing) is moved to
+%   File.partial first.  Options: sync(+Sync), `flush` (default: every
+%   update is flushed to the operating system before perceive/3 returns,
+%   which survives kill -9) or `close` (the file is closed after each
+%   update).  Any other map file is detached first.
+
+map_attach(File) :-
+    map_attach(File, []).
+
+map_attach(File, Options) :-
+    must_be(atomic, File),
+    must_be(list, Options),
+    (   memberchk(sync(Sync), Options) -> must_be(oneof([flush, close]), Sync) ; Sync = flush ),
+    absolute_file_name(File, Abs),
+    with_mutex(domus_map,
+               ( detach_if_attached,
+                 retractall(event(_, _, _)),
+                 repair_journal(Abs),
+                 db_attach(Abs, [sync(Sync)]),
+                 rebuild )).
+
+detach_if_attached :-
+    (   db_attached(_)
+    ->  db_sync(close),
+        db_detach
+    ;   true
+    ).
+
+%!  map_detach is det.
+%
+%   Closes the journal; the map is emptied (the file keeps it).
+
+map_detach :-
+    with_mutex(domus_map,
+               ( detach_if_attached,
+                 retractall(event(_, _, _)),
+                 clear_state )).
+
+%!  map_attached(-File) is semidet.
+%
+%   File is the attached journal.
+
+map_attached(File) :-
+    db_attached(File).
+
+% repair_journal(+File): if the last term of File is incomplete (a crash in the middle of a
+% write), truncate File to the end of the last complete term and save the rest in
+% File.partial.  Terms are one per line, as library(persistency) writes them.
+repair_journal(File) :-
+    (   exists_file(File)
+    ->  good_prefix(File, Good, Size),
+        (   Good < Size
+        ->  atom_concat(File, '.partial', Partial),
+            atom_concat(File, '.repair', Tmp),
+            setup_call_cleanup(open(File, read, In, [type(binary)]),
+                               ( setup_call_cleanup(open(Tmp, write, Out, [type(binary)]),
+                                                    copy_stream_data(In, Out, Good),
+                                                    close(Out)),
+                                 setup_call_cleanup(open(Partial, write, P, [type(binary)]),
+                                                    copy_stream_data(In, P),
+                                                    close(P)) ),
+                               close(In)),
+            rename_file(Tmp, File),
+            print_message(warning,
+                          format("domus_map: ~w ended in an incomplete update (~d bytes), moved to ~w",
+                                 [File, Size-Good, Partial]))
+        ;   true
+        )
+    ;   true
+    ).
+
+% good_prefix(+File, -GoodBytes, -SizeBytes): bytes up to the end of the last complete line
+% holding a complete term.
+good_prefix(File, Good, Size) :-
+    size_file(File, Size),
+    setup_call_cleanup(open(File, read, In, [encoding(utf8)]),
+                       good_lines(In, 0, Good),
+                       close(In)).
+
+good_lines(In, Good0, Good) :-
+    read_line_to_string(In, Line),
+    (   Line == end_of_file
+    ->  Good = Good0
+    ;   catch(term_string(_, Line), _, fail),
+        sub_string(Line, _, 1, 0, ".")
+    ->  line_end_bytes(In, Good1),
+        (   Good1 =< Good0
+        ->  Good = Good0
+        ;   good_lines(In, Good1, Good)
+        )
+    ;   Good = Good0
+    ).
+
+% The byte offset after the line just read; a last line without a newline is incomplete.
+line_end_bytes(In, Bytes) :-
+    stream_property(In, position(Pos)),
+    stream_position_data(byte_count, Pos, B),
+    (   B > 0,
+        peek_last_newline(In, B)
+    ->  Bytes = B
+    ;   Bytes = -1
+    ).
+
+peek_last_newline(In, B) :-
+    stream_property(In, file_name(F)),
+    setup_call_cleanup(open(F, read, S, [type(binary)]),
+                       ( B1 is B - 1, seek(S, B1, bof, _), get_byte(S, C) ),
+                       close(S)),
+    C =:= 0'\n.
+
+%!  map_clear is det.
+%
+%   Empties the map (and its journal, if one is attached).
+
+map_clear :-
+    with_mutex(domus_map,
+               ( (   db_attached(_)
+                 ->  retractall_event(_, _, _),
+                     db_sync(gc(always))
+                 ;   retractall(event(_, _, _))
+                 ),
+                 clear_state )).
+
+%!  map_compact is det.
+%
+%   Replaces the events by one checkpoint of the current map (the pose
+%   histories are kept) and rewrites the journal.
+
+map_compact :-
+    with_mutex(domus_map,
+               ( current_state(State),
+                 (   aggregate_all(max(S), event(S, _, _), Seq) -> true ; Seq = 0 ),
+                 get_time(Now),
+                 (   db_attached(_)
+                 ->  retractall_event(_, _, _),
+                     assert_event(Seq, Now, checkpoint(State)),
+                     db_sync(gc(always))
+                 ;   retractall(event(_, _, _)),
+                     assertz(event(Seq, Now, checkpoint(State)))
+                 ) )).
+
+%!  map_snapshot(+File) is det.
+%
+%   Writes the current map to File as a journal of one checkpoint, which
+%   map_attach/1 can open (in this or another process).
+
+map_snapshot(File) :-
+    must_be(atomic, File),
+    with_mutex(domus_map, current_state(State)),
+    (   aggregate_all(max(S), event(S, _, _), Seq) -> true ; Seq = 0 ),
+    get_time(Now),
+    atom_concat(File, '.tmp', Tmp),
+    setup_call_cleanup(open(Tmp, write, Out, [encoding(utf8)]),
+                       ( format(Out, '~q.~n', [created(Now)]),
+                         format(Out, '~q.~n', [assert(event(Seq, Now, checkpoint(State)))]) ),
+                       close(Out)),
+    rename_file(Tmp, File).
+
+                 /*******************************
+                 *           READING            *
+                 *******************************/
+
+%!  map_instance(?Id, ?Class, ?Status) is nondet.
+%
+%   Id is a furniture instance of the map, of Class, Status `present` or
+%   `missing`.
+
+map_instance(Id, Class, Status) :-
+    st_instance(Id, Class, _, Status, _, _, _).
+
+%!  map_instance_property(?Id, ?Property) is nondet.
+%
+%   Properties of an instance: class(C), status(S), score(Score) (of the
+%   latest detection), first_seen(N), last_seen(N) (observation numbers),
+%   unseen(K) (observations since, expected in view), pose(Point, Yaw)
+%   (current, map frame, metres and radians), observations(K) (how many
+%   times it was seen).
+
+map_instance_property(Id, Prop) :-
+    st_instance(Id, Class, Score, Status, First, Last, Unseen),
+    (   Prop = class(Class)
+    ;   Prop = status(Status)
+    ;   Prop = score(Score)
+    ;   Prop = first_seen(First)
+    ;   Prop = last_seen(Last)
+    ;   Prop = unseen(Unseen)
+    ;   Prop = pose(P, Yaw), current_pose(Id, P, Yaw)
+    ;   Prop = observations(K), aggregate_all(count, st_pose(Id, _, _, _), K)
+    ).
+
+%!  map_pose(?Id, -Point, -Yaw) is nondet.
+%
+%   The current pose of instance Id: point(X,Y,Z) of its main plane's
+%   centre in the map frame [m] and its yaw [rad].
+
+map_pose(Id, P, Yaw) :-
+    st_instance(Id, _, _, _, _, _, _),
+    current_pose(Id, P, Yaw).
+
+current_pose(Id, P, Yaw) :-
+    findall(N-(P0-Y0), st_pose(Id, N, P0, Y0), L),
+    L \== [],
+    last(L, _-(P-Yaw)).
+
+%!  map_pose_history(?Id, -Poses) is nondet.
+%
+%   Poses is the list pose(Obs, Point, Yaw) of instance Id, oldest first.
+
+map_pose_history(Id, Poses) :-
+    st_instance(Id, _, _, _, _, _, _),
+    findall(pose(N, P, Y), st_pose(Id, N, P, Y), Poses).
+
+%!  map_surface(?Surface, ?Instance, -Properties) is nondet.
+%
+%   Surface is a horizontal surface of furniture instance Instance (the
+%   main surface has the instance's id, others Instance_sK).  Properties
+%   (map frame): role(Role) (the part role from the ontology, `other` for
+%   a horizontal that is not the main one), component(CId) (in the latest
+%   scene), height(Z), height_dev(D), area(A), tilt_deg(T), center(P),
+%   normal(NX,NY,NZ), polygon(XYs), range(R) (from the sensor),
+%   observation(N), and occupancy(Grid) when the cloud was given.
+
+map_surface(S, I, [role(Role), observation(N)|Props]) :-
+    st_surface(S, I, Role, Props),
+    st_instance(I, _, _, _, _, N, _).
+
+%!  map_observation(?N, -Properties) is nondet.
+%
+%   Observation N: stamp(T), map_from_base(L16), robot(Point),
+%   detections(K) (how many pieces of furniture), view(View).
+
+map_observation(N, Props) :-
+    st_observation(N, Props).
+
+%!  map_last_observation(-N) is semidet.
+
+map_last_observation(N) :-
+    aggregate_all(max(K), st_observation(K, _), N).
+
+%!  map_updates(?N, -Updates) is nondet.
+%
+%   What observation N changed: added(Id, Class), updated(Id, DistanceM)
+%   (matched; DistanceM how far its position moved), unseen(Id, K),
+%   missing(Id, K), removed(Id).
+
+map_updates(N, Updates) :-
+    st_update(N, Updates).
+
+%!  map_robot_position(-Point) is semidet.
+%
+%   The robot's base position at the latest observation (map frame).
+
+map_robot_position(P) :-
+    map_last_observation(N),
+    st_observation(N, Props),
+    memberchk(robot(P), Props).
+
+                 /*******************************
+                 *           GEOMETRY           *
+                 *******************************/
+
+map_from_base_matrix(identity, M) :- !,
+    identity(M).
+map_from_base_matrix(L, M) :-
+    (   is_list(L), length(L, 16), maplist(number, L)
+    ->  matrix_list(M, L),
+        column(M, 3, [_, _, Zz]),
+        (   Zz > 0.999
+        ->  true
+        ;   throw(error(domain_error(map_from_base, L),
+                        context(perceive/3, "the map <- base transform must keep z up")))
+        )
+    ;   throw(error(domain_error(map_from_base, L),
+                    context(perceive/3, "MapFromBase is identity or 16 numbers, row-major")))
+    ).
+
+identity([[1.0,0.0,0.0,0.0],[0.0,1.0,0.0,0.0],[0.0,0.0,1.0,0.0],[0.0,0.0,0.0,1.0]]).
+
+% matrix_list(?Rows, ?L16)
+matrix_list([[A,B,C,D],[E,F,G,H],[I,J,K,L],[M,N,O,P]], [A,B,C,D,E,F,G,H,I,J,K,L,M,N,O,P]).
+
+mat_mul(A, B, C) :-
+    transpose4(B, BT),
+    maplist(row_times(BT), A, C).
+row_times(BT, Row, Out) :-
+    maplist(dot(Row), BT, Out).
+dot(A, B, D) :-
+    foldl([X,Y,S0,S]>>(S is S0 + X*Y), A, B, 0.0, D).
+transpose4([[A,B,C,D],[E,F,G,H],[I,J,K,L],[M,N,O,P]],
+           [[A,E,I,M],[B,F,J,N],[C,G,K,O],[D,H,L,P]]).
+
+% column(+Rows, +K, -[X,Y,Z]): the first three entries of column K (1-based).
+column(M, K, [X, Y, Z]) :-
+    M = [R1, R2, R3|_],
+    nth1(K, R1, X), nth1(K, R2, Y), nth1(K, R3, Z).
+
+transform_point(M, point(X, Y, Z), point(X1, Y1, Z1)) :-
+    M = [[A,B,C,D],[E,F,G,H],[I,J,K,L]|_],
+    X1 is A*X + B*Y + C*Z + D,
+    Y1 is E*X + F*Y + G*Z + H,
+    Z1 is I*X + J*Y + K*Z + L.
+
+transform_xy(M, X-Y, X1-Y1) :-
+    M = [[A,B,_,D],[E,F,_,H]|_],
+    X1 is A*X + B*Y + D,
+    Y1 is E*X + F*Y + H.
+
+rotate(M, [X, Y, Z], [X1, Y1, Z1]) :-
+    M = [[A,B,C,_],[E,F,G,_],[I,J,K,_]|_],
+    X1 is A*X + B*Y + C*Z,
+    Y1 is E*X + F*Y + G*Z,
+    Z1 is I*X + J*Y + K*Z.
+
+matrix_yaw([[A,_,_,_],[E,_,_,_]|_], Yaw) :-
+    Yaw is atan2(E, A).
+
+xy_distance(point(X0, Y0, _), point(X1, Y1, _), D) :-
+    D is sqrt((X0-X1)**2 + (Y0-Y1)**2).
+
+point_distance(point(X0, Y0, Z0), point(X1, Y1, Z1), D) :-
+    D is sqrt((X0-X1)**2 + (Y0-Y1)**2 + (Z0-Z1)**2).

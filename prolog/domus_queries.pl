@@ -1,0 +1,475 @@
+:- module(domus_queries,
+          [ place_for/3,                % +Object, -Surface, -Point
+            place_for/4,                % +Object, -Surface, -Point, +Options
+            supporting_surface/1,       % ?Surface
+            supporting_surface/2,       % ?Surface, +Options
+            can_sit/3,                  % +Agent, -Furniture, -Point
+            can_lie/3,                  % +Agent, -Furniture, -Point
+            free_surface/2,             % ?Surface, -FreeAreaM2
+            stands_on/2,                % ?Surface, -Thing
+            furniture_near/4,           % +Point, +RadiusM, -Instance, -DistanceM
+            furniture_in_region/2,      % +Region, -Instance
+            explain/1,                  % :Goal
+            explain/2,                  % +Goal, -Explanation
+            surface_flatness/2          % +Surface, -FlatDevM
+          ]).
+:- use_module(library(error)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(pairs)).
+:- use_module(library(domus)).
+:- use_module(library(domus_kb)).
+:- use_module(library(domus_map)).
+
+/** <module> Domus queries: what a robot asks of its world map
+
+Rules over the map (domus_map) and the ontology (domus_kb).  All points are
+in the map frame, metres.  The rules never name a furniture class: what a
+class affords, what its main part is and whether that part is soft come
+from the ontology (kb_class_affords/3, kb_main_role/2, kb_soft_role/1).
+
+```
+?- place_for(glass, Surface, Point).
+Surface = dining_table_1, Point = point(1.02, 0.31, 0.75) ;
+...
+?- explain(place_for(glass, S, P)).
+```
+
+Every query has a runnable example in queries/.  Each answer of the
+queries below can be justified with explain/2, which gives the facts (map
+instances and observations), the ontology statements, the rule and the
+measurements with the thresholds they were compared to.
+*/
+
+                 /*******************************
+                 *     SUPPORTING SURFACES      *
+                 *******************************/
+
+%!  supporting_surface(?Surface) is nondet.
+%!  supporting_surface(?Surface, +Options) is nondet.
+%
+%   Surface (a map surface, see map_surface/3) is a supporting surface:
+%   something can be put on it (cad-decomposition paper, VII.C).  It is
+%
+%     - horizontal: its normal is within max_tilt_deg (10) of vertical;
+%     - flat: its height deviation, less the depth noise expected at its
+%       range from the sensor, is at most max_flat_dev [m] (a table or a
+%       chest top is flat, a bed or a couch cushion is not);
+%     - not a soft part per the ontology (kb_soft_role/1: mattress,
+%       cushion), whatever its measured flatness;
+%     - within reach: reach_min =< height =< reach_max [m];
+%     - of a present (not missing) instance.
+%
+%   Options override the settings of the same name (kb_setting/2):
+%   max_tilt_deg(D), max_flat_dev(M), reach(Min, Max).
+
+supporting_surface(S) :-
+    supporting_surface(S, []).
+
+supporting_surface(S, Options) :-
+    query_options(Options, Q),
+    supporting_why(S, Q, _).
+
+supporting_why(S, Q, Why) :-
+    map_surface(S, I, Props),
+    map_instance(I, Class, present),
+    memberchk(role(Role), Props),
+    memberchk(tilt_deg(Tilt), Props),
+    memberchk(height(H), Props),
+    memberchk(observation(N), Props),
+    q(Q, max_tilt_deg, MaxTilt),
+    Tilt =< MaxTilt,
+    surface_flat_dev(Props, FlatDev, Dev, Noise),
+    q(Q, max_flat_dev, MaxFlat),
+    FlatDev =< MaxFlat,
+    \+ kb_soft_role(Role),
+    q(Q, reach, reach(RMin, RMax)),
+    H >= RMin, H =< RMax,
+    (   kb_class_affords(Class, supporting, Via)
+    ->  Aff = [ontology(affords(Class, supporting, Via))]
+    ;   Aff = [ontology(no_supporting_affordance_stated(Class))]
+    ),
+    Why = [ rule(supporting_surface/2),
+            fact(map_instance(I, Class, present)),
+            fact(observation(N)),
+            fact(surface_role(S, Role)),
+            ontology(not_soft(Role))
+          | Rest ],
+    append(Aff,
+           [ measured(tilt_deg(Tilt), at_most(MaxTilt)),
+             measured(flat_dev(FlatDev), at_most(MaxFlat),
+                      from(height_dev(Dev), sensor_noise(Noise))),
+             measured(height(H), within(RMin, RMax))
+           ], Rest).
+
+%!  surface_flatness(+Surface, -FlatDevM) is semidet.
+%
+%   FlatDevM is the height deviation of Surface less the depth noise of
+%   the sensor at its range [m]: sqrt(max(0, dev^2 - sigma(r)^2)), with
+%   sigma(r) = 0.0012 + 0.0019 (r - 0.4)^2 the axial noise of a Kinect-type
+%   sensor at range r [m] (Nguyen, Izadi and Lovell 2012).
+
+surface_flatness(S, FlatDev) :-
+    map_surface(S, _, Props),
+    surface_flat_dev(Props, FlatDev, _, _).
+
+surface_flat_dev(Props, FlatDev, Dev, Noise) :-
+    memberchk(height_dev(Dev), Props),
+    (   memberchk(range(R), Props) -> true ; R = 0.4 ),
+    Noise is 0.0012 + 0.0019 * (max(R, 0.4) - 0.4)**2,
+    FlatDev is sqrt(max(0.0, Dev*Dev - Noise*Noise)).
+
+                 /*******************************
+                 *          PLACE FOR           *
+                 *******************************/
+
+%!  place_for(+Object, -Surface, -Point) is nondet.
+%!  place_for(+Object, -Surface, -Point, +Options) is nondet.
+%
+%   "Where can I put Object?"  Surface is a supporting surface
+%   (supporting_surface/2) with a free spot for Object's footprint
+%   (object_footprint/2): a disc of the footprint's radius, clutter_margin
+%   away from anything standing on the surface (points 1-30 cm above it)
+%   and from the parts of the surface not seen, and edge_margin away from
+%   its edge.  Point = point(X,Y,Z) is the spot's centre on the surface
+%   (map frame), the spot deepest inside the free region of that surface.
+%   Only surfaces perceived with their cloud have free-space information.
+%
+%   Answers come best first, by the score
+%   0.3 * flatness + 0.4 * free area + 0.3 * nearness, where flatness =
+%   1 - flat_dev/max_flat_dev, free area = min(1, A/0.5 m^2) with A the
+%   area where the object's centre fits, and nearness = 1/(1 + d), d the
+%   distance from the robot's latest position [m].
+%
+%   Options: those of supporting_surface/2 and clutter_margin(M),
+%   edge_margin(M) [m].
+%
+%   @error existence_error(object_footprint, Object) for an object with no
+%   footprint.
+
+place_for(Object, Surface, Point) :-
+    place_for(Object, Surface, Point, []).
+
+place_for(Object, Surface, Point, Options) :-
+    query_options(Options, Q),
+    object_radius(Object, _),
+    findall(Score-(Surface0-Point0),
+            place_why(Object, Surface0, Point0, Q, Score, _),
+            Ranked0),
+    sort(1, @>=, Ranked0, Ranked),
+    member(_-(Surface-Point), Ranked).
+
+place_why(Object, S, point(X, Y, Z), Q, Score, Why) :-
+    object_radius(Object, R),
+    supporting_why(S, Q, SWhy),
+    map_surface(S, _, Props),
+    memberchk(occupancy(Grid), Props),
+    q(Q, clutter_margin, CM),
+    q(Q, edge_margin, EM),
+    (   map_robot_position(point(RX, RY, _)) -> Prefer = point(RX, RY) ; Prefer = none ),
+    domus_free_spot(Grid, R, spot(point(X, Y), CC, EC, Area, _),
+                    [clutter_margin(CM), edge_margin(EM), prefer(Prefer)]),
+    plane_z(Props, X, Y, Z),
+    surface_flat_dev(Props, FlatDev, _, _),
+    q(Q, max_flat_dev, MaxFlat),
+    (   MaxFlat > 0 -> Flat is 1 - FlatDev / MaxFlat ; Flat = 1.0 ),
+    AreaTerm is min(1.0, Area / 0.5),
+    (   Prefer = point(PX, PY)
+    ->  Dist is sqrt((X-PX)**2 + (Y-PY)**2)
+    ;   Dist = 0.0
+    ),
+    Near is 1 / (1 + Dist),
+    Score is 0.3 * Flat + 0.4 * AreaTerm + 0.3 * Near,
+    object_footprint(Object, Shape),
+    NeedC is R + CM,
+    NeedE is R + EM,
+    Why = [ rule(place_for/4),
+            fact(object_footprint(Object, Shape)),
+            derived(footprint_radius(R))
+          | SWhy1 ],
+    append(SWhy,
+           [ measured(clutter_clearance(CC), at_least(NeedC)),
+             measured(edge_clearance(EC), at_least(NeedE)),
+             measured(free_area(Area)),
+             measured(distance_to_robot(Dist)),
+             derived(score(Score), from(flatness(Flat), free_area(AreaTerm), nearness(Near)))
+           ], SWhy1).
+
+% plane_z(+Props, +X, +Y, -Z): the height of the surface's plane at (X, Y).
+plane_z(Props, X, Y, Z) :-
+    memberchk(center(point(CX, CY, CZ)), Props),
+    memberchk(normal(NX, NY, NZ), Props),
+    Z is CZ - (NX*(X-CX) + NY*(Y-CY)) / NZ.
+
+                 /*******************************
+                 *        SITTING, LYING        *
+                 *******************************/
+
+%!  agent_posture(?Agent, ?Posture, -Requirements) is nondet.
+%
+%   What Agent needs to take Posture (`sitting`, `lying`): the surface
+%   heights [m] and the least area [m^2], as heights(Min, Max) and
+%   min_area(A).  Extensible (multifile, dynamic).
+
+:- multifile agent_posture/3.
+:- dynamic agent_posture/3.
+
+agent_posture(person, sitting, [heights(0.30, 0.80), min_area(0.04)]).
+agent_posture(person, lying,   [heights(0.15, 0.90), min_area(0.80)]).
+agent_posture(robot,  sitting, [heights(0.30, 0.60), min_area(0.10)]).
+
+%!  can_sit(+Agent, -Furniture, -Point) is nondet.
+%
+%   Agent (`person`, `robot`, or one of agent_posture/3) can sit on
+%   Furniture, a present map instance whose class affords `sitting` in the
+%   ontology (through the role of its main part: chair seat, couch
+%   cushion, bed mattress), with the main surface at a height and of an
+%   area that suit Agent.  Point is the centre of that surface.  Nearest
+%   to the robot first.
+
+can_sit(Agent, Furniture, Point) :-
+    posture_answers(Agent, sitting, Furniture, Point).
+
+%!  can_lie(+Agent, -Furniture, -Point) is nondet.
+%
+%   Like can_sit/3 for the affordance `lying` (a bed's mattress).
+
+can_lie(Agent, Furniture, Point) :-
+    posture_answers(Agent, lying, Furniture, Point).
+
+posture_answers(Agent, Posture, Furniture, Point) :-
+    must_be(atom, Agent),
+    (   agent_posture(Agent, Posture, _)
+    ->  true
+    ;   throw(error(existence_error(agent_posture, Agent-Posture),
+                    context(can_sit/3, "no agent_posture/3 for this agent")))
+    ),
+    findall(D-(F-P), ( posture_why(Agent, Posture, F, P, _), robot_distance(P, D) ), L0),
+    keysort(L0, L),
+    member(_-(Furniture-Point), L).
+
+posture_why(Agent, Posture, F, Center, Why) :-
+    agent_posture(Agent, Posture, Req),
+    memberchk(heights(HMin, HMax), Req),
+    memberchk(min_area(AMin), Req),
+    map_instance(F, Class, present),
+    kb_class_affords(Class, Posture, Via),
+    map_surface(F, F, Props),               % the main surface
+    memberchk(height(H), Props),
+    memberchk(area(A), Props),
+    memberchk(center(Center), Props),
+    H >= HMin, H =< HMax,
+    A >= AMin,
+    Why = [ rule(posture_answers/4),
+            fact(agent_posture(Agent, Posture, Req)),
+            fact(map_instance(F, Class, present)),
+            ontology(affords(Class, Posture, Via)),
+            measured(height(H), within(HMin, HMax)),
+            measured(area(A), at_least(AMin))
+          ].
+
+robot_distance(point(X, Y, _), D) :-
+    (   map_robot_position(point(RX, RY, _))
+    ->  D is sqrt((X-RX)**2 + (Y-RY)**2)
+    ;   D = 0.0
+    ).
+
+                 /*******************************
+                 *      FREE AND CLUTTERED      *
+                 *******************************/
+
+%!  free_surface(?Surface, -FreeAreaM2) is nondet.
+%
+%   Surface is a supporting surface with nothing standing on it (no
+%   clutter cell in its occupancy grid); FreeAreaM2 is the area of its
+%   seen, free cells [m^2].
+
+free_surface(S, Area) :-
+    free_why(S, Area, _).
+
+free_why(S, Area, Why) :-
+    supporting_why(S, [], SWhy),
+    map_surface(S, _, Props),
+    memberchk(occupancy(Grid), Props),
+    domus_clutter_blobs(Grid, []),
+    grid_count(Grid, 0'., Free),
+    Grid = occupancy_grid(_, _, Cell, _, _, _, _),
+    Area is Free * Cell * Cell,
+    Why = [rule(free_surface/2), measured(clutter_cells(0)), measured(free_area(Area)) | SWhy].
+
+grid_count(occupancy_grid(_, _, _, _, _, Rows, _), Code, N) :-
+    foldl([Row, N0, N1]>>( string_codes(Row, Cs),
+                           include(==(Code), Cs, Ms),
+                           length(Ms, K),
+                           N1 is N0 + K ), Rows, 0, N).
+
+%!  stands_on(?Surface, -Thing) is nondet.
+%
+%   Thing stands on Surface: `clutter(point(X,Y,Z), AreaM2)`, a connected
+%   group of occupied cells of the surface's occupancy grid, Z the
+%   surface's height there, AreaM2 its footprint [m^2].  Largest first.
+
+stands_on(S, Thing) :-
+    stands_why(S, Thing, _).
+
+stands_why(S, clutter(point(X, Y, Z), Area), Why) :-
+    map_surface(S, I, Props),
+    map_instance(I, _, present),
+    memberchk(occupancy(Grid), Props),
+    domus_clutter_blobs(Grid, Blobs),
+    member(blob(point(X, Y), Area, Cells, Box), Blobs),
+    plane_z(Props, X, Y, Z),
+    Grid = occupancy_grid(_, _, _, _, _, _, From),
+    Why = [ rule(stands_on/2),
+            fact(map_surface(S, I)),
+            measured(occupied_cells(Cells), box(Box)),
+            measured(clutter_heights(from(From)))
+          ].
+
+                 /*******************************
+                 *            PLACES            *
+                 *******************************/
+
+%!  furniture_near(+Point, +RadiusM, -Instance, -DistanceM) is nondet.
+%
+%   Instance (present or missing) has its position within RadiusM of
+%   Point (point(X,Y,Z) or X-Y, map frame; distance on the floor plane)
+%   [m].  Nearest first.
+
+furniture_near(Point, Radius, Instance, Dist) :-
+    point_xy(Point, X, Y),
+    must_be(number, Radius),
+    findall(D-I, ( map_pose(I, point(IX, IY, _), _),
+                   D is sqrt((IX-X)**2 + (IY-Y)**2),
+                   D =< Radius ), L0),
+    keysort(L0, L),
+    member(Dist-Instance, L).
+
+point_xy(point(X, Y, _), X, Y) :- !, must_be(number, X), must_be(number, Y).
+point_xy(X-Y, X, Y) :- !, must_be(number, X), must_be(number, Y).
+point_xy(P, _, _) :-
+    throw(error(type_error(point, P), context(furniture_near/4, "a point is point(X,Y,Z) or X-Y"))).
+
+%!  furniture_in_region(+Region, -Instance) is nondet.
+%
+%   Instance's position lies in Region, `box(X0, Y0, X1, Y1)` or
+%   `polygon([X-Y, ...])` on the floor plane of the map frame [m].
+
+furniture_in_region(Region, Instance) :-
+    region_check(Region),
+    map_pose(Instance, point(X, Y, _), _),
+    in_region(Region, X, Y).
+
+region_check(box(A, B, C, D)) :- !, maplist(must_be(number), [A, B, C, D]).
+region_check(polygon(L)) :- !, must_be(list, L), length(L, N), N >= 3.
+region_check(R) :-
+    throw(error(domain_error(region, R),
+                context(furniture_in_region/2, "a region is box(X0,Y0,X1,Y1) or polygon([X-Y,...])"))).
+
+in_region(box(X0, Y0, X1, Y1), X, Y) :-
+    X >= min(X0, X1), X =< max(X0, X1), Y >= min(Y0, Y1), Y =< max(Y0, Y1).
+in_region(polygon(Vs), X, Y) :-
+    last(Vs, Last),
+    crossings([Last|Vs], X, Y, 0, C),
+    C mod 2 =:= 1.
+
+crossings([_], _, _, C, C) :- !.
+crossings([AX-AY, BX-BY|Vs], X, Y, C0, C) :-
+    (   above(AY, Y, TA), above(BY, Y, TB), TA =\= TB,
+        X < AX + (Y - AY) * (BX - AX) / (BY - AY)
+    ->  C1 is C0 + 1
+    ;   C1 = C0
+    ),
+    crossings([BX-BY|Vs], X, Y, C1, C).
+
+above(A, B, T) :- ( A > B -> T = 1 ; T = 0 ).
+
+                 /*******************************
+                 *           EXPLAIN            *
+                 *******************************/
+
+%!  explain(:Goal) is nondet.
+%
+%   Runs Goal (one of the queries of this module) and prints, for each
+%   answer, what it rests on (see explain/2).
+
+:- meta_predicate explain(0).
+
+explain(_:Goal) :-
+    explain(Goal, Why),
+    format("~q~n  because:~n", [Goal]),
+    forall(member(W, Why), format("    - ~q~n", [W])).
+
+%!  explain(+Goal, -Explanation) is nondet.
+%
+%   Goal is an answer of one of the queries place_for/3,4,
+%   supporting_surface/1,2, can_sit/3, can_lie/3, free_surface/2,
+%   stands_on/2, furniture_near/4 (its variables are bound as by the
+%   query, in the same order), and Explanation lists what it rests on:
+%
+%     - rule(Name/Arity): the rule that gave the answer;
+%     - fact(F): facts of the map and the knowledge base
+%       (map_instance/3, observation(N), object_footprint/2, ...);
+%     - ontology(S): statements of the ontology used (affords(Class,
+%       Affordance, Via), not_soft(Role), ...);
+%     - measured(M, Test): a measurement and the threshold it passed;
+%     - derived(D): values computed from them (score, radius).
+%
+%   @error domain_error(explainable_goal, Goal) for another goal.
+
+explain(Goal, Why) :-
+    (   explainable(Goal, Run, Why)
+    ->  call(Run)
+    ;   throw(error(domain_error(explainable_goal, Goal),
+                    context(explain/2, "explain/2 knows the goals of domus_queries")))
+    ).
+
+explainable(place_for(O, S, P), ( place_for(O, S, P), query_options([], Q),
+                                  once(place_why(O, S, P, Q, _, Why)) ), Why).
+explainable(place_for(O, S, P, Opts), ( place_for(O, S, P, Opts), query_options(Opts, Q),
+                                        once(place_why(O, S, P, Q, _, Why)) ), Why).
+explainable(supporting_surface(S), ( supporting_surface(S), query_options([], Q),
+                                     once(supporting_why(S, Q, Why)) ), Why).
+explainable(supporting_surface(S, Opts), ( supporting_surface(S, Opts), query_options(Opts, Q),
+                                           once(supporting_why(S, Q, Why)) ), Why).
+explainable(can_sit(A, F, P), ( can_sit(A, F, P), once(posture_why(A, sitting, F, P, Why)) ), Why).
+explainable(can_lie(A, F, P), ( can_lie(A, F, P), once(posture_why(A, lying, F, P, Why)) ), Why).
+explainable(free_surface(S, A), ( free_surface(S, A), once(free_why(S, A, Why)) ), Why).
+explainable(stands_on(S, T), ( stands_on(S, T), once(stands_why(S, T, Why)) ), Why).
+explainable(furniture_near(P, R, I, D),
+            ( furniture_near(P, R, I, D), map_pose(I, IP, _), map_instance(I, C, St) ),
+            [ rule(furniture_near/4), fact(map_instance(I, C, St)), fact(map_pose(I, IP)),
+              measured(distance(D), at_most(R)) ]).
+
+                 /*******************************
+                 *           OPTIONS            *
+                 *******************************/
+
+query_option(max_tilt_deg(_)).
+query_option(max_flat_dev(_)).
+query_option(reach(_, _)).
+query_option(clutter_margin(_)).
+query_option(edge_margin(_)).
+
+% query_options(+Options, -Q): Q a list Name-Value with every query parameter.
+query_options(Options, Q) :-
+    must_be(list, Options),
+    forall(member(O, Options),
+           (   var(O) -> instantiation_error(O)
+           ;   \+ \+ query_option(O) -> true
+           ;   throw(error(domain_error(query_option, O),
+                           context(place_for/4, "known: max_tilt_deg, max_flat_dev, reach, clutter_margin, edge_margin")))
+           )),
+    (   memberchk(reach(RMin, RMax), Options)
+    ->  must_be(number, RMin), must_be(number, RMax)
+    ;   kb_setting(reach_min, RMin), kb_setting(reach_max, RMax)
+    ),
+    findall(N-V, ( member(N, [max_tilt_deg, max_flat_dev, clutter_margin, edge_margin]),
+                   O =.. [N, V0],
+                   (   memberchk(O, Options) -> must_be(number, V0), V = V0
+                   ;   kb_setting(N, V)
+                   ) ), Q0),
+    Q = [reach-reach(RMin, RMax)|Q0].
+
+q(Q, Name, Value) :-
+    memberchk(Name-Value, Q).
