@@ -1,0 +1,274 @@
+/*  Tests of the world map (prolog/domus_map.pl): instance matching, missing/removed,
+    persistence (including a kill -9 in the middle of updates), snapshot, clear.
+
+    Run:  DOMUS_LIB_DIR=build/lib scripts/run-plunit tests/prolog/test_map.plt
+*/
+:- use_module(library(plunit)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(process)).
+:- use_module(library(readutil)).
+:- use_module(library(filesex)).
+:- prolog_load_context(directory, Dir),
+   file_directory_name(Dir, Tests),
+   file_directory_name(Tests, Root),
+   atomic_list_concat([Root, prolog], /, Lib),
+   (   user:file_search_path(library, Lib) -> true
+   ;   asserta(user:file_search_path(library, Lib))
+   ).
+:- use_module(library(domus)).
+:- use_module(library(domus_kb)).
+:- use_module(library(domus_map)).
+:- use_module(test_kb_support).
+
+% A chair: a seat at 0.45 m with four legs and a backrest, around (X, Y).
+chair_parts(X, Y, [ box_top(X0, Y0, X1, Y1, 0.45),
+                    cylinder(X0, Y0, 0.015, 0.0, 0.44), cylinder(X1, Y0, 0.015, 0.0, 0.44),
+                    cylinder(X0, Y1, 0.015, 0.0, 0.44), cylinder(X1, Y1, 0.015, 0.0, 0.44),
+                    wall_x(XB, Y0, Y1, 0.46, 0.9) ]) :-
+    X0 is X - 0.22, X1 is X + 0.22, Y0 is Y - 0.22, Y1 is Y + 0.22, XB is X1 + 0.02.
+
+% chair_recognition(+X, +Y, -Recognition, -Cloud): a real extraction of a synthetic chair
+% scene, the seat recognised (by hand) as a chair.
+chair_recognition(X, Y, Rec, Cloud) :-
+    chair_parts(X, Y, Chair),
+    scene_from_parts([floor(0.0, -2.0, 4.0, 2.0)|Chair], Cloud, Scene, 0.01),
+    horizontal_at(Scene, 0.45, Seat),
+    furniture_term(f0, chair, Seat, F),
+    recognition_of(Scene, [F], Rec).
+
+% A hand-written recognition (no cloud) of one piece of furniture at (X, Y, Z).
+hand_recognition(Class, X, Y, Z, recognition(scene(T, identity, [C], []), [F])) :-
+    T = [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0],
+    X0 is X - 0.2, X1 is X + 0.2, Y0 is Y - 0.2, Y1 is Y + 0.2,
+    C = component(h0, horizontal,
+                  [ points(1000), height(Z), height_dev(0.003), area(0.16),
+                    center(point(X, Y, Z)), z_min(Z), z_max(Z),
+                    pca_values([0.01, 0.01, 0.0]),
+                    pca_vectors([[1.0,0.0,0.0],[0.0,1.0,0.0],[0.0,0.0,1.0]]),
+                    footprint([X0-Y0, X1-Y0, X1-Y1, X0-Y1]) ]),
+    furniture_term(f0, Class, C, F).
+
+fresh :-
+    map_detach,
+    map_clear,
+    kb_reset_settings.
+
+:- begin_tests(map_instances, [setup(fresh), cleanup(fresh)]).
+
+test(chair_moved_stays_one_instance, [setup(fresh)]) :-
+    chair_recognition(2.0, 0.0, R1, C1),
+    perceive(R1, identity, [cloud(C1)]),
+    findall(I, map_instance(I, chair, present), [Id]),
+    map_pose(Id, point(X1, Y1, _), _),
+    assertion(abs(X1 - 2.0) < 0.03), assertion(abs(Y1) < 0.03),
+    chair_recognition(2.3, 0.2, R2, C2),               % moved by 0.36 m < gate 0.5 m
+    perceive(R2, identity, [cloud(C2)]),
+    findall(I, map_instance(I, chair, _), Ids),
+    assertion(Ids == [Id]),
+    map_pose(Id, point(X2, Y2, _), _),
+    assertion(abs(X2 - 2.3) < 0.03), assertion(abs(Y2 - 0.2) < 0.03),
+    map_pose_history(Id, [pose(1, P1, _), pose(2, P2, _)]),
+    assertion(P1 = point(X1, Y1, _)), assertion(P2 = point(X2, Y2, _)),
+    map_updates(2, Ups),
+    memberchk(updated(Id, D), Ups), assertion(abs(D - 0.3606) < 0.03),
+    map_surface(Id, Id, Props),
+    assertion(memberchk(role(seat_part), Props)),
+    assertion(memberchk(occupancy(_), Props)).
+
+test(moved_beyond_gate_is_new_and_old_goes_missing_then_removed, [setup(fresh)]) :-
+    hand_recognition(chair, 2.0, 0.0, 0.45, R1),
+    perceive(R1, identity, [view(all)]),
+    hand_recognition(chair, 3.0, 0.0, 0.45, R2),       % 1 m away: beyond the gate
+    perceive(R2, identity, [view(all)]),
+    findall(I-S, map_instance(I, chair, S), L20), msort(L20, L2),
+    assertion(L2 == [chair_1-present, chair_2-present]),
+    map_updates(2, U2), assertion(memberchk(unseen(chair_1, 1), U2)),
+    perceive(R2, identity, [view(all)]),               % unseen twice: missing (missing_after 2)
+    assertion(map_instance(chair_1, chair, missing)),
+    perceive(R2, identity, [view(all)]),
+    perceive(R2, identity, [view(all)]),               % unseen 4 times: removed (remove_after 4)
+    assertion(\+ map_instance(chair_1, _, _)),
+    map_updates(5, U5), assertion(memberchk(removed(chair_1), U5)),
+    assertion(map_instance(chair_2, chair, present)).
+
+test(not_expected_in_view_is_not_counted, [setup(fresh)]) :-
+    hand_recognition(table, 2.0, 0.0, 0.75, R1),
+    perceive(R1, identity, []),
+    % The robot turned by 180 degrees: the table is behind it, so it is not missed.
+    Turned = [-1.0,0.0,0.0,0.0, 0.0,-1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0],
+    recognition_empty(E),
+    forall(between(1, 5, _), perceive(E, Turned, [])),
+    assertion(map_instance(table_1, table, present)),
+    once(map_instance_property(table_1, unseen(U))), assertion(U == 0),
+    % Facing it again (identity, x forward for a base-frame scene), unseen it is counted.
+    perceive(E, identity, []),
+    once(map_instance_property(table_1, unseen(U1))), assertion(U1 == 1).
+
+test(same_class_only, [setup(fresh)]) :-
+    hand_recognition(chair, 2.0, 0.0, 0.45, R1),
+    perceive(R1, identity, [view(none)]),
+    hand_recognition(centre_table, 2.1, 0.0, 0.45, R2),
+    perceive(R2, identity, [view(none)]),
+    findall(C, map_instance(_, C, present), Cs), msort(Cs, S),
+    assertion(S == [centre_table, chair]).
+
+test(map_from_base_moves_detections, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    % the robot stands at (5, 2), turned by 90 degrees: base x is map y
+    M = [0.0,-1.0,0.0,5.0, 1.0,0.0,0.0,2.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0],
+    perceive(R, M, []),
+    map_pose(chair_1, point(X, Y, Z), Yaw),
+    assertion(abs(X - 5.0) < 1e-9), assertion(abs(Y - 3.0) < 1e-9), assertion(abs(Z - 0.45) < 1e-9),
+    assertion(abs(Yaw - pi/2) < 1e-9),
+    map_robot_position(P), assertion(P == point(5.0, 2.0, 0.0)).
+
+test(bad_input, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    catch(perceive(R, [1,2,3], []), E1, true),
+    assertion(E1 = error(domain_error(map_from_base, _), _)),
+    catch(perceive(R, identity, [speed(3)]), E2, true),
+    assertion(E2 = error(domain_error(perceive_option, speed(3)), _)),
+    catch(perceive(nonsense, identity, []), E3, true),
+    assertion(E3 = error(type_error(recognition, nonsense), _)),
+    Tilted = [1.0,0.0,0.0,0.0, 0.0,0.0,-1.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,0.0,1.0],
+    catch(perceive(R, Tilted, []), E4, true),
+    assertion(E4 = error(domain_error(map_from_base, _), _)),
+    assertion(\+ map_instance(_, _, _)).
+
+:- end_tests(map_instances).
+
+recognition_empty(recognition(scene(T, identity, [], []), [])) :-
+    T = [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0].
+
+:- begin_tests(map_persistence, [setup(fresh), cleanup(fresh)]).
+
+journal(Name, F) :-
+    tmp_kb_file(Name, F),
+    (   exists_file(F) -> delete_file(F) ; true ),
+    atom_concat(F, '.partial', P),
+    (   exists_file(P) -> delete_file(P) ; true ).
+
+test(reload_after_detach, [setup(fresh)]) :-
+    journal('reload.db', F),
+    map_attach(F),
+    hand_recognition(chair, 1.0, 0.0, 0.45, R1), perceive(R1, identity, []),
+    hand_recognition(chair, 1.2, 0.0, 0.45, R2), perceive(R2, identity, []),
+    map_detach,
+    assertion(\+ map_instance(_, _, _)),
+    map_attach(F),
+    map_pose_history(chair_1, H),
+    assertion(length(H, 2)),
+    map_pose(chair_1, point(X, _, _), _), assertion(abs(X - 1.2) < 1e-9),
+    map_detach.
+
+test(snapshot_and_compact, [setup(fresh)]) :-
+    journal('compact.db', F),
+    journal('snapshot.db', S),
+    map_attach(F),
+    forall(between(1, 5, K), ( X is 1.0 + K * 0.05,
+                               hand_recognition(chair, X, 0.0, 0.45, R),
+                               perceive(R, identity, []) )),
+    map_snapshot(S),
+    map_compact,
+    size_file(F, _),
+    map_detach,
+    map_attach(F),
+    map_pose_history(chair_1, H1), assertion(length(H1, 5)),
+    hand_recognition(chair, 1.3, 0.0, 0.45, R6), perceive(R6, identity, []),
+    map_last_observation(N), assertion(N == 6),
+    map_detach,
+    map_attach(S),
+    map_pose_history(chair_1, H2), assertion(length(H2, 5)),
+    map_clear,
+    assertion(\+ map_instance(_, _, _)),
+    map_detach,
+    map_attach(S),
+    assertion(\+ map_instance(_, _, _)),
+    map_detach.
+
+test(incomplete_last_line_is_dropped, [setup(fresh)]) :-
+    journal('partial.db', F),
+    map_attach(F),
+    hand_recognition(chair, 1.0, 0.0, 0.45, R1), perceive(R1, identity, []),
+    map_detach,
+    setup_call_cleanup(open(F, append, Out),
+                       format(Out, "assert(event(2, 1.0, observation([1.0,0", []),
+                       close(Out)),
+    map_attach(F),
+    map_last_observation(N), assertion(N == 1),
+    atom_concat(F, '.partial', P),
+    assertion(exists_file(P)),
+    hand_recognition(chair, 1.1, 0.0, 0.45, R2), perceive(R2, identity, []),
+    map_detach,
+    map_attach(F),
+    map_last_observation(N2), assertion(N2 == 2),
+    map_detach.
+
+% The child perceives a real extracted scene (with its cloud, so each journal line carries
+% occupancy grids and is several kB: kills land in the middle of writes), printing ACK N after
+% each perceive/3 returned.  It is killed with SIGKILL after some ACKs; every ACKed update must
+% be in the reloaded journal.
+child_program(File, Program) :-
+    kb_test_root(Root),
+    format(string(Program),
+           "use_module(library(domus)), use_module(library(domus_map)), \c
+            use_module('~w/tests/prolog/test_kb_support'), \c
+            map_attach('~w'), \c
+            scene_from_parts([floor(0.0,-2.0,4.0,2.0), box_top(1.5,-0.5,2.5,0.5,0.75), \c
+                              cylinder(2.0,0.0,0.04,0.75,0.85)], C, S, 0.01), \c
+            horizontal_at(S, 0.75, H), furniture_term(f0, dining_table, H, F), \c
+            recognition_of(S, [F], R), \c
+            forall(between(1, 100000, K), \c
+                   ( perceive(R, identity, [cloud(C)]), format('ACK ~~d~~n', [K]), flush_output ))",
+           [Root, File]).
+
+test(kill_9_loses_no_acknowledged_update, [setup(fresh)]) :-
+    journal('kill.db', F),
+    child_program(F, Prog),
+    kb_test_root(Root),
+    atomic_list_concat([Root, prolog], /, Lib),
+    atom_concat('library=', Lib, Lib1),
+    process_create(path(swipl),
+                   ['-q', '-p', Lib1, '-g', Prog, '-t', halt],
+                   [stdout(pipe(Out)), stderr(null), process(Pid)]),
+    read_acks(Out, 25, [], Acks0),              % wait for 25 acknowledgements
+    process_kill(Pid, 9),
+    read_rest_acks(Out, Acks0, Acks),           % any printed before the kill landed
+    close(Out),
+    process_wait(Pid, Status),
+    assertion(Status == killed(9)),
+    max_list(Acks, MaxAck),
+    assertion(MaxAck >= 25),
+    map_attach(F),
+    map_last_observation(N),
+    assertion(N >= MaxAck),
+    forall(between(1, MaxAck, K), assertion(map_observation(K, _))),
+    map_pose_history(dining_table_1, H),
+    length(H, NH),
+    assertion(NH >= MaxAck),
+    map_surface(dining_table_1, _, Props),
+    assertion(memberchk(occupancy(_), Props)),
+    map_detach.
+
+read_acks(_, 0, Acks, Acks) :- !.
+read_acks(In, K, Acks0, Acks) :-
+    read_line_to_string(In, L),
+    (   L == end_of_file
+    ->  Acks = Acks0
+    ;   split_string(L, " ", "", ["ACK", NS]), number_string(N, NS)
+    ->  K1 is K - 1,
+        read_acks(In, K1, [N|Acks0], Acks)
+    ;   read_acks(In, K, Acks0, Acks)
+    ).
+
+read_rest_acks(In, Acks0, Acks) :-
+    read_line_to_string(In, L),
+    (   L == end_of_file
+    ->  Acks = Acks0
+    ;   split_string(L, " ", "", ["ACK", NS]), number_string(N, NS)
+    ->  read_rest_acks(In, [N|Acks0], Acks)
+    ;   Acks = Acks0                             % a line cut by the kill: not an ACK
+    ).
+
+:- end_tests(map_persistence).
