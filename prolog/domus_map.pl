@@ -295,12 +295,9 @@ detection(M, MS, Cloud, OccOpts, furniture(FId, Class, Score, Props), Det) :-
 
 is_horizontal(component(_, horizontal, _)).
 
-surface_measure(M, MS, Origin, Cloud, OccOpts, Class, Main,
+surface_measure(M, MS, Origin, Cloud, OccOpts, _Class, Main,
                 component(CId, horizontal, CP), surface(Role, CId, Props)) :-
-    (   CId == Main, kb_main_role(Class, R) -> Role = R
-    ;   CId == Main -> Role = main
-    ;   Role = other
-    ),
+    (   CId == Main -> Role = main ; Role = other ),
     memberchk(center(C0), CP),
     transform_point(M, C0, C),
     C = point(_, _, Z),
@@ -438,7 +435,7 @@ store_surfaces(Id, Surfaces) :-
 
 store_surface(Id, surface(Role, CId, Props), K0, K) :-
     K is K0 + 1,
-    (   K0 =:= 1, Role \== other
+    (   K0 =:= 1, Role == main
     ->  SId = Id
     ;   format(atom(SId), '~w_s~d', [Id, K0])
     ),
@@ -715,15 +712,23 @@ map_pose_history(Id, Poses) :-
 %
 %   Surface is a horizontal surface of furniture instance Instance (the
 %   main surface has the instance's id, others Instance_sK).  Properties
-%   (map frame): role(Role) (the part role from the ontology, `other` for
-%   a horizontal that is not the main one), component(CId) (in the latest
+%   (map frame): role(Role) (the part role of the class's main part, asked
+%   of the ontology now; `main` when the ontology gives none, `other` for a
+%   horizontal that is not the main one), component(CId) (in the latest
 %   scene), height(Z), height_dev(D), area(A), tilt_deg(T), center(P),
 %   normal(NX,NY,NZ), polygon(XYs), range(R) (from the sensor),
 %   observation(N), and occupancy(Grid) when the cloud was given.
 
 map_surface(S, I, [role(Role), observation(N)|Props]) :-
-    st_surface(S, I, Role, Props),
-    st_instance(I, _, _, _, _, N, _).
+    st_surface(S, I, Which, Props),
+    st_instance(I, Class, _, _, _, N, _),
+    surface_role(Which, Class, Role).
+
+% The role is asked of the ontology when the map is read, so that a class declared after the
+% observation (kb_load_ontology/1) takes effect at once.
+surface_role(main, Class, Role) :-
+    (   kb_main_role(Class, R) -> Role = R ; Role = main ).
+surface_role(other, _, other).
 
 %!  map_observation(?N, -Properties) is nondet.
 %

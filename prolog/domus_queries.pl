@@ -288,7 +288,8 @@ free_surface(S, Area) :-
     free_why(S, Area, _).
 
 free_why(S, Area, Why) :-
-    supporting_why(S, [], SWhy),
+    query_options([], Q),
+    supporting_why(S, Q, SWhy),
     map_surface(S, _, Props),
     memberchk(occupancy(Grid), Props),
     domus_clutter_blobs(Grid, []),

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "domus/cloud.hpp"
@@ -87,6 +88,13 @@ struct ClutterBlob {
 
 // 8-connected groups of clutter cells, largest first.
 std::vector<ClutterBlob> clutter_blobs(const OccupancyGrid& grid);
+
+// How many valid points of each label lie within radius_m (in x, y) of `centre` with z in
+// [z_min_m, z_max_m], after mapping by `to_frame`: (label, count) pairs by label. For checking
+// a put-down spot against a labelled cloud (ground truth); empty when the cloud has no labels.
+std::vector<std::pair<std::uint32_t, std::size_t>> labels_near(const Cloud& cloud, const Eigen::Matrix4d& to_frame,
+                                                               const Eigen::Vector2d& centre, double radius_m,
+                                                               double z_min_m, double z_max_m);
 
 // Checks that `grid` is consistent (rows strings of cols known codes, cell > 0); throws
 // domus::Error(domain, ..., "occupancy_grid") otherwise.

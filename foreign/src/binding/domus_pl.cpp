@@ -1046,3 +1046,32 @@ NAMED_PREDICATE("$domus_clutter_blobs", domus_clutter_blobs, 3) {
     return PL_unify(A3.C_, list);
   });
 }
+
+// '$domus_labels_near'(+Cloud, +Transform16, +point(X,Y), +RadiusM, +ZMin, +ZMax, -Counts):
+// Counts = [Label-N, ...] of the valid points within RadiusM of (X, Y) with ZMin =< z =< ZMax
+// after the transform (for tests against labelled clouds; [] without labels).
+NAMED_PREDICATE("$domus_labels_near", domus_labels_near, 7) {
+  const term_t pred = new_ref();
+  check(PL_unify_term(pred, PL_FUNCTOR_CHARS, "/", 2, PL_CHARS, "$domus_labels_near", PL_INT, 7));
+  const Subject s{pred, A1.C_, 0};
+  return guard(s, [&]() -> foreign_t {
+    const CloudBox* b = require_cloud(A1.C_, pred);
+    const Eigen::Matrix4d T = get_transform16(A2.C_, pred);
+    const Eigen::Vector2d c(get_number(get_arg_of(A3.C_, "point", 2, 1, pred, "point"), pred, "point"),
+                            get_number(get_arg_of(A3.C_, "point", 2, 2, pred, "point"), pred, "point"));
+    const auto counts = domus::labels_near(b->cloud, T, c, get_number(A4.C_, pred, "radius"),
+                                           get_number(A5.C_, pred, "z_min"), get_number(A6.C_, pred, "z_max"));
+    const term_t list = new_ref();
+    const term_t item = new_ref();
+    const term_t ab = PL_new_term_refs(2);
+    if (!ab) throw PlFail();
+    check(PL_put_nil(list));
+    for (std::size_t i = counts.size(); i-- > 0;) {
+      put_int(ab, counts[i].first);
+      put_int(ab + 1, static_cast<long long>(counts[i].second));
+      check(PL_cons_functor(item, functor("-", 2), ab, ab + 1));
+      check(PL_cons_list(list, item, list));
+    }
+    return PL_unify(A7.C_, list);
+  });
+}

@@ -315,4 +315,29 @@ std::vector<ClutterBlob> clutter_blobs(const OccupancyGrid& g) {
   return blobs;
 }
 
+std::vector<std::pair<std::uint32_t, std::size_t>> labels_near(const Cloud& cloud, const Eigen::Matrix4d& T,
+                                                               const Eigen::Vector2d& centre, double radius_m,
+                                                               double z_min_m, double z_max_m) {
+  if (!(radius_m > 0) || !finite(radius_m)) domain("radius must be > 0 m", "radius");
+  if (!T.allFinite() || !centre.allFinite()) domain("the transform and the centre must be finite", "transform");
+  std::vector<std::pair<std::uint32_t, std::size_t>> out;
+  if (!cloud.has_label()) return out;
+  const Eigen::Matrix3f R = T.topLeftCorner<3, 3>().cast<float>();
+  const Eigen::Vector3f t = T.topRightCorner<3, 1>().cast<float>();
+  const double r2 = radius_m * radius_m;
+  std::vector<std::pair<std::uint32_t, std::size_t>> counts;
+  for (std::size_t i = 0; i < cloud.xyz.size(); ++i) {
+    if (!Cloud::valid(cloud.xyz[i])) continue;
+    const Eigen::Vector3f q = R * cloud.xyz[i] + t;
+    const double dx = q.x() - centre.x(), dy = q.y() - centre.y();
+    if (dx * dx + dy * dy > r2 || q.z() < z_min_m || q.z() > z_max_m) continue;
+    const std::uint32_t l = cloud.label[i];
+    auto it = std::find_if(counts.begin(), counts.end(), [l](const auto& p) { return p.first == l; });
+    if (it == counts.end()) counts.push_back({l, 1});
+    else ++it->second;
+  }
+  std::sort(counts.begin(), counts.end());
+  return counts;
+}
+
 }  // namespace domus

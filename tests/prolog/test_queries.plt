@@ -1,0 +1,259 @@
+/*  Tests of the robot's queries (prolog/domus_queries.pl) on scenes extracted by the real
+    pipeline: synthetic base-frame scenes (a table cluttered with cups, a bed and a table), the
+    real office frame data/pcl/office1.pcd and, when /work/shared is there, the real labelled
+    table-top frame learn40.pcd.
+
+    Run:  DOMUS_LIB_DIR=build/lib scripts/run-plunit tests/prolog/test_queries.plt
+*/
+:- use_module(library(plunit)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- prolog_load_context(directory, Dir),
+   file_directory_name(Dir, Tests),
+   file_directory_name(Tests, Root),
+   atomic_list_concat([Root, prolog], /, Lib),
+   (   user:file_search_path(library, Lib) -> true
+   ;   asserta(user:file_search_path(library, Lib))
+   ).
+:- use_module(library(domus)).
+:- use_module(library(domus_kb)).
+:- use_module(library(domus_map)).
+:- use_module(library(domus_queries)).
+:- use_module(test_kb_support).
+
+fresh :-
+    map_detach,
+    map_clear,
+    kb_reset_settings.
+
+floor_part(floor(0.0, -2.0, 4.0, 2.0)).
+
+table_parts(X0, Y0, X1, Y1, Z,
+            [ box_top(X0, Y0, X1, Y1, Z),
+              cylinder(A0, B0, 0.025, 0.0, Zl), cylinder(A1, B0, 0.025, 0.0, Zl),
+              cylinder(A0, B1, 0.025, 0.0, Zl), cylinder(A1, B1, 0.025, 0.0, Zl) ]) :-
+    A0 is X0 + 0.05, A1 is X1 - 0.05, B0 is Y0 + 0.05, B1 is Y1 - 0.05, Zl is Z - 0.01.
+
+cup_part(Z, cup(X, Y, R, H), cylinder(X, Y, R, Z1, Z2)) :-
+    Z1 is Z + 0.005, Z2 is Z + H.
+
+% perceive_parts(+Parts, +Labels): extract the scene, recognise (by hand) the horizontal
+% planes at the given heights as the given classes, perceive with the cloud.
+perceive_parts(Parts, Labels) :-
+    scene_from_parts(Parts, Cloud, Scene, 0.01),
+    foldl(label_furniture(Scene), Labels, Fs, 0, _),
+    recognition_of(Scene, Fs, Rec),
+    perceive(Rec, identity, [cloud(Cloud)]).
+
+label_furniture(Scene, Class-H, F, K0, K) :-
+    K is K0 + 1,
+    format(atom(Id), 'f~d', [K0]),
+    horizontal_at(Scene, H, C),
+    furniture_term(Id, Class, C, F).
+
+:- begin_tests(cluttered_table, [setup(fresh), cleanup(fresh)]).
+
+cups([cup(1.7, -0.2, 0.04, 0.10), cup(2.0, 0.15, 0.04, 0.12), cup(2.3, -0.1, 0.035, 0.09),
+      cup(1.9, -0.05, 0.04, 0.10), cup(2.2, 0.25, 0.045, 0.11)]).
+
+test(no_place_on_or_beside_a_cup, [setup(fresh)]) :-
+    floor_part(Fl),
+    table_parts(1.5, -0.4, 2.5, 0.4, 0.75, T),
+    cups(Cups),
+    maplist(cup_part(0.75), Cups, CupParts),
+    append([[Fl], T, CupParts], Parts),
+    perceive_parts(Parts, [dining_table-0.75]),
+    findall(S-P, place_for(glass, S, P), Answers),
+    assertion(Answers = [dining_table_1-_]),
+    forall(member(_-point(X, Y, Z), Answers),
+           ( assertion(abs(Z - 0.75) < 0.01),
+             assertion(X > 1.5 + 0.04), assertion(X < 2.5 - 0.04),
+             assertion(Y > -0.4 + 0.04), assertion(Y < 0.4 - 0.04),
+             forall(member(cup(CX, CY, CR, _), Cups),
+                    ( D is sqrt((X-CX)**2 + (Y-CY)**2),
+                      % glass radius 0.04 + clutter margin 0.03, less one 2 cm cell
+                      assertion(D >= CR + 0.04 + 0.03 - 0.02) )) )),
+    findall(Th, stands_on(dining_table_1, Th), Things),
+    length(Things, NT),
+    assertion(NT == 5),
+    assertion(\+ free_surface(dining_table_1, _)).
+
+test(a_full_table_has_no_place, [setup(fresh)]) :-
+    floor_part(Fl),
+    table_parts(1.5, -0.3, 2.1, 0.3, 0.75, T),
+    findall(cup(X, Y, 0.04, 0.1),
+            ( between(0, 4, I), between(0, 4, J),
+              X is 1.56 + I * 0.12, Y is -0.24 + J * 0.12 ), Cups),
+    maplist(cup_part(0.75), Cups, CupParts),
+    append([[Fl], T, CupParts], Parts),
+    perceive_parts(Parts, [dining_table-0.75]),
+    assertion(supporting_surface(dining_table_1)),
+    assertion(\+ place_for(glass, _, _)),
+    assertion(\+ place_for(cup, _, _)).
+
+test(an_empty_table_is_free_and_takes_a_laptop, [setup(fresh)]) :-
+    floor_part(Fl),
+    table_parts(1.5, -0.4, 2.5, 0.4, 0.75, T),
+    perceive_parts([Fl|T], [dining_table-0.75]),
+    free_surface(dining_table_1, A),
+    assertion(abs(A - 0.8) < 0.1),
+    assertion(place_for(laptop, dining_table_1, _)),
+    assertion(place_for(plate, dining_table_1, _)),
+    catch(place_for(piano, _, _), E, true),
+    assertion(E = error(existence_error(object_footprint, piano), _)).
+
+:- end_tests(cluttered_table).
+
+:- begin_tests(bed_and_table, [setup(fresh), cleanup(fresh)]).
+
+bed_table_scene :-
+    floor_part(Fl),
+    table_parts(1.5, -1.2, 2.3, -0.4, 0.75, T),
+    Bed = [ bumpy_top(1.0, 0.2, 3.0, 1.6, 0.5, 0.03), wall_x(0.98, 0.2, 1.6, 0.0, 0.49) ],
+    append([[Fl], T, Bed], Parts),
+    perceive_parts(Parts, [dining_table-0.75, bed-0.5]).
+
+test(glass_on_the_table_person_on_the_bed, [setup((fresh, bed_table_scene))]) :-
+    findall(S, place_for(glass, S, _), Ss),
+    assertion(Ss == [dining_table_1]),
+    findall(F, can_lie(person, F, _), Ls),
+    assertion(Ls == [bed_1]),
+    findall(F, can_sit(person, F, _), Sits),
+    assertion(Sits == [bed_1]),
+    assertion(\+ supporting_surface(bed_1)),
+    explain(place_for(glass, dining_table_1, _), Why),
+    assertion(memberchk(ontology(affords(dining_table, supporting, role(top))), Why)),
+    assertion(memberchk(measured(tilt_deg(_), at_most(10.0)), Why)),
+    explain(can_lie(person, bed_1, _), WhyBed),
+    assertion(memberchk(ontology(affords(bed, lying, role(mattress))), WhyBed)).
+
+test(an_unrecognised_bumpy_surface_is_not_flat, [setup(fresh)]) :-
+    floor_part(Fl),
+    perceive_parts([Fl, bumpy_top(1.0, -0.7, 3.0, 0.7, 0.5, 0.05)], [unknown-0.5]),
+    surface_flatness(unknown_1, FD),
+    assertion(FD > 0.012),
+    assertion(\+ supporting_surface(unknown_1)),
+    % the same surface with a laxer flatness threshold is accepted
+    assertion(supporting_surface(unknown_1, [max_flat_dev(0.05)])).
+
+:- end_tests(bed_and_table).
+
+:- begin_tests(ontology_driven, [setup(fresh), cleanup(fresh)]).
+
+% A class that exists only in this test: declared in a Turtle file, used by every query.
+test(new_class_works_without_touching_rules, [setup(fresh)]) :-
+    floor_part(Fl),
+    Stool = [box_top(1.8, -0.2, 2.2, 0.2, 0.45), cylinder(2.0, 0.0, 0.03, 0.0, 0.44)],
+    perceive_parts([Fl|Stool], [kb_test_stool-0.45]),
+    assertion(\+ can_sit(person, _, _)),             % not in the ontology yet
+    tmp_kb_file('kb_test_stool.ttl', F),
+    setup_call_cleanup(open(F, write, Out),
+        format(Out, "@prefix domus: <http://domus-project.org/ontology/domus#> .~n\c
+                     @prefix owl: <http://www.w3.org/2002/07/owl#> .~n\c
+                     @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .~n\c
+                     domus:kb_test_stool a owl:Class ; rdfs:subClassOf domus:seating ;~n\c
+                     rdfs:subClassOf [ a owl:Restriction ; owl:onProperty domus:mainPart ;~n\c
+                                       owl:someValuesFrom domus:seat_part ] .~n", []),
+        close(Out)),
+    kb_load_ontology(F),
+    assertion(kb_is_a(kb_test_stool, seating)),
+    findall(S, can_sit(person, S, _), Ss),
+    assertion(Ss == [kb_test_stool_1]),
+    assertion(\+ can_lie(person, _, _)),
+    map_surface(kb_test_stool_1, _, Props),
+    assertion(memberchk(role(seat_part), Props)).
+
+:- end_tests(ontology_driven).
+
+:- begin_tests(office_frame, [setup(fresh), cleanup(fresh)]).
+
+office_session :-
+    kb_test_root(Root),
+    atomic_list_concat([Root, 'data/pcl/office1.pcd'], /, P),
+    domus_load_cloud(P, C),
+    domus_scene(C, Scene, []),
+    horizontal_at(Scene, 0.81, Desk),
+    horizontal_at(Scene, 0.50, Seat),
+    furniture_term(f0, dining_table, Desk, F0),
+    furniture_term(f1, chair, Seat, F1),
+    perceive(recognition(Scene, [F0, F1]), identity, [cloud(C)]).
+
+test(glass_on_the_desk_person_on_the_chair, [setup((fresh, office_session))]) :-
+    findall(S-P, place_for(glass, S, P), [dining_table_1-point(X, Y, Z)|_]),
+    map_surface(dining_table_1, _, Props),
+    memberchk(polygon(Poly), Props),
+    assertion(abs(Z - 0.81) < 0.03),
+    assertion(furniture_in_region(polygon(Poly), dining_table_1)),
+    assertion(inside(Poly, X, Y)),
+    findall(F, can_sit(person, F, _), Sits),
+    assertion(Sits == [chair_1]),
+    findall(I, furniture_near(point(X, Y, Z), 0.5, I, _), Near),
+    assertion(memberchk(dining_table_1, Near)).
+
+% inside(+Polygon, +X, +Y): crossing-number test, written here independently of the library.
+inside(Poly, X, Y) :-
+    last(Poly, L),
+    edges([L|Poly], X, Y, 0, C),
+    C mod 2 =:= 1.
+
+edges([_], _, _, C, C) :- !.
+edges([AX-AY, BX-BY|T], X, Y, C0, C) :-
+    (   ( AY > Y, BY =< Y ; AY =< Y, BY > Y ),
+        X < AX + (Y - AY) * (BX - AX) / (BY - AY)
+    ->  C1 is C0 + 1
+    ;   C1 = C0
+    ),
+    edges([BX-BY|T], X, Y, C1, C).
+
+:- end_tests(office_frame).
+
+:- begin_tests(learn40_real_table_top, [setup(fresh), cleanup(fresh)]).
+
+% The shared data: $DOMUS_SHARED_DIR, else ../shared next to the checkout (as the C++ tests'
+% DOMUS_SHARED_DIR), else ../../shared (a worktree under <work>/wt/).
+shared_dir(D) :-
+    getenv('DOMUS_SHARED_DIR', D), D \== '', !.
+shared_dir(D) :-
+    kb_test_root(Root),
+    member(Rel, ['../shared', '../../shared']),
+    atomic_list_concat([Root, Rel], /, D),
+    exists_directory(D), !.
+
+learn40(P) :-
+    shared_dir(D),
+    atomic_list_concat([D, 'data/real/rgbd/mosd/learn40.pcd'], /, P).
+
+have_learn40 :- learn40(P), exists_file(P).
+
+% The floor is not in view, so the levelling estimator takes the table top for the floor
+% (docs/knowledge_base.md). Its rotation is kept and the frame raised by 0.75 m, an assumed
+% table height: T = translate_z(0.75) * T_estimated.
+learn40_transform(C, T) :-
+    domus_scene(C, scene(T0, _, _, _), []),
+    T0 = [A,B,Cc,D,E,F,G,H,I,J,K,Tz0|R],
+    Tz is Tz0 + 0.75,
+    T = [A,B,Cc,D,E,F,G,H,I,J,K,Tz|R].
+
+test(glass_on_table_points_away_from_objects, [condition(have_learn40), setup(fresh)]) :-
+    learn40(P),
+    domus_load_cloud(P, C),
+    learn40_transform(C, T),
+    domus_scene(C, Scene, [transform(T)]),
+    horizontal_at(Scene, 0.75, Top),
+    furniture_term(f0, dining_table, Top, F),
+    perceive(recognition(Scene, [F]), identity, [cloud(C)]),
+    once(place_for(glass, S, point(X, Y, Z))),
+    assertion(S == dining_table_1),
+    assertion(abs(Z - 0.75) < 0.02),
+    object_radius(glass, R),
+    % all points within the glass's radius, from 3 cm below the top to 40 cm above
+    Z0 is Z - 0.03, Z1 is Z + 0.40,
+    domus:'$domus_labels_near'(C, T, point(X, Y), R, Z0, Z1, Counts),
+    assertion(Counts \== []),
+    forall(member(L-_, Counts), assertion(L < 20)),          % no object point
+    aggregate_all(sum(N), ( member(L-N, Counts), between(1, 9, L) ), OnTable),
+    aggregate_all(sum(N), member(_-N, Counts), All),
+    assertion(OnTable > 100),                                % a seen patch of table
+    assertion(OnTable >= 0.95 * All).
+
+:- end_tests(learn40_real_table_top).
