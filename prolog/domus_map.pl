@@ -762,6 +762,24 @@ map_robot_position(P) :-
     memberchk(robot(P), Props).
 
                  /*******************************
+                 *   HOOKS OF THE EMBEDDING     *
+                 *******************************/
+
+% The embedded knowledge base (libdomus_kb, `domus ask`, the service) hands a map file and
+% clouds to the world map through these hooks.
+
+:- multifile domus_embed:load_map/1.
+:- dynamic domus_embed:load_map/1.
+domus_embed:load_map(File) :-
+    map_attach(File).
+
+:- multifile domus_serve:perceive/2.
+:- dynamic domus_serve:perceive/2.
+domus_serve:perceive(File, MapFromBase) :-
+    domus_load_cloud(File, Cloud),
+    perceive_cloud(Cloud, MapFromBase, []).
+
+                 /*******************************
                  *           GEOMETRY           *
                  *******************************/
 

@@ -257,3 +257,42 @@ test(glass_on_table_points_away_from_objects, [condition(have_learn40), setup(fr
     assertion(OnTable >= 0.95 * All).
 
 :- end_tests(learn40_real_table_top).
+
+:- begin_tests(query_examples).
+
+:- use_module(library(process)).
+:- use_module(library(readutil)).
+
+example(F) :-
+    kb_test_root(Root),
+    atomic_list_concat([Root, 'queries/*.pl'], /, Pat),
+    expand_file_name(Pat, Fs),
+    member(F, Fs),
+    \+ sub_atom(F, _, _, 0, 'office_example.pl').
+
+% Every example in queries/ runs and prints its answers (what each prints is checked by
+% the first line it must contain).
+expected_output('place_for_glass.pl', "glass on dining_table_1 at point(").
+expected_output('sit_and_lie.pl', "person can sit on chair_1").
+expected_output('surfaces.pl', "supporting surface dining_table_1").
+expected_output('near_and_region.pl', "dining_table_1 is in the region").
+expected_output('moved_chair.pl', "updated(chair_1,0.29").
+expected_output('ontology.pl', "centre_table is a table").
+
+test(runs, [forall(example(F))]) :-
+    kb_test_root(Root),
+    atomic_list_concat([Root, prolog], /, Lib),
+    atom_concat('library=', Lib, LibOpt),
+    process_create(path(swipl), ['-p', LibOpt, F],
+                   [stdout(pipe(Out)), stderr(pipe(Err)), process(Pid)]),
+    read_string(Out, _, Text), close(Out),
+    read_string(Err, _, ErrText), close(Err),
+    process_wait(Pid, Status),
+    (   Status == exit(0) -> true ; format(user_error, "~w:~n~s~n", [F, ErrText]) ),
+    assertion(Status == exit(0)),
+    file_base_name(F, Base),
+    assertion(expected_output(Base, _)),
+    expected_output(Base, Expect),
+    assertion(sub_string(Text, _, _, _, Expect)).
+
+:- end_tests(query_examples).

@@ -1,0 +1,93 @@
+/*  Tests of the ontology and the knowledge-base settings (prolog/domus_kb.pl,
+    ontology/domus.ttl).
+
+    Run:  DOMUS_LIB_DIR=build/lib scripts/run-plunit tests/prolog/test_kb.plt
+*/
+:- use_module(library(plunit)).
+:- use_module(library(lists)).
+:- use_module(library(semweb/rdf11)).
+:- prolog_load_context(directory, Dir),
+   file_directory_name(Dir, Tests),
+   file_directory_name(Tests, Root),
+   atomic_list_concat([Root, prolog], /, Lib),
+   (   user:file_search_path(library, Lib) -> true
+   ;   asserta(user:file_search_path(library, Lib))
+   ).
+:- use_module(library(domus_kb)).
+
+:- begin_tests(ontology).
+
+test(the_six_and_their_parents) :-
+    forall(member(C-P, [dining_table-table, centre_table-table, chair-seating, couch-seating,
+                        bed-bed_furniture, chest_of_drawers-storage_furniture]),
+           ( assertion(kb_furniture_class(C)), assertion(kb_is_a(C, P)),
+             assertion(kb_is_a(C, furniture)) )).
+
+test(is_a_is_not_symmetric_or_loose) :-
+    assertion(kb_is_a(centre_table, table)),
+    assertion(\+ kb_is_a(table, centre_table)),
+    assertion(\+ kb_is_a(chair, table)),
+    assertion(\+ kb_is_a(bed, seating)).
+
+test(affordances_come_from_main_part_roles) :-
+    findall(C, kb_class_affords(C, sitting), Sit), msort(Sit, S1),
+    assertion(S1 == [bed, chair, couch]),
+    findall(C, kb_class_affords(C, lying), Lie),
+    assertion(Lie == [bed]),
+    findall(C, kb_class_affords(C, supporting), Sup), msort(Sup, S2),
+    assertion(S2 == [centre_table, chest_of_drawers, dining_table, table]),
+    assertion(kb_class_affords(couch, sitting, role(cushion))).
+
+test(soft_parts) :-
+    findall(R, kb_soft_role(R), Rs), msort(Rs, S),
+    assertion(S == [cushion, mattress]),
+    assertion(kb_main_role(bed, mattress)),
+    assertion(kb_main_role(chest_of_drawers, top)).
+
+test(component_classes) :-
+    findall(T-C, kb_component_class(T, C), L), msort(L, S),
+    assertion(S == [horizontal-horizontal_plane, leg-leg, vertical-vertical_plane]).
+
+test(knowrob_and_soma_names) :-
+    rdf_global_id(soma:'Table', SomaTable),
+    assertion(kb_external_class(table, SomaTable)),
+    rdf_global_id(knowrob:'Table-PieceOfFurniture', KrTable),
+    assertion(kb_external_class(table, KrTable)),
+    rdf_global_id(knowrob:'SupportingPlane', KrSP),
+    assertion(kb_external_class(supporting, KrSP)).
+
+test(affordance_classes) :-
+    findall(A, kb_affordance(A), As), msort(As, S),
+    assertion(S == [lying, sitting, supporting]).
+
+test(missing_ontology_file, [error(existence_error(file, 'no/such.ttl'))]) :-
+    kb_load_ontology('no/such.ttl').
+
+:- end_tests(ontology).
+
+:- begin_tests(footprints_and_settings, [cleanup(kb_reset_settings)]).
+
+test(footprints) :-
+    forall(member(O, [glass, cup, plate, book, laptop]), assertion(object_footprint(O, _))),
+    object_radius(glass, R), assertion(abs(R - 0.04) < 1e-12),
+    object_radius(laptop, RL), assertion(abs(RL - sqrt(0.34**2 + 0.24**2)/2) < 1e-12).
+
+test(footprints_are_extensible, [cleanup(retractall(domus_kb:footprint(vase, _)))]) :-
+    assertz(domus_kb:footprint(vase, circle(0.15))),
+    object_radius(vase, R), assertion(abs(R - 0.075) < 1e-12).
+
+test(unknown_object, [error(existence_error(object_footprint, piano))]) :-
+    object_radius(piano, _).
+
+test(settings) :-
+    kb_setting(max_tilt_deg, T), assertion(T =:= 10),
+    kb_set_setting(gate, 0.8), kb_setting(gate, G), assertion(G =:= 0.8),
+    kb_reset_settings, kb_setting(gate, G0), assertion(G0 =:= 0.5),
+    catch(kb_set_setting(gate, -1), E1, true),
+    assertion(E1 = error(domain_error(gate, -1), _)),
+    catch(kb_set_setting(colour, 1), E2, true),
+    assertion(E2 = error(domain_error(kb_setting, colour), _)),
+    catch(kb_set_setting(missing_after, 1.5), E3, true),
+    assertion(E3 = error(type_error(integer, 1.5), _)).
+
+:- end_tests(footprints_and_settings).
