@@ -35,10 +35,16 @@
 
 kb_test_root(R) :- root_dir(R).
 
+% A file in build/test-kb/<pid>/ (one directory per process: ctest -j runs suites at once).
 tmp_kb_file(Name, Path) :-
     root_dir(Root),
-    atomic_list_concat([Root, 'build', 'test-kb'], /, Dir),
-    make_directory_path(Dir),
+    current_prolog_flag(pid, Pid),
+    atomic_list_concat([Root, 'build', 'test-kb', Pid], /, Dir),
+    (   exists_directory(Dir)
+    ->  true
+    ;   make_directory_path(Dir),
+        at_halt(catch(delete_directory_and_contents(Dir), _, true))
+    ),
     atomic_list_concat([Dir, Name], /, Path).
 
 write_scene_pcd(File, Parts, Step) :-
@@ -86,6 +92,7 @@ scene_from_parts(Parts, Cloud, Scene, Step) :-
     tmp_kb_file('scene.pcd', F),
     write_scene_pcd(F, Parts, Step),
     domus_load_cloud(F, Cloud),
+    delete_file(F),
     domus_scene(Cloud, Scene, [frame(base), adapt_density(false)]).
 
 %!  horizontal_at(+Scene, +H, -Component): the largest horizontal within 5 cm of H.
