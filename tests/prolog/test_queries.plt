@@ -205,6 +205,16 @@ edges([AX-AY, BX-BY|T], X, Y, C0, C) :-
     ),
     edges([BX-BY|T], X, Y, C1, C).
 
+test(map_json_and_service_questions, [setup((fresh, office_session))]) :-
+    use_module(library(domus_kb_serve)),
+    domus_kb_serve:kb_map_json(json(Pairs)),
+    memberchk(instances=Is, Pairs),
+    findall(Id-Class, ( member(json(I), Is), memberchk(id=Id, I), memberchk(class=Class, I) ), L),
+    assertion(L == [chair_1-chair, dining_table_1-dining_table]),
+    assertion(domus_serve:question(place_for(_, _, _))),
+    assertion(\+ domus_serve:question(perceive(_, _, _))),
+    assertion(domus_serve:place_for(glass, dining_table_1, _)).
+
 :- end_tests(office_frame).
 
 :- begin_tests(learn40_real_table_top, [setup(fresh), cleanup(fresh)]).
