@@ -819,6 +819,12 @@ domus_surface_occupancy(Cloud, Transform, Plane, Grid, Options) :-
 
 domus_free_spot(Grid, Radius, Spot, Options) :-
     must_be(list, Options),
+    forall(member(O, Options),
+           (   var(O) -> instantiation_error(O)
+           ;   memberchk(O, [clutter_margin(_), edge_margin(_), prefer(_)]) -> true
+           ;   throw(error(domain_error(domus_free_spot_option, O),
+                           context(domus_free_spot/4, "known: clutter_margin, edge_margin, prefer")))
+           )),
     option_value(clutter_margin, Options, 0.03, CM),
     option_value(edge_margin, Options, 0.05, EM),
     option_value(prefer, Options, none, Prefer),

@@ -508,7 +508,19 @@ map_attach(File) :-
 map_attach(File, Options) :-
     must_be(atomic, File),
     must_be(list, Options),
-    (   memberchk(sync(Sync), Options) -> must_be(oneof([flush, close]), Sync) ; Sync = flush ),
+    forall(member(O, Options),
+           (   var(O) -> instantiation_error(O)
+           ;   O = sync(_) -> true
+           ;   throw(error(domain_error(map_attach_option, O),
+                           context(map_attach/2, "the only option is sync(flush|close)")))
+           )),
+    (   memberchk(sync(Sync), Options)
+    ->  (   memberchk(Sync, [flush, close])
+        ->  true
+        ;   throw(error(domain_error(sync, Sync), context(map_attach/2, "sync is flush or close")))
+        )
+    ;   Sync = flush
+    ),
     absolute_file_name(File, Abs),
     with_mutex(domus_map,
                ( detach_if_attached,

@@ -134,7 +134,11 @@ test(bad_input, [setup(fresh)]) :-
     Tilted = [1.0,0.0,0.0,0.0, 0.0,0.0,-1.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,0.0,1.0],
     catch(perceive(R, Tilted, []), E4, true),
     assertion(E4 = error(domain_error(map_from_base, _), _)),
-    assertion(\+ map_instance(_, _, _)).
+    assertion(\+ map_instance(_, _, _)),
+    catch(map_attach('x.db', [speed(1)]), E5, true),
+    assertion(E5 = error(domain_error(map_attach_option, speed(1)), _)),
+    catch(map_attach('x.db', [sync(sometimes)]), E6, true),
+    assertion(E6 = error(domain_error(sync, sometimes), _)).
 
 :- end_tests(map_instances).
 

@@ -1,0 +1,206 @@
+// `domus ask 'GOAL' [--scene CLOUD [cloud options] [--pose ...]] [--map FILE] [--json]
+//  [--explain]`: asks the knowledge base (library(domus_queries) over the world map) and prints
+// every solution, after perceiving the scene if one is given.
+//
+// The scene is read, levelled, extracted, recognised and perceived in Prolog
+// (domus_load_cloud/3, domus_scene/3, scene_recognition/3, perceive/3) with the same cloud
+// options as `domus extract`, translated into Prolog options here: --transform (file),
+// --camera-height/--pitch, --frame, --param (only those that differ from the default, by the
+// core's parameter table) and the depth image options. With no --pose the map frame is the
+// scene's base frame.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+#include "domus/error.hpp"
+#include "domus/input.hpp"
+#include "domus/kb.hpp"
+#include "domus/params.hpp"
+#include "kb_support.hpp"
+
+namespace domus::cli {
+namespace {
+
+std::string number_text(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  std::string s(buf);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a Prolog float
+  return s;
+}
+
+std::string list_text(const std::vector<double>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + number_text(v[i]);
+  return s + "]";
+}
+
+std::string param_text(const ParamValue& v) {
+  if (const double* d = std::get_if<double>(&v)) return number_text(*d);
+  if (const long long* i = std::get_if<long long>(&v)) return std::to_string(*i);
+  return std::get<bool>(v) ? "true" : "false";
+}
+
+bool same_value(const ParamValue& a, const ParamValue& b) { return a == b; }
+
+// The map <- base transform of --pose: X,Y,YAW (metres, radians) or 16 numbers, row-major.
+std::vector<double> pose_matrix(const std::vector<double>& pose) {
+  if (pose.size() == 16) return pose;
+  if (pose.size() != 3) throw UsageError("--pose takes X,Y,YAW [m, m, rad] or 16 numbers (row-major map <- base)");
+  const double c = std::cos(pose[2]), s = std::sin(pose[2]);
+  return {c, -s, 0, pose[0], s, c, 0, pose[1], 0, 0, 1, 0, 0, 0, 0, 1};
+}
+
+class AskCommand : public Command {
+ public:
+  CLI::App* setup(CLI::App& app) override {
+    auto* sub = app.add_subcommand(
+        "ask", "Ask the knowledge base a Prolog goal, e.g. 'place_for(glass, S, P)', and print every solution");
+    sub->add_option("goal", goal_, "The goal (Prolog text; a final '.' is optional)")->required();
+    opts_ = add_cloud_options(sub, args_, /*positional=*/false);
+    sub->add_option("--scene", args_.cloud, "The scene to perceive first: a point cloud or depth image (same as --cloud)");
+    sub->add_option("--pose", pose_, "Robot pose map <- base: X,Y,YAW [m, m, rad] or 16 numbers row-major")
+        ->delimiter(',')
+        ->expected(1, 16);
+    sub->add_option("--map", map_, "World map journal to attach (created if missing; updated by --scene)");
+    sub->add_option("--load", files_, "Extra Prolog file to load first (repeatable)");
+    sub->add_option("--ontology", ontologies_, "Extra ontology file (Turtle/RDF) to load (repeatable)");
+    sub->add_flag("--explain", explain_, "Also print/return why each solution holds (explain/2)");
+    sub->add_flag("--json", json_, "Print one JSON object {\"transform\", \"solutions\"} on stdout");
+    return sub;
+  }
+
+  int run() override {
+    const bool have_scene = !args_.cloud.empty();
+    if (!have_scene && !pose_.empty()) throw UsageError("--pose needs --scene");
+    Prepared p;
+    if (have_scene) p = prepare(args_, opts_);
+    const std::vector<double> pose = pose_.empty() ? std::vector<double>{} : pose_matrix(pose_);
+    std::string goal = goal_;
+    while (!goal.empty() && (goal.back() == '.' || std::isspace(static_cast<unsigned char>(goal.back()))))
+      goal.pop_back();
+    if (goal.empty()) throw UsageError("the goal is empty");
+
+    std::vector<kb::Solution> solutions;
+    std::vector<double> transform;
+    {
+      StdoutToStderr guard;  // Prolog's own output must not spoil --json
+      kb::Options ko;
+      ko.files = files_;
+      kb::KnowledgeBase& kb = cli_knowledge_base(ko);
+      try {
+        kb.once("use_module(library(domus_map)), use_module(library(domus_queries))");
+        for (const auto& o : ontologies_) kb.once("domus_kb:kb_load_ontology(" + quoted(o) + ")");
+        if (!map_.empty()) kb.once("domus_map:map_attach(" + quoted(map_) + ")");
+        if (have_scene) transform = perceive_scene(kb, p, pose);
+        solutions = explain_ ? kb.ask("domus_queries:explain((" + goal + "), Explanation)") : kb.ask(goal);
+      } catch (const kb::PrologError& e) {
+        if (e.term_text().find("syntax_error") != std::string::npos)
+          throw UsageError(std::string("the goal is not Prolog: ") + e.what());
+        throw;
+      }
+    }
+    if (json_) {
+      std::ostringstream os;
+      os << "{";
+      if (have_scene) {
+        os << "\"transform\": [";
+        for (std::size_t i = 0; i < transform.size(); ++i) os << (i ? ", " : "") << number_text(transform[i]);
+        os << "], ";
+      }
+      os << "\"solutions\": [";
+      for (std::size_t i = 0; i < solutions.size(); ++i) os << (i ? ", " : "") << kb::to_json(solutions[i]);
+      os << "]}";
+      std::cout << os.str() << std::endl;
+      return 0;
+    }
+    if (solutions.empty()) {
+      std::cout << "false." << std::endl;
+      return 0;
+    }
+    for (const auto& s : solutions) {
+      if (s.empty()) {
+        std::cout << "true." << std::endl;
+        continue;
+      }
+      std::string line;
+      const kb::Value* why = nullptr;
+      for (const auto& [name, value] : s) {
+        if (explain_ && name == "Explanation") {
+          why = &value;
+          continue;
+        }
+        line += (line.empty() ? "" : ", ") + name + " = " + value.to_text();
+      }
+      std::cout << (line.empty() ? "true" : line) << std::endl;
+      if (why && why->is_list())
+        for (const auto& w : why->as_list()) std::cout << "    because " << w.to_text() << std::endl;
+    }
+    return 0;
+  }
+
+ private:
+  // Perceives the scene in Prolog; returns its input -> base transform.
+  std::vector<double> perceive_scene(kb::KnowledgeBase& kb, Prepared& p, const std::vector<double>& pose) {
+    std::vector<std::string> scene_opts, load_opts;
+    if (!args_.transform_file.empty()) {
+      const Eigen::Matrix4d T = domus::read_transform_file(args_.transform_file);
+      std::vector<double> v(16);
+      for (int i = 0; i < 16; ++i) v[i] = T(i / 4, i % 4);
+      scene_opts.push_back("transform(" + list_text(v) + ")");
+    } else if (p.pipeline.camera_height_m) {
+      scene_opts.push_back("camera_height(" + number_text(*p.pipeline.camera_height_m) + ")");
+      scene_opts.push_back("pitch(" + number_text(p.pipeline.camera_pitch_deg.value_or(0.0)) + ")");
+    } else {
+      scene_opts.push_back(std::string("frame(") + domus::to_string(p.pipeline.levelling.frame) + ")");
+    }
+    const ExtractionParams ex0;
+    const LevellingParams lv0;
+    for (const auto& info : param_table()) {
+      if (info.name == "keep_indices") continue;
+      const ParamValue v = get_param(info, p.pipeline.extraction, p.pipeline.levelling);
+      if (!same_value(v, get_param(info, ex0, lv0))) scene_opts.push_back(info.option + "(" + param_text(v) + ")");
+    }
+    if (p.depth_png) {
+      load_opts = {"fx(" + number_text(p.depth.fx) + ")", "fy(" + number_text(p.depth.fy) + ")",
+                   "cx(" + number_text(p.depth.cx) + ")", "cy(" + number_text(p.depth.cy) + ")",
+                   "depth_scale(" + number_text(p.depth.depth_scale_m) + ")",
+                   "max_depth(" + number_text(p.depth.max_depth_m) + ")",
+                   std::string("depth_encoding(") + args_.depth_encoding + ")"};
+    }
+    auto join = [](const std::vector<std::string>& v) {
+      std::string s = "[";
+      for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+      return s + "]";
+    };
+    const std::string pose_text = pose.empty() ? "identity" : list_text(pose);
+    const std::string g = "domus_load_cloud(" + quoted(args_.cloud) + ", C, " + join(load_opts) + "), " +
+                          "domus_scene(C, Scene, " + join(scene_opts) + "), Scene = scene(T, _, _, _), " +
+                          "domus_map:scene_recognition(Scene, Rec, []), " +
+                          "domus_map:perceive(Rec, " + pose_text + ", [cloud(C)])";
+    const auto s = kb.once(g);
+    if (!s) throw domus::Error(domus::ErrorKind::internal, "perceiving the scene failed");
+    std::vector<double> t;
+    for (const auto& v : (*s)["T"].as_list()) t.push_back(v.as_number());
+    return t;
+  }
+
+  std::string goal_;
+  CloudArgs args_;
+  CloudOptions opts_;
+  std::vector<double> pose_;
+  std::string map_;
+  std::vector<std::string> files_, ontologies_;
+  bool explain_ = false;
+  bool json_ = false;
+};
+
+}  // namespace
+
+DOMUS_REGISTER_COMMAND(AskCommand);
+
+}  // namespace domus::cli
