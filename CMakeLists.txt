@@ -89,7 +89,12 @@ target_compile_definitions(domus_kb PRIVATE
 set_target_properties(domus_kb PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 add_dependencies(domus_kb domus_pl)  # loaded at run time by prolog/domus.pl
+add_library(domus::domus_kb ALIAS domus_kb)
 target_link_libraries(domus PRIVATE domus_kb)
+set_target_properties(domus PROPERTIES INSTALL_RPATH "\$ORIGIN/../lib")
+# The planner example(s), built against domus::domus_kb as an installed library would be.
+add_subdirectory(examples)
+set_target_properties(put_glass PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # ---------------------------------------------------------------- tests and benchmarks
 if(DOMUS_BUILD_TESTS)
@@ -105,6 +110,19 @@ endif()
 execute_process(COMMAND ${SWIPL_PROGRAM} -q -g "current_prolog_flag(arch,A),write(A)" -t halt
                 OUTPUT_VARIABLE SWIPL_ARCH OUTPUT_STRIP_TRAILING_WHITESPACE)
 install(TARGETS domus RUNTIME DESTINATION bin)
-install(TARGETS domus_kb LIBRARY DESTINATION lib)
+# libdomus_kb for C++ programs: find_package(domus) (lib/cmake/domus) and pkg-config (domus.pc).
+include(CMakePackageConfigHelpers)
+set(DOMUS_INSTALL_PROLOG_DIR prolog)
+install(TARGETS domus_kb EXPORT domusTargets LIBRARY DESTINATION lib)
+install(FILES foreign/include/domus/kb.hpp DESTINATION include/domus)
+install(EXPORT domusTargets NAMESPACE domus:: DESTINATION lib/cmake/domus)
+configure_package_config_file(cmake/domusConfig.cmake.in ${CMAKE_BINARY_DIR}/domusConfig.cmake
+  INSTALL_DESTINATION lib/cmake/domus PATH_VARS DOMUS_INSTALL_PROLOG_DIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/domusConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+configure_file(cmake/domus.pc.in ${CMAKE_BINARY_DIR}/domus.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/domusConfig.cmake ${CMAKE_BINARY_DIR}/domusConfigVersion.cmake
+  DESTINATION lib/cmake/domus)
+install(FILES ${CMAKE_BINARY_DIR}/domus.pc DESTINATION lib/pkgconfig)
 install(TARGETS domus_pl LIBRARY DESTINATION lib/${SWIPL_ARCH})
 install(DIRECTORY prolog/ DESTINATION prolog)

@@ -39,3 +39,14 @@ foreach(plt ${DOMUS_PLT})
   set_tests_properties(plunit.${name} PROPERTIES TIMEOUT 300
     ENVIRONMENT "DOMUS_LIB_DIR=${CMAKE_BINARY_DIR}/lib;DOMUS_SANITIZE=$<BOOL:${DOMUS_SANITIZE}>;DOMUS_CLI=$<TARGET_FILE:domus>")
 endforeach()
+
+# The planner example (examples/put_glass.cpp) on a bundled frame, and the installed library
+# (cmake --install, then find_package(domus) and pkg-config from a fresh project).
+add_test(NAME example.put_glass COMMAND put_glass ${CMAKE_SOURCE_DIR}/data/pcl/office1.pcd)
+set_tests_properties(example.put_glass PROPERTIES TIMEOUT 120
+  PASS_REGULAR_EXPRESSION "plan: put the glass on h0\n.*move_to +base .*\n +2\\. place +glass at \\(-?[0-9.]+, -?[0-9.]+, 0\\.8[0-9]+\\)\n +3\\. release")
+if(NOT DOMUS_SANITIZE)
+  add_test(NAME example.installed
+           COMMAND ${CMAKE_SOURCE_DIR}/examples/check-install ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/data/pcl/office1.pcd)
+  set_tests_properties(example.installed PROPERTIES TIMEOUT 600)
+endif()

@@ -222,6 +222,37 @@ TEST(KnowledgeBase, FilesAndTheMapHook) {
   std::remove(file.c_str());
 }
 
+TEST(KnowledgeBase, JsonInTheFormOfDomusAsk) {
+  auto sols = kb().ask("member(S-P, [h0-point(1, 2.5, 0.75), 'it''s'-[1, \"x\", f(a)]]), V = _");
+  EXPECT_EQ(domus::kb::to_json(sols),
+            "{\"solutions\": [{\"S\": \"h0\", \"P\": [1, 2.5, 0.75], \"V\": null}, "
+            "{\"S\": \"it's\", \"P\": [1, \"x\", {\"name\": \"f\", \"args\": [\"a\"]}], \"V\": null}]}");
+  EXPECT_EQ(domus::kb::to_json(Value::string("a\"b\\\n")), "\"a\\\"b\\\\\\n\"");
+  EXPECT_EQ(domus::kb::to_json(Value(std::nan(""))), "null");
+}
+
+TEST(KnowledgeBase, PerceiveCallsTheWorldMapHook) {
+  try {
+    kb().perceive("/tmp/x.pcd");
+    FAIL() << "no PrologError";
+  } catch (const PrologError& e) {
+    EXPECT_NE(std::string(e.what()).find("domus_serve:perceive/2"), std::string::npos) << e.what();
+  }
+  kb().ask("assertz((domus_serve:perceive(F, M) :- assertz(user:test_kb_perceived(F, M))))");
+  std::vector<double> pose(16, 0.0);
+  pose[0] = pose[5] = pose[10] = pose[15] = 1;
+  pose[3] = 2.5;  // 2.5 m forward in the map
+  kb().perceive("/tmp/a.pcd", pose);
+  kb().perceive("/tmp/b.pcd");
+  auto got = kb().ask("test_kb_perceived(F, M)");
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0]["F"].as_atom(), "/tmp/a.pcd");
+  ASSERT_EQ(got[0]["M"].as_list().size(), 16u);
+  EXPECT_DOUBLE_EQ(got[0]["M"].as_list()[3].as_number(), 2.5);
+  EXPECT_EQ(got[1]["M"].as_atom(), "identity");
+  EXPECT_THROW(kb().perceive("/tmp/c.pcd", {1, 2, 3}), std::invalid_argument);
+}
+
 TEST(KnowledgeBase, FourThreadsQueryAtOnce) {
   kb();
   constexpr int kThreads = 4, kRounds = 200;

@@ -194,12 +194,29 @@ class KnowledgeBase {
   // Loads one more Prolog file into module user (as ensure_loaded/1).
   void load_file(const std::string& path) const;
 
+  // Perceives a cloud file (PCD, PLY, depth PNG) seen from the robot pose map_from_base (16
+  // numbers, row-major, p_map = T * p_base; empty: identity) by calling the hook
+  // domus_serve:perceive(+File, +MapFromBase) that the world-map module defines (MapFromBase
+  // the list of 16 numbers or the atom identity). Throws PrologError, e.g.
+  // existence_error(domus_serve_hook, perceive/2) when no loaded file defines the hook.
+  void perceive(const std::string& cloud_file, const std::vector<double>& map_from_base = {}) const;
+
   // Where domus.pl was loaded from.
   const std::string& prolog_dir() const { return prolog_dir_; }
 
  private:
   std::string prolog_dir_;
 };
+
+// JSON text in the form of `domus ask --json` and `POST /ask`: integers and floats as numbers
+// (NaN and infinities as null), atoms and strings as strings, point(X,Y,Z) as [x, y, z], lists as
+// arrays, other compounds as {"name": Name, "args": [...]}, unbound variables as null, kind
+// Other as its text (a string).
+std::string to_json(const Value& value);
+// {"X": ..., "Y": ...}: one key per variable.
+std::string to_json(const Solution& solution);
+// {"solutions": [...]}.
+std::string to_json(const std::vector<Solution>& solutions);
 
 // The atom with this text, always single-quoted, for goal text: quoted("it's") == "'it\\'s'",
 // quoted("glass") == "'glass'" (UTF-8 passes through; \\, ' and control characters escaped).

@@ -5,6 +5,8 @@
 // formats exception messages as SWI-Prolog prints them and loads library(domus). Terms are
 // converted to domus::kb::Value in C, on the calling thread's engine.
 #include <SWI-Prolog.h>
+#include <dlfcn.h>
+#include <limits.h>
 #include <sys/stat.h>
 
 #include <cstdlib>
@@ -101,6 +103,20 @@ boot(Dir) :-
 
 load_file(File) :-
     load_files(user:File, [if(not_loaded)]).
+
+%!  perceive(+File, +MapFromBase) is det.
+%   Calls the world map's hook domus_serve:perceive/2.
+perceive(File, MapFromBase) :-
+    (   current_predicate(domus_serve:perceive/2)
+    ->  (   domus_serve:perceive(File, MapFromBase)
+        ->  true
+        ;   format(string(Msg), "domus_serve:perceive/2 failed for ~q", [File]),
+            throw(error(domain_error(perceivable_cloud, File), context(domus_serve:perceive/2, Msg)))
+        )
+    ;   throw(error(existence_error(domus_serve_hook, domus_serve:perceive/2),
+                    context(domus_serve:perceive/2,
+                            "no loaded file defines the hook domus_serve:perceive/2 (the world map does)")))
+    ).
 
 %!  hook(+Name, +Arg) is det.
 %   Calls the hook domus_embed:Name(Arg) (load_models/1, load_map/1) that a KB module defines.
@@ -450,6 +466,35 @@ void start_prolog() {
   started = true;
 }
 
+std::string real_path(const std::string& p) {
+  char buf[PATH_MAX];
+  return ::realpath(p.c_str(), buf) ? std::string(buf) : p;
+}
+
+// The directory holding this library (libdomus_kb.so), or "" when unknown.
+std::string this_library_dir() {
+  Dl_info info{};
+  if (!::dladdr(reinterpret_cast<void*>(&real_path), &info) || !info.dli_fname) return {};
+  std::string self = real_path(info.dli_fname);
+  const auto slash = self.rfind('/');
+  return slash == std::string::npos ? std::string() : self.substr(0, slash);
+}
+
+bool this_library_is_in_build_tree() {
+  const std::string dir = this_library_dir();
+  return dir.empty() || dir == real_path(DOMUS_KB_BUILD_LIB_DIR);
+}
+
+// <prefix>/prolog for an installed <prefix>/lib/libdomus_kb.so (relocatable), else the
+// configured install prefix's.
+std::string install_prolog_dir() {
+  const std::string dir = this_library_dir();
+  const auto slash = dir.rfind('/');
+  if (!dir.empty() && slash != std::string::npos && is_file(dir.substr(0, slash) + "/prolog/domus.pl"))
+    return dir.substr(0, slash) + "/prolog";
+  return DOMUS_KB_INSTALL_PROLOG_DIR;
+}
+
 std::string find_prolog_dir(const Options& o) {
   auto has_domus = [](const std::string& d) { return is_file(d + "/domus.pl"); };
   std::vector<std::pair<std::string, std::string>> tried;
@@ -461,10 +506,13 @@ std::string find_prolog_dir(const Options& o) {
     if (has_domus(env)) return env;
     throw plain_error(std::string("domus::kb: DOMUS_PROLOG_DIR is ") + env + " but it holds no domus.pl");
   }
-  for (const std::string& d : {std::string(DOMUS_KB_SOURCE_PROLOG_DIR), std::string(DOMUS_KB_INSTALL_PROLOG_DIR)})
+  // The library in the build tree prefers the source tree; an installed one its install prefix.
+  std::vector<std::string> dirs = {DOMUS_KB_SOURCE_PROLOG_DIR, install_prolog_dir()};
+  if (!this_library_is_in_build_tree()) std::swap(dirs[0], dirs[1]);
+  for (const std::string& d : dirs)
     if (has_domus(d)) return d;
   throw plain_error(std::string("domus::kb: cannot find domus.pl; looked in $DOMUS_PROLOG_DIR, ") +
-                    DOMUS_KB_SOURCE_PROLOG_DIR + " and " + DOMUS_KB_INSTALL_PROLOG_DIR +
+                    dirs[0] + " and " + dirs[1] +
                     "; set DOMUS_PROLOG_DIR to the directory holding it");
 }
 
@@ -517,6 +565,19 @@ std::vector<Solution> KnowledgeBase::ask(const std::string& goal_text, std::size
     out.emplace_back(std::move(b));
   });
   return out;
+}
+
+void KnowledgeBase::perceive(const std::string& cloud_file, const std::vector<double>& map_from_base) const {
+  Value pose = Value::atom("identity");
+  if (!map_from_base.empty()) {
+    if (map_from_base.size() != 16)
+      throw std::invalid_argument("domus::kb::KnowledgeBase::perceive: map_from_base has " +
+                                  std::to_string(map_from_base.size()) + " numbers, not 16");
+    std::vector<Value> m(map_from_base.begin(), map_from_base.end());
+    pose = Value::list(std::move(m));
+  }
+  if (!once("domus_embed:perceive", {Value::atom(cloud_file), pose}))
+    throw plain_error("domus::kb: perceive failed for " + cloud_file);
 }
 
 std::optional<Solution> KnowledgeBase::once(const std::string& goal_text) const {

@@ -204,6 +204,109 @@ const Value& Solution::operator[](const std::string& var) const {
                           (names.empty() ? std::string("nothing") : names) + ")");
 }
 
+namespace {
+
+void json_string(std::string& out, const std::string& s) {
+  out += '"';
+  for (unsigned char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (c < 0x20) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += static_cast<char>(c);  // UTF-8 passes through
+        }
+    }
+  }
+  out += '"';
+}
+
+void json_number(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g", v);
+  if (std::strtod(buf, nullptr) != v) std::snprintf(buf, sizeof buf, "%.17g", v);
+  out += buf;
+}
+
+void json_value(std::string& out, const Value& v) {
+  switch (v.kind()) {
+    case Value::Kind::Integer: out += std::to_string(v.as_integer()); break;
+    case Value::Kind::Float: json_number(out, v.as_number()); break;
+    case Value::Kind::Atom: json_string(out, v.as_atom()); break;
+    case Value::Kind::String: json_string(out, v.as_string()); break;
+    case Value::Kind::Point: {
+      const Point p = v.as_point();
+      out += '[';
+      json_number(out, p.x);
+      out += ", ";
+      json_number(out, p.y);
+      out += ", ";
+      json_number(out, p.z);
+      out += ']';
+      break;
+    }
+    case Value::Kind::List: {
+      out += '[';
+      bool first = true;
+      for (const auto& item : v.as_list()) {
+        if (!first) out += ", ";
+        first = false;
+        json_value(out, item);
+      }
+      out += ']';
+      break;
+    }
+    case Value::Kind::Compound: {
+      out += "{\"name\": ";
+      json_string(out, v.name());
+      out += ", \"args\": ";
+      json_value(out, Value::list(v.args()));
+      out += '}';
+      break;
+    }
+    case Value::Kind::Variable: out += "null"; break;
+    case Value::Kind::Other: json_string(out, v.text()); break;
+  }
+}
+
+}  // namespace
+
+std::string to_json(const Value& value) {
+  std::string out;
+  json_value(out, value);
+  return out;
+}
+
+std::string to_json(const Solution& solution) {
+  std::string out = "{";
+  bool first = true;
+  for (const auto& [name, value] : solution) {
+    if (!first) out += ", ";
+    first = false;
+    json_string(out, name);
+    out += ": ";
+    json_value(out, value);
+  }
+  return out + "}";
+}
+
+std::string to_json(const std::vector<Solution>& solutions) {
+  std::string out = "{\"solutions\": [";
+  for (std::size_t i = 0; i < solutions.size(); ++i) out += (i ? ", " : "") + to_json(solutions[i]);
+  return out + "]}";
+}
+
 std::string quoted(const std::string& atom_text) {
   std::string out;
   append_escaped(out, atom_text, '\'');
