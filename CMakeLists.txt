@@ -92,6 +92,8 @@ add_dependencies(domus_kb domus_pl)  # loaded at run time by prolog/domus.pl
 add_library(domus::domus_kb ALIAS domus_kb)
 target_link_libraries(domus PRIVATE domus_kb)
 set_target_properties(domus PROPERTIES INSTALL_RPATH "\$ORIGIN/../lib")
+target_compile_definitions(domus PRIVATE DOMUS_SWIPL_PROGRAM="${SWIPL_PROGRAM}"
+  DOMUS_REPL_SAMPLE_CLOUD="${CMAKE_SOURCE_DIR}/data/pcl/office1.pcd")
 # The planner example(s), built against domus::domus_kb as an installed library would be.
 add_subdirectory(examples)
 set_target_properties(put_glass PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

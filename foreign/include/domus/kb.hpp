@@ -208,6 +208,16 @@ class KnowledgeBase {
   std::string prolog_dir_;
 };
 
+// Where a KnowledgeBase with these options loads domus.pl from (prolog_dir) and the directory
+// it gives domus.pl for domus_pl.so (lib_dir; "" when domus.pl is left to search itself), without
+// starting Prolog: for programs that run swipl themselves (`domus repl`). Throws PrologError
+// when no domus.pl is found.
+struct Locations {
+  std::string prolog_dir;
+  std::string lib_dir;
+};
+Locations locate(const Options& options = {});
+
 // JSON text in the form of `domus ask --json` and `POST /ask`: integers and floats as numbers
 // (NaN and infinities as null), atoms and strings as strings, point(X,Y,Z) as [x, y, z], lists as
 // arrays, other compounds as {"name": Name, "args": [...]}, unbound variables as null, kind
@@ -221,5 +231,9 @@ std::string to_json(const std::vector<Solution>& solutions);
 // The atom with this text, always single-quoted, for goal text: quoted("it's") == "'it\\'s'",
 // quoted("glass") == "'glass'" (UTF-8 passes through; \\, ' and control characters escaped).
 std::string quoted(const std::string& atom_text);
+// Exact matches for non-const strings and literals: an unqualified quoted(s) must not pick
+// std::quoted (found by argument-dependent lookup on std::string).
+inline std::string quoted(std::string& atom_text) { return quoted(static_cast<const std::string&>(atom_text)); }
+inline std::string quoted(const char* atom_text) { return quoted(std::string(atom_text)); }
 
 }  // namespace domus::kb

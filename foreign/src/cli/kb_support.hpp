@@ -15,5 +15,9 @@ domus::kb::KnowledgeBase& cli_knowledge_base(const domus::kb::Options& options =
 
 // Prolog-quotes an atom (a path, a class name) for goal text: quoted("a b.pcd") == "'a b.pcd'".
 std::string quoted(const std::string& atom_text);
+// An exact match for non-const strings too, so that an unqualified quoted(path) never picks
+// std::quoted (found by argument-dependent lookup) instead.
+inline std::string quoted(std::string& atom_text) { return quoted(static_cast<const std::string&>(atom_text)); }
+inline std::string quoted(const char* atom_text) { return quoted(std::string(atom_text)); }
 
 }  // namespace domus::cli

@@ -519,16 +519,26 @@ std::string find_prolog_dir(const Options& o) {
 }  // namespace
 
 // ---------------------------------------------------------------- KnowledgeBase
-KnowledgeBase::KnowledgeBase(const Options& options) {
-  prolog_dir_ = find_prolog_dir(options);
+Locations locate(const Options& options) {
+  Locations l;
+  l.prolog_dir = find_prolog_dir(options);
   // domus.pl looks for domus_pl.so in $DOMUS_LIB_DIR first; point it at this build's library
   // when domus.pl comes from the source tree, so that the embedding finds the matching one.
   if (!options.lib_dir.empty()) {
-    ::setenv("DOMUS_LIB_DIR", options.lib_dir.c_str(), 1);
-  } else if (!std::getenv("DOMUS_LIB_DIR") && prolog_dir_ == DOMUS_KB_SOURCE_PROLOG_DIR &&
+    l.lib_dir = options.lib_dir;
+  } else if (const char* env = std::getenv("DOMUS_LIB_DIR"); env && *env) {
+    l.lib_dir = env;
+  } else if (l.prolog_dir == DOMUS_KB_SOURCE_PROLOG_DIR &&
              is_file(std::string(DOMUS_KB_BUILD_LIB_DIR) + "/domus_pl.so")) {
-    ::setenv("DOMUS_LIB_DIR", DOMUS_KB_BUILD_LIB_DIR, 0);
+    l.lib_dir = DOMUS_KB_BUILD_LIB_DIR;
   }
+  return l;
+}
+
+KnowledgeBase::KnowledgeBase(const Options& options) {
+  const Locations where = locate(options);
+  prolog_dir_ = where.prolog_dir;
+  if (!where.lib_dir.empty()) ::setenv("DOMUS_LIB_DIR", where.lib_dir.c_str(), 1);
   start_prolog();
   call_helper(handles->boot, {prolog_dir_});
   for (const auto& f : options.files) load_file(f);

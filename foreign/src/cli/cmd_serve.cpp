@@ -1,0 +1,88 @@
+// `domus serve`: the JSON service of prolog/domus_serve.pl, run inside this process through the
+// embedded knowledge base (libdomus_kb): the HTTP server's threads are Prolog threads of the same
+// SWI-Prolog that `domus` starts, so the service sees exactly the KB the other commands load.
+#include <chrono>
+#include <iostream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "command.hpp"
+#include "kb_support.hpp"
+
+namespace domus::cli {
+namespace {
+
+using domus::kb::Value;
+
+class ServeCommand : public Command {
+ public:
+  CLI::App* setup(CLI::App& app) override {
+    auto* sub = app.add_subcommand(
+        "serve", "Answer the knowledge base's questions over HTTP (POST /ask, POST /perceive, GET /map, GET /health)");
+    sub->add_option("--port", port_, "TCP port (0: any free one, printed on the first line)")
+        ->check(CLI::Range(0, 65535))
+        ->capture_default_str();
+    sub->add_option("--host", host_, "Address to bind to (0.0.0.0: every interface)")->capture_default_str();
+    sub->add_option("--map", map_, "World map file to load first (the KB's domus_embed:load_map/1 hook)");
+    sub->add_option("--load", files_, "Prolog file of the knowledge base to load (repeatable)");
+    sub->add_option("--workers", workers_, "Requests answered at once [threads]")
+        ->check(CLI::Range(1, 256))
+        ->capture_default_str();
+    sub->add_option("--time-limit", time_limit_s_, "Longest run of one query [s]")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    sub->add_option("--max-solutions", max_solutions_, "Most solutions in one answer")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
+    sub->add_option("--max-body", max_body_bytes_, "Largest /ask request body [bytes]")
+        ->check(CLI::Range(16L, 1L << 30))
+        ->capture_default_str();
+    sub->add_option("--max-upload", max_upload_bytes_, "Largest /perceive upload [bytes]")
+        ->check(CLI::Range(16L, 1L << 34))
+        ->capture_default_str();
+    sub->footer(
+        "Example:\n  domus serve --port 8080 &\n"
+        "  curl -s -d '{\"query\": \"domus_default_options(load, O)\"}' http://127.0.0.1:8080/ask\n"
+        "Only goals of the questions declared with domus_serve:question/1 are answered (others: 403).");
+    return sub;
+  }
+
+  int run() override {
+    domus::kb::Options o;
+    o.files = files_;
+    auto& kb = cli_knowledge_base(o);
+    kb.load_file(kb.prolog_dir() + "/domus_serve.pl");
+    std::vector<Value> opts = {
+        Value::compound("port", {port_ == 0 ? Value(domus::kb::Var{"Port"}) : Value(port_)}),
+        Value::compound("host", {Value::atom(host_)}),
+        Value::compound("workers", {Value(workers_)}),
+        Value::compound("time_limit", {Value(time_limit_s_)}),
+        Value::compound("max_solutions", {Value(max_solutions_)}),
+        Value::compound("max_body", {Value(max_body_bytes_)}),
+        Value::compound("max_upload", {Value(max_upload_bytes_)})};
+    if (!map_.empty()) opts.push_back(Value::compound("map", {Value::atom(map_)}));
+    auto started = kb.once("domus_serve:domus_serve", {Value::list(opts)});
+    if (!started) return fail("the service did not start", 1);
+    const long port = port_ == 0 ? static_cast<long>((*started)["Port"].as_integer()) : port_;
+    std::cout << "domus serve: listening on http://" << host_ << ":" << port << "/" << std::endl;
+    for (;;) std::this_thread::sleep_for(std::chrono::hours(24));  // the server runs in Prolog threads
+  }
+
+ private:
+  int port_ = 8080;
+  std::string host_ = "127.0.0.1";
+  std::string map_;
+  std::vector<std::string> files_;
+  int workers_ = 8;
+  double time_limit_s_ = 5.0;
+  int max_solutions_ = 100;
+  long max_body_bytes_ = 65536;
+  long max_upload_bytes_ = 64L << 20;
+};
+
+}  // namespace
+
+DOMUS_REGISTER_COMMAND(ServeCommand);
+
+}  // namespace domus::cli

@@ -1,0 +1,498 @@
+:- module(domus_serve,
+          [ domus_serve/1,              % +Options
+            domus_serve_stop/1,         % +Port
+            domus_serve_answer/3,       % +QueryText, -Status, -Reply
+            domus_serve_question/1,     % ?Head
+            domus_serve_json/2          % +Term, -JSON
+          ]).
+:- use_module(library(http/thread_httpd)).
+:- use_module(library(http/http_dispatch)).
+:- use_module(library(http/json)).
+:- use_module(library(time)).
+:- use_module(library(error)).
+:- use_module(library(option)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(utf8)).
+:- use_module(library(domus)).
+
+/** <module> Domus JSON service: the knowledge base over HTTP
+
+A small HTTP server (SWI-Prolog's library(http/thread_httpd)) through which a
+robot asks the knowledge base.  It answers only *questions*: goals that are
+instances of a head declared with the hook question/1.  Start it with
+domus_serve/1 or the command `domus serve [--port P] [--host H] [--map FILE]`.
+
+Endpoints (every reply is JSON, errors as `{"error": Kind, "message": Text}`
+with an HTTP status code):
+
+  - `POST /ask` with body `{"query": "place_for(glass, S, P)"}`: all
+    solutions (at most max_solutions) as `{"solutions": [{"S": "h0", "P":
+    [x, y, z]}, ...]}`, the form of `domus ask --json`: one key per variable
+    (variables starting with `_` are left out), numbers as numbers, atoms
+    and strings as strings, point(X,Y,Z) as `[x, y, z]`, lists as arrays,
+    other compounds as `{"name": N, "args": [...]}`, unbound variables as
+    null (see domus_serve_json/2).  When more solutions exist than
+    max_solutions, `"truncated": true` is added.  Errors: 400 malformed JSON,
+    a body without a string `query`, a syntax error in the query or a query
+    whose arguments the question rejects (instantiation, type or domain
+    error); 403 a goal that is not a question (`"error": "forbidden"`); 411 no
+    Content-Length; 413 a body over max_body bytes; 501 a question whose
+    predicate is not loaded; 504 a query running longer than time_limit
+    seconds (`"error": "time_limit"`); 500 any other error.
+  - `GET /health`: `{"status": "ok", "version": V, "questions": ["p/3", ...]}`.
+  - `GET /map`: the world map as map_json/1 gives it (default `{}`).
+  - `POST /perceive?format=pcd&map_from_base=r11,r12,...,r44`: the body is a
+    cloud file (format `pcd`, `ply` or `png`; at most max_upload bytes), the
+    optional map_from_base the robot's pose as 16 comma-separated numbers,
+    row-major (p_map = T * p_base; default identity).  The file is handed to
+    the hook perceive/2; 501 when no loaded file defines it.  Answers
+    `{"perceived": true}`.
+
+Anything else is 404 (unknown path) or 405 (wrong method).
+
+## Hooks (multifile, filled by the knowledge-base modules)
+
+  - question(?Head): Head is a question the service may answer. Questions are
+    called in this module, which sees library(domus) and, as every module,
+    the predicates of module `user` (where the knowledge base's modules are
+    loaded).  A query is
+    accepted when Head subsumes it (question(place_for(_, _, _)) accepts
+    every place_for/3 goal; question(place_for(glass, _, _)) only glasses).
+    This module itself declares domus_default_options/2 and
+    domus_live_clouds/1.
+  - map_json(-JSON): the world map as a JSON term (a dict or json([...])).
+  - perceive(+File, +MapFromBase): perceive a cloud file; MapFromBase is a
+    list of 16 numbers or the atom `identity`.  Calls are serialised.
+  - domus_embed:load_map(+File): used for the option map(File) (as by the C++
+    embedding's Options::map_file).
+*/
+
+:- multifile question/1, map_json/1, perceive/2, domus_embed:load_map/1.
+:- dynamic domus_embed:load_map/1.
+
+question(domus_default_options(_, _)).
+question(domus_live_clouds(_)).
+
+:- dynamic setting_/2.            % setting_(Name, Value) of the running server
+
+%!  domus_serve_question(?Head) is nondet.
+%
+%   Head is a question the service answers (the hook question/1).
+
+domus_serve_question(Head) :-
+    question(Head).
+
+%!  domus_serve(+Options) is det.
+%
+%   Starts the service in background threads and returns.  Options:
+%
+%     - port(?Port): TCP port; 0 or unbound: a free one (Port is then
+%       unified with it).  Default 8080.
+%     - host(+Host): the address to bind to.  Default '127.0.0.1' (only this
+%       machine); '0.0.0.0' for every interface.
+%     - map(+File): load this world map first (hook domus_embed:load_map/1).
+%     - workers(+N): threads answering requests at once, 1..256.  Default 8.
+%     - time_limit(+S): longest run of one query [s], > 0.  Default 5.
+%     - perceive_time_limit(+S): longest run of one perceive [s], > 0.
+%       Default 120.
+%     - max_solutions(+N): at most N solutions per answer, >= 1.  Default 100.
+%     - max_body(+Bytes): largest /ask body [bytes], >= 16.  Default 65536.
+%     - max_upload(+Bytes): largest /perceive body [bytes], >= 16.  Default
+%       67108864 (64 MiB).
+%
+%   One service per process: the settings are global.
+%
+%   @error domain_error(domus_serve_option, Opt) for an unknown option.
+
+domus_serve(Options) :-
+    must_be(list, Options),
+    maplist(check_option, Options),
+    option(port(Port0), Options, 8080),
+    option(host(Host), Options, '127.0.0.1'),
+    option(workers(Workers), Options, 8),
+    (   var(Port0) -> true ; Port0 =:= 0 -> true ; Port = Port0 ),
+    forall(member(N-D, [time_limit-5, perceive_time_limit-120, max_solutions-100,
+                        max_body-65536, max_upload-67108864]),
+           ( Opt =.. [N, V], option(Opt, Options, D),
+             retractall(setting_(N, _)), assertz(setting_(N, V)) )),
+    (   option(map(File), Options)
+    ->  load_map(File)
+    ;   true
+    ),
+    http_server(http_dispatch, [port(Host:Port), workers(Workers)]),
+    (   var(Port0) -> Port0 = Port ; true ),
+    print_message(informational, domus_serve(listening(Host, Port))).
+
+check_option(Opt) :-
+    (   var(Opt)
+    ->  instantiation_error(Opt)
+    ;   option_type(Opt, Type)
+    ->  arg(1, Opt, V),
+        (   Type == port
+        ->  (var(V) -> true ; must_be(between(0, 65535), V))
+        ;   Type == positive_number
+        ->  must_be(number, V),
+            (   V > 0 -> true ; domain_error(positive_number, V) )
+        ;   must_be(Type, V)
+        )
+    ;   domain_error(domus_serve_option, Opt)
+    ).
+
+option_type(port(_), port).
+option_type(host(_), atomic).
+option_type(map(_), text).
+option_type(workers(_), between(1, 256)).
+option_type(time_limit(_), positive_number).
+option_type(perceive_time_limit(_), positive_number).
+option_type(max_solutions(_), positive_integer).
+option_type(max_body(_), between(16, inf)).
+option_type(max_upload(_), between(16, inf)).
+
+% hook_defined(+Head): some loaded file gave the hook Head (of this module) a clause.
+hook_defined(Head) :-
+    predicate_property(Head, number_of_clauses(N)),
+    N > 0.
+
+load_map(File) :-
+    (   predicate_property(domus_embed:load_map(_), number_of_clauses(N)), N > 0
+    ->  (   domus_embed:load_map(File)
+        ->  true
+        ;   domain_error(domus_map_file, File)
+        )
+    ;   format(string(Msg), "no loader for the map ~w: no loaded file defines the \c
+                             hook domus_embed:load_map/1", [File]),
+        throw(error(existence_error(domus_embed_hook, domus_embed:load_map/1),
+                    context(domus_serve/1, Msg)))
+    ).
+
+setting(Name, Value) :-
+    (   setting_(Name, V0) -> Value = V0 ; default_setting(Name, Value) ).
+
+default_setting(time_limit, 5).
+default_setting(perceive_time_limit, 120).
+default_setting(max_solutions, 100).
+default_setting(max_body, 65536).
+default_setting(max_upload, 67108864).
+
+%!  domus_serve_stop(+Port) is det.
+%
+%   Stops the service started on Port.
+
+domus_serve_stop(Port) :-
+    http_stop_server(Port, []).
+
+:- multifile prolog:message//1.
+prolog:message(domus_serve(listening(Host, Port))) -->
+    [ 'domus serve: listening on http://~w:~w/'-[Host, Port] ].
+
+                 /*******************************
+                 *           HANDLERS           *
+                 *******************************/
+
+:- http_handler(root(ask), ask_handler, []).
+:- http_handler(root(health), health_handler, []).
+:- http_handler(root(map), map_handler, []).
+:- http_handler(root(perceive), perceive_handler, []).
+:- http_handler(root(.), not_found_handler, [prefix, priority(-100)]).
+
+% reply(+Status, +JSON): a JSON reply with an HTTP status (CGI Status header).
+reply(Status, JSON) :-
+    reply(Status, JSON, []).
+reply(Status, JSON, Headers) :-
+    format("Status: ~d~n", [Status]),
+    forall(member(H, Headers), format("~w~n", [H])),
+    format("Content-type: application/json; charset=UTF-8~n~n"),
+    json_write(current_output, JSON, [width(0)]),
+    nl.
+
+error_reply(Status, Kind, Message) :-
+    error_reply(Status, Kind, Message, []).
+error_reply(Status, Kind, Message, Headers) :-
+    reply(Status, json([error=Kind, message=Message]), Headers).
+
+% A handled request: replies with the JSON error of a http_error(Status, Kind, Msg[, Headers]).
+% Error replies close the connection: the request's body may be unread.
+handled(Goal) :-
+    catch(Goal, http_error(Status, Kind, Msg, Headers),
+          error_reply(Status, Kind, Msg, ['Connection: close'|Headers])).
+
+http_error(Status, Kind, Msg) :-
+    throw(http_error(Status, Kind, Msg, [])).
+
+method(Request, Method) :-
+    memberchk(method(M), Request),
+    (   M == Method
+    ->  true
+    ;   upcase_atom(Method, Up),
+        format(string(Msg), "use ~w for this path", [Up]),
+        format(string(Allow), "Allow: ~w", [Up]),
+        throw(http_error(405, method_not_allowed, Msg, [Allow]))
+    ).
+
+not_found_handler(Request) :-
+    memberchk(path(Path), Request),
+    format(string(Msg), "no such path: ~w (paths: POST /ask, POST /perceive, GET /map, GET /health)",
+           [Path]),
+    error_reply(404, not_found, Msg).
+
+health_handler(Request) :-
+    handled(( method(Request, get),
+              findall(S, ( question(H), functor(H, N, A), format(string(S), "~w/~w", [N, A]) ), Qs0),
+              sort(Qs0, Qs),
+              reply(200, json([status=ok, version="0.1.0", questions=Qs])) )).
+
+map_handler(Request) :-
+    handled(( method(Request, get),
+              (   hook_defined(map_json(_)), map_json(JSON)
+              ->  true
+              ;   JSON = json([])
+              ),
+              reply(200, JSON) )).
+
+% read_body(+Request, +MaxBytes, -Bytes): the body as a string of bytes (codes 0..255).
+body_length(Request, Max, Len) :-
+    (   memberchk(content_length(Len), Request)
+    ->  true
+    ;   http_error(411, length_required, "the request needs a Content-Length header")
+    ),
+    (   Len > Max
+    ->  format(string(Msg), "the body has ~D bytes; at most ~D are accepted", [Len, Max]),
+        % A client that sends all before reading gets the reply if the body is not huge;
+        % the connection is closed after it (error replies always are).
+        (   Len =< 8 * 1048576, memberchk(input(In), Request)
+        ->  catch(( set_stream(In, encoding(octet)),
+                    setup_call_cleanup(open_null_stream(Null), copy_stream_data(In, Null, Len),
+                                       close(Null)) ),
+                  _, true)
+        ;   true
+        ),
+        http_error(413, too_large, Msg)
+    ;   true
+    ).
+
+read_body(Request, Max, Text) :-
+    body_length(Request, Max, Len),
+    memberchk(input(In), Request),
+    set_stream(In, encoding(octet)),
+    read_string(In, Len, Bytes),
+    string_codes(Bytes, ByteCodes),
+    (   phrase(utf8_codes(Codes), ByteCodes)
+    ->  string_codes(Text, Codes)
+    ;   http_error(400, bad_request, "the body is not UTF-8")
+    ).
+
+ask_handler(Request) :-
+    handled(( method(Request, post),
+              setting(max_body, Max),
+              read_body(Request, Max, Text),
+              query_text(Text, Query),
+              domus_serve_answer(Query, Status, Reply),
+              reply(Status, Reply) )).
+
+query_text(Text, Query) :-
+    (   catch(setup_call_cleanup(open_string(Text, In),
+                                 ( json_read(In, JSON, [value_string_as(string)]),
+                                   json_end(In) ),
+                                 close(In)),
+              _, fail)
+    ->  true
+    ;   http_error(400, malformed_json, "the body is not valid JSON")
+    ),
+    (   JSON = json(Pairs), memberchk(query=Q, Pairs), ( string(Q) ; atom(Q) )
+    ->  atom_string(Q, Query)
+    ;   http_error(400, bad_request, "the body must be a JSON object with a string \"query\"")
+    ).
+
+% Nothing but white space after the JSON value.
+json_end(In) :-
+    read_string(In, _, Rest),
+    split_string(Rest, "", " \t\r\n", [""]).
+
+%!  domus_serve_answer(+QueryText, -Status, -Reply) is det.
+%
+%   The answer of `POST /ask` to the query QueryText (a string): Status is
+%   the HTTP status code and Reply the JSON term (json([...])) sent back.
+
+domus_serve_answer(Text, Status, Reply) :-
+    catch(answer(Text, Status, Reply), http_error(Status, Kind, Msg, _),
+          Reply = json([error=Kind, message=Msg])).
+
+answer(Text, 200, json(Pairs)) :-
+    (   catch(term_string(Goal, Text, [variable_names(Bindings)]), E, true)
+    ->  true
+    ;   E = error(syntax_error(end_of_file), _)
+    ),
+    (   nonvar(E)
+    ->  message_text(E, Msg), http_error(400, syntax_error, Msg)
+    ;   Goal == end_of_file
+    ->  http_error(400, bad_request, "the query is empty")
+    ;   var(Goal)
+    ->  http_error(403, forbidden, "a variable is not a question")
+    ;   \+ callable(Goal)
+    ->  format(string(Msg), "~q is not a goal", [Goal]),
+        http_error(400, bad_request, Msg)
+    ;   \+ ( question(Head), subsumes_term(Head, Goal) )
+    ->  functor(Goal, N, A),
+        findall(S, ( question(H), functor(H, HN, HA), format(string(S), "~w/~w", [HN, HA]) ), Qs0),
+        sort(Qs0, Qs),
+        atomic_list_concat(Qs, ', ', QText),
+        format(string(Msg), "~w/~w is not a question of the knowledge base (questions: ~w)",
+               [N, A, QText]),
+        http_error(403, forbidden, Msg)
+    ;   true
+    ),
+    exclude(hidden_binding, Bindings, Shown),
+    maplist(binding_name_var, Shown, Names, Vars),
+    Template =.. [v|Vars],
+    setting(time_limit, Limit),
+    setting(max_solutions, Max),
+    Max1 is Max + 1,
+    catch(call_with_time_limit(Limit, findall(Template, limit(Max1, domus_serve:Goal), Sols0)),
+          E2, goal_error(E2, Limit)),
+    length(Sols0, Count),
+    (   Count > Max
+    ->  length(Sols, Max), append(Sols, _, Sols0), Truncated = [truncated= @(true)]
+    ;   Sols = Sols0, Truncated = []
+    ),
+    maplist(solution_json(Names), Sols, JSONs),
+    append([solutions=JSONs], Truncated, Pairs).
+
+hidden_binding(Name=_) :-
+    sub_atom(Name, 0, _, _, '_').
+
+binding_name_var(Name=Var, Name, Var).
+
+solution_json(Names, Template, json(Pairs)) :-
+    Template =.. [v|Values],
+    maplist(name_value_json, Names, Values, Pairs).
+
+name_value_json(Name, Value, Name=JSON) :-
+    domus_serve_json(Value, JSON).
+
+goal_error(http_error(S, K, M, H), _) :-
+    !,
+    throw(http_error(S, K, M, H)).
+goal_error(time_limit_exceeded, Limit) :-
+    !,
+    format(string(Msg), "the query ran longer than the time limit of ~w s", [Limit]),
+    http_error(504, time_limit, Msg).
+goal_error(error(existence_error(procedure, PI), _), _) :-
+    !,
+    format(string(Msg), "the question ~q is not loaded in this knowledge base", [PI]),
+    http_error(501, not_implemented, Msg).
+goal_error(E, _) :-
+    message_text(E, Msg),
+    (   E = error(Formal, _), client_error(Formal)
+    ->  http_error(400, bad_request, Msg)
+    ;   E = error(resource_error(_), _)
+    ->  http_error(503, resource_error, Msg)
+    ;   http_error(500, internal_error, Msg)
+    ).
+
+client_error(instantiation_error).
+client_error(type_error(_, _)).
+client_error(domain_error(_, _)).
+client_error(existence_error(_, _)).
+client_error(uninstantiation_error(_)).
+client_error(representation_error(_)).
+
+message_text(E, Msg) :-
+    (   catch('$messages':translate_message(E, Lines, []), _, fail),
+        catch(with_output_to(string(S), print_message_lines(current_output, '', Lines)), _, fail)
+    ->  split_string(S, "", "\n ", [Msg])
+    ;   format(string(Msg), "~q", [E])
+    ).
+
+%!  domus_serve_json(+Term, -JSON) is det.
+%
+%   JSON (a term for json_write/3) of an answer value: numbers as numbers
+%   (NaN and infinities as null), atoms and strings as strings,
+%   point(X,Y,Z) with numbers as `[X, Y, Z]`, proper lists as arrays, other
+%   compounds as `{"name": Name, "args": [...]}`, unbound variables as null,
+%   anything else (blobs such as clouds, dicts) as its written form.
+
+domus_serve_json(V, J) :-
+    (   var(V) -> J = null
+    ;   integer(V) -> J = V
+    ;   float(V) -> ( V =:= V, abs(V) =\= inf -> J = V ; J = null )
+    ;   number(V) -> J is float(V)
+    ;   atom(V) -> atom_string(V, J)
+    ;   string(V) -> J = V
+    ;   V = point(X, Y, Z), number(X), number(Y), number(Z) -> J = [X, Y, Z]
+    ;   is_list(V) -> maplist(domus_serve_json, V, J)
+    ;   compound(V), \+ is_dict(V)
+    ->  compound_name_arguments(V, Name, Args),
+        atom_string(Name, NameS),
+        maplist(domus_serve_json, Args, JArgs),
+        J = json([name=NameS, args=JArgs])
+    ;   format(string(J), "~q", [V])
+    ).
+
+                 /*******************************
+                 *           PERCEIVE           *
+                 *******************************/
+
+% The upload is read (at most max_upload bytes) before the request is checked, so that a
+% client sending all of it before reading gets the error reply rather than a broken pipe.
+perceive_handler(Request) :-
+    handled(( method(Request, post),
+              setting(max_upload, Max),
+              body_length(Request, Max, Len),
+              (   memberchk(search(Search), Request) -> true ; Search = [] ),
+              (   catch(cloud_format(Search, Ext0), E0, true) -> true ; true ),
+              (   var(E0) -> Ext = Ext0 ; Ext = bin ),
+              memberchk(input(In), Request),
+              setup_call_cleanup(
+                  tmp_file_stream(File, Out, [extension(Ext), encoding(binary)]),
+                  ( set_stream(In, encoding(octet)),
+                    copy_stream_data(In, Out, Len),
+                    close(Out),
+                    (   nonvar(E0) -> throw(E0) ; true ),
+                    perceive_file(Search, File)
+                  ),
+                  ( catch(close(Out, [force(true)]), _, true), catch(delete_file(File), _, true) )),
+              reply(200, json([perceived= @(true)])) )).
+
+perceive_file(Search, File) :-
+    (   hook_defined(perceive(_, _))
+    ->  true
+    ;   http_error(501, not_implemented,
+                   "this knowledge base has no world map: no loaded file defines the hook domus_serve:perceive/2")
+    ),
+    pose_param(Search, Pose),
+    setting(perceive_time_limit, Limit),
+    catch(call_with_time_limit(Limit, with_mutex(domus_serve_perceive, perceive_once(File, Pose))),
+          E, goal_error(E, Limit)).
+
+perceive_once(File, Pose) :-
+    (   perceive(File, Pose)
+    ->  true
+    ;   http_error(422, not_perceived, "the world map did not take the cloud (perceive/2 failed)")
+    ).
+
+cloud_format(Search, Ext) :-
+    (   memberchk(format=F0, Search)
+    ->  downcase_atom(F0, F),
+        (   memberchk(F, [pcd, ply, png])
+        ->  Ext = F
+        ;   format(string(Msg), "format=~w: expected pcd, ply or png", [F0]),
+            http_error(400, bad_request, Msg)
+        )
+    ;   http_error(400, bad_request, "say the cloud's format: /perceive?format=pcd (or ply, png)")
+    ).
+
+pose_param(Search, Pose) :-
+    (   memberchk(map_from_base=Text, Search)
+    ->  split_string(Text, ",", " ", Parts),
+        (   length(Parts, 16),
+            catch(maplist(string_number, Parts, Pose), _, fail)
+        ->  true
+        ;   http_error(400, bad_request,
+                       "map_from_base must be 16 comma-separated numbers (row-major 4x4)")
+        )
+    ;   Pose = identity
+    ).
+
+string_number(S, N) :-
+    number_string(N, S).

@@ -1,0 +1,265 @@
+% The JSON service (prolog/domus_serve.pl) through a real HTTP client on loopback: answers,
+% malformed JSON, oversized bodies, forbidden goals, a query over the time limit, 8 clients at
+% once, /perceive with a real cloud, and the `domus serve` command as a separate process.
+:- use_module(library(plunit)).
+:- use_module(library(http/http_open)).
+:- use_module(library(http/json)).
+:- use_module(library(process)).
+:- use_module(library(readutil)).
+:- use_module(library(lists)).
+:- use_module(library(apply)).
+:- use_module(library(domus)).
+:- use_module(library(domus_serve)).
+
+% Questions and hooks of a test knowledge base.
+:- multifile domus_serve:question/1, domus_serve:perceive/2, domus_serve:map_json/1.
+domus_serve:question(test_point(_, _)).
+domus_serve:question(test_square(_, _)).
+domus_serve:question(test_slow(_)).
+domus_serve:question(test_many(_)).
+domus_serve:question(test_error(_)).
+domus_serve:question(test_point(only_this, _)).
+
+test_point(a, point(1.0, 2.0, 3.5)).
+test_point(b, point(-1, 0.25, 0)).
+test_square(N, S) :- S is N * N.
+test_slow(done) :- sleep(5).
+test_many(X) :- between(1, 1000, X).
+test_error(X) :- atom_length(X, _).
+
+:- dynamic perceived/2.
+domus_serve:perceive(File, Pose) :-
+    domus_load_cloud(File, Cloud),
+    domus_cloud_property(Cloud, valid_points(N)),
+    assertz(user:perceived(N, Pose)).
+domus_serve:map_json(json([furniture=Fs])) :-
+    findall(json([valid_points=N]), user:perceived(N, _), Fs).
+
+:- dynamic port/1.
+
+root_dir(Root) :-
+    source_file(port(_), File),
+    file_directory_name(File, Tests),
+    file_directory_name(Tests, TestsDir),
+    file_directory_name(TestsDir, Root).
+
+start :-
+    (   port(_)
+    ->  true
+    ;   domus_serve([port(P), time_limit(0.5), max_body(4096), max_upload(3000000),
+                     max_solutions(100), workers(8)]),
+        assertz(port(P))
+    ).
+
+url(Path, URL) :-
+    port(P),
+    format(atom(URL), "http://127.0.0.1:~w~w", [P, Path]).
+
+% request(+Method, +Path, +Body, -Status, -JSON): Body a string or none.
+request(Port, Method, Path, Body, Status, JSON) :-
+    format(atom(URL), "http://127.0.0.1:~w~w", [Port, Path]),
+    (   Body == none
+    ->  Opts = [method(Method)]
+    ;   Body = file(F)
+    ->  Opts = [post(file(F))]
+    ;   Opts = [post(string(Body))]
+    ),
+    setup_call_cleanup(
+        http_open(URL, In, [status_code(Status)|Opts]),
+        json_read_dict(In, JSON, [value_string_as(string)]),
+        close(In)).
+
+request(Method, Path, Body, Status, JSON) :-
+    port(P),
+    request(P, Method, Path, Body, Status, JSON).
+
+ask(Query, Status, JSON) :-
+    format(string(Body), "{\"query\": ~q}", [Query]),
+    request(post, '/ask', Body, Status, JSON).
+
+:- begin_tests(domus_serve, [setup(start)]).
+
+test(health) :-
+    request(get, '/health', none, 200, J),
+    assertion(J.status == "ok"),
+    assertion(memberchk("test_point/2", J.questions)),
+    assertion(memberchk("domus_default_options/2", J.questions)).
+
+test(answers_in_the_domus_ask_form) :-
+    ask("test_point(K, P)", 200, J),
+    assertion(J =@= _{solutions: [_{'K': "a", 'P': [1.0, 2.0, 3.5]},
+                                  _{'K': "b", 'P': [-1, 0.25, 0]}]}).
+
+test(a_domus_predicate) :-
+    ask("domus_default_options(load, Options)", 200, J),
+    domus_default_options(load, Expected),
+    length(Expected, N),
+    J.solutions = [S],
+    length(S.'Options', N),
+    S.'Options' = [First|_],
+    Expected = [E1|_],
+    E1 =.. [Name, Value],
+    atom_string(Name, NameS),
+    assertion(First =@= _{name: NameS, args: [Value]}).
+
+test(underscore_variables_hidden) :-
+    ask("test_point(_K, P)", 200, J),
+    J.solutions = [S|_],
+    assertion(dict_keys(S, ['P'])).
+
+test(no_solution) :-
+    ask("test_point(c, P)", 200, J),
+    assertion(J.solutions == []).
+
+test(truncated) :-
+    ask("test_many(X)", 200, J),
+    length(J.solutions, N),
+    assertion(N == 100),
+    assertion(J.truncated == true),
+    J.solutions = [First|_],
+    assertion(First.'X' == 1).
+
+test(malformed_json) :-
+    forall(member(Body, ["{\"query\": ", "not json", "{\"query\": \"test_point(a,P)\"} trailing", ""]),
+           ( request(post, '/ask', Body, Status, J),
+             assertion(Status == 400),
+             assertion(J.error == "malformed_json") )).
+
+test(no_query_string) :-
+    forall(member(Body, ["{\"q\": \"test_point(a,P)\"}", "{\"query\": 42}", "[1,2]"]),
+           ( request(post, '/ask', Body, Status, J),
+             assertion(Status == 400),
+             assertion(J.error == "bad_request") )).
+
+test(syntax_error) :-
+    ask("test_point(a, P", 400, J),
+    assertion(J.error == "syntax_error").
+
+test(forbidden_goals) :-
+    forall(member(Q, ["halt", "shell('touch /tmp/domus_serve_pwned')", "X",
+                      "test_point(a, P), halt", "(halt ; test_point(a, P))",
+                      "user:test_point(a, P)", "call(test_point(a, P))",
+                      "domus_load_cloud('/etc/passwd', C)", "assertz(domus_serve:question(_))"]),
+           ( ask(Q, Status, J),
+             assertion(Status-Q == 403-Q),
+             assertion(J.error == "forbidden") )),
+    assertion(\+ exists_file('/tmp/domus_serve_pwned')),
+    assertion(\+ domus_serve:question(assertz(_))),
+    ask("test_square(3, S)", 200, _).           % still serving
+
+test(question_errors_are_400) :-
+    ask("test_error(X)", 400, J),
+    assertion(J.error == "bad_request"),
+    assertion(sub_string(J.message, _, _, _, "not sufficiently instantiated")).
+
+test(too_long_query, [true(T < 3.0)]) :-
+    get_time(T0),
+    ask("test_slow(X)", Status, J),
+    get_time(T1),
+    T is T1 - T0,
+    assertion(Status == 504),
+    assertion(J.error == "time_limit").
+
+test(oversized_body) :-
+    length(Cs, 10000), maplist(=(0'a), Cs), string_codes(Pad, Cs),
+    format(string(Body), "{\"query\": \"test_point(a, P)\", \"pad\": \"~s\"}", [Pad]),
+    request(post, '/ask', Body, Status, J),
+    assertion(Status == 413),
+    assertion(J.error == "too_large").
+
+test(wrong_method_and_path) :-
+    request(get, '/ask', none, 405, J1),
+    assertion(J1.error == "method_not_allowed"),
+    request(get, '/nowhere', none, 404, J2),
+    assertion(J2.error == "not_found").
+
+test(perceive_a_real_cloud) :-
+    root_dir(Root),
+    directory_file_path(Root, 'data/pcl/office1.pcd', Cloud),
+    retractall(user:perceived(_, _)),
+    request(post, '/perceive?format=pcd&map_from_base=1,0,0,2.5,0,1,0,0,0,0,1,0,0,0,0,1',
+            file(Cloud), 200, J),
+    assertion(J.perceived == true),
+    user:perceived(N, Pose),
+    assertion(N == 254456),            % the frame's valid points: the upload arrived whole
+    assertion(Pose == [1, 0, 0, 2.5, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1]),
+    request(get, '/map', none, 200, M),
+    assertion(M =@= _{furniture: [_{valid_points: 254456}]}).
+
+test(perceive_bad_requests) :-
+    root_dir(Root),
+    directory_file_path(Root, 'data/pcl/office1.pcd', Cloud),
+    request(post, '/perceive', file(Cloud), 400, J1),                     % no format
+    assertion(sub_string(J1.message, _, _, _, "format")),
+    request(post, '/perceive?format=pcd&map_from_base=1,2,3', file(Cloud), 400, _),
+    request(post, '/perceive?format=pcd', "not a cloud", Status, J3),     % corrupt file
+    assertion(Status == 400),
+    assertion(sub_string(J3.message, _, _, _, "cloud_file")
+             ; sub_string(J3.message, _, _, _, "cloud")).
+
+test(oversized_upload) :-
+    root_dir(Root),
+    directory_file_path(Root, 'data/pcl/region_growing_rgb_tutorial.pcd', Big),  % 2.3 MB
+    size_file(Big, Size),
+    assertion(Size < 3000000),
+    tmp_file_stream(File, Out, [extension(pcd), encoding(binary)]),
+    setup_call_cleanup(open(Big, read, In, [type(binary)]),
+                       ( copy_stream_data(In, Out), seek(In, 0, bof, _), copy_stream_data(In, Out) ),
+                       ( close(In), close(Out) )),
+    request(post, '/perceive?format=pcd', file(File), Status, J),
+    delete_file(File),
+    assertion(Status == 413),
+    assertion(J.error == "too_large").
+
+% 8 clients at once, 25 requests each, every answer checked: nothing lost, no error.
+test(eight_clients_in_parallel) :-
+    numlist(1, 8, Clients),
+    maplist([C, Id]>>thread_create(client(C), Id, []), Clients, Ids),
+    maplist([Id, R]>>thread_join(Id, R), Ids, Results),
+    assertion(maplist(==(true), Results)).
+
+client(C) :-
+    forall(between(1, 25, I),
+           ( N is C * 1000 + I,
+             format(string(Q), "test_square(~w, S)", [N]),
+             ask(Q, 200, J),
+             Expected is N * N,
+             (   J.solutions =@= [_{'S': Expected}]
+             ->  true
+             ;   throw(wrong_answer(N, J))
+             ) )).
+
+:- end_tests(domus_serve).
+
+% The `domus serve` command: a separate process with the defaults of a knowledge base that has
+% no world map (501 for /perceive, an empty /map), bound to 127.0.0.1.
+:- begin_tests(domus_serve_command, [condition(getenv('DOMUS_CLI', _))]).
+
+with_command(Goal) :-
+    getenv('DOMUS_CLI', Cli),
+    process_create(Cli, [serve, '--port', 0], [stdout(pipe(Out)), process(Pid)]),
+    call_cleanup(( read_line_to_string(Out, Line),
+                   (   sub_string(Line, B, 10, _, "127.0.0.1:"),
+                       B2 is B + 10,
+                       sub_string(Line, B2, _, 0, Rest),
+                       split_string(Rest, "/", "", [PortS|_]),
+                       number_string(Port, PortS)
+                   ->  call(Goal, Port)
+                   ;   throw(unexpected_first_line(Line))
+                   ) ),
+                 ( process_kill(Pid), process_wait(Pid, _), close(Out) )).
+
+test(command) :-
+    with_command(command_checks).
+
+command_checks(Port) :-
+    request(Port, post, '/ask', "{\"query\": \"domus_default_options(K, _)\"}", 200, J),
+    assertion(J.solutions =@= [_{'K': "extract"}, _{'K': "load"}]),
+    request(Port, post, '/ask', "{\"query\": \"halt\"}", 403, _),
+    request(Port, post, '/perceive?format=pcd', "x", 501, P),
+    assertion(P.error == "not_implemented"),
+    request(Port, get, '/map', none, 200, M),
+    assertion(M =@= _{}),
+    request(Port, get, '/health', none, 200, _).
+
+:- end_tests(domus_serve_command).
