@@ -69,7 +69,7 @@ Anything else is 404 (unknown path) or 405 (wrong method).
 */
 
 :- multifile question/1, map_json/1, perceive/2, domus_embed:load_map/1.
-:- dynamic domus_embed:load_map/1.
+:- dynamic question/1, domus_embed:load_map/1.   % question/1 may also be asserted at run time
 
 question(domus_default_options(_, _)).
 question(domus_live_clouds(_)).
