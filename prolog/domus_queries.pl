@@ -299,10 +299,14 @@ free_why(S, Area, Why) :-
     Why = [rule(free_surface/2), measured(clutter_cells(0)), measured(free_area(Area)) | SWhy].
 
 grid_count(occupancy_grid(_, _, _, _, _, Rows, _), Code, N) :-
-    foldl([Row, N0, N1]>>( string_codes(Row, Cs),
-                           include(==(Code), Cs, Ms),
-                           length(Ms, K),
-                           N1 is N0 + K ), Rows, 0, N).
+    foldl(count_code(Code), Rows, 0, N).
+
+% A named helper, not a lambda: a compiled yall lambda would not see Code.
+count_code(Code, Row, N0, N) :-
+    string_codes(Row, Cs),
+    include(==(Code), Cs, Ms),
+    length(Ms, K),
+    N is N0 + K.
 
 %!  stands_on(?Surface, -Thing) is nondet.
 %

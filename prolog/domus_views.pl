@@ -92,15 +92,24 @@ distinct_views([Q-Vs|Qs], Seen, Views) :-
 
 weighted(Vertices, Explicit, View-Vs, view(View, Vs, Ws)) :-
     (   memberchk(View-EW, Explicit)
-    ->  maplist([V, W]>>memberchk(V-W, EW), Vs, Ws)
-    ;   maplist([V, A]>>( memberchk(vertex(V, _, _, F, _), Vertices),
-                          memberchk(area(A, _), F) ),
-                Vs, As),
+    ->  maplist(explicit_weight(EW), Vs, Ws)
+    ;   maplist(vertex_area(Vertices), Vs, As),
         sum_list(As, Total),
         (   Total > 0
-        ->  maplist([A, W]>>(W is A / Total), As, Ws)
+        ->  maplist(area_share(Total), As, Ws)
         ;   length(Vs, N),
             W is 1.0 / N,
             maplist(=(W), Ws)
         )
     ).
+
+% Named helpers rather than lambdas: a yall lambda compiled by goal expansion does not see
+% the clause's variables unless they are declared, and whether it is compiled depends on
+% whether library(yall) happened to be loaded first.
+explicit_weight(EW, V, W) :- memberchk(V-W, EW).
+
+vertex_area(Vertices, V, A) :-
+    memberchk(vertex(V, _, _, F, _), Vertices),
+    memberchk(area(A, _), F).
+
+area_share(Total, A, W) :- W is A / Total.

@@ -67,8 +67,11 @@ move_component(DX, DY, component(Id, T, P0), component(Id, T, P)) :-
 
 move_cprop(DX, DY, center(C0), center(C)) :- !, move_point(DX, DY, C0, C).
 move_cprop(DX, DY, footprint(F0), footprint(F)) :- !,
-    maplist([X0-Y0, X-Y]>>(X is X0 + DX, Y is Y0 + DY), F0, F).
+    maplist(move_xy(DX, DY), F0, F).
 move_cprop(_, _, P, P).
+
+move_xy(DX, DY, X0-Y0, X-Y) :-
+    X is X0 + DX, Y is Y0 + DY.
 
 move_point(DX, DY, point(X0, Y0, Z), point(X, Y, Z)) :-
     X is X0 + DX, Y is Y0 + DY.
