@@ -333,6 +333,8 @@ setting_spec(clutter_margin,     float_range(0, 1),   0.03,
              "free gap kept between a put-down object and clutter [m]").
 setting_spec(edge_margin,        float_range(0, 1),   0.05,
              "free gap kept between a put-down object and a surface edge [m]").
+setting_spec(unrecognised,       boolean,             false,
+             "offer surfaces of furniture the ontology says nothing about (class unknown) on geometry alone").
 setting_spec(occupancy_cell,     float_range(0.005, 0.2), 0.02,
              "cell of the occupancy grid above surfaces [m]").
 setting_spec(clutter_min,        float_range(0, 1),   0.01,
@@ -369,6 +371,10 @@ setting_spec(view_max_range,     float_range(0, 100), 4.5,
 %       can put things on [m].
 %     - clutter_margin, edge_margin: 0.03, 0.05.  Gaps kept around a
 %       put-down object to clutter and to the surface's edge [m].
+%     - unrecognised: false.  Whether supporting_surface/2 and
+%       place_for/4 offer surfaces of furniture whose class has no main
+%       part in the ontology (recognition's `unknown`), judged on their
+%       measurements alone.
 %     - occupancy_cell: 0.02.  Cell of the grid above surfaces [m].
 %     - clutter_min, clutter_max: 0.01, 0.30.  Points this high above a
 %       surface are clutter [m].
@@ -393,8 +399,8 @@ kb_setting(Name, Value) :-
 %   Changes a setting for this process.
 %
 %   @error domain_error(kb_setting, Name) for an unknown setting.
-%   @error type_error(float, Value), domain_error(Name, Value) for a bad
-%   value.
+%   @error type_error(number, Value) (type_error(boolean, Value) for
+%   `unrecognised`), domain_error(Name, Value) for a bad value.
 
 kb_set_setting(Name, Value) :-
     must_be(atom, Name),
@@ -421,6 +427,8 @@ check_setting_value(float_range(L, H), Name, Value, V) :-
     ;   format(string(Msg), "setting ~w must be in [~w, ~w]", [Name, L, H]),
         throw(error(domain_error(Name, Value), context(kb_set_setting/2, Msg)))
     ).
+check_setting_value(boolean, _Name, Value, Value) :-
+    must_be(boolean, Value).
 check_setting_value(int_range(L, H), Name, Value, Value) :-
     must_be(integer, Value),
     (   Value >= L, Value =< H

@@ -11,6 +11,8 @@
             furniture_in_region/2,      % +Region, -Instance
             explain/1,                  % :Goal
             explain/2,                  % +Goal, -Explanation
+            explainable_goal/1,         % +Goal
+            explanation_lines/2,        % +Explanation, -Lines
             surface_flatness/2          % +Surface, -FlatDevM
           ]).
 :- use_module(library(error)).
@@ -57,11 +59,23 @@ measurements with the thresholds they were compared to.
 %       chest top is flat, a bed or a couch cushion is not);
 %     - not a soft part per the ontology (kb_soft_role/1: mattress,
 %       cushion), whatever its measured flatness;
+%     - a supporting surface per the ontology: the instance's class affords
+%       `supporting` (kb_class_affords/3: its main part's role, a table's
+%       or a chest's top, has that affordance).  A chair's seat is flat and
+%       rigid but affords only sitting, so it is not offered; a
+%       non-main horizontal of a class that affords supporting (a table's
+%       lower board) is;
 %     - within reach: reach_min =< height =< reach_max [m];
 %     - of a present (not missing) instance.
 %
+%   Furniture whose class the ontology says nothing about (no main part
+%   stated: recognition's `unknown`, or a class not declared) is not
+%   offered, because what it is - a stool, a radiator cover, a box - is
+%   not known; with the option unrecognised(true) (or the setting
+%   unrecognised) its surfaces are judged on their measurements alone.
+%
 %   Options override the settings of the same name (kb_setting/2):
-%   max_tilt_deg(D), max_flat_dev(M), reach(Min, Max).
+%   max_tilt_deg(D), max_flat_dev(M), reach(Min, Max), unrecognised(Bool).
 
 supporting_surface(S) :-
     supporting_surface(S, []).
@@ -85,10 +99,8 @@ supporting_why(S, Q, Why) :-
     \+ kb_soft_role(Role),
     q(Q, reach, reach(RMin, RMax)),
     H >= RMin, H =< RMax,
-    (   kb_class_affords(Class, supporting, Via)
-    ->  Aff = [ontology(affords(Class, supporting, Via))]
-    ;   Aff = [ontology(no_supporting_affordance_stated(Class))]
-    ),
+    q(Q, unrecognised, Unrec),
+    supporting_affordance(Class, Unrec, Aff),
     Why = [ rule(supporting_surface/2),
             fact(map_instance(I, Class, present)),
             fact(observation(N)),
@@ -101,6 +113,18 @@ supporting_why(S, Q, Why) :-
                       from(height_dev(Dev), sensor_noise(Noise))),
              measured(height(H), within(RMin, RMax))
            ], Rest).
+
+% supporting_affordance(+Class, +Unrecognised, -Why): the ontology says furniture of Class
+% affords supporting; or it states no main part for Class at all (nothing is known of what it
+% is) and unrecognised(true) was asked for.  A class with a main part that does not afford
+% supporting (a chair's seat, a bed's mattress) fails.
+supporting_affordance(Class, Unrec, Why) :-
+    (   kb_class_affords(Class, supporting, Via)
+    ->  Why = [ontology(affords(Class, supporting, Via))]
+    ;   \+ kb_main_role(Class, _),
+        Unrec == true
+    ->  Why = [ontology(no_main_part_stated(Class)), option(unrecognised(true))]
+    ).
 
 %!  surface_flatness(+Surface, -FlatDevM) is semidet.
 %
@@ -402,8 +426,54 @@ above(A, B, T) :- ( A > B -> T = 1 ; T = 0 ).
 
 explain(_:Goal) :-
     explain(Goal, Why),
-    format("~q~n  because:~n", [Goal]),
-    forall(member(W, Why), format("    - ~q~n", [W])).
+    explanation_lines(Why, Lines),
+    format("~W~n  because:~n", [Goal, [quoted(true), spacing(next_argument)]]),
+    forall(member(L, Lines), format("    - ~s~n", [L])).
+
+%!  explainable_goal(+Goal) is semidet.
+%
+%   True when explain/2 knows Goal (possibly Module:Goal): one of the
+%   queries place_for/3,4, supporting_surface/1,2, can_sit/3, can_lie/3,
+%   free_surface/2, stands_on/2, furniture_near/4.  `domus ask` explains
+%   the solutions of such goals.
+
+explainable_goal(Goal) :-
+    strip_module(Goal, _, G),
+    callable(G),
+    \+ \+ explainable(G, _, _).
+
+%!  explanation_lines(+Explanation, -Lines) is det.
+%
+%   Lines (strings) are the items of Explanation (explain/2) written for a
+%   person: the kind, then the statement, floats to 4 decimals, e.g.
+%   "measured: tilt_deg(2.7924), at_most(10.0)",
+%   "ontology: affords(dining_table, supporting, role(top))".
+
+explanation_lines(Why, Lines) :-
+    must_be(list, Why),
+    maplist(explanation_line, Why, Lines).
+
+explanation_line(Item, Line) :-
+    rounded(Item, R),
+    (   compound(R), compound_name_arguments(R, Kind, Args), Args \== []
+    ->  maplist(term_text, Args, Texts),
+        atomic_list_concat(Texts, ', ', Body),
+        format(string(Line), "~w: ~w", [Kind, Body])
+    ;   term_text(R, Line)
+    ).
+
+term_text(T, Text) :-
+    format(string(Text), "~W", [T, [quoted(true), spacing(next_argument)]]).
+
+% rounded(+Term, -Rounded): floats to 4 decimals (measurements in metres: 0.1 mm).
+rounded(F, R) :-
+    float(F), !,
+    (   F =:= F, abs(F) < 1.0e15 -> R is round(F * 10000) / 10000.0 ; R = F ).
+rounded(T, T) :- \+ compound(T), !.
+rounded(T, R) :-
+    compound_name_arguments(T, N, As),
+    maplist(rounded, As, Rs),
+    compound_name_arguments(R, N, Rs).
 
 %!  explain(+Goal, -Explanation) is nondet.
 %
@@ -422,7 +492,8 @@ explain(_:Goal) :-
 %
 %   @error domain_error(explainable_goal, Goal) for another goal.
 
-explain(Goal, Why) :-
+explain(Goal0, Why) :-
+    strip_module(Goal0, _, Goal),
     (   explainable(Goal, Run, Why)
     ->  call(Run)
     ;   throw(error(domain_error(explainable_goal, Goal),
@@ -455,6 +526,7 @@ query_option(max_flat_dev(_)).
 query_option(reach(_, _)).
 query_option(clutter_margin(_)).
 query_option(edge_margin(_)).
+query_option(unrecognised(_)).
 
 % query_options(+Options, -Q): Q a list Name-Value with every query parameter.
 query_options(Options, Q) :-
@@ -463,8 +535,12 @@ query_options(Options, Q) :-
            (   var(O) -> instantiation_error(O)
            ;   \+ \+ query_option(O) -> true
            ;   throw(error(domain_error(query_option, O),
-                           context(place_for/4, "known: max_tilt_deg, max_flat_dev, reach, clutter_margin, edge_margin")))
+                           context(place_for/4, "known: max_tilt_deg, max_flat_dev, reach, clutter_margin, edge_margin, unrecognised")))
            )),
+    (   memberchk(unrecognised(U0), Options)
+    ->  must_be(boolean, U0), U = U0
+    ;   kb_setting(unrecognised, U)
+    ),
     (   memberchk(reach(RMin, RMax), Options)
     ->  must_be(number, RMin), must_be(number, RMax)
     ;   kb_setting(reach_min, RMin), kb_setting(reach_max, RMax)
@@ -474,7 +550,7 @@ query_options(Options, Q) :-
                    (   memberchk(O, Options) -> must_be(number, V0), V = V0
                    ;   kb_setting(N, V)
                    ) ), Q0),
-    Q = [reach-reach(RMin, RMax)|Q0].
+    Q = [reach-reach(RMin, RMax), unrecognised-U|Q0].
 
 q(Q, Name, Value) :-
     memberchk(Name-Value, Q).

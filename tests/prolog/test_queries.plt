@@ -132,11 +132,58 @@ test(an_unrecognised_bumpy_surface_is_not_flat, [setup(fresh)]) :-
     perceive_parts([Fl, bumpy_top(1.0, -0.7, 3.0, 0.7, 0.5, 0.05)], [unknown-0.5]),
     surface_flatness(unknown_1, FD),
     assertion(FD > 0.012),
-    assertion(\+ supporting_surface(unknown_1)),
-    % the same surface with a laxer flatness threshold is accepted
-    assertion(supporting_surface(unknown_1, [max_flat_dev(0.05)])).
+    assertion(\+ supporting_surface(unknown_1, [unrecognised(true)])),
+    % the same surface with a laxer flatness threshold is accepted (when unrecognised
+    % furniture is asked for at all)
+    assertion(supporting_surface(unknown_1, [max_flat_dev(0.05), unrecognised(true)])),
+    assertion(\+ supporting_surface(unknown_1, [max_flat_dev(0.05)])).
 
 :- end_tests(bed_and_table).
+
+:- begin_tests(what_supports, [setup(fresh), cleanup(fresh)]).
+
+% A table at 0.75 m, a chair whose seat (0.45 m, flat, rigid, in reach, free) passes every
+% geometric test, and an unrecognised flat board at 0.60 m: only the table is offered for a
+% glass; the board only when unrecognised furniture is asked for; the chair is for sitting.
+table_chair_board :-
+    floor_part(Fl),
+    table_parts(1.5, -1.2, 2.3, -0.4, 0.75, T),
+    Chair = [ box_top(1.6, 0.2, 2.0, 0.6, 0.45), cylinder(1.65, 0.25, 0.015, 0.0, 0.44),
+              cylinder(1.95, 0.55, 0.015, 0.0, 0.44), wall_x(2.02, 0.2, 0.6, 0.46, 0.9) ],
+    Board = [ box_top(2.6, 0.0, 3.2, 0.5, 0.60), cylinder(2.9, 0.25, 0.03, 0.0, 0.59) ],
+    append([[Fl], T, Chair, Board], Parts),
+    perceive_parts(Parts, [dining_table-0.75, chair-0.45, unknown-0.60]).
+
+test(glass_only_on_the_table, [setup((fresh, table_chair_board))]) :-
+    findall(S, place_for(glass, S, _), Ss),
+    assertion(Ss == [dining_table_1]),
+    findall(S, supporting_surface(S), Sup),
+    assertion(Sup == [dining_table_1]),
+    % the chair's seat is a seat: a person and the robot can sit there
+    findall(F, can_sit(person, F, _), Sits),
+    assertion(Sits == [chair_1]),
+    % its seat is flat and in reach: it is the ontology that rules it out
+    surface_flatness(chair_1, FD),
+    assertion(FD =< 0.012),
+    assertion(\+ kb_class_affords(chair, supporting)),
+    assertion(\+ supporting_surface(chair_1, [unrecognised(true)])).
+
+test(unrecognised_furniture_only_on_request, [setup((fresh, table_chair_board))]) :-
+    findall(S, place_for(glass, S, _, [unrecognised(true)]), Ss),
+    assertion(msort(Ss, [dining_table_1, unknown_1])),
+    explain(place_for(glass, unknown_1, _, [unrecognised(true)]), Why),
+    assertion(memberchk(ontology(no_main_part_stated(unknown)), Why)),
+    % the setting does the same for every query
+    setup_call_cleanup(kb_set_setting(unrecognised, true),
+                       findall(S, supporting_surface(S), Sup),
+                       kb_reset_settings),
+    assertion(msort(Sup, [dining_table_1, unknown_1])),
+    catch(place_for(glass, _, _, [unrecognised(yes)]), E, true),
+    assertion(E = error(type_error(boolean, yes), _)),
+    catch(kb_set_setting(unrecognised, 1), E2, true),
+    assertion(E2 = error(type_error(boolean, 1), _)).
+
+:- end_tests(what_supports).
 
 :- begin_tests(ontology_driven, [setup(fresh), cleanup(fresh)]).
 

@@ -1,6 +1,14 @@
 // `domus ask 'GOAL' [--scene CLOUD [cloud options] [--pose ...]] [--map FILE] [--json]
-//  [--explain]`: asks the knowledge base (library(domus_queries) over the world map) and prints
-// every solution, after perceiving the scene if one is given.
+//  [--explain | --no-explain]`: asks the knowledge base (library(domus_queries) over the world
+// map) and prints every solution, after perceiving the scene if one is given.
+//
+// Text output: one line per solution (`S = dining_table_1, P = point(2.69, 1.31, 0.8088)`,
+// floats to 4 decimals), each followed by why it holds (explain/2, as explanation_lines/2
+// writes it) when the goal is one of the queries explain/2 knows; `--no-explain` leaves that
+// out. `--json`: one object {"transform": [16 numbers, input -> base; only with --scene],
+// "solutions": [{"S": ..., "P": [x, y, z]}, ...]}, one key per variable of the goal, in the
+// order Prolog gives them (the queries rank best first), full precision; with `--explain`
+// every solution also has "explanation": [lines].
 //
 // The scene is read, levelled, extracted, recognised and perceived in Prolog
 // (domus_load_cloud/3, domus_scene/3, scene_recognition/3, perceive/3) with the same cloud
@@ -8,6 +16,10 @@
 // --camera-height/--pitch, --frame, --param (only those that differ from the default, by the
 // core's parameter table) and the depth image options. With no --pose the map frame is the
 // scene's base frame.
+//
+// Exit codes: a goal that is not Prolog text, or --explain for a goal explain/2 does not know,
+// is a usage error (2); a Prolog error while perceiving or answering (a missing or bad scene
+// file, an unknown predicate, a bad query option) is an input error (1), its message on stderr.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -55,6 +67,58 @@ std::vector<double> pose_matrix(const std::vector<double>& pose) {
   return {c, -s, 0, pose[0], s, c, 0, pose[1], 0, 0, 1, 0, 0, 0, 0, 1};
 }
 
+// The variable that carries explanation_lines/2's lines (a user's goal will not name it).
+const std::string kExplanationVar = "DomusExplanation__";
+
+// A float for people: 4 decimals without trailing zeros (0.1 mm for metres); tiny values with
+// 4 significant digits. --json keeps full precision.
+std::string float_text(double v) {
+  if (!std::isfinite(v)) return number_text(v);
+  char buf[64];
+  if (v != 0 && std::abs(v) < 1e-3)
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+  else
+    std::snprintf(buf, sizeof buf, "%.4f", v);
+  std::string s(buf);
+  if (s.find('.') != std::string::npos && s.find_first_of("eE") == std::string::npos) {
+    while (s.back() == '0') s.pop_back();
+    if (s.back() == '.') s += '0';
+  }
+  if (s == "-0.0") s = "0.0";
+  return s;
+}
+
+// A solution's value as Prolog-like text for the text output: floats rounded (float_text),
+// binary -, /, = and : infix (polygons are lists of X-Y), atoms quoted when needed.
+std::string value_text(const kb::Value& v) {
+  using K = kb::Value::Kind;
+  auto join = [](const std::vector<kb::Value>& items) {
+    std::string s;
+    for (std::size_t i = 0; i < items.size(); ++i) s += (i ? ", " : "") + value_text(items[i]);
+    return s;
+  };
+  switch (v.kind()) {
+    case K::Float:
+      return float_text(v.as_number());
+    case K::Point: {
+      const kb::Point p = v.as_point();
+      return "point(" + float_text(p.x) + ", " + float_text(p.y) + ", " + float_text(p.z) + ")";
+    }
+    case K::List:
+      return "[" + join(v.as_list()) + "]";
+    case K::Compound: {
+      const std::string& n = v.name();
+      if (v.arity() == 2 && (n == "-" || n == "/" || n == "=" || n == ":")) {
+        const std::string a = value_text(v.args()[0]), b = value_text(v.args()[1]);
+        return a + n + (!b.empty() && b[0] == '-' ? " " : "") + b;
+      }
+      return kb::Value::atom(n).to_text() + "(" + join(v.args()) + ")";
+    }
+    default:
+      return v.to_text();
+  }
+}
+
 class AskCommand : public Command {
  public:
   CLI::App* setup(CLI::App& app) override {
@@ -69,7 +133,10 @@ class AskCommand : public Command {
     sub->add_option("--map", map_, "World map journal to attach (created if missing; updated by --scene)");
     sub->add_option("--load", files_, "Extra Prolog file to load first (repeatable)");
     sub->add_option("--ontology", ontologies_, "Extra ontology file (Turtle/RDF) to load (repeatable)");
-    sub->add_flag("--explain", explain_, "Also print/return why each solution holds (explain/2)");
+    auto* ex = sub->add_flag("--explain", explain_,
+                             "Explain every solution (default for the queries explain/2 knows, in text output); "
+                             "with --json adds \"explanation\" to each solution");
+    sub->add_flag("--no-explain", no_explain_, "Print the solutions only")->excludes(ex);
     sub->add_flag("--json", json_, "Print one JSON object {\"transform\", \"solutions\"} on stdout");
     return sub;
   }
@@ -77,9 +144,9 @@ class AskCommand : public Command {
   int run() override {
     const bool have_scene = !args_.cloud.empty();
     if (!have_scene && !pose_.empty()) throw UsageError("--pose needs --scene");
+    const std::vector<double> pose = pose_.empty() ? std::vector<double>{} : pose_matrix(pose_);
     Prepared p;
     if (have_scene) p = prepare(args_, opts_);
-    const std::vector<double> pose = pose_.empty() ? std::vector<double>{} : pose_matrix(pose_);
     std::string goal = goal_;
     while (!goal.empty() && (goal.back() == '.' || std::isspace(static_cast<unsigned char>(goal.back()))))
       goal.pop_back();
@@ -87,17 +154,27 @@ class AskCommand : public Command {
 
     std::vector<kb::Solution> solutions;
     std::vector<double> transform;
+    bool explained = false;
     {
       StdoutToStderr guard;  // Prolog's own output must not spoil --json
       kb::Options ko;
       ko.files = files_;
       kb::KnowledgeBase& kb = cli_knowledge_base(ko);
       try {
-        kb.once("use_module(library(domus_map)), use_module(library(domus_queries))");
+        kb.once("use_module(library(domus_kb)), use_module(library(domus_map)), use_module(library(domus_queries))");
+        // The goal is parsed (and its syntax checked) before anything is perceived.
+        const bool explainable = kb.once("domus_queries:explainable_goal((" + goal + "))").has_value();
+        if (explain_ && !explainable)
+          throw UsageError("--explain: explain/2 knows the queries place_for/3,4, supporting_surface/1,2, "
+                           "can_sit/3, can_lie/3, free_surface/2, stands_on/2 and furniture_near/4; "
+                           "this goal is none of them");
+        explained = explainable && !no_explain_ && (explain_ || !json_);
         for (const auto& o : ontologies_) kb.once("domus_kb:kb_load_ontology(" + quoted(o) + ")");
         if (!map_.empty()) kb.once("domus_map:map_attach(" + quoted(map_) + ")");
         if (have_scene) transform = perceive_scene(kb, p, pose);
-        solutions = explain_ ? kb.ask("domus_queries:explain((" + goal + "), Explanation)") : kb.ask(goal);
+        solutions = explained ? kb.ask("domus_queries:explain((" + goal + "), _DomusWhy), " +
+                                       "domus_queries:explanation_lines(_DomusWhy, " + kExplanationVar + ")")
+                              : kb.ask(goal);
       } catch (const kb::PrologError& e) {
         if (e.term_text().find("syntax_error") != std::string::npos)
           throw UsageError(std::string("the goal is not Prolog: ") + e.what());
@@ -113,7 +190,22 @@ class AskCommand : public Command {
         os << "], ";
       }
       os << "\"solutions\": [";
-      for (std::size_t i = 0; i < solutions.size(); ++i) os << (i ? ", " : "") << kb::to_json(solutions[i]);
+      for (std::size_t i = 0; i < solutions.size(); ++i) {
+        std::vector<std::pair<std::string, kb::Value>> vars;
+        const kb::Value* why = nullptr;
+        for (const auto& b : solutions[i]) {
+          if (explained && b.first == kExplanationVar)
+            why = &b.second;
+          else
+            vars.push_back(b);
+        }
+        std::string obj = kb::to_json(kb::Solution(vars));
+        if (why) {
+          obj.pop_back();  // the closing brace
+          obj += std::string(vars.empty() ? "" : ", ") + "\"explanation\": " + kb::to_json(*why) + "}";
+        }
+        os << (i ? ", " : "") << obj;
+      }
       os << "]}";
       std::cout << os.str() << std::endl;
       return 0;
@@ -123,22 +215,22 @@ class AskCommand : public Command {
       return 0;
     }
     for (const auto& s : solutions) {
-      if (s.empty()) {
-        std::cout << "true." << std::endl;
-        continue;
-      }
       std::string line;
       const kb::Value* why = nullptr;
       for (const auto& [name, value] : s) {
-        if (explain_ && name == "Explanation") {
+        if (explained && name == kExplanationVar) {
           why = &value;
           continue;
         }
-        line += (line.empty() ? "" : ", ") + name + " = " + value.to_text();
+        if (value.is_variable()) continue;  // left unbound, as the Prolog top level does
+        line += (line.empty() ? "" : ", ") + name + " = " + value_text(value);
       }
-      std::cout << (line.empty() ? "true" : line) << std::endl;
-      if (why && why->is_list())
-        for (const auto& w : why->as_list()) std::cout << "    because " << w.to_text() << std::endl;
+      std::cout << (line.empty() ? "true." : line) << std::endl;
+      if (why && why->is_list()) {
+        std::cout << "  because:" << std::endl;
+        for (const auto& w : why->as_list())
+          std::cout << "    - " << (w.is_string() ? w.as_string() : w.to_text()) << std::endl;
+      }
     }
     return 0;
   }
@@ -196,6 +288,7 @@ class AskCommand : public Command {
   std::string map_;
   std::vector<std::string> files_, ontologies_;
   bool explain_ = false;
+  bool no_explain_ = false;
   bool json_ = false;
 };
 
