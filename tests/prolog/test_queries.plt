@@ -8,6 +8,8 @@
 :- use_module(library(plunit)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
+:- use_module(library(process)).
+:- use_module(library(http/json)).
 :- prolog_load_context(directory, Dir),
    file_directory_name(Dir, Tests),
    file_directory_name(Tests, Root),
@@ -19,6 +21,7 @@
 :- use_module(library(domus_kb)).
 :- use_module(library(domus_map)).
 :- use_module(library(domus_queries)).
+:- use_module(library(domus_models)).
 :- use_module(test_kb_support).
 
 fresh :-
@@ -210,6 +213,87 @@ test(new_class_works_without_touching_rules, [setup(fresh)]) :-
     map_surface(kb_test_stool_1, _, Props),
     assertion(memberchk(role(seat_part), Props)).
 
+% Two classes that exist only in this test, each added as a model file (models/ format) and a
+% Turtle file: a stool (seating, main part a seat) and a side table (a table: it inherits the
+% main part `top` and with it the supporting affordance). The real recogniser names them, and
+% every query treats them by what the ontology says they are; no rule names them.
+test(new_class_in_models_and_ontology_in_every_query,
+     [ setup(fresh),
+       cleanup(forall(member(M, [kb_test_bench, kb_test_side_table]),
+                      catch(domus_unload_model(M), _, true))) ]) :-
+    write_test_file('kb_test_bench.pl',
+        "model(kb_test_bench, [kind(category), description(\"bench: a seat 0.40-0.50 m high on legs, no backrest\")]).~n\c
+         main(kb_test_bench, seat).~n\c
+         vertex(kb_test_bench, seat, horizontal, seat, [height(0.45, 0.05), height_dev(0.008, 0.008), area(0.12, 0.08)], [faces(up)]).~n\c
+         vertex(kb_test_bench, leg1, leg, leg, [height(0.26, 0.08), height_dev(0.09, 0.04), area(0.02, 0.02)], [relation(under)]).~n\c
+         vertex(kb_test_bench, leg2, leg, leg, [height(0.26, 0.08), height_dev(0.09, 0.04), area(0.02, 0.02)], [relation(under)]).~n\c
+         vertex(kb_test_bench, leg3, leg, leg, [height(0.26, 0.08), height_dev(0.09, 0.04), area(0.02, 0.02)], [relation(under)]).~n\c
+         edge(kb_test_bench, seat, leg1).~nedge(kb_test_bench, seat, leg2).~nedge(kb_test_bench, seat, leg3).~n",
+        BenchModel),
+    write_test_file('kb_test_side_table.pl',
+        "model(kb_test_side_table, [kind(category), description(\"side table: a small top 0.56-0.64 m high on three legs\")]).~n\c
+         main(kb_test_side_table, top).~n\c
+         vertex(kb_test_side_table, top, horizontal, top, [height(0.60, 0.04), height_dev(0.006, 0.006), area(0.20, 0.08)], [faces(up)]).~n\c
+         vertex(kb_test_side_table, leg1, leg, leg, [height(0.33, 0.08), height_dev(0.13, 0.04), area(0.03, 0.02)], [relation(under)]).~n\c
+         vertex(kb_test_side_table, leg2, leg, leg, [height(0.33, 0.08), height_dev(0.13, 0.04), area(0.03, 0.02)], [relation(under)]).~n\c
+         vertex(kb_test_side_table, leg3, leg, leg, [height(0.33, 0.08), height_dev(0.13, 0.04), area(0.03, 0.02)], [relation(under)]).~n\c
+         edge(kb_test_side_table, top, leg1).~nedge(kb_test_side_table, top, leg2).~nedge(kb_test_side_table, top, leg3).~n",
+        SideModel),
+    domus_load_model_file(BenchModel),
+    domus_load_model_file(SideModel),
+    floor_part(Fl),
+    Parts = [ Fl,
+              box_top(1.8, -0.2, 2.2, 0.2, 0.45),                       % the bench
+              cylinder(1.85, -0.15, 0.015, 0.0, 0.44), cylinder(2.15, -0.15, 0.015, 0.0, 0.44),
+              cylinder(1.85, 0.15, 0.015, 0.0, 0.44), cylinder(2.15, 0.15, 0.015, 0.0, 0.44),
+              box_top(1.8, 0.8, 2.3, 1.2, 0.60),                        % the side table
+              cylinder(1.9, 0.9, 0.02, 0.0, 0.59), cylinder(2.2, 0.9, 0.02, 0.0, 0.59),
+              cylinder(2.05, 1.1, 0.02, 0.0, 0.59) ],
+    scene_from_parts(Parts, Cloud, Scene, 0.01),
+    scene_recognition(Scene, Rec, []),
+    perceive(Rec, identity, [cloud(Cloud)]),
+    findall(I-C, map_instance(I, C, present), Is0),
+    msort(Is0, Is),
+    assertion(Is == [kb_test_bench_1-kb_test_bench, kb_test_side_table_1-kb_test_side_table]),
+    % recognised, but the ontology does not know them yet: nothing is offered
+    assertion(\+ can_sit(person, _, _)),
+    assertion(\+ place_for(glass, _, _)),
+    write_test_file('kb_test_classes.ttl',
+        "@prefix domus: <http://domus-project.org/ontology/domus#> .~n\c
+         @prefix owl: <http://www.w3.org/2002/07/owl#> .~n\c
+         @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .~n\c
+         domus:kb_test_bench a owl:Class ; rdfs:subClassOf domus:seating ;~n\c
+             rdfs:subClassOf [ a owl:Restriction ; owl:onProperty domus:mainPart ;~n\c
+                               owl:someValuesFrom domus:seat_part ] .~n\c
+         domus:kb_test_side_table a owl:Class ; rdfs:subClassOf domus:table .~n",
+        TTL),
+    kb_load_ontology(TTL),
+    % sitting: the bench (a person and the robot), not the side table
+    findall(F, can_sit(person, F, _), Sits),
+    assertion(Sits == [kb_test_bench_1]),
+    findall(F, can_sit(robot, F, _), RSits),
+    assertion(RSits == [kb_test_bench_1]),
+    assertion(\+ can_lie(person, _, _)),
+    % putting down: the side table (its top), not the bench's seat
+    findall(S-P, place_for(glass, S, P), [kb_test_side_table_1-point(X, Y, Z)]),
+    assertion(abs(Z - 0.60) < 0.01),
+    assertion((X > 1.8, X < 2.3, Y > 0.8, Y < 1.2)),
+    findall(S, supporting_surface(S), Sup),
+    assertion(Sup == [kb_test_side_table_1]),
+    assertion(free_surface(kb_test_side_table_1, _)),
+    assertion(\+ stands_on(kb_test_side_table_1, _)),
+    findall(I, furniture_near(point(2.0, 0.5, 0.0), 0.8, I, _), Near),
+    assertion(msort(Near, [kb_test_bench_1, kb_test_side_table_1])),
+    assertion(furniture_in_region(box(1.7, 0.7, 2.4, 1.3), kb_test_side_table_1)),
+    explain(place_for(glass, kb_test_side_table_1, _), Why),
+    assertion(memberchk(ontology(affords(kb_test_side_table, supporting, role(top))), Why)),
+    explain(can_sit(person, kb_test_bench_1, _), WhySit),
+    assertion(memberchk(ontology(affords(kb_test_bench, sitting, role(seat_part))), WhySit)).
+
+write_test_file(Name, Format, Path) :-
+    tmp_kb_file(Name, Path),
+    setup_call_cleanup(open(Path, write, Out), format(Out, Format, []), close(Out)).
+
 :- end_tests(ontology_driven).
 
 :- begin_tests(office_frame, [setup(fresh), cleanup(fresh)]).
@@ -312,6 +396,47 @@ test(glass_on_table_points_away_from_objects, [condition(have_learn40), setup(fr
     aggregate_all(sum(N), member(_-N, Counts), All),
     assertion(OnTable > 100),                                % a seen patch of table
     assertion(OnTable >= 0.95 * All).
+
+% The issue's "done when" on learn40, as a new user runs it: `domus ask` with the frame and
+% the transform above in a file (the floor is not in view), the furniture recognised by the
+% real recogniser, the answer as JSON; its point lies on table points, away from objects.
+test(domus_ask_json_on_learn40, [condition(have_learn40), setup(fresh)]) :-
+    learn40(P),
+    domus_load_cloud(P, C),
+    learn40_transform(C, T),
+    tmp_kb_file('learn40_transform.txt', TF),
+    setup_call_cleanup(open(TF, write, Out),
+                       forall(between(0, 3, Row),
+                              ( forall(between(0, 3, Col),
+                                       ( N is Row * 4 + Col, nth0(N, T, V),
+                                         format(Out, "~15f ", [V]) )),
+                                nl(Out) )),
+                       close(Out)),
+    domus_cli(CLI),
+    process_create(CLI, [ask, 'place_for(glass, S, P)', '--scene', P, '--transform', TF, '--json'],
+                   [stdout(pipe(JOut)), stderr(pipe(JErr)), process(Pid)]),
+    json_read_dict(JOut, J),
+    close(JOut),
+    read_string(JErr, _, ErrText), close(JErr),
+    process_wait(Pid, Status),
+    assertion(Status == exit(0)),
+    (   Status == exit(0) -> true ; format(user_error, "~s~n", [ErrText]) ),
+    assertion(length(J.transform, 16)),
+    J.solutions = [First|_],
+    assertion(First.'S' == "dining_table_1"),
+    First.'P' = [X, Y, Z],
+    assertion(abs(Z - 0.75) < 0.02),
+    object_radius(glass, R),
+    Z0 is Z - 0.03, Z1 is Z + 0.40,
+    domus:'$domus_labels_near'(C, T, point(X, Y), R, Z0, Z1, Counts),
+    forall(member(L-_, Counts), assertion(L < 20)),
+    aggregate_all(sum(K), ( member(L-K, Counts), between(1, 9, L) ), OnTable),
+    assertion(OnTable > 100).
+
+domus_cli(CLI) :-
+    (   getenv('DOMUS_CLI', CLI), CLI \== '' -> true
+    ;   kb_test_root(Root), atomic_list_concat([Root, 'build/bin/domus'], /, CLI)
+    ).
 
 :- end_tests(learn40_real_table_top).
 
