@@ -1,14 +1,14 @@
 /*  The map the query examples ask: the real office frame data/pcl/office1.pcd, perceived.
 
-    Recognition (the furniture classes) is another part of Domus; here the two pieces of
-    furniture of the frame are named by hand from the extracted components: the horizontal
-    plane at 0.81 m (the desk top, h0) is a dining_table, the one at 0.50 m (the office
-    chair's seat, h4) is a chair. Everything else - the components, their measurements, the
-    occupancy above the desk - comes from the frame.
+    The frame is levelled and extracted (domus_scene/3) and its furniture recognised by
+    library(domus_recognise) (scene_recognition/3): the desk top (h0, 0.81 m) as a
+    dining_table, two chair seats (h2 at 0.55 m, h4 at 0.50 m) as chairs, and a low
+    horizontal (h3, 0.34 m) that no model matches as `unknown`.  Everything - the classes,
+    the measurements, the occupancy above the desk - comes from the frame.
 
-    office_map/0 clears the map and perceives the frame; office_move_chair(+DX, +DY) perceives
-    it again with the chair's detection moved by (DX, DY) [m]: a stand-in for a second frame
-    after someone moved the chair.
+    office_map/0 clears the map and perceives the frame; office_move_chair(+DX, +DY)
+    perceives it again with the first chair's detection moved by (DX, DY) [m]: a stand-in
+    for a second frame after someone moved that chair (the shipped data has one frame).
 */
 :- module(office_example, [office_map/0, office_move_chair/2, office_cloud/1]).
 :- use_module(library(lists)).
@@ -27,22 +27,10 @@ office_cloud(C) :-
     cached_cloud(path(P)),
     domus_load_cloud(P, C).
 
-office_recognition(C, recognition(Scene, [Desk, Chair])) :-
+office_recognition(C, Recognition) :-
     office_cloud(C),
     domus_scene(C, Scene, []),
-    furniture_at(Scene, f0, dining_table, 0.81, Desk),
-    furniture_at(Scene, f1, chair, 0.50, Chair).
-
-% The largest horizontal component within 5 cm of height H, as a furniture/4 term.
-furniture_at(scene(_, _, Cs, _), Id, Class, H, furniture(Id, Class, 1.0, Props)) :-
-    findall(A-C, ( member(C, Cs), C = component(_, horizontal, P),
-                   memberchk(height(H0), P), abs(H0 - H) < 0.05,
-                   memberchk(area(A), P) ), L),
-    max_member(_-component(CId, horizontal, CP), L),
-    memberchk(center(Center), CP),
-    Props = [ view(full), main(CId), matches([]), position(Center), yaw(0.0),
-              candidates([candidate(Class, 1.0)]),
-              components([component(CId, horizontal, CP)]) ].
+    scene_recognition(Scene, Recognition, []).
 
 office_map :-
     map_clear,
@@ -50,9 +38,13 @@ office_map :-
     perceive(Rec, identity, [cloud(C)]).
 
 office_move_chair(DX, DY) :-
-    office_recognition(C, recognition(Scene, [Desk, Chair0])),
-    move_furniture(DX, DY, Chair0, Chair),
-    perceive(recognition(Scene, [Desk, Chair]), identity, [cloud(C)]).
+    office_recognition(C, recognition(Scene, Fs0)),
+    (   append(Before, [furniture(Id, chair, S, Ps)|After], Fs0)
+    ->  move_furniture(DX, DY, furniture(Id, chair, S, Ps), Moved),
+        append(Before, [Moved|After], Fs)
+    ;   Fs = Fs0                                    % no chair recognised: nothing to move
+    ),
+    perceive(recognition(Scene, Fs), identity, [cloud(C)]).
 
 move_furniture(DX, DY, furniture(Id, Class, S, Props0), furniture(Id, Class, S, Props)) :-
     maplist(move_prop(DX, DY), Props0, Props).
