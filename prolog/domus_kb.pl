@@ -16,6 +16,7 @@
             object_radius/2,            % +Object, -RadiusM
             kb_setting/2,               % ?Name, ?Value
             kb_set_setting/2,           % +Name, +Value
+            kb_check_setting/2,         % +Name, +Value
             kb_reset_settings/0
           ]).
 :- use_module(library(semweb/rdf11)).
@@ -410,6 +411,22 @@ kb_set_setting(Name, Value) :-
         assertz(setting_value(Name, V))
     ;   throw(error(domain_error(kb_setting, Name),
                     context(kb_set_setting/2, "unknown setting")))
+    ).
+
+%!  kb_check_setting(+Name, +Value) is det.
+%
+%   Checks Value for setting Name as kb_set_setting/2 does, without
+%   changing it: the map's and the queries' options that override a
+%   setting (gate(M), max_tilt_deg(D), ...) are checked with it.
+%
+%   @error as kb_set_setting/2.
+
+kb_check_setting(Name, Value) :-
+    must_be(atom, Name),
+    (   setting_spec(Name, Type, _, _)
+    ->  check_setting_value(Type, Name, Value, _)
+    ;   throw(error(domain_error(kb_setting, Name),
+                    context(kb_check_setting/2, "unknown setting")))
     ).
 
 %!  kb_reset_settings is det.

@@ -196,7 +196,7 @@ option_given(Opt, Options) :-
 opt(Name, Options, Setting, Value) :-
     Opt =.. [Name, V],
     (   memberchk(Opt, Options)
-    ->  must_be(number, V),
+    ->  kb_check_setting(Setting, V),       % the setting's type and range
         Value = V
     ;   kb_setting(Setting, Value)
     ).

@@ -542,12 +542,12 @@ query_options(Options, Q) :-
     ;   kb_setting(unrecognised, U)
     ),
     (   memberchk(reach(RMin, RMax), Options)
-    ->  must_be(number, RMin), must_be(number, RMax)
+    ->  kb_check_setting(reach_min, RMin), kb_check_setting(reach_max, RMax)
     ;   kb_setting(reach_min, RMin), kb_setting(reach_max, RMax)
     ),
     findall(N-V, ( member(N, [max_tilt_deg, max_flat_dev, clutter_margin, edge_margin]),
                    O =.. [N, V0],
-                   (   memberchk(O, Options) -> must_be(number, V0), V = V0
+                   (   memberchk(O, Options) -> kb_check_setting(N, V0), V = V0
                    ;   kb_setting(N, V)
                    ) ), Q0),
     Q = [reach-reach(RMin, RMax), unrecognised-U|Q0].

@@ -88,6 +88,12 @@ test(settings) :-
     catch(kb_set_setting(colour, 1), E2, true),
     assertion(E2 = error(domain_error(kb_setting, colour), _)),
     catch(kb_set_setting(missing_after, 1.5), E3, true),
-    assertion(E3 = error(type_error(integer, 1.5), _)).
+    assertion(E3 = error(type_error(integer, 1.5), _)),
+    kb_setting(unrecognised, U), assertion(U == false),
+    kb_check_setting(gate, 2.0), kb_setting(gate, G1), assertion(G1 =:= 0.5),   % checks only
+    catch(kb_check_setting(reach_max, 9), E4, true),
+    assertion(E4 = error(domain_error(reach_max, 9), _)),
+    catch(kb_check_setting(unrecognised, maybe), E5, true),
+    assertion(E5 = error(type_error(boolean, maybe), _)).
 
 :- end_tests(footprints_and_settings).

@@ -134,6 +134,12 @@ test(bad_input, [setup(fresh)]) :-
     Tilted = [1.0,0.0,0.0,0.0, 0.0,0.0,-1.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,0.0,1.0],
     catch(perceive(R, Tilted, []), E4, true),
     assertion(E4 = error(domain_error(map_from_base, _), _)),
+    catch(perceive(R, identity, [gate(-1)]), E7, true),          % option values: the setting's range
+    assertion(E7 = error(domain_error(gate, -1), _)),
+    catch(perceive(R, identity, [missing_after(2.5)]), E8, true),
+    assertion(E8 = error(type_error(integer, 2.5), _)),
+    catch(perceive(R, identity, [cell(fine)]), E9, true),
+    assertion(E9 = error(type_error(number, fine), _)),
     assertion(\+ map_instance(_, _, _)),
     catch(map_attach('x.db', [speed(1)]), E5, true),
     assertion(E5 = error(domain_error(map_attach_option, speed(1)), _)),

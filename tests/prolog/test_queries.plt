@@ -103,7 +103,13 @@ test(an_empty_table_is_free_and_takes_a_laptop, [setup(fresh)]) :-
     assertion(place_for(laptop, dining_table_1, _)),
     assertion(place_for(plate, dining_table_1, _)),
     catch(place_for(piano, _, _), E, true),
-    assertion(E = error(existence_error(object_footprint, piano), _)).
+    assertion(E = error(existence_error(object_footprint, piano), _)),
+    catch(place_for(glass, _, _, [max_tilt_deg(200)]), E2, true),
+    assertion(E2 = error(domain_error(max_tilt_deg, 200), _)),
+    catch(place_for(glass, _, _, [reach(0.3, high)]), E3, true),
+    assertion(E3 = error(type_error(number, high), _)),
+    catch(place_for(glass, _, _, [_]), E4, true),
+    assertion(E4 = error(instantiation_error, _)).
 
 :- end_tests(cluttered_table).
 
