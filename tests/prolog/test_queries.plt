@@ -192,6 +192,43 @@ test(unrecognised_furniture_only_on_request, [setup((fresh, table_chair_board))]
     catch(kb_set_setting(unrecognised, 1), E2, true),
     assertion(E2 = error(type_error(boolean, 1), _)).
 
+% Ranking: two equal tables, the robot at the origin (identity pose): the nearer one first;
+% cups over most of the nearer one: the free one first. Scores descend in answer order.
+ranked(Answers) :-
+    findall(S-Sc, ( place_for(glass, S, _),
+                    explain(place_for(glass, S, _), W),
+                    memberchk(derived(score(Sc), _), W) ), Answers).
+
+test(ranked_best_first, [setup(fresh)]) :-
+    table_parts(1.5, -0.4, 2.3, 0.4, 0.75, Near),
+    table_parts(3.4, -0.4, 4.2, 0.4, 0.75, Far),
+    scene_from_parts([floor(0.0, -2.0, 5.0, 2.0)|Near] , C1, S1, 0.01),
+    scene_from_parts([floor(0.0, -2.0, 5.0, 2.0)|Far], C2, S2, 0.01),
+    % the two tables seen one after the other from the same pose (view(none): not missed)
+    horizontal_at(S1, 0.75, T1), furniture_term(f0, dining_table, T1, F1),
+    perceive(recognition(S1, [F1]), identity, [cloud(C1), view(none)]),
+    horizontal_at(S2, 0.75, T2), furniture_term(f0, dining_table, T2, F2),
+    perceive(recognition(S2, [F2]), identity, [cloud(C2), view(none)]),
+    ranked(A1),
+    assertion(A1 = [dining_table_1-_, dining_table_2-_]),
+    pairs_values(A1, [Sc1, Sc2]),
+    assertion(Sc1 > Sc2),
+    % cups over most of the near table: less free area, the far table first
+    findall(cup(X, Y, 0.04, 0.1),
+            ( between(0, 3, I), between(0, 4, J),
+              X is 1.58 + I * 0.12, Y is -0.32 + J * 0.16 ), Cups),
+    maplist(cup_part(0.75), Cups, CupParts),
+    append([[floor(0.0, -2.0, 5.0, 2.0)], Near, CupParts], Parts3),
+    scene_from_parts(Parts3, C3, S3, 0.01),
+    horizontal_at(S3, 0.75, T3), furniture_term(f0, dining_table, T3, F3),
+    perceive(recognition(S3, [F3]), identity, [cloud(C3), view(none)]),
+    map_updates(3, U3), assertion(memberchk(updated(dining_table_1, _), U3)),
+    ranked(A2),
+    assertion(A2 = [dining_table_2-_, dining_table_1-_]),   % the cluttered table still has room
+    pairs_values(A2, Ss2),
+    msort(Ss2, Sorted), reverse(Sorted, Desc),
+    assertion(Desc == Ss2).
+
 :- end_tests(what_supports).
 
 :- begin_tests(ontology_driven, [setup(fresh), cleanup(fresh)]).
