@@ -176,6 +176,8 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
       {"ask 'true' --explain --no-explain", 2, "excludes"},
       {"ask 'true' --pose 1,2,0", 2, "--pose needs --scene"},
       {"ask 'true' --scene " + q(kOffice) + " --pose 1,2", 2, "--pose takes X,Y,YAW"},
+      // 16 numbers: a map <- base transform that tilts z (x and z swapped) is refused
+      {"ask 'true' --scene " + q(kOffice) + " --pose 0,0,1,0,0,1,0,0,1,0,0,0,0,0,0,1", 1, "must keep z up"},
       {"ask 'true' --scene " + q(dir_.file("missing.pcd")), 1, "does not exist"},
       {"ask 'true' --scene " + q(bad), 1, "not a PCD file"},
   };
