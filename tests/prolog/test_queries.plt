@@ -8,6 +8,8 @@
 :- use_module(library(plunit)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
+:- use_module(library(process)).
+:- use_module(library(http/json)).
 :- prolog_load_context(directory, Dir),
    file_directory_name(Dir, Tests),
    file_directory_name(Tests, Root),
@@ -19,6 +21,7 @@
 :- use_module(library(domus_kb)).
 :- use_module(library(domus_map)).
 :- use_module(library(domus_queries)).
+:- use_module(library(domus_models)).
 :- use_module(test_kb_support).
 
 fresh :-
@@ -100,7 +103,13 @@ test(an_empty_table_is_free_and_takes_a_laptop, [setup(fresh)]) :-
     assertion(place_for(laptop, dining_table_1, _)),
     assertion(place_for(plate, dining_table_1, _)),
     catch(place_for(piano, _, _), E, true),
-    assertion(E = error(existence_error(object_footprint, piano), _)).
+    assertion(E = error(existence_error(object_footprint, piano), _)),
+    catch(place_for(glass, _, _, [max_tilt_deg(200)]), E2, true),
+    assertion(E2 = error(domain_error(max_tilt_deg, 200), _)),
+    catch(place_for(glass, _, _, [reach(0.3, high)]), E3, true),
+    assertion(E3 = error(type_error(number, high), _)),
+    catch(place_for(glass, _, _, [_]), E4, true),
+    assertion(E4 = error(instantiation_error, _)).
 
 :- end_tests(cluttered_table).
 
@@ -132,11 +141,95 @@ test(an_unrecognised_bumpy_surface_is_not_flat, [setup(fresh)]) :-
     perceive_parts([Fl, bumpy_top(1.0, -0.7, 3.0, 0.7, 0.5, 0.05)], [unknown-0.5]),
     surface_flatness(unknown_1, FD),
     assertion(FD > 0.012),
-    assertion(\+ supporting_surface(unknown_1)),
-    % the same surface with a laxer flatness threshold is accepted
-    assertion(supporting_surface(unknown_1, [max_flat_dev(0.05)])).
+    assertion(\+ supporting_surface(unknown_1, [unrecognised(true)])),
+    % the same surface with a laxer flatness threshold is accepted (when unrecognised
+    % furniture is asked for at all)
+    assertion(supporting_surface(unknown_1, [max_flat_dev(0.05), unrecognised(true)])),
+    assertion(\+ supporting_surface(unknown_1, [max_flat_dev(0.05)])).
 
 :- end_tests(bed_and_table).
+
+:- begin_tests(what_supports, [setup(fresh), cleanup(fresh)]).
+
+% A table at 0.75 m, a chair whose seat (0.45 m, flat, rigid, in reach, free) passes every
+% geometric test, and an unrecognised flat board at 0.60 m: only the table is offered for a
+% glass; the board only when unrecognised furniture is asked for; the chair is for sitting.
+table_chair_board :-
+    floor_part(Fl),
+    table_parts(1.5, -1.2, 2.3, -0.4, 0.75, T),
+    Chair = [ box_top(1.6, 0.2, 2.0, 0.6, 0.45), cylinder(1.65, 0.25, 0.015, 0.0, 0.44),
+              cylinder(1.95, 0.55, 0.015, 0.0, 0.44), wall_x(2.02, 0.2, 0.6, 0.46, 0.9) ],
+    Board = [ box_top(2.6, 0.0, 3.2, 0.5, 0.60), cylinder(2.9, 0.25, 0.03, 0.0, 0.59) ],
+    append([[Fl], T, Chair, Board], Parts),
+    perceive_parts(Parts, [dining_table-0.75, chair-0.45, unknown-0.60]).
+
+test(glass_only_on_the_table, [setup((fresh, table_chair_board))]) :-
+    findall(S, place_for(glass, S, _), Ss),
+    assertion(Ss == [dining_table_1]),
+    findall(S, supporting_surface(S), Sup),
+    assertion(Sup == [dining_table_1]),
+    % the chair's seat is a seat: a person and the robot can sit there
+    findall(F, can_sit(person, F, _), Sits),
+    assertion(Sits == [chair_1]),
+    % its seat is flat and in reach: it is the ontology that rules it out
+    surface_flatness(chair_1, FD),
+    assertion(FD =< 0.012),
+    assertion(\+ kb_class_affords(chair, supporting)),
+    assertion(\+ supporting_surface(chair_1, [unrecognised(true)])).
+
+test(unrecognised_furniture_only_on_request, [setup((fresh, table_chair_board))]) :-
+    findall(S, place_for(glass, S, _, [unrecognised(true)]), Ss),
+    assertion(msort(Ss, [dining_table_1, unknown_1])),
+    explain(place_for(glass, unknown_1, _, [unrecognised(true)]), Why),
+    assertion(memberchk(ontology(no_main_part_stated(unknown)), Why)),
+    % the setting does the same for every query
+    setup_call_cleanup(kb_set_setting(unrecognised, true),
+                       findall(S, supporting_surface(S), Sup),
+                       kb_reset_settings),
+    assertion(msort(Sup, [dining_table_1, unknown_1])),
+    catch(place_for(glass, _, _, [unrecognised(yes)]), E, true),
+    assertion(E = error(type_error(boolean, yes), _)),
+    catch(kb_set_setting(unrecognised, 1), E2, true),
+    assertion(E2 = error(type_error(boolean, 1), _)).
+
+% Ranking: two equal tables, the robot at the origin (identity pose): the nearer one first;
+% cups over most of the nearer one: the free one first. Scores descend in answer order.
+ranked(Answers) :-
+    findall(S-Sc, ( place_for(glass, S, _),
+                    explain(place_for(glass, S, _), W),
+                    memberchk(derived(score(Sc), _), W) ), Answers).
+
+test(ranked_best_first, [setup(fresh)]) :-
+    table_parts(1.5, -0.4, 2.3, 0.4, 0.75, Near),
+    table_parts(3.4, -0.4, 4.2, 0.4, 0.75, Far),
+    scene_from_parts([floor(0.0, -2.0, 5.0, 2.0)|Near] , C1, S1, 0.01),
+    scene_from_parts([floor(0.0, -2.0, 5.0, 2.0)|Far], C2, S2, 0.01),
+    % the two tables seen one after the other from the same pose (view(none): not missed)
+    horizontal_at(S1, 0.75, T1), furniture_term(f0, dining_table, T1, F1),
+    perceive(recognition(S1, [F1]), identity, [cloud(C1), view(none)]),
+    horizontal_at(S2, 0.75, T2), furniture_term(f0, dining_table, T2, F2),
+    perceive(recognition(S2, [F2]), identity, [cloud(C2), view(none)]),
+    ranked(A1),
+    assertion(A1 = [dining_table_1-_, dining_table_2-_]),
+    pairs_values(A1, [Sc1, Sc2]),
+    assertion(Sc1 > Sc2),
+    % cups over most of the near table: less free area, the far table first
+    findall(cup(X, Y, 0.04, 0.1),
+            ( between(0, 3, I), between(0, 4, J),
+              X is 1.58 + I * 0.12, Y is -0.32 + J * 0.16 ), Cups),
+    maplist(cup_part(0.75), Cups, CupParts),
+    append([[floor(0.0, -2.0, 5.0, 2.0)], Near, CupParts], Parts3),
+    scene_from_parts(Parts3, C3, S3, 0.01),
+    horizontal_at(S3, 0.75, T3), furniture_term(f0, dining_table, T3, F3),
+    perceive(recognition(S3, [F3]), identity, [cloud(C3), view(none)]),
+    map_updates(3, U3), assertion(memberchk(updated(dining_table_1, _), U3)),
+    ranked(A2),
+    assertion(A2 = [dining_table_2-_, dining_table_1-_]),   % the cluttered table still has room
+    pairs_values(A2, Ss2),
+    msort(Ss2, Sorted), reverse(Sorted, Desc),
+    assertion(Desc == Ss2).
+
+:- end_tests(what_supports).
 
 :- begin_tests(ontology_driven, [setup(fresh), cleanup(fresh)]).
 
@@ -162,6 +255,87 @@ test(new_class_works_without_touching_rules, [setup(fresh)]) :-
     assertion(\+ can_lie(person, _, _)),
     map_surface(kb_test_stool_1, _, Props),
     assertion(memberchk(role(seat_part), Props)).
+
+% Two classes that exist only in this test, each added as a model file (models/ format) and a
+% Turtle file: a stool (seating, main part a seat) and a side table (a table: it inherits the
+% main part `top` and with it the supporting affordance). The real recogniser names them, and
+% every query treats them by what the ontology says they are; no rule names them.
+test(new_class_in_models_and_ontology_in_every_query,
+     [ setup(fresh),
+       cleanup(forall(member(M, [kb_test_bench, kb_test_side_table]),
+                      catch(domus_unload_model(M), _, true))) ]) :-
+    write_test_file('kb_test_bench.pl',
+        "model(kb_test_bench, [kind(category), description(\"bench: a seat 0.40-0.50 m high on legs, no backrest\")]).~n\c
+         main(kb_test_bench, seat).~n\c
+         vertex(kb_test_bench, seat, horizontal, seat, [height(0.45, 0.05), height_dev(0.008, 0.008), area(0.12, 0.08)], [faces(up)]).~n\c
+         vertex(kb_test_bench, leg1, leg, leg, [height(0.26, 0.08), height_dev(0.09, 0.04), area(0.02, 0.02)], [relation(under)]).~n\c
+         vertex(kb_test_bench, leg2, leg, leg, [height(0.26, 0.08), height_dev(0.09, 0.04), area(0.02, 0.02)], [relation(under)]).~n\c
+         vertex(kb_test_bench, leg3, leg, leg, [height(0.26, 0.08), height_dev(0.09, 0.04), area(0.02, 0.02)], [relation(under)]).~n\c
+         edge(kb_test_bench, seat, leg1).~nedge(kb_test_bench, seat, leg2).~nedge(kb_test_bench, seat, leg3).~n",
+        BenchModel),
+    write_test_file('kb_test_side_table.pl',
+        "model(kb_test_side_table, [kind(category), description(\"side table: a small top 0.56-0.64 m high on three legs\")]).~n\c
+         main(kb_test_side_table, top).~n\c
+         vertex(kb_test_side_table, top, horizontal, top, [height(0.60, 0.04), height_dev(0.006, 0.006), area(0.20, 0.08)], [faces(up)]).~n\c
+         vertex(kb_test_side_table, leg1, leg, leg, [height(0.33, 0.08), height_dev(0.13, 0.04), area(0.03, 0.02)], [relation(under)]).~n\c
+         vertex(kb_test_side_table, leg2, leg, leg, [height(0.33, 0.08), height_dev(0.13, 0.04), area(0.03, 0.02)], [relation(under)]).~n\c
+         vertex(kb_test_side_table, leg3, leg, leg, [height(0.33, 0.08), height_dev(0.13, 0.04), area(0.03, 0.02)], [relation(under)]).~n\c
+         edge(kb_test_side_table, top, leg1).~nedge(kb_test_side_table, top, leg2).~nedge(kb_test_side_table, top, leg3).~n",
+        SideModel),
+    domus_load_model_file(BenchModel),
+    domus_load_model_file(SideModel),
+    floor_part(Fl),
+    Parts = [ Fl,
+              box_top(1.8, -0.2, 2.2, 0.2, 0.45),                       % the bench
+              cylinder(1.85, -0.15, 0.015, 0.0, 0.44), cylinder(2.15, -0.15, 0.015, 0.0, 0.44),
+              cylinder(1.85, 0.15, 0.015, 0.0, 0.44), cylinder(2.15, 0.15, 0.015, 0.0, 0.44),
+              box_top(1.8, 0.8, 2.3, 1.2, 0.60),                        % the side table
+              cylinder(1.9, 0.9, 0.02, 0.0, 0.59), cylinder(2.2, 0.9, 0.02, 0.0, 0.59),
+              cylinder(2.05, 1.1, 0.02, 0.0, 0.59) ],
+    scene_from_parts(Parts, Cloud, Scene, 0.01),
+    scene_recognition(Scene, Rec, []),
+    perceive(Rec, identity, [cloud(Cloud)]),
+    findall(I-C, map_instance(I, C, present), Is0),
+    msort(Is0, Is),
+    assertion(Is == [kb_test_bench_1-kb_test_bench, kb_test_side_table_1-kb_test_side_table]),
+    % recognised, but the ontology does not know them yet: nothing is offered
+    assertion(\+ can_sit(person, _, _)),
+    assertion(\+ place_for(glass, _, _)),
+    write_test_file('kb_test_classes.ttl',
+        "@prefix domus: <http://domus-project.org/ontology/domus#> .~n\c
+         @prefix owl: <http://www.w3.org/2002/07/owl#> .~n\c
+         @prefix rdfs: <http://www.w3.org/2000/01/rdf-schema#> .~n\c
+         domus:kb_test_bench a owl:Class ; rdfs:subClassOf domus:seating ;~n\c
+             rdfs:subClassOf [ a owl:Restriction ; owl:onProperty domus:mainPart ;~n\c
+                               owl:someValuesFrom domus:seat_part ] .~n\c
+         domus:kb_test_side_table a owl:Class ; rdfs:subClassOf domus:table .~n",
+        TTL),
+    kb_load_ontology(TTL),
+    % sitting: the bench (a person and the robot), not the side table
+    findall(F, can_sit(person, F, _), Sits),
+    assertion(Sits == [kb_test_bench_1]),
+    findall(F, can_sit(robot, F, _), RSits),
+    assertion(RSits == [kb_test_bench_1]),
+    assertion(\+ can_lie(person, _, _)),
+    % putting down: the side table (its top), not the bench's seat
+    findall(S-P, place_for(glass, S, P), [kb_test_side_table_1-point(X, Y, Z)]),
+    assertion(abs(Z - 0.60) < 0.01),
+    assertion((X > 1.8, X < 2.3, Y > 0.8, Y < 1.2)),
+    findall(S, supporting_surface(S), Sup),
+    assertion(Sup == [kb_test_side_table_1]),
+    assertion(free_surface(kb_test_side_table_1, _)),
+    assertion(\+ stands_on(kb_test_side_table_1, _)),
+    findall(I, furniture_near(point(2.0, 0.5, 0.0), 0.8, I, _), Near),
+    assertion(msort(Near, [kb_test_bench_1, kb_test_side_table_1])),
+    assertion(furniture_in_region(box(1.7, 0.7, 2.4, 1.3), kb_test_side_table_1)),
+    explain(place_for(glass, kb_test_side_table_1, _), Why),
+    assertion(memberchk(ontology(affords(kb_test_side_table, supporting, role(top))), Why)),
+    explain(can_sit(person, kb_test_bench_1, _), WhySit),
+    assertion(memberchk(ontology(affords(kb_test_bench, sitting, role(seat_part))), WhySit)).
+
+write_test_file(Name, Format, Path) :-
+    tmp_kb_file(Name, Path),
+    setup_call_cleanup(open(Path, write, Out), format(Out, Format, []), close(Out)).
 
 :- end_tests(ontology_driven).
 
@@ -265,6 +439,47 @@ test(glass_on_table_points_away_from_objects, [condition(have_learn40), setup(fr
     aggregate_all(sum(N), member(_-N, Counts), All),
     assertion(OnTable > 100),                                % a seen patch of table
     assertion(OnTable >= 0.95 * All).
+
+% The issue's "done when" on learn40, as a new user runs it: `domus ask` with the frame and
+% the transform above in a file (the floor is not in view), the furniture recognised by the
+% real recogniser, the answer as JSON; its point lies on table points, away from objects.
+test(domus_ask_json_on_learn40, [condition(have_learn40), setup(fresh)]) :-
+    learn40(P),
+    domus_load_cloud(P, C),
+    learn40_transform(C, T),
+    tmp_kb_file('learn40_transform.txt', TF),
+    setup_call_cleanup(open(TF, write, Out),
+                       forall(between(0, 3, Row),
+                              ( forall(between(0, 3, Col),
+                                       ( N is Row * 4 + Col, nth0(N, T, V),
+                                         format(Out, "~15f ", [V]) )),
+                                nl(Out) )),
+                       close(Out)),
+    domus_cli(CLI),
+    process_create(CLI, [ask, 'place_for(glass, S, P)', '--scene', P, '--transform', TF, '--json'],
+                   [stdout(pipe(JOut)), stderr(pipe(JErr)), process(Pid)]),
+    json_read_dict(JOut, J),
+    close(JOut),
+    read_string(JErr, _, ErrText), close(JErr),
+    process_wait(Pid, Status),
+    assertion(Status == exit(0)),
+    (   Status == exit(0) -> true ; format(user_error, "~s~n", [ErrText]) ),
+    assertion(length(J.transform, 16)),
+    J.solutions = [First|_],
+    assertion(First.'S' == "dining_table_1"),
+    First.'P' = [X, Y, Z],
+    assertion(abs(Z - 0.75) < 0.02),
+    object_radius(glass, R),
+    Z0 is Z - 0.03, Z1 is Z + 0.40,
+    domus:'$domus_labels_near'(C, T, point(X, Y), R, Z0, Z1, Counts),
+    forall(member(L-_, Counts), assertion(L < 20)),
+    aggregate_all(sum(K), ( member(L-K, Counts), between(1, 9, L) ), OnTable),
+    assertion(OnTable > 100).
+
+domus_cli(CLI) :-
+    (   getenv('DOMUS_CLI', CLI), CLI \== '' -> true
+    ;   kb_test_root(Root), atomic_list_concat([Root, 'build/bin/domus'], /, CLI)
+    ).
 
 :- end_tests(learn40_real_table_top).
 
