@@ -1,6 +1,7 @@
 // The simulator's furniture: the six parametric classes of the core paper built from boxes and
 // cylinders, meshes read with assimp, clutter, walls and the floor (docs/simulation.md).
 #include <assimp/cimport.h>
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -406,8 +407,14 @@ void build_chest(Builder& b, const std::map<std::string, double>& d) {
 void build_mesh(Builder& b, const FurnitureSpec& s) {
   if (!std::filesystem::exists(s.mesh_path))
     throw Error(ErrorKind::existence, "mesh file '" + s.mesh_path + "' does not exist", s.mesh_path);
-  const aiScene* sc = aiImportFile(s.mesh_path.c_str(), aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                                          aiProcess_JoinIdenticalVertices);
+  // assimp turns COLLADA files to y up from whatever their <up_axis> says; keep the file's own
+  // axes instead, so that `z_up` means the same for every format (a Z_UP .dae is z up)
+  aiPropertyStore* props = aiCreatePropertyStore();
+  aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
+  const aiScene* sc = aiImportFileExWithProperties(
+      s.mesh_path.c_str(), aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_JoinIdenticalVertices,
+      nullptr, props);
+  aiReleasePropertyStore(props);
   if (!sc || !sc->mNumMeshes) {
     if (sc) aiReleaseImport(sc);
     throw Error(ErrorKind::format, "cannot read mesh '" + s.mesh_path + "': " + aiGetErrorString(), s.mesh_path);
