@@ -47,10 +47,14 @@ class SimulateCommand : public Command {
     if (random_opt_->count() == 0) {
       if (scene_.empty()) throw UsageError("simulate needs SCENE (a JSON description) or --random N --out DIR");
       if (out_.empty()) throw UsageError("simulate SCENE needs -o STEM");
+      const std::string stem = strip_extension(out_);
+      for (const std::string ext : {".json", ".scene.json"})
+        if (std::filesystem::exists(stem + ext) && std::filesystem::exists(scene_) &&
+            std::filesystem::equivalent(stem + ext, scene_))
+          throw UsageError("-o " + out_ + " would overwrite the scene description '" + scene_ + "'");
       sim::SceneDescription s = sim::load_scene(scene_);
       if (no_noise_) s.sensor.enabled = false;
       const auto r = sim::simulate(s);
-      const std::string stem = strip_extension(out_);
       make_parent_dir(stem + ".pcd");
       sim::write_outputs(r, stem);
       if (write_scene_) write_text(stem + ".scene.json", sim::to_json(s));

@@ -147,6 +147,7 @@ SceneDescription parse_scene(const std::string& text, const std::string& src) {
     for (const auto& c : j["clutter"]) {
       check_keys(c, {"shape", "position_m", "size_m", "yaw_deg"}, src, "a clutter entry");
       ClutterSpec cs;
+      if (c.contains("shape") && !c["shape"].is_string()) bad(src, "clutter 'shape' must be a string (cup, book, box)");
       const std::string shape = c.value("shape", std::string("cup"));
       if (shape == "cup") cs.shape = ClutterShape::cup;
       else if (shape == "book") cs.shape = ClutterShape::book;
