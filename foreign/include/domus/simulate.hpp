@@ -184,6 +184,12 @@ struct GroundTruth {
   const PartTruth* find(std::uint32_t label) const;  // nullptr when absent
 };
 
+// The main horizontal plane of a furniture instance: the top of a table or chest, the seat of
+// a chair or couch, the mattress of a bed (its first part of kind top/seat/mattress); nullptr
+// for the room, clutter and meshes. The truth JSON repeats its occlusion per instance as
+// "main_horizontal_plane".
+const PartTruth* main_horizontal_plane(const InstanceTruth& inst);
+
 std::string to_json(const GroundTruth& truth, int indent = 2);
 GroundTruth parse_truth(const std::string& json_text, const std::string& source = "truth");
 GroundTruth load_truth(const std::string& path);

@@ -132,6 +132,13 @@ const PartTruth* GroundTruth::find(std::uint32_t label) const {
   return nullptr;
 }
 
+const PartTruth* main_horizontal_plane(const InstanceTruth& inst) {
+  if (inst.instance == 0) return nullptr;
+  for (const auto& p : inst.parts)
+    if (p.kind == PartKind::top || p.kind == PartKind::seat || p.kind == PartKind::mattress) return &p;
+  return nullptr;
+}
+
 SimResult simulate(const SceneDescription& scene) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto model = detail::build_model(scene);
@@ -332,6 +339,15 @@ std::string to_json(const GroundTruth& g, int indent) {
                              {"points", p.points},
                              {"distance_m", p.distance_m},
                              {"center_m", {p.center_m.x(), p.center_m.y(), p.center_m.z()}}});
+    if (const PartTruth* m = main_horizontal_plane(in))
+      ji["main_horizontal_plane"] = {{"part", m->name},
+                                     {"label", m->label},
+                                     {"height_m", m->height_m},
+                                     {"visible_fraction", m->visible_fraction},
+                                     {"in_view_fraction", m->in_view_fraction},
+                                     {"occluded_fraction", m->occluded_fraction}};
+    else
+      ji["main_horizontal_plane"] = nullptr;
     j["instances"].push_back(ji);
   }
   j["scene"] = scene_json(g.scene);
