@@ -20,7 +20,8 @@ struct PartOutcome {
   double true_height_m = 0, found_height_m = 0;
   double true_area_m2 = 0, found_area_m2 = 0;   // visible area / the component's area [m^2]
   double distance_m = 0;        // camera to the part's centre [m]
-  double occlusion = 0;         // 1 - visible_fraction
+  double occlusion = 0;         // the truth's occluded_fraction: share of the in-view surface hidden
+                                //   by something nearer (parts cut by the image border are not occluded)
   std::size_t points_above_cut = 0;  // its points above floor_cut_m
 };
 
@@ -63,7 +64,8 @@ struct Bin {
   double lo = 0, hi = 0;
   std::size_t detectable = 0, found = 0;
   double recall = 0;
-  Stat height_err_m;
+  Stat height_err_m;  // |found - true| height of the found parts in the bin [m]
+  Stat area_rel_err;  // |found - true| / true visible area of the found parts in the bin
 };
 
 struct TypeSummary {
@@ -73,6 +75,10 @@ struct TypeSummary {
   double precision = 0;  // correct / (components - clutter)
   double purity = 0;     // (correct + duplicate) / (components - clutter): lying on a right part
   double recall = 0;     // found / detectable
+  // The same without the room: components whose majority label is the floor or a wall (e.g. a
+  // wall's end taken for a leg) left out, so it says how well furniture itself is cut up.
+  std::size_t on_room = 0, correct_on_furniture = 0;
+  double precision_furniture = 0;  // correct_on_furniture / (components - clutter - on_room)
   Stat height_err_m;     // |found - true| height of found parts [m]
   Stat area_rel_err;     // |found - true| / true visible area of found parts
   std::vector<Bin> by_distance, by_occlusion;

@@ -96,11 +96,11 @@ class EvalExtractCommand : public Command {
   static void print(const sim::EvalSummary& s) {
     std::printf("levelling %s: %zu scenes (%zu failed), process() median %.1f ms\n", s.levelling.c_str(), s.scenes,
                 s.failed, s.ms_median);
-    std::printf("  %-10s %6s %6s %6s %6s %6s %6s %6s %6s %9s %9s %8s %8s\n", "type", "comps", "prec", "purity",
-                "recall", "found", "detect", "dup", "wrong", "h.med[cm]", "h.p90[cm]", "a.med", "a.p90");
+    std::printf("  %-10s %6s %6s %6s %6s %6s %6s %6s %6s %6s %9s %9s %8s %8s\n", "type", "comps", "prec", "p.furn",
+                "purity", "recall", "found", "detect", "dup", "wrong", "h.med[cm]", "h.p90[cm]", "a.med", "a.p90");
     for (const auto& t : s.types)
-      std::printf("  %-10s %6zu %6.3f %6.3f %6.3f %6zu %6zu %6zu %6zu %9.2f %9.2f %8.3f %8.3f\n", t.type.c_str(),
-                  t.components, t.precision, t.purity, t.recall, t.found, t.detectable, t.duplicate,
+      std::printf("  %-10s %6zu %6.3f %6.3f %6.3f %6.3f %6zu %6zu %6zu %6zu %9.2f %9.2f %8.3f %8.3f\n", t.type.c_str(),
+                  t.components, t.precision, t.precision_furniture, t.purity, t.recall, t.found, t.detectable, t.duplicate,
                   t.wrong_type + t.floor + t.mixed, 100 * t.height_err_m.median, 100 * t.height_err_m.p90,
                   t.area_rel_err.median, t.area_rel_err.p90);
     std::printf("  not correct:");

@@ -51,7 +51,7 @@ std::vector<Bin> bins(const std::vector<const PartOutcome*>& parts, const std::v
     Bin bin;
     bin.lo = edges[b];
     bin.hi = edges[b + 1];
-    std::vector<double> err;
+    std::vector<double> err, aerr;
     for (const auto* p : parts) {
       const double x = distance ? p->distance_m : p->occlusion;
       if (x < bin.lo || x >= bin.hi) continue;
@@ -59,10 +59,12 @@ std::vector<Bin> bins(const std::vector<const PartOutcome*>& parts, const std::v
       if (p->found) {
         ++bin.found;
         err.push_back(std::abs(p->found_height_m - p->true_height_m));
+        if (p->true_area_m2 > 0) aerr.push_back(std::abs(p->found_area_m2 - p->true_area_m2) / p->true_area_m2);
       }
     }
     bin.recall = bin.detectable ? double(bin.found) / double(bin.detectable) : 0;
     bin.height_err_m = stat(err);
+    bin.area_rel_err = stat(aerr);
     out.push_back(bin);
   }
   return out;
@@ -150,7 +152,7 @@ SceneEvaluation evaluate_scene(const Cloud& cloud, const GroundTruth& truth, con
       po.true_height_m = p.height_m;
       po.true_area_m2 = p.visible_area_m2;
       po.distance_m = p.distance_m;
-      po.occlusion = 1.0 - p.visible_fraction;
+      po.occlusion = p.occluded_fraction;
       const auto a = acc.find(p.label);
       const Acc pa = a == acc.end() ? Acc{} : a->second;
       po.points_above_cut = pa.n;
@@ -199,6 +201,10 @@ EvalSummary summarise(const std::vector<SceneEvaluation>& scenes, const std::str
         else if (c.verdict == "wrong_type") ++t.wrong_type;
         else if (c.verdict == "mixed") ++t.mixed;
         else if (c.verdict == "clutter") ++t.clutter;
+        const PartKind ck = label_kind(c.label);
+        const bool room = c.verdict != "mixed" && (ck == PartKind::floor || ck == PartKind::wall);
+        if (c.verdict != "clutter" && room) ++t.on_room;
+        if (c.verdict == "correct" && !room) ++t.correct_on_furniture;
         if (c.verdict != "correct" && c.verdict != "clutter")
           ++t.errors[c.verdict + " on " + (c.verdict == "mixed" ? std::string("-") : to_string(label_kind(c.label)))];
       }
@@ -220,6 +226,8 @@ EvalSummary summarise(const std::vector<SceneEvaluation>& scenes, const std::str
     t.precision = counted ? double(t.correct) / double(counted) : 0;
     t.purity = counted ? double(t.correct + t.duplicate) / double(counted) : 0;
     t.recall = t.detectable ? double(t.found) / double(t.detectable) : 0;
+    const std::size_t furniture = counted - t.on_room;
+    t.precision_furniture = furniture ? double(t.correct_on_furniture) / double(furniture) : 0;
     t.height_err_m = stat(herr);
     t.area_rel_err = stat(aerr);
     t.by_distance = bins(det, kDistanceEdges, true);
@@ -236,7 +244,8 @@ std::string to_json(const EvalSummary& s, int indent) {
     json a = json::array();
     for (const auto& b : v)
       a.push_back({{"lo", b.lo}, {"hi", std::min(b.hi, 1e9)}, {"detectable", b.detectable}, {"found", b.found},
-                   {"recall", b.recall}, {"height_err_m", st(b.height_err_m)}});
+                   {"recall", b.recall}, {"height_err_m", st(b.height_err_m)},
+                   {"area_rel_err", st(b.area_rel_err)}});
     return a;
   };
   json j{{"levelling", s.levelling}, {"scenes", s.scenes}, {"failed", s.failed}, {"process_ms_median", s.ms_median}};
@@ -245,7 +254,9 @@ std::string to_json(const EvalSummary& s, int indent) {
     j["types"][t.type] = {{"components", t.components}, {"correct", t.correct}, {"duplicate", t.duplicate},
                           {"floor", t.floor}, {"wrong_type", t.wrong_type}, {"mixed", t.mixed},
                           {"clutter", t.clutter}, {"detectable", t.detectable}, {"found", t.found},
-                          {"precision", t.precision}, {"purity", t.purity}, {"recall", t.recall}, {"height_err_m", st(t.height_err_m)},
+                          {"precision", t.precision}, {"purity", t.purity},
+                          {"on_room", t.on_room}, {"correct_on_furniture", t.correct_on_furniture},
+                          {"precision_furniture", t.precision_furniture}, {"recall", t.recall}, {"height_err_m", st(t.height_err_m)},
                           {"area_rel_err", st(t.area_rel_err)}, {"by_distance_m", bs(t.by_distance)},
                           {"by_occlusion", bs(t.by_occlusion)}, {"errors", t.errors}};
   j["recall_by_part"] = json::object();

@@ -170,7 +170,7 @@ void plot_recall(const std::vector<EvalSummary>& sums, bool by_distance, const s
   auto labels = bin_labels(ref);
   if (!by_distance && !labels.empty()) labels.back() = short_num(ref.back().lo) + "-1";
   chart(by_distance ? "Recall against distance" : "Recall against occlusion", "recall", labels,
-        by_distance ? "camera to part centre (m)" : "occlusion = 1 - visible fraction", 1.0, series, path);
+        by_distance ? "camera to part centre (m)" : "occluded share of the part in view", 1.0, series, path);
 }
 
 void plot_height_error(const std::vector<EvalSummary>& sums, const std::string& path) {
