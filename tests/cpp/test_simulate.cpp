@@ -5,6 +5,8 @@
 
 #include <Eigen/Geometry>
 
+#include <array>
+
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -25,10 +27,18 @@ namespace {
 
 std::string fixture(const std::string& name) { return std::string(DOMUS_SOURCE_DIR) + "/data/sim/" + name; }
 
-// The figures of docs/evaluation.md that this test guards (floors a little under the
-// 200-scene numbers there, for the 40 scenes of the test).
-constexpr double DOC_H_RECALL = 0.0, DOC_H_PRECISION = 0.0, DOC_V_RECALL = 0.0, DOC_V_PURITY = 0.0,
-                 DOC_L_RECALL = 0.0, DOC_L_PRECISION = 0.0;
+// ../shared beside the source tree, or $DOMUS_SHARED_DIR (a git worktree elsewhere).
+std::string shared_dir() {
+  const char* e = std::getenv("DOMUS_SHARED_DIR");
+  return e && *e ? e : DOMUS_SHARED_DIR;
+}
+
+// The floors of docs/evaluation.md ("Extraction on simulated scenes", "What the tests
+// guard"): the 40 scenes of `domus simulate --random 40 --seed 99` with the true transform gave
+// recall 0.735 / 0.885 / 0.933 (horizontal / vertical / leg), precision 0.901 (horizontal) and
+// 0.529 (leg), purity 0.979 (vertical); the floors are a little under.
+constexpr double DOC_H_RECALL = 0.70, DOC_H_PRECISION = 0.85, DOC_V_RECALL = 0.85, DOC_V_PURITY = 0.95,
+                 DOC_L_RECALL = 0.90, DOC_L_PRECISION = 0.50;
 
 // A wall facing the camera at distance d (camera 3 m up at x = y = 0, looking along +x, level):
 // it fills the image up to d = 6 m.
@@ -357,7 +367,7 @@ TEST(Simulate, RandomScenesStayInTheirRanges) {
 }
 
 TEST(Simulate, MeshFromTheApartment) {
-  const std::string mesh = std::string(DOMUS_SHARED_DIR) + "/data/real/meshes/iai_apartment/ply/armchair.ply";
+  const std::string mesh = shared_dir() + "/data/real/meshes/iai_apartment/ply/armchair.ply";
   if (!std::ifstream(mesh)) GTEST_SKIP() << "no " << mesh;
   SceneDescription s;
   FurnitureSpec f;
@@ -378,10 +388,113 @@ TEST(Simulate, MeshFromTheApartment) {
     if (label_kind(r.cloud.label[i]) == PartKind::mesh)
       zmin = std::min(zmin, (T * r.cloud.xyz[i].cast<double>().homogeneous()).z());
   EXPECT_NEAR(zmin, 0.0, 0.05);
+  // the same sofa as PLY and as the original COLLADA file (Z_UP): it stands the same way up
+  double sofa_z[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    SceneDescription s2;
+    FurnitureSpec g = f;
+    g.mesh_path = shared_dir() + "/data/real/meshes/iai_apartment/" +
+                  (k ? "original/sofa.dae" : "ply/sofa.ply");
+    g.position_m = {3.0, 0.0};
+    s2.furniture.push_back(g);
+    s2.sensor.enabled = false;
+    const SimResult r2 = simulate(s2);
+    const PartTruth* q = r2.truth.find(make_label(1, 0, PartKind::mesh));
+    ASSERT_NE(q, nullptr);
+    EXPECT_GT(q->points, 3000u);
+    sofa_z[k] = q->center_m.z();
+  }
+  EXPECT_GT(sofa_z[0], 0.2);
+  EXPECT_LT(sofa_z[0], 0.6) << "a sofa's bounding box is not 1.2 m tall";
+  EXPECT_NEAR(sofa_z[1], sofa_z[0], 0.02);
   FurnitureSpec bad = f;
   bad.mesh_path = "/nonexistent.ply";
   s.furniture = {bad};
   EXPECT_THROW(simulate(s), Error);
+}
+
+namespace {
+
+// A box of (sx, sy, sz) file units from the origin, as a Wavefront OBJ or an ASCII STL, with
+// outward (counter-clockwise) faces.
+void write_box_mesh(const std::string& path, double sx, double sy, double sz, bool stl) {
+  std::vector<Eigen::Vector3d> c;
+  for (int i = 0; i < 8; ++i) c.emplace_back((i & 1) ? sx : 0, (i & 2) ? sy : 0, (i & 4) ? sz : 0);
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  std::ofstream out(path);
+  if (!stl) {
+    for (const auto& v : c) out << "v " << v.x() << " " << v.y() << " " << v.z() << "\n";
+    for (const auto& f : q) out << "f " << f[0] + 1 << " " << f[1] + 1 << " " << f[2] + 1 << " " << f[3] + 1 << "\n";
+    return;
+  }
+  out << "solid box\n";
+  for (const auto& f : q)
+    for (const auto& t : {std::array<int, 3>{f[0], f[1], f[2]}, std::array<int, 3>{f[0], f[2], f[3]}}) {
+      const Eigen::Vector3d n = (c[t[1]] - c[t[0]]).cross(c[t[2]] - c[t[0]]).normalized();
+      out << "facet normal " << n.x() << " " << n.y() << " " << n.z() << "\nouter loop\n";
+      for (int k : t) out << "vertex " << c[k].x() << " " << c[k].y() << " " << c[k].z() << "\n";
+      out << "endloop\nendfacet\n";
+    }
+  out << "endsolid box\n";
+}
+
+}  // namespace
+
+// A mesh's pose and scale: a box of 40 x 60 x 20 cm in file units of cm, y up (so 60 cm
+// tall once z is up), turned 90 deg about z and put at (2, 0.3): its points must fill
+// exactly the box 0.2 (x) by 0.4 (y) by 0.6 (z) m there, in OBJ and in STL alike.
+TEST(Simulate, MeshPoseAndScaleInObjAndStl) {
+  domus::test::TempDir tmp;
+  for (const bool stl : {false, true}) {
+    const std::string path = tmp.file(stl ? "box.stl" : "box.obj");
+    write_box_mesh(path, 40, 60, 20, stl);
+    SceneDescription s;
+    FurnitureSpec f;
+    f.cls = FurnitureClass::mesh;
+    f.mesh_path = path;
+    f.mesh_scale = 0.01;
+    f.mesh_z_up = false;
+    f.yaw_deg = 90;
+    f.position_m = {2.0, 0.3};
+    s.furniture.push_back(f);
+    s.camera.height_m = 1.4;
+    s.camera.pitch_deg = 30;
+    s.sensor.enabled = false;
+    const SimResult r = simulate(s);
+    Eigen::AlignedBox3d seen;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < r.cloud.size(); ++i)
+      if (label_kind(r.cloud.label[i]) == PartKind::mesh) {
+        seen.extend((r.sensor_to_base * r.cloud.xyz[i].cast<double>().homogeneous()).head<3>());
+        ++n;
+      }
+    ASSERT_GT(n, 2000u) << path;
+    EXPECT_NEAR(seen.min().x(), 2.0 - 0.1, 0.01) << path;  // the front face is seen
+    EXPECT_LE(seen.max().x(), 2.0 + 0.1 + 1e-3) << path;
+    EXPECT_NEAR(seen.min().y(), 0.3 - 0.2, 0.01) << path;
+    EXPECT_NEAR(seen.max().y(), 0.3 + 0.2, 0.01) << path;
+    EXPECT_NEAR(seen.max().z(), 0.6, 0.01) << path;  // the top is seen from 1.4 m
+    EXPECT_GT(seen.min().z(), -1e-3) << path;
+    const PartTruth* p = r.truth.find(make_label(1, 0, PartKind::mesh));
+    ASSERT_NE(p, nullptr);
+    EXPECT_EQ(p->points, n);
+    EXPECT_NEAR(p->center_m.z(), 0.3, 1e-6);
+    EXPECT_GT(p->visible_fraction, 0.9) << "front and top face the camera, nothing hides them";
+  }
+  // not a mesh at all
+  domus::test::write_bytes(tmp.file("junk.obj"), "this is not a mesh\n");
+  SceneDescription s;
+  FurnitureSpec f;
+  f.cls = FurnitureClass::mesh;
+  f.mesh_path = tmp.file("junk.obj");
+  s.furniture.push_back(f);
+  try {
+    simulate(s);
+    FAIL() << "a junk mesh was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::format);
+    EXPECT_NE(std::string(e.what()).find("junk.obj"), std::string::npos);
+  }
 }
 
 // The figures stated in docs/evaluation.md ("Extraction", the test's floor): on 40 random

@@ -1,0 +1,203 @@
+// `domus simulate` and `domus eval-extract` as separate processes: the files they write, the
+// same bytes from the same seed, progress on stderr, the JSON of the evaluation, and the
+// messages and exit codes of bad input (1) and usage errors (2).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "domus/input.hpp"
+#include "domus/simulate.hpp"
+#include "support/synthetic_io.hpp"
+
+using domus::test::TempDir;
+using nlohmann::json;
+
+namespace {
+
+struct Outcome {
+  int code = -1;
+  std::string out, err;
+};
+
+Outcome run_domus(const TempDir& dir, const std::string& args) {
+  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
+  const std::string cmd = std::string("'") + DOMUS_CLI + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  Outcome r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status;
+  r.out = domus::test::read_bytes(out);
+  r.err = domus::test::read_bytes(err);
+  return r;
+}
+
+std::string q(const std::string& s) { return "'" + s + "'"; }
+std::string fixture(const std::string& name) { return std::string(DOMUS_SOURCE_DIR) + "/data/sim/" + name; }
+
+class SimCli : public ::testing::Test {
+ protected:
+  void SetUp() override { ASSERT_EQ(::access(DOMUS_CLI, X_OK), 0) << DOMUS_CLI << " is missing"; }
+  TempDir dir_;
+};
+
+}  // namespace
+
+TEST_F(SimCli, SceneToLabelledCloudTruthAndPicture) {
+  const std::string stem = dir_.file("out/box");
+  const Outcome r = run_domus(dir_, "simulate " + q(fixture("box_on_floor.json")) + " -o " + q(stem + ".pcd") +
+                                        " --png --write-scene");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("wrote " + stem + ".pcd"), std::string::npos) << r.out;
+  const domus::Cloud c = domus::load_cloud(stem + ".pcd");
+  EXPECT_EQ(c.width, 640u);
+  EXPECT_EQ(c.height, 480u);
+  ASSERT_TRUE(c.has_label());
+  std::size_t box = 0;
+  for (auto l : c.label) box += domus::sim::label_kind(l) == domus::sim::PartKind::clutter;
+  const json t = json::parse(domus::test::read_bytes(stem + ".json"));
+  EXPECT_EQ(t.at("format"), "domus-sim-truth/1");
+  EXPECT_EQ(t.at("instances").size(), 2u);  // the room and the box
+  EXPECT_EQ(t.at("instances")[1].at("parts")[0].at("points").get<std::size_t>(), box);
+  EXPECT_GT(box, 5000u);
+  EXPECT_EQ(domus::test::read_bytes(stem + ".png").substr(1, 3), "PNG");
+  // the written description reads back as the same scene
+  EXPECT_EQ(domus::sim::to_json(domus::sim::load_scene(stem + ".scene.json")),
+            domus::sim::to_json(domus::sim::load_scene(fixture("box_on_floor.json"))));
+}
+
+TEST_F(SimCli, RandomDatasetIsTheSameForTheSameSeedAndEvaluates) {
+  const Outcome a = run_domus(dir_, "simulate --random 3 --seed 5 --out " + q(dir_.file("a")));
+  ASSERT_EQ(a.code, 0) << a.err;
+  EXPECT_NE(a.err.find("3/3 scenes"), std::string::npos) << "progress on stderr: " << a.err;
+  const Outcome b = run_domus(dir_, "simulate --random 3 --seed 5 --out " + q(dir_.file("b")) + " -q");
+  ASSERT_EQ(b.code, 0) << b.err;
+  EXPECT_TRUE(b.err.empty()) << b.err;
+  const Outcome c = run_domus(dir_, "simulate --random 1 --seed 6 --out " + q(dir_.file("c")) + " -q");
+  ASSERT_EQ(c.code, 0) << c.err;
+  for (const char* f : {"scene_0000.pcd", "scene_0000.json", "scene_0002.pcd", "scene_0002.json"})
+    EXPECT_EQ(domus::test::read_bytes(dir_.file(std::string("a/") + f)),
+              domus::test::read_bytes(dir_.file(std::string("b/") + f)))
+        << f;
+  EXPECT_NE(domus::test::read_bytes(dir_.file("a/scene_0000.pcd")), domus::test::read_bytes(dir_.file("c/scene_0000.pcd")));
+  // every truth records the occlusion of each piece's main horizontal plane
+  for (int i = 0; i < 3; ++i) {
+    const json t = json::parse(domus::test::read_bytes(dir_.file("a/scene_000" + std::to_string(i) + ".json")));
+    for (const auto& in : t.at("instances")) {
+      const std::string cls = in.at("class");
+      if (cls == "room" || cls == "cup" || cls == "book" || cls == "box") {
+        EXPECT_TRUE(in.at("main_horizontal_plane").is_null()) << cls;
+        continue;
+      }
+      const auto& m = in.at("main_horizontal_plane");
+      ASSERT_TRUE(m.is_object()) << cls;
+      EXPECT_GE(m.at("occluded_fraction").get<double>(), 0.0);
+      EXPECT_LE(m.at("occluded_fraction").get<double>(), 1.0);
+    }
+  }
+
+  const Outcome e = run_domus(dir_, "eval-extract " + q(dir_.file("a")) + " --json --levelling given --plots " +
+                                        q(dir_.file("plots")));
+  ASSERT_EQ(e.code, 0) << e.err;
+  const json j = json::parse(e.out);  // nothing but the JSON on stdout
+  ASSERT_EQ(j.at("results").size(), 1u);
+  const auto& g = j.at("results")[0];
+  EXPECT_EQ(g.at("levelling"), "given");
+  EXPECT_EQ(g.at("scenes"), 3);
+  for (const char* type : {"horizontal", "vertical", "leg"}) {
+    const auto& ty = g.at("types").at(type);
+    for (const char* k : {"precision", "recall", "purity"}) {
+      EXPECT_GE(ty.at(k).get<double>(), 0.0) << type << " " << k;
+      EXPECT_LE(ty.at(k).get<double>(), 1.0) << type << " " << k;
+    }
+    EXPECT_TRUE(ty.at("height_err_m").contains("p90"));
+    EXPECT_TRUE(ty.at("area_rel_err").contains("median"));
+    EXPECT_EQ(ty.at("by_distance_m").size(), 7u);
+    EXPECT_EQ(ty.at("by_occlusion").size(), 5u);
+  }
+  EXPECT_GT(g.at("types").at("horizontal").at("detectable").get<int>(), 0);
+  for (const char* png : {"sim_recall_distance.png", "sim_recall_occlusion.png", "sim_height_error.png"})
+    EXPECT_EQ(domus::test::read_bytes(dir_.file(std::string("plots/") + png)).substr(1, 3), "PNG") << png;
+  // the text report names the three types
+  const Outcome text = run_domus(dir_, "eval-extract " + q(dir_.file("a")) + " --levelling given -q");
+  ASSERT_EQ(text.code, 0) << text.err;
+  for (const char* w : {"horizontal", "vertical", "leg", "recall by distance", "recall by occlusion"})
+    EXPECT_NE(text.out.find(w), std::string::npos) << w << "\n" << text.out;
+}
+
+TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
+  domus::test::write_bytes(dir_.file("corrupt.json"), "{\"furniture\": [");
+  domus::test::write_bytes(dir_.file("sofa.json"), R"({"furniture": [{"class": "sofa"}]})");
+  domus::test::write_bytes(dir_.file("nomesh.json"),
+                           R"({"furniture": [{"class": "mesh", "mesh": "no_such_mesh.ply"}]})");
+  domus::test::write_bytes(dir_.file("junkmesh.obj"), "not a mesh\n");
+  domus::test::write_bytes(dir_.file("junkmesh.json"), R"({"furniture": [{"class": "mesh", "mesh": "junkmesh.obj"}]})");
+  domus::test::write_bytes(dir_.file("range.json"), R"({"furniture": [{"class": "chair", "dims": {"seat_height": 2}}]})");
+  domus::test::write_bytes(dir_.file("key.json"), R"({"camera": {"hieght_m": 1.2}})");
+  domus::test::write_bytes(dir_.file("shape.json"), R"({"clutter": [{"shape": 3}]})");
+  std::filesystem::create_directories(dir_.file("empty"));
+  std::filesystem::create_directories(dir_.file("badtruth"));
+  domus::test::write_bytes(dir_.file("badtruth/s.json"), "{\"format\": \"something else\"}");
+  domus::test::write_bytes(dir_.file("badtruth/s.pcd"), "not a cloud\n");
+  struct Case {
+    std::string args, mention;
+  };
+  const std::string o = " -o " + q(dir_.file("x"));
+  const std::vector<Case> cases = {
+      {"simulate " + q(dir_.file("missing.json")) + o, "missing.json"},
+      {"simulate " + q(dir_.file("corrupt.json")) + o, "not valid JSON"},
+      {"simulate " + q(dir_.file("sofa.json")) + o, "sofa"},
+      {"simulate " + q(dir_.file("nomesh.json")) + o, "no_such_mesh.ply"},
+      {"simulate " + q(dir_.file("junkmesh.json")) + o, "junkmesh.obj"},
+      {"simulate " + q(dir_.file("range.json")) + o, "seat_height"},
+      {"simulate " + q(dir_.file("key.json")) + o, "hieght_m"},
+      {"simulate " + q(dir_.file("shape.json")) + o, "shape"},
+      {"eval-extract " + q(dir_.file("nodir")), "nodir"},
+      {"eval-extract " + q(dir_.file("empty")), "empty"},
+      {"eval-extract " + q(dir_.file("badtruth")), "s.json"},
+  };
+  for (const auto& c : cases) {
+    const Outcome r = run_domus(dir_, c.args);
+    EXPECT_EQ(r.code, 1) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("domus: error: ", 0), 0u) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.mention), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args << "\n" << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_.file("x.pcd")));
+}
+
+TEST_F(SimCli, UsageErrorsExitWithTwo) {
+  struct Case {
+    std::string args, mention;
+  };
+  const std::string scene = q(fixture("box_on_floor.json")), out = q(dir_.file("d"));
+  const std::vector<Case> cases = {
+      {"simulate", "SCENE"},
+      {"simulate " + scene, "-o"},
+      {"simulate --random 3", "--out"},
+      {"simulate --out " + out, "--random"},
+      {"simulate --random 0 --out " + out, "--random"},
+      {"simulate --random abc --out " + out, "abc"},
+      {"simulate " + scene + " --random 2 --out " + out, "--random"},
+      {"simulate --random 2 --out " + out + " -o " + q(dir_.file("s")), "--output"},
+      {"simulate " + scene + " -o x --bogus", "--bogus"},
+      {"simulate " + scene + " -o " + q(fixture("box_on_floor")), "overwrite"},
+      {"eval-extract", "DIR"},
+      {"eval-extract " + out + " --levelling sideways", "sideways"},
+      {"eval-extract " + out + " --limit 0", "--limit"},
+      {"eval-extract " + out + " --param nosuch=1", "nosuch"},
+  };
+  for (const auto& c : cases) {
+    const Outcome r = run_domus(dir_, c.args);
+    EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("domus: error: ", 0), 0u) << c.args << "\n" << r.err;
+    EXPECT_NE(r.err.find(c.mention), std::string::npos) << c.args << "\n" << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.args << "\n" << r.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir_.file("d")));
+}
