@@ -151,10 +151,10 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
   const std::vector<Case> cases = {
       {"simulate " + q(dir_.file("missing.json")) + o, "missing.json"},
       {"simulate " + q(dir_.file("corrupt.json")) + o, "not valid JSON"},
-      {"simulate " + q(dir_.file("sofa.json")) + o, "sofa"},
+      {"simulate " + q(dir_.file("sofa.json")) + o, "sofa.json: unknown furniture class 'sofa'"},
       {"simulate " + q(dir_.file("nomesh.json")) + o, "no_such_mesh.ply"},
       {"simulate " + q(dir_.file("junkmesh.json")) + o, "junkmesh.obj"},
-      {"simulate " + q(dir_.file("range.json")) + o, "seat_height"},
+      {"simulate " + q(dir_.file("range.json")) + o, "range.json: chair seat_height"},
       {"simulate " + q(dir_.file("key.json")) + o, "hieght_m"},
       {"simulate " + q(dir_.file("shape.json")) + o, "shape"},
       {"eval-extract " + q(dir_.file("nodir")), "nodir"},

@@ -78,7 +78,8 @@ void positive(double v, const char* what) {
 
 }  // namespace
 
-SceneDescription parse_scene(const std::string& text, const std::string& src) {
+namespace {
+SceneDescription parse_scene_checked(const std::string& text, const std::string& src) {
   json j;
   try {
     j = json::parse(text);
@@ -228,6 +229,17 @@ SceneDescription parse_scene(const std::string& text, const std::string& src) {
       throw Error(ErrorKind::domain, "edge_dropout_prob must be in [0, 1]", "edge_dropout_prob");
   }
   return s;
+}
+}  // namespace
+
+SceneDescription parse_scene(const std::string& text, const std::string& src) {
+  try {
+    return parse_scene_checked(text, src);
+  } catch (const Error& e) {
+    // values out of their domain: say in which description (format errors already do)
+    if (e.kind() != ErrorKind::domain) throw;
+    throw Error(ErrorKind::domain, src + ": " + e.what(), e.culprit());
+  }
 }
 
 SceneDescription load_scene(const std::string& path) {
