@@ -231,13 +231,13 @@ client(C) :-
 
 :- end_tests(domus_serve).
 
-% The `domus serve` command: a separate process with the defaults of a knowledge base that has
-% no world map (501 for /perceive, an empty /map), bound to 127.0.0.1.
+% The `domus serve` command: a separate process serving the knowledge base (world map, queries,
+% their whitelist), bound to 127.0.0.1; a map journal given with --map keeps what was perceived.
 :- begin_tests(domus_serve_command, [condition(getenv('DOMUS_CLI', _))]).
 
-with_command(Goal) :-
+with_command(Args, Goal) :-
     getenv('DOMUS_CLI', Cli),
-    process_create(Cli, [serve, '--port', 0], [stdout(pipe(Out)), process(Pid)]),
+    process_create(Cli, [serve, '--port', 0|Args], [stdout(pipe(Out)), process(Pid)]),
     call_cleanup(( read_line_to_string(Out, Line),
                    (   sub_string(Line, B, 10, _, "127.0.0.1:"),
                        B2 is B + 10,
@@ -249,17 +249,56 @@ with_command(Goal) :-
                    ) ),
                  ( process_kill(Pid), process_wait(Pid, _), close(Out) )).
 
+office_frame(File) :-
+    root_dir(Root),
+    directory_file_path(Root, 'data/pcl/office1.pcd', File).
+
+% A map journal of this process (ctest -j runs suites at once).
+scratch_map(File) :-
+    root_dir(Root),
+    current_prolog_flag(pid, Pid),
+    format(atom(Dir), "~w/build/test-serve/~w", [Root, Pid]),
+    make_directory_path(Dir),
+    format(atom(File), "~w/office.map", [Dir]),
+    (   exists_file(File) -> delete_file(File) ; true ).
+
 test(command) :-
-    with_command(command_checks).
+    scratch_map(Map),
+    with_command(['--map', Map], command_checks),
+    % A new service on the same journal knows the office without perceiving it again.
+    with_command(['--map', Map], command_checks_again),
+    file_directory_name(Map, Dir),
+    delete_directory_and_contents(Dir).
 
 command_checks(Port) :-
-    request(Port, post, '/ask', "{\"query\": \"domus_default_options(K, _)\"}", 200, J),
-    assertion(J.solutions =@= [_{'K': "extract"}, _{'K': "load"}]),
+    request(Port, get, '/health', none, 200, H),
+    assertion(H.status == "ok"),
+    assertion(memberchk("place_for/3", H.questions)),
+    request(Port, get, '/map', none, 200, M0),
+    assertion(M0.instances == []),
+    request(Port, post, '/ask', "{\"query\": \"place_for(glass, S, P)\"}", 200, A0),
+    assertion(A0.solutions == []),
+    request(Port, post, '/ask', "{\"query\": \"shell('ls')\"}", 403, F),
+    assertion(F.error == "forbidden"),
     request(Port, post, '/ask', "{\"query\": \"halt\"}", 403, _),
-    request(Port, post, '/perceive?format=pcd', "x", 501, P),
-    assertion(P.error == "not_implemented"),
+    office_frame(Frame),
+    request(Port, post, '/perceive?format=pcd', file(Frame), 200, P),
+    assertion(P.perceived == true),
+    glass_on_table(Port).
+
+command_checks_again(Port) :-
+    glass_on_table(Port).
+
+% The office frame: the glass goes on the dining table first, its top 0.75-0.85 m high.
+glass_on_table(Port) :-
+    request(Port, post, '/ask', "{\"query\": \"place_for(glass, S, P)\"}", 200, A),
+    A.solutions = [First|_],
+    assertion(First.'S' == "dining_table_1"),
+    First.'P' = [_, _, Z],
+    assertion((Z > 0.75, Z < 0.85)),
     request(Port, get, '/map', none, 200, M),
-    assertion(M =@= _{}),
-    request(Port, get, '/health', none, 200, _).
+    findall(C, ( member(I, M.instances), C = I.class ), Classes),
+    assertion(memberchk("dining_table", Classes)),
+    assertion(memberchk("chair", Classes)).
 
 :- end_tests(domus_serve_command).

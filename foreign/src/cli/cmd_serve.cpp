@@ -1,6 +1,8 @@
 // `domus serve`: the JSON service of prolog/domus_serve.pl, run inside this process through the
 // embedded knowledge base (libdomus_kb): the HTTP server's threads are Prolog threads of the same
 // SWI-Prolog that `domus` starts, so the service sees exactly the KB the other commands load.
+// The knowledge base's service hooks (prolog/domus_kb_serve.pl: the world map, the queries, the
+// whitelist of questions, /map and /perceive) are loaded before any --load file.
 #include <chrono>
 #include <iostream>
 #include <string>
@@ -24,8 +26,8 @@ class ServeCommand : public Command {
         ->check(CLI::Range(0, 65535))
         ->capture_default_str();
     sub->add_option("--host", host_, "Address to bind to (0.0.0.0: every interface)")->capture_default_str();
-    sub->add_option("--map", map_, "World map file to load first (the KB's domus_embed:load_map/1 hook)");
-    sub->add_option("--load", files_, "Prolog file of the knowledge base to load (repeatable)");
+    sub->add_option("--map", map_, "World map journal to attach first (created if missing; POST /perceive updates it)");
+    sub->add_option("--load", files_, "Extra Prolog file to load after the knowledge base (repeatable)");
     sub->add_option("--workers", workers_, "Requests answered at once [threads]")
         ->check(CLI::Range(1, 256))
         ->capture_default_str();
@@ -43,16 +45,17 @@ class ServeCommand : public Command {
         ->capture_default_str();
     sub->footer(
         "Example:\n  domus serve --port 8080 &\n"
-        "  curl -s -d '{\"query\": \"domus_default_options(load, O)\"}' http://127.0.0.1:8080/ask\n"
+        "  curl -s --data-binary @data/pcl/office1.pcd 'http://127.0.0.1:8080/perceive?format=pcd'\n"
+        "  curl -s -d '{\"query\": \"place_for(glass, S, P)\"}' http://127.0.0.1:8080/ask\n"
         "Only goals of the questions declared with domus_serve:question/1 are answered (others: 403).");
     return sub;
   }
 
   int run() override {
-    domus::kb::Options o;
-    o.files = files_;
-    auto& kb = cli_knowledge_base(o);
+    auto& kb = cli_knowledge_base({});
     kb.load_file(kb.prolog_dir() + "/domus_serve.pl");
+    kb.load_file(kb.prolog_dir() + "/domus_kb_serve.pl");
+    for (const auto& f : files_) kb.load_file(f);
     std::vector<Value> opts = {
         Value::compound("port", {port_ == 0 ? Value(domus::kb::Var{"Port"}) : Value(port_)}),
         Value::compound("host", {Value::atom(host_)}),
