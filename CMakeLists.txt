@@ -132,3 +132,6 @@ install(FILES ${CMAKE_BINARY_DIR}/domusConfig.cmake ${CMAKE_BINARY_DIR}/domusCon
 install(FILES ${CMAKE_BINARY_DIR}/domus.pc DESTINATION lib/pkgconfig)
 install(TARGETS domus_pl LIBRARY DESTINATION lib/${SWIPL_ARCH})
 install(DIRECTORY prolog/ DESTINATION prolog)
+# Found next to prolog/ by domus_kb.pl (the ontology) and domus_models.pl (the furniture models).
+install(DIRECTORY ontology/ DESTINATION ontology)
+install(DIRECTORY models/ DESTINATION models)

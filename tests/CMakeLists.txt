@@ -44,7 +44,7 @@ endforeach()
 # (cmake --install, then find_package(domus) and pkg-config from a fresh project).
 add_test(NAME example.put_glass COMMAND put_glass ${CMAKE_SOURCE_DIR}/data/pcl/office1.pcd)
 set_tests_properties(example.put_glass PROPERTIES TIMEOUT 120
-  PASS_REGULAR_EXPRESSION "plan: put the glass on h0\n.*move_to +base .*\n +2\\. place +glass at \\(-?[0-9.]+, -?[0-9.]+, 0\\.8[0-9]+\\)\n +3\\. release")
+  PASS_REGULAR_EXPRESSION "plan: put the glass on dining_table_1 \\(best of [0-9]+ surfaces\\)\n.*move_to +base .*\n +2\\. place +glass at \\(-?[0-9.]+, -?[0-9.]+, 0\\.8[0-9]+\\)\n +3\\. release")
 if(NOT DOMUS_SANITIZE)
   add_test(NAME example.installed
            COMMAND ${CMAKE_SOURCE_DIR}/examples/check-install ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}/data/pcl/office1.pcd)

@@ -198,6 +198,15 @@ TEST(KnowledgeBase, MissingHooksAndFilesAreErrors) {
   domus::kb::Options d;
   d.prolog_dir = "/nonexistent";
   EXPECT_THROW(KnowledgeBase k(d), PrologError);
+  domus::kb::Options l;
+  l.libraries = {"domus_no_such_library"};
+  try {
+    KnowledgeBase k(l);
+    FAIL() << "no PrologError";
+  } catch (const PrologError& e) {
+    EXPECT_NE(std::string(e.what()).find("domus_no_such_library"), std::string::npos) << e.what();
+    EXPECT_EQ(e.term().args()[0].name(), "existence_error") << e.term_text();
+  }
 }
 
 TEST(KnowledgeBase, FilesAndTheMapHook) {

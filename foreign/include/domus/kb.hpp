@@ -160,7 +160,12 @@ struct Options {
   // Directory holding the foreign library domus_pl.so. Empty: env DOMUS_LIB_DIR, else (when
   // domus.pl comes from the source tree) the build's lib/, else what domus.pl finds itself.
   std::string lib_dir;
-  // Prolog files loaded into module user after library(domus), in order (e.g. a KB's rules).
+  // Prolog libraries of the prolog directory loaded into module user after library(domus), in
+  // order, as use_module(library(Name)). The world map and its queries:
+  // {"domus_kb", "domus_map", "domus_queries"} (ontology, map_attach/perceive, place_for/3, ...);
+  // see kWorldMap. Default: none (library(domus) alone).
+  std::vector<std::string> libraries;
+  // Prolog files loaded into module user after the libraries, in order (e.g. a KB's rules).
   std::vector<std::string> files;
   // Model directories and a map file, handed to the hooks domus_embed:load_models(+Dir) and
   // domus_embed:load_map(+File) that the knowledge-base modules (loaded via `files`) define.
@@ -168,6 +173,10 @@ struct Options {
   std::vector<std::string> model_dirs;
   std::string map_file;
 };
+
+// Options::libraries of a knowledge base with the world map (perceive(), map_file) and the
+// robot's queries (place_for/3, supporting_surface/1, can_sit/3, explain/2, ...).
+inline const std::vector<std::string> kWorldMap = {"domus_kb", "domus_map", "domus_queries"};
 
 class KnowledgeBase {
  public:

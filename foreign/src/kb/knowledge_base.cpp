@@ -104,6 +104,11 @@ boot(Dir) :-
 load_file(File) :-
     load_files(user:File, [if(not_loaded)]).
 
+%!  use_library(+Name) is det.
+%   Loads library(Name) into user.
+use_library(Name) :-
+    user:use_module(library(Name)).
+
 %!  perceive(+File, +MapFromBase) is det.
 %   Calls the world map's hook domus_serve:perceive/2.
 perceive(File, MapFromBase) :-
@@ -182,7 +187,7 @@ class Frame {
 
 // Predicates and functors looked up once (they are shared by all engines).
 struct Handles {
-  predicate_t solve, message, boot, load_file, hook, call1;
+  predicate_t solve, message, boot, load_file, use_library, hook, call1;
   functor_t point3, colon2;
   atom_t user_atom;
 };
@@ -457,6 +462,7 @@ void start_prolog() {
   h.message = PL_predicate("message", 3, "domus_embed");
   h.boot = PL_predicate("boot", 1, "domus_embed");
   h.load_file = PL_predicate("load_file", 1, "domus_embed");
+  h.use_library = PL_predicate("use_library", 1, "domus_embed");
   h.hook = PL_predicate("hook", 2, "domus_embed");
   h.call1 = PL_predicate("call", 1, "system");
   h.point3 = PL_new_functor(PL_new_atom("point"), 3);
@@ -541,6 +547,7 @@ KnowledgeBase::KnowledgeBase(const Options& options) {
   if (!where.lib_dir.empty()) ::setenv("DOMUS_LIB_DIR", where.lib_dir.c_str(), 1);
   start_prolog();
   call_helper(handles->boot, {prolog_dir_});
+  for (const auto& l : options.libraries) call_helper(handles->use_library, {l});
   for (const auto& f : options.files) load_file(f);
   for (const auto& d : options.model_dirs) call_helper(handles->hook, {"load_models", d});
   if (!options.map_file.empty()) call_helper(handles->hook, {"load_map", options.map_file});
