@@ -3,10 +3,10 @@
 // round trip, timed on its own; the counters p50_us and p99_us are the median and the 99th
 // percentile of those times [microseconds].
 //
-// The map query: until the world map's place_for/3 is merged, `bench_place(S, P)` stands in for
-// it: a rule over 1,000 seeded random furniture instances (bench_furniture/5) that picks the best
-// supporting surface (height 0.4..1.2 m, area >= 0.1 m^2, flat) by distance and area, as
-// place_for ranks them — one answer, a surface id and a point.
+// The map: office1's recognised scene (data/pcl/office1.pcd: two chairs, a dining table and an
+// unknown piece, each with its occupancy grid) perceived from 250 robot poses 12 m apart (out of
+// each other's view), so that the world map holds 1,000 furniture instances and 1,000 supporting
+// surfaces, as place_for/3 sees them after 250 observations. Built once, before anything is timed.
 #include <arpa/inet.h>
 #include <benchmark/benchmark.h>
 #include <netinet/in.h>
@@ -32,21 +32,17 @@ using Clock = std::chrono::steady_clock;
 
 KnowledgeBase& bench_kb() {
   static KnowledgeBase* kb = [] {
-    auto* k = new KnowledgeBase();
-    k->ask(
-        "set_random(seed(42)), "
-        "forall(between(1, 1000, I), "
-        "  ( atom_concat(f, I, Id), "
-        "    random_member(C, [dining_table, chair, couch, centre_table, bed, chest_of_drawers]), "
-        "    X is random_float * 20 - 10, Y is random_float * 20 - 10, Z is random_float * 1.5, "
-        "    A is random_float * 1.2, D is random_float * 0.04, "
-        "    assertz(bench_furniture(Id, C, point(X, Y, Z), A, D)) ))");
-    k->ask(
-        "assertz((bench_place(S, P) :- "
-        "  aggregate_all(min(Cost, S0-P0), "
-        "    ( bench_furniture(S0, _, P0, A, D), P0 = point(X, Y, Z), "
-        "      Z >= 0.4, Z =< 1.2, A >= 0.1, D =< 0.02, Cost is sqrt(X*X + Y*Y) - A ), "
-        "    min(_, S-P))))");
+    domus::kb::Options o;
+    o.libraries = domus::kb::kWorldMap;
+    auto* k = new KnowledgeBase(o);
+    k->ask("domus_load_cloud(" + domus::kb::quoted(DOMUS_SOURCE_DIR "/data/pcl/office1.pcd") + ", C), "
+           "domus_scene(C, Scene, []), scene_recognition(Scene, Rec, []), "
+           "forall(between(0, 249, K), "
+           "  ( X is (K mod 16) * 12.0, Y is (K // 16) * 12.0, "
+           "    perceive(Rec, [1,0,0,X, 0,1,0,Y, 0,0,1,0, 0,0,0,1], [cloud(C)]) ))");
+    auto n = k->once("aggregate_all(count, map_instance(_, _, present), N)");
+    if (!n || (*n)["N"].as_integer() != 1000)
+      throw std::runtime_error("bench_kb: the map has " + (n ? (*n)["N"].to_text() : "no") + " instances, not 1000");
     return k;
   }();
   return *kb;
@@ -86,20 +82,26 @@ void BM_kb_typed_default_options(benchmark::State& state) {
 }
 BENCHMARK(BM_kb_typed_default_options);
 
-void BM_kb_place_1000(benchmark::State& state) {
+// A map question of a planner that knows what it wants: one instance's pose (first-argument index).
+void BM_kb_map_pose_1000(benchmark::State& state) {
   auto& kb = bench_kb();
   timed(state, [&] {
-    auto s = kb.once("bench_place(S, P)");
+    auto s = kb.once("map_pose", {Value::atom("dining_table_137"), Var{"P"}, Var{"Yaw"}});
+    if (!s || !(*s)["P"].is_point()) state.SkipWithError("no pose");
+  });
+}
+BENCHMARK(BM_kb_map_pose_1000);
+
+// "Where can I put the glass?" on the 1,000-instance map: the best answer of place_for/3 (which
+// ranks every supporting surface first, so the first answer costs as much as all of them).
+void BM_kb_place_for_1000(benchmark::State& state) {
+  auto& kb = bench_kb();
+  timed(state, [&] {
+    auto s = kb.once("place_for", {Value::atom("glass"), Var{"S"}, Var{"P"}});
     if (!s || !(*s)["P"].is_point()) state.SkipWithError("no place");
   });
 }
-BENCHMARK(BM_kb_place_1000);
-
-void BM_kb_place_1000_text_and_json(benchmark::State& state) {
-  auto& kb = bench_kb();
-  timed(state, [&] { benchmark::DoNotOptimize(domus::kb::to_json(kb.ask("bench_place(S, P)"))); });
-}
-BENCHMARK(BM_kb_place_1000_text_and_json);
+BENCHMARK(BM_kb_place_for_1000)->Iterations(30)->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------- through the service
 class Connection {
@@ -156,22 +158,33 @@ int service_port() {
   static int port = [] {
     auto& kb = bench_kb();
     kb.load_file(kb.prolog_dir() + "/domus_serve.pl");
-    kb.ask("assertz(domus_serve:question(bench_place(_, _)))");
+    kb.load_file(kb.prolog_dir() + "/domus_kb_serve.pl");  // the KB's questions, as `domus serve`
     auto s = kb.once("domus_serve:domus_serve([port(P), workers(2)])");
     return static_cast<int>((*s)["P"].as_integer());
   }();
   return port;
 }
 
-void BM_service_place_1000(benchmark::State& state) {
+void BM_service_place_for_1000(benchmark::State& state) {
   Connection c(service_port());
   std::string body;
   timed(state, [&] {
-    if (c.ask("{\"query\": \"bench_place(S, P)\"}", body) != 200 || body.find("\"P\"") == std::string::npos)
+    if (c.ask("{\"query\": \"place_for(glass, S, P)\"}", body) != 200 || body.find("\"P\"") == std::string::npos)
       state.SkipWithError(("bad reply: " + body).c_str());
   });
 }
-BENCHMARK(BM_service_place_1000);
+BENCHMARK(BM_service_place_for_1000)->Iterations(30)->Unit(benchmark::kMillisecond);
+
+void BM_service_map_pose_1000(benchmark::State& state) {
+  Connection c(service_port());
+  std::string body;
+  timed(state, [&] {
+    if (c.ask("{\"query\": \"map_pose(dining_table_137, P, Yaw)\"}", body) != 200 ||
+        body.find("\"Yaw\"") == std::string::npos)
+      state.SkipWithError(("bad reply: " + body).c_str());
+  });
+}
+BENCHMARK(BM_service_map_pose_1000);
 
 void BM_service_default_options(benchmark::State& state) {
   Connection c(service_port());
