@@ -1,5 +1,5 @@
-// `domus repl`: an interactive SWI-Prolog session with library(domus) loaded and a banner naming a
-// few queries. It runs the real swipl (exec, so line editing, Ctrl-C and help/1 behave as usual)
+// `domus repl`: an interactive SWI-Prolog session with library(domus), the world map and its
+// queries loaded and a banner naming a few queries. It runs the real swipl (exec, so line editing, Ctrl-C and help/1 behave as usual)
 // with the prolog/ directory and foreign library that the embedded knowledge base would use.
 #include <unistd.h>
 
@@ -38,7 +38,10 @@ class ReplCommand : public Command {
     std::vector<std::string> args = {DOMUS_SWIPL_PROGRAM, "-p", "library=" + where.prolog_dir,
                                      // pldoc collects the %! comments, so help/1 shows them
                                      "-g", "use_module(library(pldoc)), doc_collect(true)",
-                                     "-g", "use_module(library(domus))"};
+                                     "-g", "use_module(library(domus))",
+                                     // the world map and its queries, as the service has them
+                                     "-g", "use_module(library(domus_kb)), use_module(library(domus_map)), "
+                                           "use_module(library(domus_queries))"};
     for (const auto& f : files_) args.insert(args.end(), {"-g", "ensure_loaded(" + quoted(f) + ")"});
     if (!no_banner_) args.insert(args.end(), {"-g", banner_goal()});
     std::vector<char*> argv;
@@ -55,13 +58,15 @@ class ReplCommand : public Command {
     if (cloud.empty() || ::access(cloud.c_str(), R_OK) != 0) cloud = "my_frame.pcd";
     const std::string q = quoted(cloud);
     const std::string text =
-        "Domus: library(domus) is loaded (furniture components from one RGB-D view).\n"
+        "Domus: library(domus), the world map (domus_map) and its queries (domus_queries) are loaded.\n"
         "Try, for instance:\n"
+        "  ?- domus_load_cloud(" + q + ", C), perceive_cloud(C, identity, []).   % the robot at the origin\n"
+        "  ?- map_instance(Id, Class, present).\n"
+        "  ?- place_for(glass, Surface, Point).\n"
+        "  ?- explain(place_for(glass, Surface, _)).\n"
         "  ?- domus_load_cloud(" + q + ", C), domus_extract(C, Cs, []),\n"
         "     member(component(Id, horizontal, Ps), Cs), memberchk(height(H), Ps).\n"
-        "  ?- domus_load_cloud(" + q + ", C), domus_scene(C, scene(T, Method, _, _), []).\n"
-        "  ?- domus_default_options(extract, Options).\n"
-        "  ?- help(domus_extract/3).      % every exported predicate has its documentation\n"
+        "  ?- help(place_for/3).      % every exported predicate has its documentation\n"
         "  ?- apropos(domus).\n";
     return "format(user_error, " + domus::kb::Value::string(text).to_text() + ", [])";
   }
