@@ -1,9 +1,12 @@
 // The embedded knowledge base (libdomus_kb): solutions, typed values, errors, threads.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -229,6 +232,45 @@ TEST(KnowledgeBase, FilesAndTheMapHook) {
   ASSERT_TRUE(r);
   EXPECT_EQ((*r)["Y"].as_integer(), 42);
   std::remove(file.c_str());
+}
+
+// Options::model_dirs and Options::ontologies: a model directory of a planner's own (a stool
+// made from the chair model) and an ontology file; missing ones are PrologErrors.
+TEST(KnowledgeBase, ModelDirectoriesAndOntologies) {
+  kb();
+  const std::string dir = ::testing::TempDir() + "domus_test_kb_models_" + std::to_string(::getpid());
+  ASSERT_EQ(std::system(("mkdir -p '" + dir + "' && sed 's/(chair,/(test_stool,/' '" DOMUS_SOURCE_DIR
+                         "/models/chair.pl' > '" + dir + "/test_stool.pl'").c_str()),
+            0);
+  EXPECT_FALSE(kb().once("catch(domus_models:domus_model(test_stool), _, fail)"));
+  domus::kb::Options m;
+  m.model_dirs = {dir};
+  KnowledgeBase with_models(m);
+  EXPECT_TRUE(kb().once("domus_models:domus_model(test_stool)"));
+  EXPECT_TRUE(kb().once("domus_models:domus_model(chair)"));  // the repository's models stay
+  std::system(("rm -rf '" + dir + "'").c_str());
+  try {
+    domus::kb::Options bad;
+    bad.model_dirs = {"/nonexistent/models"};
+    KnowledgeBase k(bad);
+    FAIL() << "no PrologError";
+  } catch (const PrologError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/models"), std::string::npos) << e.what();
+    EXPECT_EQ(e.term().args()[0].name(), "existence_error") << e.term_text();
+  }
+
+  const std::string ttl = std::string(DOMUS_SOURCE_DIR) + "/ontology/domus.ttl";
+  domus::kb::Options o;
+  o.ontologies = {ttl};
+  KnowledgeBase with_ontology(o);
+  auto loaded = kb().once("domus_kb:kb_ontology_loaded(Fs)");
+  ASSERT_TRUE(loaded);
+  bool found = false;
+  for (const auto& f : (*loaded)["Fs"].as_list()) found = found || f.as_atom() == ttl;
+  EXPECT_TRUE(found) << (*loaded)["Fs"].to_text();
+  domus::kb::Options bad;
+  bad.ontologies = {"/nonexistent/extra.ttl"};
+  EXPECT_THROW(KnowledgeBase k(bad), PrologError);
 }
 
 TEST(KnowledgeBase, JsonInTheFormOfDomusAsk) {

@@ -167,10 +167,15 @@ struct Options {
   std::vector<std::string> libraries;
   // Prolog files loaded into module user after the libraries, in order (e.g. a KB's rules).
   std::vector<std::string> files;
-  // Model directories and a map file, handed to the hooks domus_embed:load_models(+Dir) and
-  // domus_embed:load_map(+File) that the knowledge-base modules (loaded via `files`) define.
-  // Given without a hook defined: PrologError (existence_error(domus_embed_hook, ...)).
+  // Furniture model directories loaded after the files (domus_load_models/1 of
+  // library(domus_models): every *.pl model of the directory; the repository's models/ is
+  // always loaded), then extra ontology files (Turtle or RDF/XML, kb_load_ontology/1 of
+  // library(domus_kb)), then a world-map journal (map_attach/1 of library(domus_map), created
+  // if missing). These go through the hooks domus_embed:load_models/1, load_ontology/1 and
+  // load_map/1; load_map/1 is defined by library(domus_map) (Options::libraries = kWorldMap):
+  // a map_file without it is a PrologError (existence_error(domus_embed_hook, ...)).
   std::vector<std::string> model_dirs;
+  std::vector<std::string> ontologies;
   std::string map_file;
 };
 

@@ -17,7 +17,8 @@ domus::kb::KnowledgeBase& cli_knowledge_base(const domus::kb::Options& options) 
   domus::kb::Options more = options;
   more.prolog_dir = kb->prolog_dir();
   more.lib_dir.clear();
-  if (!more.libraries.empty() || !more.files.empty() || !more.model_dirs.empty() || !more.map_file.empty())
+  if (!more.libraries.empty() || !more.files.empty() || !more.model_dirs.empty() ||
+      !more.ontologies.empty() || !more.map_file.empty())
     domus::kb::KnowledgeBase again(more);  // shares the running Prolog; loads the additions
   return *kb;
 }

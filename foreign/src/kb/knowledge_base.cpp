@@ -123,6 +123,18 @@ perceive(File, MapFromBase) :-
                             "no loaded file defines the hook domus_serve:perceive/2 (the world map does)")))
     ).
 
+% The models and ontology loaders (Options::model_dirs, Options::ontologies); a KB module may
+% add clauses of its own.
+load_models(Dir) :-
+    use_module(library(domus_models)),
+    domus_models:domus_load_models(Dir).
+
+:- multifile load_ontology/1.
+:- dynamic load_ontology/1.
+load_ontology(File) :-
+    use_module(library(domus_kb)),
+    domus_kb:kb_load_ontology(File).
+
 %!  hook(+Name, +Arg) is det.
 %   Calls the hook domus_embed:Name(Arg) (load_models/1, load_map/1) that a KB module defines.
 hook(Name, Arg) :-
@@ -550,6 +562,7 @@ KnowledgeBase::KnowledgeBase(const Options& options) {
   for (const auto& l : options.libraries) call_helper(handles->use_library, {l});
   for (const auto& f : options.files) load_file(f);
   for (const auto& d : options.model_dirs) call_helper(handles->hook, {"load_models", d});
+  for (const auto& o : options.ontologies) call_helper(handles->hook, {"load_ontology", o});
   if (!options.map_file.empty()) call_helper(handles->hook, {"load_map", options.map_file});
 }
 
