@@ -104,6 +104,11 @@ boot(Dir) :-
 load_file(File) :-
     load_files(user:File, [if(not_loaded)]).
 
+%!  use_library(+Name) is det.
+%   Loads library(Name) into user.
+use_library(Name) :-
+    user:use_module(library(Name)).
+
 %!  perceive(+File, +MapFromBase) is det.
 %   Calls the world map's hook domus_serve:perceive/2.
 perceive(File, MapFromBase) :-
@@ -117,6 +122,18 @@ perceive(File, MapFromBase) :-
                     context(domus_serve:perceive/2,
                             "no loaded file defines the hook domus_serve:perceive/2 (the world map does)")))
     ).
+
+% The models and ontology loaders (Options::model_dirs, Options::ontologies); a KB module may
+% add clauses of its own.
+load_models(Dir) :-
+    use_module(library(domus_models)),
+    domus_models:domus_load_models(Dir).
+
+:- multifile load_ontology/1.
+:- dynamic load_ontology/1.
+load_ontology(File) :-
+    use_module(library(domus_kb)),
+    domus_kb:kb_load_ontology(File).
 
 %!  hook(+Name, +Arg) is det.
 %   Calls the hook domus_embed:Name(Arg) (load_models/1, load_map/1) that a KB module defines.
@@ -182,7 +199,7 @@ class Frame {
 
 // Predicates and functors looked up once (they are shared by all engines).
 struct Handles {
-  predicate_t solve, message, boot, load_file, hook, call1;
+  predicate_t solve, message, boot, load_file, use_library, hook, call1;
   functor_t point3, colon2;
   atom_t user_atom;
 };
@@ -457,6 +474,7 @@ void start_prolog() {
   h.message = PL_predicate("message", 3, "domus_embed");
   h.boot = PL_predicate("boot", 1, "domus_embed");
   h.load_file = PL_predicate("load_file", 1, "domus_embed");
+  h.use_library = PL_predicate("use_library", 1, "domus_embed");
   h.hook = PL_predicate("hook", 2, "domus_embed");
   h.call1 = PL_predicate("call", 1, "system");
   h.point3 = PL_new_functor(PL_new_atom("point"), 3);
@@ -541,8 +559,10 @@ KnowledgeBase::KnowledgeBase(const Options& options) {
   if (!where.lib_dir.empty()) ::setenv("DOMUS_LIB_DIR", where.lib_dir.c_str(), 1);
   start_prolog();
   call_helper(handles->boot, {prolog_dir_});
+  for (const auto& l : options.libraries) call_helper(handles->use_library, {l});
   for (const auto& f : options.files) load_file(f);
   for (const auto& d : options.model_dirs) call_helper(handles->hook, {"load_models", d});
+  for (const auto& o : options.ontologies) call_helper(handles->hook, {"load_ontology", o});
   if (!options.map_file.empty()) call_helper(handles->hook, {"load_map", options.map_file});
 }
 
