@@ -1,0 +1,400 @@
+// Learning a model from views (domus/learn.hpp, `domus learn`, docs/learning.md): simulated
+// views of parametric pieces of known dimensions, the learned values against those dimensions,
+// the written file through library(domus_models)'s checker, recognition of a fresh view with
+// the learned model (`domus detect --models DIR`), --mesh, and bad input.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "domus/error.hpp"
+#include "domus/learn.hpp"
+#include "domus/output.hpp"
+#include "domus/simulate.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace domus;
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("domus_learn_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+CliRun run(const std::string& args) {
+  const fs::path dir = temp_dir("cli");
+  const std::string err_file = (dir / "stderr").string();
+  const std::string cmd = std::string(DOMUS_CLI) + " " + args + " 2>" + err_file;
+  CliRun r;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  char buf[8192];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe.get())) > 0) r.out.append(buf, n);
+  const int st = pclose(pipe.release());
+  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream in(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(in), {});
+  return r;
+}
+
+bool have_swipl() { return std::system("swipl --version >/dev/null 2>&1") == 0; }
+
+// A scene with one piece at the origin (yaw 0: its front faces -x) seen from azimuth az_deg
+// (0 = from +x) at distance dist_m, the camera looking at the piece.
+sim::SceneDescription view_scene(sim::FurnitureClass cls, const std::map<std::string, double>& dims, double az_deg,
+                                 double dist_m, std::uint64_t seed, double target_z = 0.4) {
+  sim::SceneDescription s;
+  sim::FurnitureSpec f;
+  f.cls = cls;
+  f.dims = dims;
+  s.furniture.push_back(f);
+  const double az = az_deg * kPi / 180;
+  s.camera.position_m = Eigen::Vector2d(dist_m * std::cos(az), dist_m * std::sin(az));
+  s.camera.yaw_deg = az_deg + 180;
+  s.camera.height_m = 1.3;
+  s.camera.pitch_deg = std::atan2(1.3 - target_z, dist_m) * 180 / kPi;
+  s.seed = seed;
+  return s;
+}
+
+LearnView view_of(const sim::SceneDescription& s, bool with_pose, const std::string& name) {
+  const sim::SimResult r = sim::simulate(s);
+  LearnView v;
+  v.name = name;
+  v.cloud = r.cloud;
+  v.cloud.label.clear();
+  if (with_pose) v.pose = r.sensor_to_base;
+  return v;
+}
+
+const std::map<std::string, double> kTable = {{"length", 1.20}, {"depth", 0.80}, {"height", 0.74}};
+const std::map<std::string, double> kChair = {{"seat_width", 0.44}, {"seat_depth", 0.44}, {"seat_height", 0.46},
+                                              {"back_height", 0.40}};
+
+int count_type(const LearnResult& r, ComponentType t) {
+  int n = 0;
+  for (const auto& v : r.vertices) n += v.type == t ? 1 : 0;
+  return n;
+}
+
+// Loads FILE with library(domus_models) in a child swipl; returns its output (empty = ok).
+std::string checker(const std::string& file, int& code) {
+  const std::string goal = "use_module(library(domus_models)),domus_load_model_file('" + file + "')";
+  const std::string cmd = "swipl -q --on-error=status -p library=" + std::string(DOMUS_SOURCE_DIR) + "/prolog -g \"" +
+                          goal + "\" -t halt 2>&1";
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  std::string out;
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe.get())) > 0) out.append(buf, n);
+  const int st = pclose(pipe.release());
+  code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return out;
+}
+
+// Writes the simulated view (organized, optical frame) and its pose file; returns the PCD path.
+std::string write_view(const sim::SceneDescription& s, const fs::path& dir, const std::string& stem) {
+  const sim::SimResult r = sim::simulate(s);
+  Cloud c = r.cloud;
+  c.label.clear();
+  const std::string pcd = (dir / (stem + ".pcd")).string();
+  save_pcd(c, pcd);
+  std::ofstream t(dir / (stem + ".pose"));
+  for (int i = 0; i < 16; ++i) t << r.sensor_to_base(i / 4, i % 4) << (i % 4 == 3 ? "\n" : " ");
+  return pcd;
+}
+
+// ---------------------------------------------------------------- the core
+
+TEST(Learn, TableFromThreeViewsWithPoses) {
+  std::vector<LearnView> views;
+  int k = 0;
+  for (double az : {180.0, 100.0, 20.0}) {
+    ++k;
+    views.push_back(view_of(view_scene(sim::FurnitureClass::dining_table, kTable, az, 2.2, 11 + k), true,
+                            "table view " + std::to_string(k)));
+  }
+  const LearnResult r = learn_model("my_table", views, LearnParams{}, [](const std::string& s) { std::cerr << s << "\n"; });
+  ASSERT_FALSE(r.vertices.empty());
+  const LearnedVertex& top = r.vertices[0];
+  EXPECT_EQ(top.type, ComponentType::horizontal);
+  EXPECT_EQ(top.role, "top");
+  EXPECT_NEAR(top.height, 0.74, 0.02);
+  // the extraction's area is the occupied area after a closing of 2 cells (docs/extraction.md):
+  // it exceeds the true 0.96 m2 by a rim of about a cell around the top
+  EXPECT_NEAR(top.area, 1.20 * 0.80, 0.15);
+  EXPECT_EQ(top.views_seen, 3);
+  EXPECT_GE(top.height_eps, 0.02);  // the floor
+  EXPECT_GE(top.area_eps, 0.15 * top.area - 1e-9);
+  EXPECT_EQ(count_type(r, ComponentType::leg), 4);
+  EXPECT_EQ(count_type(r, ComponentType::vertical), 0);
+  for (const auto& v : r.vertices) {
+    if (v.type != ComponentType::leg) continue;
+    // legs stand at the corners: 0.6 - 0.05 - 0.03 = 0.52 m and 0.4 - 0.08 = 0.32 m from the centre
+    EXPECT_NEAR(std::hypot(v.center.x(), v.center.y()), std::hypot(0.52, 0.32), 0.08) << v.name;
+    EXPECT_LT(v.center.z(), -0.2) << v.name;
+    EXPECT_EQ(v.relation, "under");
+  }
+  // poses known: the registration only corrects noise
+  for (std::size_t i = 1; i < r.views.size(); ++i) {
+    EXPECT_TRUE(r.views[i].registered);
+    EXPECT_LT(std::abs(r.views[i].yaw_deg), 2.0);
+    EXPECT_GT(r.views[i].overlap, 0.5);
+  }
+}
+
+TEST(Learn, ChairFromViewsWithUnknownPosesRegistersByIcp) {
+  // the clouds are levelled one by one (floor estimated), so each view has its own base frame:
+  // the registration must find the yaw between them
+  std::vector<LearnView> views;
+  int k = 0;
+  for (double az : {200.0, 150.0, 60.0}) {
+    ++k;
+    views.push_back(view_of(view_scene(sim::FurnitureClass::chair, kChair, az, 1.6, 21 + k), false,
+                            "chair view " + std::to_string(k)));
+  }
+  std::vector<std::string> log;
+  const LearnResult r = learn_model("my_chair", views, LearnParams{}, [&](const std::string& s) { log.push_back(s); });
+  ASSERT_FALSE(r.vertices.empty());
+  EXPECT_EQ(r.vertices[0].role, "seat");
+  EXPECT_NEAR(r.vertices[0].height, 0.46, 0.02);
+  EXPECT_NEAR(r.vertices[0].area, 0.44 * 0.44, 0.05);
+  const LearnedVertex* back = nullptr;
+  for (const auto& v : r.vertices)
+    if (v.role == "backrest") back = &v;
+  ASSERT_NE(back, nullptr);
+  EXPECT_EQ(back->relation, "above");
+  EXPECT_EQ(back->at, "back");
+  EXPECT_EQ(back->faces, "any");                  // seen from the front and from behind
+  EXPECT_NEAR(back->center.x(), -0.21, 0.05);     // at the back edge of a 0.44 m seat
+  EXPECT_NEAR(back->height, 0.46 + 0.20, 0.04);   // the middle of a 0.40 m backrest
+  EXPECT_GE(count_type(r, ComponentType::leg), 3);
+  // The view yaws relative to the first, in the levelled frames (each base frame has x along
+  // its camera's heading), are the differences of the camera azimuths: -50 and -140 deg.
+  ASSERT_EQ(r.views.size(), 3u);
+  auto wrapped = [](double d) { return std::remainder(d, 360.0); };
+  EXPECT_NEAR(wrapped(r.views[1].yaw_deg - (-50.0)), 0.0, 4.0);
+  EXPECT_NEAR(wrapped(r.views[2].yaw_deg - (-140.0)), 0.0, 4.0);
+  EXPECT_FALSE(log.empty());
+}
+
+TEST(Learn, ModelTextPassesTheChecker) {
+  if (!have_swipl()) GTEST_SKIP() << "no swipl";
+  std::vector<LearnView> views;
+  for (double az : {180.0, 60.0})
+    views.push_back(view_of(view_scene(sim::FurnitureClass::chair, kChair, az, 1.6, 5), true, "v"));
+  const LearnResult r = learn_model("chair_a", views, LearnParams{});
+  const std::string text = model_file_text(r, "chair", {"a.pcd", "b.pcd"});
+  EXPECT_NE(text.find("model(chair_a, [kind(instance), category(chair)"), std::string::npos) << text;
+  EXPECT_NE(text.find("main(chair_a, seat)."), std::string::npos) << text;
+  const fs::path dir = temp_dir("text");
+  const std::string file = (dir / "chair_a.pl").string();
+  std::ofstream(file) << text;
+  int code = -1;
+  const std::string out = checker(file, code);
+  EXPECT_EQ(code, 0) << out << "\n" << text;
+}
+
+TEST(Learn, BadNameAndNoHorizontalPlane) {
+  std::vector<LearnView> views = {
+      view_of(view_scene(sim::FurnitureClass::dining_table, kTable, 180, 2.2, 1), true, "t")};
+  EXPECT_THROW(learn_model("My Table", views, LearnParams{}), Error);
+  EXPECT_THROW(learn_model("", views, LearnParams{}), Error);
+  EXPECT_THROW(learn_model("table", {}, LearnParams{}), Error);
+  // only a wall in front of the camera: no horizontal plane
+  sim::SceneDescription s;
+  sim::WallSpec w;
+  w.from_m = Eigen::Vector2d(2.0, 1.5);
+  w.to_m = Eigen::Vector2d(2.0, -1.5);
+  s.walls.push_back(w);
+  const std::vector<LearnView> wall = {view_of(s, true, "wall.pcd")};
+  try {
+    learn_model("wall", wall, LearnParams{});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no horizontal plane found"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("wall.pcd"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Learn, ViewsOfDifferentPiecesDoNotRegister) {
+  const std::vector<LearnView> views = {
+      view_of(view_scene(sim::FurnitureClass::dining_table, kTable, 180, 2.2, 1), false, "table.pcd"),
+      view_of(view_scene(sim::FurnitureClass::chair, kChair, 180, 1.6, 2), false, "chair.pcd")};
+  try {
+    learn_model("mixed", views, LearnParams{});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("chair.pcd does not register"), std::string::npos) << e.what();
+  }
+}
+
+// ---------------------------------------------------------------- the command
+
+TEST(LearnCli, LearnsWritesAndRecognisesAFreshView) {
+  if (!have_swipl()) GTEST_SKIP() << "no swipl";
+  const fs::path dir = temp_dir("cli_table");
+  const fs::path models = dir / "models";
+  std::string views, poses;
+  int k = 0;
+  for (double az : {180.0, 100.0, 20.0}) {
+    const std::string stem = "view" + std::to_string(++k);
+    views += " " + write_view(view_scene(sim::FurnitureClass::dining_table, kTable, az, 2.2, 30 + k), dir, stem);
+    poses += " " + (dir / (stem + ".pose")).string();
+  }
+  const std::string out = (models / "my_table.pl").string();
+  const CliRun r = run("learn my_table --views" + views + " --transform" + poses + " -o " + out +
+                       " --category dining_table");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("registered"), std::string::npos) << r.err;  // progress on stderr
+  ASSERT_TRUE(fs::exists(out));
+  int code = -1;
+  const std::string chk = checker(out, code);
+  EXPECT_EQ(code, 0) << chk;
+
+  // a fresh view of the same piece, from a side no learning view came from, elsewhere in the room
+  sim::SceneDescription fresh = view_scene(sim::FurnitureClass::dining_table, kTable, 240, 2.4, 99);
+  const std::string pcd = write_view(fresh, dir, "fresh");
+  const CliRun d = run("detect " + pcd + " --json --models " + models.string());
+  ASSERT_EQ(d.code, 0) << d.err;
+  const auto j = nlohmann::json::parse(d.out);
+  bool found = false;
+  for (const auto& f : j["furniture"])
+    if (f["class"] == "my_table") found = true;
+  EXPECT_TRUE(found) << d.out;
+
+  // the learned instance is more specific than its category: a table 0.04 m lower and 0.4 m
+  // shorter is still a dining table, but not my_table
+  std::map<std::string, double> other = kTable;
+  other["height"] = 0.70;
+  other["length"] = 0.80;
+  const std::string pcd2 = write_view(view_scene(sim::FurnitureClass::dining_table, other, 200, 2.2, 7), dir, "other");
+  const CliRun d2 = run("detect " + pcd2 + " --json --models " + models.string());
+  ASSERT_EQ(d2.code, 0) << d2.err;
+  for (const auto& f : nlohmann::json::parse(d2.out)["furniture"]) EXPECT_NE(f["class"], "my_table") << d2.out;
+}
+
+TEST(LearnCli, ChairWithoutPosesIsRecognisedWithOnlyItsModel) {
+  if (!have_swipl()) GTEST_SKIP() << "no swipl";
+  const fs::path dir = temp_dir("cli_chair");
+  std::string views;
+  int k = 0;
+  for (double az : {200.0, 150.0, 60.0, 320.0}) {
+    ++k;
+    views += " " + write_view(view_scene(sim::FurnitureClass::chair, kChair, az, 1.6, 40 + k), dir, "v" + std::to_string(k));
+  }
+  const std::string out = (dir / "m" / "my_chair.pl").string();
+  const CliRun r = run("learn my_chair --views" + views + " -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string pcd = write_view(view_scene(sim::FurnitureClass::chair, kChair, 110, 1.7, 77), dir, "fresh");
+  const CliRun d = run("detect " + pcd + " --json --no-default-models --models " + (dir / "m").string());
+  ASSERT_EQ(d.code, 0) << d.err;
+  bool found = false;
+  for (const auto& f : nlohmann::json::parse(d.out)["furniture"])
+    if (f["class"] == "my_chair") found = true;
+  EXPECT_TRUE(found) << d.out;
+}
+
+TEST(LearnCli, FromAMesh) {
+  if (!have_swipl()) GTEST_SKIP() << "no swipl";
+  const std::string mesh = std::string(DOMUS_SOURCE_DIR) + "/data/meshes/coffee_table.ply";
+  const fs::path dir = temp_dir("cli_mesh");
+  const std::string out = (dir / "m" / "coffee.pl").string();
+  const CliRun r = run("learn coffee --mesh " + mesh + " --mesh-views 6 -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("simulated"), std::string::npos) << r.err;
+  int code = -1;
+  const std::string chk = checker(out, code);
+  EXPECT_EQ(code, 0) << chk;
+  std::ifstream in(out);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  // the coffee table's top: 0.40 m high (PROVENANCE: 0.70 x 1.20 x 0.40 m)
+  const auto p = text.find("main(coffee, top).");
+  ASSERT_NE(p, std::string::npos) << text;
+  const auto q = text.find("vertex(coffee, top, horizontal, top, [height(");
+  ASSERT_NE(q, std::string::npos) << text;
+  const double h = std::stod(text.substr(q + std::string("vertex(coffee, top, horizontal, top, [height(").size()));
+  EXPECT_NEAR(h, 0.40, 0.03) << text;
+
+  // a fresh simulated view of the mesh is recognised as coffee
+  sim::SceneDescription s;
+  sim::FurnitureSpec f;
+  f.cls = sim::FurnitureClass::mesh;
+  f.mesh_path = mesh;
+  f.position_m = Eigen::Vector2d(2.0, 0.3);
+  f.yaw_deg = 30;
+  s.furniture.push_back(f);
+  s.camera.height_m = 1.2;
+  s.camera.pitch_deg = 30;
+  s.seed = 5;
+  const std::string pcd = write_view(s, dir, "fresh");
+  const CliRun d = run("detect " + pcd + " --json --models " + (dir / "m").string());
+  ASSERT_EQ(d.code, 0) << d.err;
+  bool found = false;
+  for (const auto& fu : nlohmann::json::parse(d.out)["furniture"])
+    if (fu["class"] == "coffee") found = true;
+  EXPECT_TRUE(found) << d.out;
+}
+
+TEST(LearnCli, BadInput) {
+  const fs::path dir = temp_dir("cli_bad");
+  const std::string good = write_view(view_scene(sim::FurnitureClass::dining_table, kTable, 180, 2.2, 1), dir, "t");
+  // a missing view file
+  CliRun r = run("learn t --views " + good + " " + (dir / "missing.pcd").string() + " -o " + (dir / "t.pl").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("missing.pcd"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "t.pl"));
+  // a bad name
+  r = run("learn 'My Table' --views " + good + " -o " + (dir / "t.pl").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("bad model name 'My Table'"), std::string::npos) << r.err;
+  // no horizontal plane
+  sim::SceneDescription s;
+  sim::WallSpec w;
+  w.from_m = Eigen::Vector2d(2.0, 1.5);
+  w.to_m = Eigen::Vector2d(2.0, -1.5);
+  s.walls.push_back(w);
+  const std::string wall = write_view(s, dir, "wall");
+  r = run("learn w --views " + wall + " --transform " + (dir / "wall.pose").string() + " -o " + (dir / "w.pl").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("no horizontal plane found"), std::string::npos) << r.err;
+  // views of two different pieces: the registration fails
+  const std::string chair = write_view(view_scene(sim::FurnitureClass::chair, kChair, 180, 1.6, 2), dir, "c");
+  r = run("learn mixed --views " + good + " " + chair + " -o " + (dir / "mixed.pl").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("does not register"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "mixed.pl"));
+  // usage errors
+  r = run("learn t -o " + (dir / "t.pl").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = run("learn t --views " + good + " --transform a b -o " + (dir / "t.pl").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  r = run("learn t --views " + good + " --mesh x.ply -o " + (dir / "t.pl").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  // a mesh that does not exist
+  r = run("learn t --mesh " + (dir / "nope.ply").string() + " -o " + (dir / "t.pl").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+}
+
+}  // namespace
