@@ -575,14 +575,19 @@ LearnResult learn_model(const std::string& name, const std::vector<LearnView>& v
         v.role = "leg";
         v.name = "leg" + std::to_string(++legs);
       } else {
-        v.at = lo.norm() < p.centre_radius_m ? "centre" : side_of(lo);
+        // at(Side) only when the centre lies on that side's axis (within 30 deg): the
+        // recognition takes the piece's yaw from the direction of an at(Side) vertex
+        const double ang = std::atan2(std::abs(lo.y()), std::abs(lo.x())) * 180 / kPi;  // 0 = on x
+        const bool on_axis = ang <= 30 || ang >= 60;
+        v.at = lo.norm() < p.centre_radius_m || !on_axis ? "centre" : side_of(lo);
         v.faces = sides.size() == 1 ? *sides.begin() : "any";
+        const std::string& where = is_side(v.faces) ? v.faces : v.at;
         if (members[k] == backrest) v.role = "backrest";
-        else if (v.at == "front") v.role = "front";
-        else if (v.at == "back") v.role = "back";
-        else if (v.at == "centre") v.role = "panel";
+        else if (where == "front") v.role = "front";
+        else if (where == "back") v.role = "back";
+        else if (where == "centre") v.role = "panel";
         else v.role = "side";
-        v.name = unique_name(v.role == "side" ? v.at + "_side" : v.role);
+        v.name = unique_name(v.role == "side" ? where + "_side" : v.role);
       }
     }
     r.vertices.push_back(v);
