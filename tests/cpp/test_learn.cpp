@@ -345,9 +345,16 @@ TEST(LearnCli, FromAMesh) {
   const std::string mesh = std::string(DOMUS_SOURCE_DIR) + "/data/meshes/coffee_table.ply";
   const fs::path dir = temp_dir("cli_mesh");
   const std::string out = (dir / "m" / "coffee.pl").string();
-  const CliRun r = run("learn coffee --mesh " + mesh + " --mesh-views 6 -o " + out);
+  const std::string png = (dir / "coffee.png").string();
+  const CliRun r = run("learn coffee --mesh " + mesh + " --mesh-views 6 -o " + out + " --render " + png);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("simulated"), std::string::npos) << r.err;
+  {
+    std::ifstream p(png, std::ios::binary);
+    char magic[8] = {};
+    p.read(magic, 8);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << png;
+  }
   int code = -1;
   const std::string chk = checker(out, code);
   EXPECT_EQ(code, 0) << chk;

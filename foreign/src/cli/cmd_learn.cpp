@@ -20,6 +20,7 @@
 #include "domus/kb.hpp"
 #include "domus/learn.hpp"
 #include "domus/output.hpp"
+#include "domus/render.hpp"
 #include "kb_support.hpp"
 
 namespace domus::cli {
@@ -91,6 +92,9 @@ class LearnCommand : public Command {
     my->needs(mesh);
     mesh->excludes(tr);
     sub->add_option("--save-merged", merged_out_, "Also write the merged, downsampled cloud (PCD, merged frame)");
+    sub->add_option("--render", render_out_,
+                    "Also write a PNG of the merged cloud (top and side view), each learned vertex in its colour "
+                    "and labelled with its name");
     return sub;
   }
 
@@ -160,6 +164,17 @@ class LearnCommand : public Command {
       save_pcd(r.merged, merged_out_);
       progress("merged cloud written to " + merged_out_);
     }
+    if (!render_out_.empty()) {
+      Extraction x;
+      for (const LearnedVertex& v : r.vertices) {
+        Component c = r.extraction.components[static_cast<std::size_t>(v.component)];
+        c.id = v.name;
+        x.components.push_back(std::move(c));
+      }
+      make_parent_dir(render_out_);
+      render_png(r.merged, x, render_out_);
+      progress("picture of the learned vertices written to " + render_out_);
+    }
     progress("model " + name_ + " (" + std::to_string(r.vertices.size()) + " vertices, " +
              std::to_string(r.edges.size()) + " edges) written to " + output_ + "; it loads with library(domus_models)");
     std::cout << output_ << std::endl;
@@ -200,6 +215,7 @@ class LearnCommand : public Command {
   std::vector<std::string> params_;
   bool y_up_ = false;
   std::string merged_out_;
+  std::string render_out_;
   LearnParams lp_;
   MeshViewParams mesh_params_;
 };

@@ -1,6 +1,10 @@
 // Learning a furniture model from views of one piece (domus/learn.hpp, docs/learning.md).
 #include "domus/learn.hpp"
 
+// GCC 12 reports -Warray-bounds inside Eigen's SSE loads of 3-vectors, instantiated by PCL's ICP
+// (Umeyama) and TransformationEstimation2D: a known false positive in third-party templates.
+#pragma GCC diagnostic ignored "-Warray-bounds"
+
 #include <assimp/cimport.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -87,7 +91,7 @@ Component moved(const Component& c, const Eigen::Matrix4d& T) {
   Component m = c;
   const Eigen::Matrix2d R = T.topLeftCorner<2, 2>();
   const Vec2 t = T.block<2, 1>(0, 3);
-  m.center = (T * c.center.homogeneous()).head<3>();
+  m.center = T.topLeftCorner<3, 3>() * c.center + T.block<3, 1>(0, 3);
   for (auto& p : m.footprint) p = R * p + t;
   m.normal_xy = R * c.normal_xy;
   const double dz = T(2, 3);
@@ -413,8 +417,9 @@ LearnResult learn_model(const std::string& name, const std::vector<LearnView>& v
                   views[i].name);
     T[i] = best.T;
     r.views.push_back(rep);
-    const Eigen::Matrix4f Tf = best.T.cast<float>();
-    for (const auto& q : pv[i].points) merged.push_back((Tf * q.homogeneous()).head<3>());
+    const Eigen::Matrix3f R = best.T.topLeftCorner<3, 3>().cast<float>();
+    const Eigen::Vector3f t = best.T.block<3, 1>(0, 3).cast<float>();
+    for (const auto& q : pv[i].points) merged.push_back(R * q + t);
   }
   for (std::size_t i = 0; i < views.size(); ++i)
     r.views[i].sensor_to_merged = T[i] * pv[i].scene.levelling.sensor_to_base;
@@ -431,7 +436,7 @@ LearnResult learn_model(const std::string& name, const std::vector<LearnView>& v
   ep.min_horizontal_points = std::max<std::size_t>(30, std::size_t(0.5 * ep.min_horizontal_area_m2 * per_m2));
   ep.min_vertical_points = std::max<std::size_t>(30, std::size_t(0.5 * ep.min_vertical_area_m2 * per_m2));
   ep.min_leg_points = std::max<std::size_t>(10, std::size_t(0.003 * per_m2));
-  ep.keep_indices = false;
+  ep.keep_indices = true;  // for pictures of the learned components
   r.extraction = extract(r.merged, ep);
   const auto& cs = r.extraction.components;
   const int main = largest_horizontal(cs);
