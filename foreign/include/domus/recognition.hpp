@@ -69,7 +69,8 @@ struct Detection {
   int model = -1;                   // index of the best model, -1 for unknown
   double score = 0;
   int best_hypothesis = -1;         // index into hypotheses (-1 for unknown without any)
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // main plane centre, base frame [m]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // centre of the main plane's area (its footprint
+                                                       //   polygon's centroid; z its height), base frame [m]
   double yaw = 0;                   // [rad]
   std::vector<Candidate> candidates;    // models above candidate_threshold, best score first
   std::vector<Hypothesis> hypotheses;   // every model view tried

@@ -1,17 +1,9 @@
 // `domus detect CLOUD [--models DIR]... [--json] [--render PNG]`: extraction + recognition
 // (core paper §6) of one cloud; docs/recognition.md §5.
 //
-// The models are Prolog files (models/*.pl) checked by library(domus_models); this command
-// asks Prolog for them as JSON (domus_models_json/2) and recognises in the C++ core, so the
-// answer is the same as domus_recognise/3's. Until the embedded Prolog (domus_kb, INTERFACES
-// §1) is on this branch, Prolog is run as a child process: `swipl` (or $DOMUS_SWIPL) with
-// library(domus_models) from $DOMUS_PROLOG_DIR, else <exe>/../../prolog (a build tree) or
-// <exe>/../prolog (an install). A new model file is picked up at the next run, no rebuild.
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdio>
-#include <cstdlib>
+// The models are Prolog files (models/*.pl) checked by library(domus_models) in the embedded
+// Prolog of this process (models_support.hpp); recognition runs in the C++ core, so the answer
+// is the same as domus_recognise/3's. A new model file is picked up at the next run, no rebuild.
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -26,70 +18,12 @@
 #include "domus/model.hpp"
 #include "domus/recognition.hpp"
 #include "domus/render.hpp"
+#include "models_support.hpp"
 
 namespace domus::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A Prolog-quoted atom.
-std::string quoted_atom(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'' || c == '\\') q += '\\';
-    q += c;
-  }
-  return q + "'";
-}
-
-std::string shell_quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') q += "'\\''";
-    else q += c;
-  }
-  return q + "'";
-}
-
-std::string prolog_dir() {
-  if (const char* e = std::getenv("DOMUS_PROLOG_DIR"); e && *e) return e;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    for (const fs::path& cand : {exe.parent_path().parent_path().parent_path() / "prolog",
-                                 exe.parent_path().parent_path() / "prolog"})
-      if (fs::exists(cand / "domus_models.pl")) return cand.string();
-  }
-  throw Error(ErrorKind::existence,
-              "cannot find library(domus_models): set DOMUS_PROLOG_DIR to the directory holding domus_models.pl");
-}
-
-// The models as JSON, from library(domus_models) in a child swipl. Throws domus::Error with
-// Prolog's message (e.g. a bad model file) when it fails.
-std::string models_json(const std::vector<std::string>& dirs, bool defaults) {
-  const char* sw = std::getenv("DOMUS_SWIPL");
-  const std::string swipl = sw && *sw ? sw : "swipl";
-  std::string goal = "use_module(library(domus_models)),";
-  if (!defaults) goal += "forall(domus_model(M),domus_unload_model(M)),";
-  for (const std::string& d : dirs) goal += "domus_load_models(" + quoted_atom(d) + "),";
-  goal += "domus_models_json(all,J),write(J)";
-  const std::string cmd = shell_quoted(swipl) + " -q --on-error=status -p library=" + shell_quoted(prolog_dir()) +
-                          " -g " + shell_quoted(goal) + " -t halt 2>&1";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  if (!pipe) throw Error(ErrorKind::internal, "cannot run " + swipl);
-  std::string out;
-  char buf[8192];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe.get())) > 0) out.append(buf, n);
-  const int status = pclose(pipe.release());
-  const std::size_t brace = out.find("{\"models\"");
-  if (status != 0 || brace == std::string::npos) {
-    while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
-    throw Error(ErrorKind::format, "loading the models failed: " + (out.empty() ? "cannot run " + swipl : out));
-  }
-  if (brace > 0) warn(out.substr(0, brace));  // Prolog warnings before the JSON
-  return out.substr(brace);
-}
 
 struct Piece {
   std::string id;
@@ -136,7 +70,7 @@ class DetectCommand : public Command {
     {
       std::unique_ptr<StdoutToStderr> guard;
       if (json_) guard = std::make_unique<StdoutToStderr>();
-      const std::vector<Model> models = models_from_json(models_json(model_dirs_, !no_defaults_));
+      const std::vector<Model> models = load_models(model_dirs_, !no_defaults_);
       const SceneResult r = run_pipeline(args_, p);
       const Recognition rec = recognise(r.extraction.components, models, rp_);
       if (!render_.empty()) render(r, rec);

@@ -71,6 +71,25 @@ Poly footprint_of(const Component& c) {
   return {c.center.head<2>()};
 }
 
+// The centre of a polygon's area (the mean of its vertices when it is degenerate).
+Vec2 area_centroid(const Poly& poly) {
+  double a = 0;
+  Vec2 c(0, 0);
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2& p = poly[i];
+    const Vec2& q = poly[(i + 1) % poly.size()];
+    const double w = cross(p, q);
+    a += w;
+    c += w * (p + q);
+  }
+  if (std::abs(a) < 1e-12) {
+    Vec2 m(0, 0);
+    for (const Vec2& p : poly) m += p;
+    return poly.empty() ? m : Vec2(m / double(poly.size()));
+  }
+  return c / (3 * a);
+}
+
 double wrap(double a) {
   while (a > kPi) a -= 2 * kPi;
   while (a <= -kPi) a += 2 * kPi;
@@ -399,7 +418,11 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
   Detection d;
   d.main_component = main;
   const Component& h = comps.at(static_cast<std::size_t>(main));
+  // The centre of the main plane's area, not the mean of its points: a plane seen at a slant
+  // has many more points on its near side, and their mean leans towards the robot (by 0.3 m on
+  // a dining table 3.5 m away).
   d.position = h.center;
+  if (h.footprint.size() >= 3) d.position.head<2>() = area_centroid(h.footprint);
   d.adjacent = adjacent_components(comps, main, p);
   for (std::size_t m = 0; m < models.size(); ++m) {
     const ModelVertex& mv = models[m].main_vertex();

@@ -1,0 +1,100 @@
+// Evaluation of the recognition on simulated scenes (docs/evaluation.md, "Recognition"): each
+// furniture instance of the ground truth is matched to the detection whose main component lies
+// on the instance's main part (top, seat or mattress), through the labels of the points.
+#pragma once
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "domus/model.hpp"
+#include "domus/pipeline.hpp"
+#include "domus/recognition.hpp"
+#include "domus/simulate.hpp"
+
+namespace domus::sim {
+
+// What became of one ground-truth piece (one of the six classes; meshes are not evaluated).
+struct PieceOutcome {
+  std::string scene;
+  std::uint32_t instance = 0;
+  std::string cls;               // true class
+  // the label of the detection on its main part: a class, "unknown" (below min_score), or
+  // "missed" (no detection has its main component there)
+  std::string predicted = "missed";
+  double score = 0;
+  bool evaluable = false;        // the main part is detectable by the extraction's thresholds
+  double occlusion = 0;          // hidden share of the main part's reference surface (out of
+                                 //   view, out of range or behind something) = 1 - visible
+  double distance_m = 0;         // camera to the main part's centre [m]
+  double position_err_m = -1;    // horizontal distance of the reported position to the main
+                                 //   part's true centre [m]; -1 unless predicted == cls
+  double yaw_err_deg = -1;       // |reported - true| yaw of the front, modulo the class's
+                                 //   symmetry (180 deg for tables) [deg]; -1 unless correct
+  bool yaw_from_vertices = false;
+};
+
+// A labelled detection that is not the answer for an evaluable piece's main part.
+struct ExtraDetection {
+  std::string scene, predicted;
+  std::string on;                // "other part" (a second plane of a piece, e.g. a couch
+                                 //   arm), "background" (floor, wall, clutter, a mesh, mixed)
+  std::uint32_t instance = 0;    // the piece it lies on (0: none)
+  double occlusion = 0;          // of that piece's main part (0 for background)
+  double score = 0;
+};
+
+struct RecognitionSceneEval {
+  std::string scene;
+  bool failed = false;
+  std::string error;
+  double process_ms = 0, recognition_ms = 0;
+  std::vector<PieceOutcome> pieces;
+  std::vector<ExtraDetection> extras;
+};
+
+// Matches the detections of one simulated scene to its truth. `cloud` is the simulated
+// (labelled) cloud, `result` the pipeline's output on it (with component indices), `params`
+// the effective extraction parameters (for which parts are detectable).
+RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth& truth, const SceneResult& result,
+                                          const Recognition& recognition, const std::vector<Model>& models,
+                                          const ExtractionParams& params);
+
+struct ErrStat {  // of absolute errors
+  std::size_t n = 0;
+  double median = 0, p90 = 0;
+};
+
+struct ClassScores {
+  std::string cls;
+  std::size_t truth = 0, predicted = 0, correct = 0;  // pieces, labelled detections, true positives
+  double precision = 0, recall = 0, f1 = 0;
+  ErrStat position_err_m, yaw_err_deg;
+};
+
+struct OcclusionBin {
+  double lo = 0, hi = 0;
+  std::size_t pieces = 0, correct = 0;
+  double accuracy = 0;  // correct / pieces
+};
+
+struct RecognitionSummary {
+  double max_occlusion = 1;  // pieces whose main part is more hidden than this are left out,
+                             //   and so are the detections on them
+  std::size_t scenes = 0, failed = 0, pieces = 0, correct = 0;
+  std::vector<std::string> classes;  // confusion rows and columns, in this order
+  std::vector<std::string> columns;  // classes + "unknown" + "missed"
+  // rows: classes + "other part" + "background"; [row][column] counts
+  std::vector<std::vector<std::size_t>> confusion;
+  std::vector<ClassScores> per_class;
+  ErrStat position_err_m, yaw_err_deg;  // of all correctly labelled pieces
+  double yaw_from_vertices_share = 0;   // of correct pieces whose yaw came from matched vertices
+  std::vector<OcclusionBin> by_occlusion;
+  double process_ms_median = 0, recognition_ms_median = 0;
+};
+
+// `classes`: the six classes in the order of the tables (others seen in the data follow).
+RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>& scenes, double max_occlusion);
+std::string to_json(const RecognitionSummary& s, int indent = -1);
+
+}  // namespace domus::sim

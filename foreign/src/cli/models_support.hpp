@@ -1,0 +1,19 @@
+// Internal to the domus command: the furniture models of library(domus_models), for the
+// commands that recognise (detect, eval).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "domus/model.hpp"
+
+namespace domus::cli {
+
+// The shipped models (unless !defaults) and those of the model directories `dirs` (a model of
+// the same name replaces a shipped one), read and checked by library(domus_models) in this
+// process's embedded Prolog (cli_knowledge_base) and handed to the core as the JSON of
+// domus_models_json/2. A model file added to a directory is picked up at the next run, no
+// rebuild. Throws domus::Error(existence) for a missing directory, domus::Error(format) with
+// Prolog's message (naming the file, the model and the fault) for a bad model.
+std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaults);
+
+}  // namespace domus::cli
