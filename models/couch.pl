@@ -9,12 +9,16 @@
 %        (1.3 m2), partly occluded: 0.4-1.6 m2; soft: deviation 0.005-0.035 m.
 %   backrest: from the seat to 0.75-0.95 m: mean z 0.56-0.72 m, deviation 0.07-0.15 m,
 %        1.4-2.2 m x 0.35-0.45 m: 0.4-1.2 m2. It stands at the back and faces the front.
-%   front: the seat's base, 0.10 m (floor cut) to ~0.40 m: mean z 0.20-0.32 m, deviation
+%   front: the seat's base, 0.10 m (floor cut) to ~0.40 m (relation touching, not below:
+%        the cushion's front face and an arm's edge often join it and reach above the seat): mean z 0.20-0.32 m, deviation
 %        0.06-0.12 m, 0.25-1.05 m2.
 %   rear: the back, from the floor cut to the top of the backrest: mean z 0.40-0.56 m,
 %        deviation 0.17-0.27 m, 0.6-2.0 m2; opposite the backrest and the front.
-%   arms: 0.55-0.70 m high, 0.8-0.95 m deep: mean z 0.30-0.44 m, deviation 0.11-0.19 m,
-%        0.2-0.6 m2; the left and right arms are opposite.
+%   arms: 0.55-0.70 m high, 0.8-0.95 m deep. Seen from the side, the outer face from the
+%        floor cut up: mean z 0.30-0.44 m, deviation 0.11-0.19 m, 0.2-0.6 m2; seen from the
+%        front, the inner face above the seat: mean z 0.48-0.58 m, deviation 0.03-0.08 m,
+%        0.05-0.2 m2. Hence relation touching and height 0.33-0.57 m, deviation 0.03-0.17 m,
+%        0.05-0.6 m2. The left and right arms are opposite.
 
 model(couch, [kind(category),
               description("couch: seat cushions 0.38-0.48 m high, backrest, front, rear and two arms")]).
@@ -23,10 +27,10 @@ main(couch, seat).
 %      model  vertex     type        role      features                                                        placement
 vertex(couch, seat,      horizontal, seat,     [height(0.43, 0.05), height_dev(0.020, 0.015), area(1.0, 0.6)],  [faces(up)]).
 vertex(couch, backrest,  vertical,   backrest, [height(0.64, 0.08), height_dev(0.11, 0.04), area(0.8, 0.4)],    [at(back), faces(front), relation(above), opposites([rear])]).
-vertex(couch, front,     vertical,   front,    [height(0.26, 0.06), height_dev(0.09, 0.03), area(0.65, 0.4)],   [at(front), faces(front), relation(below), opposites([rear])]).
+vertex(couch, front,     vertical,   front,    [height(0.26, 0.06), height_dev(0.09, 0.03), area(0.65, 0.4)],   [at(front), faces(front), relation(touching), opposites([rear])]).
 vertex(couch, rear,      vertical,   back,     [height(0.48, 0.08), height_dev(0.22, 0.05), area(1.3, 0.7)],    [at(back), faces(back), relation(across), opposites([backrest, front])]).
-vertex(couch, left_arm,  vertical,   side,     [height(0.37, 0.07), height_dev(0.15, 0.04), area(0.4, 0.2)],    [at(left), faces(left), relation(across), opposites([right_arm])]).
-vertex(couch, right_arm, vertical,   side,     [height(0.37, 0.07), height_dev(0.15, 0.04), area(0.4, 0.2)],    [at(right), faces(right), relation(across), opposites([left_arm])]).
+vertex(couch, left_arm,  vertical,   side,     [height(0.45, 0.12), height_dev(0.10, 0.07), area(0.32, 0.28)],  [at(left), faces(left), relation(touching), opposites([right_arm])]).
+vertex(couch, right_arm, vertical,   side,     [height(0.45, 0.12), height_dev(0.10, 0.07), area(0.32, 0.28)],  [at(right), faces(right), relation(touching), opposites([left_arm])]).
 
 edge(couch, seat, backrest).
 edge(couch, seat, front).

@@ -32,6 +32,10 @@ struct PieceOutcome {
   double yaw_err_deg = -1;       // |reported - true| yaw of the front, modulo the class's
                                  //   symmetry (180 deg for tables) [deg]; -1 unless correct
   bool yaw_from_vertices = false;
+  bool extracted = false;        // a horizontal component lies mostly on the main part (if
+                                 //   not, a miss is the extraction's)
+  std::string detail;            // for --errors: the detection's main component and adjacent
+                                 //   components with the parts they lie on
 };
 
 // A labelled detection that is not the answer for an evaluable piece's main part.

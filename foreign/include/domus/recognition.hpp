@@ -27,6 +27,9 @@ struct RecognitionParams {
   double yaw_tolerance_deg = 45;     // vertical vertices placed front/back/left/right must agree on the
                                      //   piece's yaw within this [deg]
   double view_slack_m = 0.10;        // the robot may be this far on the wrong side of a quadrant [m]
+  double panel_floor_m = 0.25;       // a vertical plane under the main plane starting this low (floor
+                                     //   cut 0.10 m + a plinth) and reaching its level closes the
+                                     //   space under it: evidence against a legged table [m]
   double min_match_similarity = 0.05;// a scene component matches a vertex only above this similarity
 };
 
@@ -72,6 +75,9 @@ struct Detection {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // centre of the main plane's area (its footprint
                                                        //   polygon's centroid; z its height), base frame [m]
   double yaw = 0;                   // [rad]
+  int part_of = -1;                 // recognise(): index of the detection with a larger main plane
+                                    //   that matched a vertical plane this one matched too; the
+                                    //   label is then "unknown" (the best hypothesis is kept)
   std::vector<Candidate> candidates;    // models above candidate_threshold, best score first
   std::vector<Hypothesis> hypotheses;   // every model view tried
 };

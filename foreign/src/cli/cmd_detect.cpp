@@ -130,6 +130,7 @@ class DetectCommand : public Command {
       nlohmann::json adj = nlohmann::json::array();
       for (int a : d.adjacent) adj.push_back(cs[static_cast<std::size_t>(a)].id);
       f["adjacent"] = adj;
+      if (d.part_of >= 0) f["part_of"] = "f" + std::to_string(d.part_of);
       fs.push_back(f);
     }
     j["furniture"] = fs;
@@ -147,7 +148,8 @@ class DetectCommand : public Command {
       os << "  " << pc.id << " " << d.label << " " << fmt("%.3f", d.score) << " view " << view_name(pc, ms)
          << ", main " << cs[static_cast<std::size_t>(d.main_component)].id << " at (" << fmt("%.2f", d.position.x())
          << ", " << fmt("%.2f", d.position.y()) << ", " << fmt("%.2f", d.position.z()) << ") m, yaw "
-         << fmt("%.2f", d.yaw) << " rad\n";
+         << fmt("%.2f", d.yaw) << " rad" << (d.part_of >= 0 ? ", part of f" + std::to_string(d.part_of) : std::string())
+         << "\n";
       if (pc.h) {
         const Model& m = ms[static_cast<std::size_t>(pc.h->model)];
         os << "     matches:";

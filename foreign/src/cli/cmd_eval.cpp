@@ -115,8 +115,10 @@ class EvalCommand : public Command {
       for (const auto& e : evals)
         for (const auto& p : e.pieces)
           if (p.evaluable && p.occlusion <= max_occlusion_ && p.predicted != p.cls)
-            std::printf("  %s #%u %s -> %s (score %.3f, occlusion %.2f, %.1f m)\n", e.scene.c_str(), p.instance,
-                        p.cls.c_str(), p.predicted.c_str(), p.score, p.occlusion, p.distance_m);
+            std::printf("  %s #%u %s -> %s (score %.3f, occlusion %.2f, %.1f m%s)%s%s\n", e.scene.c_str(), p.instance,
+                        p.cls.c_str(), p.predicted.c_str(), p.score, p.occlusion, p.distance_m,
+                        p.extracted ? "" : ", main plane not extracted", p.detail.empty() ? "" : "\n      ",
+                        p.detail.c_str());
       std::printf("extra detections:\n");
       for (const auto& e : evals)
         for (const auto& x : e.extras)

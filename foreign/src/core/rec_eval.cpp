@@ -105,6 +105,38 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
     dets.push_back(x);
   }
 
+  auto majority = [&](const Component& c) {
+    std::map<std::uint32_t, std::size_t> votes;
+    for (auto i : c.indices) ++votes[cloud.label[i]];
+    std::pair<std::uint32_t, std::size_t> best{0, 0};
+    for (const auto& v : votes)
+      if (v.second > best.second) best = v;
+    return std::make_pair(best.first, c.indices.empty() ? 0.0 : double(best.second) / double(c.indices.size()));
+  };
+  auto part_name = [&](std::uint32_t label) {
+    const PartTruth* p = truth.find(label);
+    return "#" + std::to_string(label_instance(label)) + "." + (p ? p->name : std::string(to_string(label_kind(label))));
+  };
+  auto describe = [&](const Detection& d) {
+    std::string s = comps[static_cast<std::size_t>(d.main_component)].id + " " + d.label + ", adjacent:";
+    for (int a : d.adjacent) {
+      const Component& c = comps[static_cast<std::size_t>(a)];
+      s += " " + c.id + "=" + part_name(majority(c).first);
+    }
+    // components of the same piece that are not adjacent
+    const auto main_label = majority(comps[static_cast<std::size_t>(d.main_component)]).first;
+    std::string others;
+    for (std::size_t i = 0; i < comps.size(); ++i) {
+      if (int(i) == d.main_component || std::find(d.adjacent.begin(), d.adjacent.end(), int(i)) != d.adjacent.end())
+        continue;
+      const auto mj = majority(comps[i]);
+      if (label_instance(mj.first) == label_instance(main_label))
+        others += " " + comps[i].id + "=" + part_name(mj.first);
+    }
+    if (!others.empty()) s += "; not adjacent:" + others;
+    return s;
+  };
+
   // the answer for a piece: the best-scoring detection on its main part, labelled ones first
   std::set<const Detection*> used;
   for (const auto& [instance, m] : mains) {
@@ -117,6 +149,11 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
     const auto a = above.find(m.part->label);
     const std::size_t n = a == above.end() ? 0 : a->second;
     po.evaluable = n >= ep.min_horizontal_points && m.part->visible_area_m2 >= ep.min_horizontal_area_m2;
+    for (const Component& c : comps)
+      if (c.type == ComponentType::horizontal) {
+        const auto mj = majority(c);
+        if (mj.first == m.part->label && mj.second >= 0.5) po.extracted = true;
+      }
     const Det* best = nullptr;
     for (const Det& x : dets) {
       if (x.label != m.part->label || x.share < 0.5) continue;
@@ -127,6 +164,7 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
       used.insert(best->d);
       po.predicted = best->d->label;
       po.score = best->d->score;
+      po.detail = describe(*best->d);
       if (po.predicted == po.cls) {
         po.position_err_m = (best->d->position.head<2>() - m.part->center_m.head<2>()).norm();
         const double true_front = m.inst->yaw_deg * kPi / 180.0 + kPi;

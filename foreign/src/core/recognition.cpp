@@ -133,6 +133,9 @@ Relations relations_of(const Component& c, double H, const RecognitionParams& p)
   Relations r;
   if (c.type == ComponentType::leg) {
     r.leg_under = c.z_max <= H + p.level_tolerance_m;
+    // a thin board seen edge-on (a backrest from the side) is a narrow piece: a leg rising
+    // above the plane from its level
+    r.above = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
   } else if (c.type == ComponentType::vertical) {
     r.vertical = true;
     r.above = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
@@ -152,6 +155,13 @@ bool relation_ok(Relation want, const Relations& r, ComponentType type) {
     case Relation::main: return false;
   }
   return false;
+}
+
+// May scene component `c` (with relations r) be model vertex v? Same type and relation, or a
+// board seen edge-on: a leg rising above the plane for a vertical vertex that rises above it.
+bool may_be(const ModelVertex& v, const Component& c, const Relations& r) {
+  if (v.type == c.type) return relation_ok(v.relation, r, c.type);
+  return v.type == ComponentType::vertical && v.relation == Relation::above && c.type == ComponentType::leg && r.above;
 }
 
 bool same_vertex_kind(const ModelVertex& a, const ModelVertex& b) {
@@ -253,6 +263,29 @@ struct Search {
   }
 };
 
+// Whether component `c` stands at the edge of horizontal plane `h`: its centre outside h's
+// footprint or within touch_distance_m / 3 of its border.
+bool at_edge(const Component& c, const Component& h, const RecognitionParams& p) {
+  const Poly mf = footprint_of(h);
+  const Vec2 q = c.center.head<2>();
+  if (mf.size() < 3 || !inside(q, mf)) return true;
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < mf.size(); ++i) d = std::min(d, point_segment_distance(q, mf[i], mf[(i + 1) % mf.size()]));
+  return d <= p.touch_distance_m / 3;
+}
+
+// Whether leg `c` lies on one of the adjacent vertical planes (within touch_distance_m / 3 of
+// its footprint): a narrow strip of a panel, not a free-standing leg.
+bool on_vertical_plane(const std::vector<Component>& comps, const std::vector<int>& adjacent, const Component& c,
+                       const RecognitionParams& p) {
+  for (int a : adjacent) {
+    const Component& v = comps[static_cast<std::size_t>(a)];
+    if (v.type != ComponentType::vertical) continue;
+    if (point_polygon_distance(c.center.head<2>(), footprint_of(v)) <= p.touch_distance_m / 3) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void validate(const RecognitionParams& p) {
@@ -269,6 +302,7 @@ void validate(const RecognitionParams& p) {
   check(p.reach_m >= 0 && std::isfinite(p.reach_m), "reach_m");
   check(p.yaw_tolerance_deg > 0 && p.yaw_tolerance_deg <= 180, "yaw_tolerance_deg");
   check(p.view_slack_m >= 0 && std::isfinite(p.view_slack_m), "view_slack_m");
+  check(p.panel_floor_m >= 0 && std::isfinite(p.panel_floor_m), "panel_floor_m");
   check(p.min_match_similarity >= 0 && p.min_match_similarity <= 1, "min_match_similarity");
 }
 
@@ -283,9 +317,11 @@ std::vector<int> adjacent_components(const std::vector<Component>& comps, int ma
     if (static_cast<int>(i) == main) continue;
     const Component& c = comps[i];
     if (c.type == ComponentType::leg) {
-      if (c.z_max <= H + p.level_tolerance_m &&
-          point_polygon_distance(c.center.head<2>(), mf) <= p.leg_margin_m)
-        out.push_back(static_cast<int>(i));
+      const bool under = c.z_max <= H + p.level_tolerance_m &&
+                         point_polygon_distance(c.center.head<2>(), mf) <= p.leg_margin_m;
+      const bool edge_on = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m &&
+                           c.z_min <= H + p.reach_m && point_polygon_distance(c.center.head<2>(), mf) <= p.touch_distance_m;
+      if (under || edge_on) out.push_back(static_cast<int>(i));
     } else if (c.type == ComponentType::vertical) {
       if (c.z_min <= H + p.reach_m && c.z_max >= H - p.reach_m &&
           polygon_distance(footprint_of(c), mf) <= p.touch_distance_m)
@@ -324,17 +360,27 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
     rel[a] = relations_of(c, h.height, p);
     // Only a plane rising clearly above (more than reach_m: a backrest) counts; pillows on a
-    // bed or a cushion on a seat rise less.
-    const bool distinctive = (c.type == ComponentType::leg && rel[a].leg_under) ||
-                             (rel[a].above && c.z_max > h.height + p.reach_m);
-    if (!distinctive) continue;
+    // bed or a cushion on a seat rise less. A leg counts when it stands free: a narrow piece
+    // on an adjacent vertical plane (a fragment of a couch's front or arm) is no support leg.
+    // A panel closing the space under the plane from the floor up (the front or side of a
+    // chest) counts too: a table has open space under its top.
+    const bool free_leg = c.type == ComponentType::leg && rel[a].leg_under && !on_vertical_plane(comps, adjacent, c, p);
+    // At the plane's edge (outside it or within touch_distance_m / 3 of its border) a plane
+    // or edge-on board counts from level_tolerance_m above: a backrest, partly hidden; what
+    // stands inside the plane (clutter) must rise more than reach_m.
+    const double margin = at_edge(c, h, p) ? p.level_tolerance_m : p.reach_m;
+    const bool rising = rel[a].above && c.z_max > h.height + margin;
+    const bool closing = c.type == ComponentType::vertical && rel[a].below && c.z_min <= p.panel_floor_m &&
+                         c.z_max >= h.height - p.reach_m;
+    if (!free_leg && !rising && !closing) continue;
     bool fits = false;
     for (int pos : s.order) {
       const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
-      if (v.type == c.type && relation_ok(v.relation, rel[a], c.type)) fits = true;
+      if (may_be(v, c, rel[a])) fits = true;
     }
     if (!fits) {
-      hyp.reason = "component " + c.id + (c.type == ComponentType::leg ? " (a leg under the plane)" : " (a plane rising above it)") +
+      hyp.reason = "component " + c.id +
+                   (free_leg ? " (a leg under the plane)" : rising ? " (a plane rising above it)" : " (a panel under it from the floor up)") +
                    " matches no vertex of the view";
       break;
     }
@@ -357,7 +403,7 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     }
     for (std::size_t a = 0; a < adjacent.size(); ++a) {
       const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
-      if (c.type != v.type || !relation_ok(v.relation, rel[a], c.type)) continue;
+      if (!may_be(v, c, rel[a])) continue;
       const Vec2 d = c.center.head<2>() - h.center.head<2>();
       if (v.has_center) {
         const double dz = c.center.z() - h.center.z();
@@ -365,7 +411,14 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
             std::abs(dz - v.center.z()) > v.center_eps)
           continue;
       }
-      const double sc = component_similarity(v, c, p.similarity).similarity;
+      double sc;
+      if (c.type == v.type) {
+        sc = component_similarity(v, c, p.similarity).similarity;
+      } else {  // an edge-on board: its features as a vertical plane's
+        Component board = c;
+        board.type = v.type;
+        sc = component_similarity(v, board, p.similarity).similarity;
+      }
       if (sc <= p.min_match_similarity) continue;
       s.sim[k][a] = sc;
       if (is_side(v.at) && v.type == ComponentType::vertical && d.norm() > 0.05) {
@@ -473,6 +526,35 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
     Detection d = recognise_main(comps, static_cast<int>(i), models, p, true);
     if (d.candidates.empty()) continue;
     r.detections.push_back(std::move(d));
+  }
+  // A vertical plane belongs to one piece: when two labelled detections match the same one
+  // (a couch's backrest is the front of its top edge, too), the one with the larger main plane
+  // keeps it and the other becomes "unknown", part of it.
+  std::vector<std::size_t> order(r.detections.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return comps[static_cast<std::size_t>(r.detections[a].main_component)].area >
+           comps[static_cast<std::size_t>(r.detections[b].main_component)].area;
+  });
+  std::vector<int> owner(comps.size(), -1);
+  for (std::size_t k : order) {
+    Detection& d = r.detections[k];
+    if (d.model < 0 || d.best_hypothesis < 0) continue;
+    const Hypothesis& h = d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)];
+    for (const VertexMatch& m : h.matches)
+      if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical &&
+          owner[static_cast<std::size_t>(m.component)] >= 0) {
+        d.part_of = owner[static_cast<std::size_t>(m.component)];
+        break;
+      }
+    if (d.part_of >= 0) {
+      d.label = "unknown";
+      d.model = -1;
+      continue;
+    }
+    for (const VertexMatch& m : h.matches)
+      if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical)
+        owner[static_cast<std::size_t>(m.component)] = static_cast<int>(k);
   }
   r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
