@@ -27,9 +27,6 @@ struct RecognitionParams {
   double yaw_tolerance_deg = 45;     // vertical vertices placed front/back/left/right must agree on the
                                      //   piece's yaw within this [deg]
   double view_slack_m = 0.10;        // the robot may be this far on the wrong side of a quadrant [m]
-  double panel_floor_m = 0.25;       // a vertical plane under the main plane starting this low (floor
-                                     //   cut 0.10 m + a plinth) and reaching its level closes the
-                                     //   space under it: evidence against a legged table [m]
   double min_match_similarity = 0.05;// a scene component matches a vertex only above this similarity
 };
 

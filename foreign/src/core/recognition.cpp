@@ -302,7 +302,6 @@ void validate(const RecognitionParams& p) {
   check(p.reach_m >= 0 && std::isfinite(p.reach_m), "reach_m");
   check(p.yaw_tolerance_deg > 0 && p.yaw_tolerance_deg <= 180, "yaw_tolerance_deg");
   check(p.view_slack_m >= 0 && std::isfinite(p.view_slack_m), "view_slack_m");
-  check(p.panel_floor_m >= 0 && std::isfinite(p.panel_floor_m), "panel_floor_m");
   check(p.min_match_similarity >= 0 && p.min_match_similarity <= 1, "min_match_similarity");
 }
 
@@ -362,17 +361,15 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     // Only a plane rising clearly above (more than reach_m: a backrest) counts; pillows on a
     // bed or a cushion on a seat rise less. A leg counts when it stands free: a narrow piece
     // on an adjacent vertical plane (a fragment of a couch's front or arm) is no support leg.
-    // A panel closing the space under the plane from the floor up (the front or side of a
-    // chest) counts too: a table has open space under its top.
+    // (A panel under the plane from the floor up does not count: a desk's drawer pedestal is
+    // one, and the dining table is the closest model of a desk.)
     const bool free_leg = c.type == ComponentType::leg && rel[a].leg_under && !on_vertical_plane(comps, adjacent, c, p);
     // At the plane's edge (outside it or within touch_distance_m / 3 of its border) a plane
     // or edge-on board counts from level_tolerance_m above: a backrest, partly hidden; what
     // stands inside the plane (clutter) must rise more than reach_m.
     const double margin = at_edge(c, h, p) ? p.level_tolerance_m : p.reach_m;
     const bool rising = rel[a].above && c.z_max > h.height + margin;
-    const bool closing = c.type == ComponentType::vertical && rel[a].below && c.z_min <= p.panel_floor_m &&
-                         c.z_max >= h.height - p.reach_m;
-    if (!free_leg && !rising && !closing) continue;
+    if (!free_leg && !rising) continue;
     bool fits = false;
     for (int pos : s.order) {
       const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
@@ -380,7 +377,7 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     }
     if (!fits) {
       hyp.reason = "component " + c.id +
-                   (free_leg ? " (a leg under the plane)" : rising ? " (a plane rising above it)" : " (a panel under it from the floor up)") +
+                   (free_leg ? " (a leg under the plane)" : " (a plane rising above it)") +
                    " matches no vertex of the view";
       break;
     }
