@@ -5,6 +5,9 @@
 % Category model (values = middle of the ordinary range, epsilon = half of it; metres, m2;
 % see dining_table.pl for what the features measure and docs/models.md for the sources).
 %
+%   legs: many couches stand on legs or feet; those taller than the floor cut (0.10 m) show
+%        under the front or the arms: up to ~0.25 m, mean z 0.12-0.22 m, deviation 0-0.05 m,
+%        own-plane area 0.002-0.03 m2. Their small area gives them little weight.
 %   seat: cushion top 0.38-0.48 m; 2-seat 1.4x0.55 m (0.77 m2) to 3-seat 2.2x0.6 m
 %        (1.3 m2), partly occluded: 0.4-1.6 m2; soft: deviation 0.005-0.035 m.
 %   backrest: from the seat to 0.75-0.95 m: mean z 0.56-0.72 m, deviation 0.07-0.15 m,
@@ -32,9 +35,18 @@ vertex(couch, rear,      vertical,   back,     [height(0.48, 0.08), height_dev(0
 vertex(couch, left_arm,  vertical,   side,     [height(0.45, 0.12), height_dev(0.10, 0.07), area(0.32, 0.28)],  [at(left), faces(left), relation(touching), opposites([right_arm])]).
 vertex(couch, right_arm, vertical,   side,     [height(0.45, 0.12), height_dev(0.10, 0.07), area(0.32, 0.28)],  [at(right), faces(right), relation(touching), opposites([left_arm])]).
 
+vertex(couch, leg1,      leg,        leg,      [height(0.17, 0.05), height_dev(0.025, 0.025), area(0.016, 0.014)], [relation(under)]).
+vertex(couch, leg2,      leg,        leg,      [height(0.17, 0.05), height_dev(0.025, 0.025), area(0.016, 0.014)], [relation(under)]).
+vertex(couch, leg3,      leg,        leg,      [height(0.17, 0.05), height_dev(0.025, 0.025), area(0.016, 0.014)], [relation(under)]).
+vertex(couch, leg4,      leg,        leg,      [height(0.17, 0.05), height_dev(0.025, 0.025), area(0.016, 0.014)], [relation(under)]).
+
 edge(couch, seat, backrest).
 edge(couch, seat, front).
 edge(couch, seat, rear).
 edge(couch, seat, left_arm).
 edge(couch, seat, right_arm).
 edge(couch, backrest, rear).
+edge(couch, seat, leg1).
+edge(couch, seat, leg2).
+edge(couch, seat, leg3).
+edge(couch, seat, leg4).

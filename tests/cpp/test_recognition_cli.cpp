@@ -118,3 +118,72 @@ TEST(DetectCli, UsageErrors) {
 }
 
 }  // namespace
+
+// `domus eval` on the first scene of the seed-1 random dataset (the one of docs/evaluation.md):
+// a dining table and three chairs; the table and two chairs are recognised where they stand,
+// the far chair's seat (3.1 m) is not extracted, so it counts as missed.
+TEST(EvalCli, FirstSceneOfTheSeed1Dataset) {
+  if (!have_swipl()) GTEST_SKIP() << "no swipl";
+  const fs::path dir = temp_dir("eval");
+  const CliRun sim = run("simulate --random 1 --seed 1 --out " + dir.string() + " -q");
+  ASSERT_EQ(sim.code, 0) << sim.err;
+  const CliRun r = run("eval " + dir.string() + " --json -q");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& w = j["within"];
+  EXPECT_EQ(w["scenes"], 1);
+  EXPECT_EQ(w["pieces"], 4);
+  EXPECT_EQ(w["correct"], 3);
+  EXPECT_EQ(w["confusion"]["dining_table"]["dining_table"], 1);
+  EXPECT_EQ(w["confusion"]["chair"]["chair"], 2);
+  EXPECT_EQ(w["confusion"]["chair"]["missed"], 1);
+  EXPECT_EQ(w["per_class"]["chair"]["truth"], 3);
+  EXPECT_DOUBLE_EQ(w["per_class"]["chair"]["precision"].get<double>(), 1.0);
+  EXPECT_NEAR(w["per_class"]["chair"]["recall"].get<double>(), 2.0 / 3.0, 1e-9);
+  EXPECT_EQ(w["position_err_m"]["n"], 3);
+  EXPECT_LT(w["position_err_m"]["median"].get<double>(), 0.05);
+  // every row of the confusion matrix sums to the class's pieces
+  for (const auto& [cls, row] : w["confusion"].items()) {
+    if (!w["per_class"].contains(cls)) continue;
+    std::size_t n = 0;
+    for (const auto& [col, v] : row.items()) n += v.get<std::size_t>();
+    EXPECT_EQ(n, w["per_class"][cls]["truth"].get<std::size_t>()) << cls;
+  }
+  EXPECT_EQ(run("eval /no/such/dir").code, 1);
+  EXPECT_EQ(run("eval " + dir.string() + " --max-occlusion 2").code, 2);
+  const fs::path empty = temp_dir("eval_empty");
+  EXPECT_EQ(run("eval " + empty.string()).code, 1);
+}
+
+// A stool written as a Prolog file in a scratch directory is used at the next run (no
+// rebuild): alone, it is the only candidate class, and office1's chair seat (h4, 0.50 m) is not
+// a stool because its backrest rises above it (no vertex of the stool can be a backrest).
+TEST(DetectCli, StoolModelFromAScratchDirectory) {
+  if (!have_swipl()) GTEST_SKIP() << "no swipl";
+  const fs::path dir = temp_dir("stool");
+  std::ofstream(dir / "stool.pl") << R"(model(stool, [kind(category), description("stool: a seat 0.42-0.65 m high on legs")]).
+main(stool, seat).
+vertex(stool, seat, horizontal, seat, [height(0.53, 0.11), height_dev(0.01, 0.01), area(0.12, 0.08)], [faces(up)]).
+vertex(stool, leg1, leg, leg, [height(0.30, 0.10), height_dev(0.10, 0.04), area(0.02, 0.015)], [relation(under)]).
+vertex(stool, leg2, leg, leg, [height(0.30, 0.10), height_dev(0.10, 0.04), area(0.02, 0.015)], [relation(under)]).
+vertex(stool, leg3, leg, leg, [height(0.30, 0.10), height_dev(0.10, 0.04), area(0.02, 0.015)], [relation(under)]).
+edge(stool, seat, leg1).
+edge(stool, seat, leg2).
+edge(stool, seat, leg3).
+)";
+  const CliRun r = run("detect " + office1() + " --json --no-default-models --models " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_FALSE(j["furniture"].empty());
+  bool chair_seat = false;
+  for (const auto& f : j["furniture"]) {
+    for (const auto& c : f["candidates"]) EXPECT_EQ(c["class"], "stool");
+    if (f["main"] == "h4") {
+      chair_seat = true;
+      EXPECT_EQ(f["class"], "unknown");
+      EXPECT_DOUBLE_EQ(f["candidates"][0]["score"].get<double>(), 0.0);
+      EXPECT_GT(f["candidates"][0]["main_similarity"].get<double>(), 0.9);
+    }
+  }
+  EXPECT_TRUE(chair_seat) << r.out;
+}
