@@ -173,24 +173,9 @@ class DetectCommand : public Command {
     return s;
   }
 
-  // One merged component per recognised piece, labelled "f0 chair", so that render_png paints
-  // each piece in its own colour; unmatched components are left grey.
   void render(const SceneResult& r, const Recognition& rec) const {
-    Extraction x = r.extraction;
-    x.components.clear();
-    for (const Piece& pc : pieces(rec)) {
-      if (!pc.h || pc.d->label == "unknown") continue;
-      Component merged = r.extraction.components[static_cast<std::size_t>(pc.d->main_component)];
-      merged.id = pc.id + " " + pc.d->label;
-      for (const VertexMatch& vm : pc.h->matches) {
-        if (vm.component < 0 || vm.component == pc.d->main_component) continue;
-        const Component& c = r.extraction.components[static_cast<std::size_t>(vm.component)];
-        merged.indices.insert(merged.indices.end(), c.indices.begin(), c.indices.end());
-      }
-      x.components.push_back(std::move(merged));
-    }
     make_parent_dir(render_);
-    render_png(r.base, x, render_);
+    render_pieces(r, rec, render_);
   }
 
   CloudArgs args_;

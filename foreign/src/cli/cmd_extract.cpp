@@ -1,10 +1,13 @@
 // `domus extract` (components of one cloud, as text or JSON) and `domus render` (a PNG).
 #include <iostream>
 #include <string>
+#include <vector>
 
 #include "command.hpp"
 #include "domus/error.hpp"
+#include "domus/recognition.hpp"
 #include "domus/render.hpp"
+#include "models_support.hpp"
 
 namespace domus::cli {
 namespace {
@@ -51,15 +54,30 @@ class RenderCommand : public Command {
         ->check(CLI::Range(64, 8192))
         ->capture_default_str();
     sub->add_flag("--no-footprints", no_footprints_, "Do not outline the footprints");
+    sub->add_flag("--furniture", furniture_,
+                  "Recognise the furniture (as `domus detect`) and colour the components by recognised piece");
+    sub->add_option("--models", model_dirs_, "With --furniture: also load the model files (*.pl) of this directory")
+        ->needs("--furniture");
     return sub;
   }
   int run() override {
     Prepared p = prepare(args_, opts_);
+    if (furniture_) p.pipeline.extraction.keep_indices = true;
+    const std::vector<Model> models = furniture_ ? load_models(model_dirs_, true) : std::vector<Model>{};
     SceneResult r = run_pipeline(args_, p);
     RenderParams rp;
     rp.view_px = view_px_;
     rp.draw_footprints = !no_footprints_;
     make_parent_dir(out_);
+    if (furniture_) {
+      const Recognition rec = recognise(r.extraction.components, models, RecognitionParams{});
+      const std::size_t n = render_pieces(r, rec, out_, rp);
+      std::cout << "wrote " << out_ << " (" << 2 * view_px_ << " x " << view_px_ << "), " << n << " pieces:";
+      for (std::size_t i = 0; i < rec.detections.size(); ++i)
+        if (rec.detections[i].label != "unknown") std::cout << " f" << i << " " << rec.detections[i].label;
+      std::cout << std::endl;
+      return 0;
+    }
     render_png(r.base, r.extraction, out_, rp);
     std::cout << "wrote " << out_ << " (" << 2 * view_px_ << " x " << view_px_ << "), "
               << r.extraction.components.size() << " components:";
@@ -74,6 +92,8 @@ class RenderCommand : public Command {
   std::string out_;
   int view_px_ = 640;
   bool no_footprints_ = false;
+  bool furniture_ = false;
+  std::vector<std::string> model_dirs_;
 };
 
 }  // namespace

@@ -26,4 +26,25 @@ std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaul
   return models_from_json(json);
 }
 
+std::size_t render_pieces(const SceneResult& r, const Recognition& rec, const std::string& path,
+                          const RenderParams& params) {
+  Extraction x = r.extraction;
+  x.components.clear();
+  for (std::size_t i = 0; i < rec.detections.size(); ++i) {
+    const Detection& d = rec.detections[i];
+    if (d.best_hypothesis < 0 || d.label == "unknown") continue;
+    const Hypothesis& h = d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)];
+    Component merged = r.extraction.components[static_cast<std::size_t>(d.main_component)];
+    merged.id = "f" + std::to_string(i) + " " + d.label;
+    for (const VertexMatch& vm : h.matches) {
+      if (vm.component < 0 || vm.component == d.main_component) continue;
+      const Component& c = r.extraction.components[static_cast<std::size_t>(vm.component)];
+      merged.indices.insert(merged.indices.end(), c.indices.begin(), c.indices.end());
+    }
+    x.components.push_back(std::move(merged));
+  }
+  render_png(r.base, x, path, params);
+  return x.components.size();
+}
+
 }  // namespace domus::cli

@@ -5,6 +5,9 @@
 #include <vector>
 
 #include "domus/model.hpp"
+#include "domus/pipeline.hpp"
+#include "domus/recognition.hpp"
+#include "domus/render.hpp"
 
 namespace domus::cli {
 
@@ -15,5 +18,11 @@ namespace domus::cli {
 // rebuild. Throws domus::Error(existence) for a missing directory, domus::Error(format) with
 // Prolog's message (naming the file, the model and the fault) for a bad model.
 std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaults);
+
+// Draws the scene (render_png) with one colour per recognised piece: the points of all the
+// components its best hypothesis matched, labelled "f0 chair"; components of no labelled piece
+// are left grey. Needs the components' point indices. Returns the number of pieces drawn.
+std::size_t render_pieces(const SceneResult& r, const Recognition& rec, const std::string& path,
+                          const RenderParams& params = {});
 
 }  // namespace domus::cli
