@@ -44,6 +44,8 @@ struct ExtraDetection {
   std::string on;                // "other part" (a second plane of a piece, e.g. a couch
                                  //   arm), "background" (floor, wall, clutter, a mesh, mixed)
   std::uint32_t instance = 0;    // the piece it lies on (0: none)
+  std::string part;              // the part its main component mostly lies on ("#3.arm_0",
+                                 //   "#0.wall_1", "#5.clutter"), "mixed" below half its points
   double occlusion = 0;          // of that piece's main part (0 for background)
   double score = 0;
 };

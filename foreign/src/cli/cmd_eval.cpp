@@ -122,8 +122,8 @@ class EvalCommand : public Command {
       std::printf("extra detections:\n");
       for (const auto& e : evals)
         for (const auto& x : e.extras)
-          std::printf("  %s %s on %s #%u (score %.3f, occlusion %.2f)\n", e.scene.c_str(), x.predicted.c_str(),
-                      x.on.c_str(), x.instance, x.score, x.occlusion);
+          std::printf("  %s %s on %s %s (score %.3f, occlusion %.2f)\n", e.scene.c_str(), x.predicted.c_str(),
+                      x.on.c_str(), x.part.c_str(), x.score, x.occlusion);
       std::printf("correct pieces with position error > 5 cm or yaw error > 20 deg:\n");
       for (const auto& e : evals)
         for (const auto& p : e.pieces)

@@ -183,6 +183,7 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
     e.scene = truth.name;
     e.predicted = x.d->label;
     e.score = x.d->score;
+    e.part = x.share >= 0.5 ? part_name(x.label) : "mixed";
     const std::uint32_t inst = label_instance(x.label);
     const auto m = mains.find(inst);
     if (x.share >= 0.5 && m != mains.end()) {

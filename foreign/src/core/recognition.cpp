@@ -286,6 +286,18 @@ bool on_vertical_plane(const std::vector<Component>& comps, const std::vector<in
   return false;
 }
 
+// Whether horizontal component `main` has its centre on a vertical plane (within
+// touch_distance_m / 3 of its footprint): no surface to sit on or put things on has, but the
+// depth steps of a far wall do.
+bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
+  const Component& h = comps[static_cast<std::size_t>(main)];
+  for (const Component& v : comps)
+    if (v.type == ComponentType::vertical && v.z_min <= h.height && v.z_max >= h.height &&
+        point_polygon_distance(h.center.head<2>(), footprint_of(v)) <= p.touch_distance_m / 3)
+      return true;
+  return false;
+}
+
 }  // namespace
 
 void validate(const RecognitionParams& p) {
@@ -520,6 +532,7 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
   Recognition r;
   for (std::size_t i = 0; i < comps.size(); ++i) {
     if (comps[i].type != ComponentType::horizontal) continue;
+    if (centred_on_vertical_plane(comps, static_cast<int>(i), p)) continue;
     Detection d = recognise_main(comps, static_cast<int>(i), models, p, true);
     if (d.candidates.empty()) continue;
     r.detections.push_back(std::move(d));
