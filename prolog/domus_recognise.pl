@@ -61,7 +61,7 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %     - main(ComponentId);
 %     - matches([match(Vertex, ComponentId, Similarity), ...]): the matched
 %       vertices of the best view (main first);
-%     - position(point(X, Y, Z)): the main plane's centre, base frame [m];
+%     - position(point(X, Y, Z)): the centre of the main plane's area (its footprint's centroid; Z its height), base frame [m];
 %     - yaw(Rad): the piece's front direction (its x axis) in the base frame;
 %     - candidates([candidate(Class, Score), ...]): every candidate model, best
 %       first, Score its best graph similarity;
