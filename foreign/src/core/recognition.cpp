@@ -71,6 +71,25 @@ Poly footprint_of(const Component& c) {
   return {c.center.head<2>()};
 }
 
+// The centre of a polygon's area (the mean of its vertices when it is degenerate).
+Vec2 area_centroid(const Poly& poly) {
+  double a = 0;
+  Vec2 c(0, 0);
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2& p = poly[i];
+    const Vec2& q = poly[(i + 1) % poly.size()];
+    const double w = cross(p, q);
+    a += w;
+    c += w * (p + q);
+  }
+  if (std::abs(a) < 1e-12) {
+    Vec2 m(0, 0);
+    for (const Vec2& p : poly) m += p;
+    return poly.empty() ? m : Vec2(m / double(poly.size()));
+  }
+  return c / (3 * a);
+}
+
 double wrap(double a) {
   while (a > kPi) a -= 2 * kPi;
   while (a <= -kPi) a += 2 * kPi;
@@ -114,6 +133,9 @@ Relations relations_of(const Component& c, double H, const RecognitionParams& p)
   Relations r;
   if (c.type == ComponentType::leg) {
     r.leg_under = c.z_max <= H + p.level_tolerance_m;
+    // a thin board seen edge-on (a backrest from the side) is a narrow piece: a leg rising
+    // above the plane from its level
+    r.above = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
   } else if (c.type == ComponentType::vertical) {
     r.vertical = true;
     r.above = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
@@ -133,6 +155,13 @@ bool relation_ok(Relation want, const Relations& r, ComponentType type) {
     case Relation::main: return false;
   }
   return false;
+}
+
+// May scene component `c` (with relations r) be model vertex v? Same type and relation, or a
+// board seen edge-on: a leg rising above the plane for a vertical vertex that rises above it.
+bool may_be(const ModelVertex& v, const Component& c, const Relations& r) {
+  if (v.type == c.type) return relation_ok(v.relation, r, c.type);
+  return v.type == ComponentType::vertical && v.relation == Relation::above && c.type == ComponentType::leg && r.above;
 }
 
 bool same_vertex_kind(const ModelVertex& a, const ModelVertex& b) {
@@ -234,6 +263,41 @@ struct Search {
   }
 };
 
+// Whether component `c` stands at the edge of horizontal plane `h`: its centre outside h's
+// footprint or within touch_distance_m / 3 of its border.
+bool at_edge(const Component& c, const Component& h, const RecognitionParams& p) {
+  const Poly mf = footprint_of(h);
+  const Vec2 q = c.center.head<2>();
+  if (mf.size() < 3 || !inside(q, mf)) return true;
+  double d = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < mf.size(); ++i) d = std::min(d, point_segment_distance(q, mf[i], mf[(i + 1) % mf.size()]));
+  return d <= p.touch_distance_m / 3;
+}
+
+// Whether leg `c` lies on one of the adjacent vertical planes (within touch_distance_m / 3 of
+// its footprint): a narrow strip of a panel, not a free-standing leg.
+bool on_vertical_plane(const std::vector<Component>& comps, const std::vector<int>& adjacent, const Component& c,
+                       const RecognitionParams& p) {
+  for (int a : adjacent) {
+    const Component& v = comps[static_cast<std::size_t>(a)];
+    if (v.type != ComponentType::vertical) continue;
+    if (point_polygon_distance(c.center.head<2>(), footprint_of(v)) <= p.touch_distance_m / 3) return true;
+  }
+  return false;
+}
+
+// Whether horizontal component `main` has its centre on a vertical plane (within
+// touch_distance_m / 3 of its footprint): no surface to sit on or put things on has, but the
+// depth steps of a far wall do.
+bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
+  const Component& h = comps[static_cast<std::size_t>(main)];
+  for (const Component& v : comps)
+    if (v.type == ComponentType::vertical && v.z_min <= h.height && v.z_max >= h.height &&
+        point_polygon_distance(h.center.head<2>(), footprint_of(v)) <= p.touch_distance_m / 3)
+      return true;
+  return false;
+}
+
 }  // namespace
 
 void validate(const RecognitionParams& p) {
@@ -264,9 +328,11 @@ std::vector<int> adjacent_components(const std::vector<Component>& comps, int ma
     if (static_cast<int>(i) == main) continue;
     const Component& c = comps[i];
     if (c.type == ComponentType::leg) {
-      if (c.z_max <= H + p.level_tolerance_m &&
-          point_polygon_distance(c.center.head<2>(), mf) <= p.leg_margin_m)
-        out.push_back(static_cast<int>(i));
+      const bool under = c.z_max <= H + p.level_tolerance_m &&
+                         point_polygon_distance(c.center.head<2>(), mf) <= p.leg_margin_m;
+      const bool edge_on = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m &&
+                           c.z_min <= H + p.reach_m && point_polygon_distance(c.center.head<2>(), mf) <= p.touch_distance_m;
+      if (under || edge_on) out.push_back(static_cast<int>(i));
     } else if (c.type == ComponentType::vertical) {
       if (c.z_min <= H + p.reach_m && c.z_max >= H - p.reach_m &&
           polygon_distance(footprint_of(c), mf) <= p.touch_distance_m)
@@ -305,17 +371,25 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
     rel[a] = relations_of(c, h.height, p);
     // Only a plane rising clearly above (more than reach_m: a backrest) counts; pillows on a
-    // bed or a cushion on a seat rise less.
-    const bool distinctive = (c.type == ComponentType::leg && rel[a].leg_under) ||
-                             (rel[a].above && c.z_max > h.height + p.reach_m);
-    if (!distinctive) continue;
+    // bed or a cushion on a seat rise less. A leg counts when it stands free: a narrow piece
+    // on an adjacent vertical plane (a fragment of a couch's front or arm) is no support leg.
+    // (A panel under the plane from the floor up does not count: a desk's drawer pedestal is
+    // one, and the dining table is the closest model of a desk.)
+    const bool free_leg = c.type == ComponentType::leg && rel[a].leg_under && !on_vertical_plane(comps, adjacent, c, p);
+    // At the plane's edge (outside it or within touch_distance_m / 3 of its border) a plane
+    // or edge-on board counts from level_tolerance_m above: a backrest, partly hidden; what
+    // stands inside the plane (clutter) must rise more than reach_m.
+    const double margin = at_edge(c, h, p) ? p.level_tolerance_m : p.reach_m;
+    const bool rising = rel[a].above && c.z_max > h.height + margin;
+    if (!free_leg && !rising) continue;
     bool fits = false;
     for (int pos : s.order) {
       const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
-      if (v.type == c.type && relation_ok(v.relation, rel[a], c.type)) fits = true;
+      if (may_be(v, c, rel[a])) fits = true;
     }
     if (!fits) {
-      hyp.reason = "component " + c.id + (c.type == ComponentType::leg ? " (a leg under the plane)" : " (a plane rising above it)") +
+      hyp.reason = "component " + c.id +
+                   (free_leg ? " (a leg under the plane)" : " (a plane rising above it)") +
                    " matches no vertex of the view";
       break;
     }
@@ -338,7 +412,7 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     }
     for (std::size_t a = 0; a < adjacent.size(); ++a) {
       const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
-      if (c.type != v.type || !relation_ok(v.relation, rel[a], c.type)) continue;
+      if (!may_be(v, c, rel[a])) continue;
       const Vec2 d = c.center.head<2>() - h.center.head<2>();
       if (v.has_center) {
         const double dz = c.center.z() - h.center.z();
@@ -346,7 +420,14 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
             std::abs(dz - v.center.z()) > v.center_eps)
           continue;
       }
-      const double sc = component_similarity(v, c, p.similarity).similarity;
+      double sc;
+      if (c.type == v.type) {
+        sc = component_similarity(v, c, p.similarity).similarity;
+      } else {  // an edge-on board: its features as a vertical plane's
+        Component board = c;
+        board.type = v.type;
+        sc = component_similarity(v, board, p.similarity).similarity;
+      }
       if (sc <= p.min_match_similarity) continue;
       s.sim[k][a] = sc;
       if (is_side(v.at) && v.type == ComponentType::vertical && d.norm() > 0.05) {
@@ -399,7 +480,11 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
   Detection d;
   d.main_component = main;
   const Component& h = comps.at(static_cast<std::size_t>(main));
+  // The centre of the main plane's area, not the mean of its points: a plane seen at a slant
+  // has many more points on its near side, and their mean leans towards the robot (by 0.3 m on
+  // a dining table 3.5 m away).
   d.position = h.center;
+  if (h.footprint.size() >= 3) d.position.head<2>() = area_centroid(h.footprint);
   d.adjacent = adjacent_components(comps, main, p);
   for (std::size_t m = 0; m < models.size(); ++m) {
     const ModelVertex& mv = models[m].main_vertex();
@@ -447,9 +532,39 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
   Recognition r;
   for (std::size_t i = 0; i < comps.size(); ++i) {
     if (comps[i].type != ComponentType::horizontal) continue;
+    if (centred_on_vertical_plane(comps, static_cast<int>(i), p)) continue;
     Detection d = recognise_main(comps, static_cast<int>(i), models, p, true);
     if (d.candidates.empty()) continue;
     r.detections.push_back(std::move(d));
+  }
+  // A vertical plane belongs to one piece: when two labelled detections match the same one
+  // (a couch's backrest is the front of its top edge, too), the one with the larger main plane
+  // keeps it and the other becomes "unknown", part of it.
+  std::vector<std::size_t> order(r.detections.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return comps[static_cast<std::size_t>(r.detections[a].main_component)].area >
+           comps[static_cast<std::size_t>(r.detections[b].main_component)].area;
+  });
+  std::vector<int> owner(comps.size(), -1);
+  for (std::size_t k : order) {
+    Detection& d = r.detections[k];
+    if (d.model < 0 || d.best_hypothesis < 0) continue;
+    const Hypothesis& h = d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)];
+    for (const VertexMatch& m : h.matches)
+      if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical &&
+          owner[static_cast<std::size_t>(m.component)] >= 0) {
+        d.part_of = owner[static_cast<std::size_t>(m.component)];
+        break;
+      }
+    if (d.part_of >= 0) {
+      d.label = "unknown";
+      d.model = -1;
+      continue;
+    }
+    for (const VertexMatch& m : h.matches)
+      if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical)
+        owner[static_cast<std::size_t>(m.component)] = static_cast<int>(k);
   }
   r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;

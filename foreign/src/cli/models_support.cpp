@@ -1,0 +1,50 @@
+#include "models_support.hpp"
+
+#include <filesystem>
+
+#include "domus/error.hpp"
+#include "kb_support.hpp"
+
+namespace domus::cli {
+
+std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaults) {
+  for (const std::string& d : dirs)
+    if (!std::filesystem::is_directory(d)) throw Error(ErrorKind::existence, "no such model directory: " + d, d);
+  std::string goal = "use_module(library(domus_models)),";
+  if (!defaults) goal += "forall(domus_models:domus_model(M),domus_models:domus_unload_model(M)),";
+  for (const std::string& d : dirs) goal += "domus_models:domus_load_models(" + quoted(d) + "),";
+  goal += "domus_models:domus_models_json(all,JSON)";
+  std::string json;
+  try {
+    const auto s = cli_knowledge_base().once(goal);
+    if (!s) throw Error(ErrorKind::internal, "loading the models failed (domus_models_json/2 failed)");
+    const kb::Value& v = s->at("JSON");
+    json = v.is_string() ? v.as_string() : v.is_atom() ? v.as_atom() : v.to_text();
+  } catch (const kb::PrologError& e) {
+    throw Error(ErrorKind::format, std::string("loading the models failed: ") + e.what());
+  }
+  return models_from_json(json);
+}
+
+std::size_t render_pieces(const SceneResult& r, const Recognition& rec, const std::string& path,
+                          const RenderParams& params) {
+  Extraction x = r.extraction;
+  x.components.clear();
+  for (std::size_t i = 0; i < rec.detections.size(); ++i) {
+    const Detection& d = rec.detections[i];
+    if (d.best_hypothesis < 0 || d.label == "unknown") continue;
+    const Hypothesis& h = d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)];
+    Component merged = r.extraction.components[static_cast<std::size_t>(d.main_component)];
+    merged.id = "f" + std::to_string(i) + " " + d.label;
+    for (const VertexMatch& vm : h.matches) {
+      if (vm.component < 0 || vm.component == d.main_component) continue;
+      const Component& c = r.extraction.components[static_cast<std::size_t>(vm.component)];
+      merged.indices.insert(merged.indices.end(), c.indices.begin(), c.indices.end());
+    }
+    x.components.push_back(std::move(merged));
+  }
+  render_png(r.base, x, path, params);
+  return x.components.size();
+}
+
+}  // namespace domus::cli
