@@ -63,6 +63,24 @@ queries; every query also accepts them as options.
 
 :- dynamic loaded_ontology/1.
 
+% The questions of the map ask the ontology the same few things (what a class affords, its
+% main part's role, whether a role is soft) for every surface.  Their answers for a bound
+% class or role are kept here, with the RDF store's generation (rdf_generation/1), which
+% changes with every triple added or removed: loading or reloading an ontology (even by
+% rdf_load/2 directly) invalidates them all.
+:- dynamic kb_memo/3.                   % Key, RdfGeneration, Solutions
+
+% memo_solutions(+Key, +Template, :Goal, -Solutions): Solutions = findall(Template, Goal),
+% from the memo when it was computed for the current generation of the RDF store.
+memo_solutions(Key, Template, Goal, Sols) :-
+    rdf_generation(G),
+    (   kb_memo(Key, G, Sols0)
+    ->  Sols = Sols0
+    ;   findall(Template, Goal, Sols),
+        retractall(kb_memo(Key, _, _)),
+        assertz(kb_memo(Key, G, Sols))
+    ).
+
 %!  kb_load_ontology(+File) is det.
 %
 %   Loads an extra ontology file (Turtle, `.ttl`, or RDF/XML, `.owl`/`.rdf`)
@@ -176,6 +194,14 @@ restriction(C, P, V) :-
 %   restrictions, e.g. `kb_main_role(dining_table, top)`.
 
 kb_main_role(Class, Role) :-
+    atom(Class),
+    !,
+    memo_solutions(main_role(Class), Role, main_role_(Class, Role), Roles),
+    member(Role, Roles).
+kb_main_role(Class, Role) :-
+    main_role_(Class, Role).
+
+main_role_(Class, Role) :-
     kb_furniture_class(Class),
     kb_class_iri(Class, C),
     rdf_global_id(domus:mainPart, MP),
@@ -188,6 +214,14 @@ kb_main_role(Class, Role) :-
 %   cushion): not a supporting surface whatever its measured flatness.
 
 kb_soft_role(Role) :-
+    atom(Role),
+    !,
+    memo_solutions(soft_role(Role), x, soft_role_(Role), Xs),
+    Xs \== [].
+kb_soft_role(Role) :-
+    soft_role_(Role).
+
+soft_role_(Role) :-
     rdf_global_id(domus:soft_part, Soft),
     (   atom(Role)
     ->  kb_class_iri(Role, R),
@@ -221,6 +255,14 @@ kb_class_affords(Class, Affordance) :-
     kb_class_affords(Class, Affordance, _).
 
 kb_class_affords(Class, Affordance, Via) :-
+    atom(Class), atom(Affordance),
+    !,
+    memo_solutions(affords(Class, Affordance), Via, class_affords_(Class, Affordance, Via), Vias),
+    member(Via, Vias).
+kb_class_affords(Class, Affordance, Via) :-
+    class_affords_(Class, Affordance, Via).
+
+class_affords_(Class, Affordance, Via) :-
     kb_furniture_class(Class),
     kb_class_iri(Class, C),
     findall(A-V, class_affords_iri(C, A, V), Pairs0),

@@ -18,7 +18,8 @@
             map_observation/2,          % ?N, -Properties
             map_last_observation/1,     % -N
             map_updates/2,              % ?N, -Updates
-            map_robot_position/1        % -Point
+            map_robot_position/1,       % -Point
+            map_generation/1            % -Generation
           ]).
 :- use_module(library(persistency)).
 :- use_module(library(error)).
@@ -82,7 +83,8 @@ empties it.  Without map_attach/1 the map lives in memory only.
     st_surface/4,           % SurfaceId, InstanceId, Role, Props
     st_observation/2,       % N, Props
     st_update/2,            % N, Updates
-    st_counter/2.           % Class, LastK
+    st_counter/2,           % Class, LastK
+    st_generation/1.        % G: bumped on every change of the map (caches of the queries)
 
                  /*******************************
                  *           PERCEIVE           *
@@ -155,7 +157,8 @@ record_event(Stamp, Event) :-
     ->  assert_event(Seq, Stamp, Event)
     ;   assertz(event(Seq, Stamp, Event))
     ),
-    apply_event(Seq, Stamp, Event).
+    apply_event(Seq, Stamp, Event),
+    bump_generation.
 
 next_seq(Seq) :-
     (   aggregate_all(max(S), event(S, _, _), Max)
@@ -471,13 +474,22 @@ clear_state :-
     retractall(st_surface(_, _, _, _)),
     retractall(st_observation(_, _)),
     retractall(st_update(_, _)),
-    retractall(st_counter(_, _)).
+    retractall(st_counter(_, _)),
+    bump_generation.
 
 rebuild :-
     clear_state,
     findall(S-(St-E), event(S, St, E), Es0),
     keysort(Es0, Es),
-    forall(member(S-(St-E), Es), apply_event(S, St, E)).
+    forall(member(S-(St-E), Es), apply_event(S, St, E)),
+    bump_generation.
+
+% The generation is never reset (not by map_clear/0 nor map_attach/1), so a cache keyed by it
+% cannot mistake a new map for an old one.
+bump_generation :-
+    (   retract(st_generation(G0)) -> true ; G0 = 0 ),
+    G is G0 + 1,
+    assertz(st_generation(G)).
 
 current_state(state(Is, Ps, Ss, Os, Us, Cs)) :-
     findall(st_instance(A,B,C,D,E,F,G), st_instance(A,B,C,D,E,F,G), Is),
@@ -772,6 +784,16 @@ map_robot_position(P) :-
     map_last_observation(N),
     st_observation(N, Props),
     memberchk(robot(P), Props).
+
+%!  map_generation(-Generation) is det.
+%
+%   Generation is an integer that changes whenever the map does (every
+%   perceive/3, map_clear/0, map_attach/1, map_detach/0, a checkpoint
+%   restored) and never repeats within a process: the queries
+%   (domus_queries) key their caches by it.
+
+map_generation(G) :-
+    (   st_generation(G0) -> G = G0 ; G = 0 ).
 
                  /*******************************
                  *   HOOKS OF THE EMBEDDING     *

@@ -22,6 +22,7 @@
 :- use_module(library(domus)).
 :- use_module(library(domus_kb)).
 :- use_module(library(domus_map)).
+:- use_module(library(semweb/rdf_db), [rdf_generation/1]).
 
 /** <module> Domus queries: what a robot asks of its world map
 
@@ -176,23 +177,56 @@ place_for(Object, Surface, Point) :-
 
 place_for(Object, Surface, Point, Options) :-
     query_options(Options, Q),
-    object_radius(Object, _),
-    findall(Score-(Surface0-Point0),
-            place_why(Object, Surface0, Point0, Q, Score, _),
-            Ranked0),
-    sort(1, @>=, Ranked0, Ranked),
+    object_radius(Object, R),
+    ranked_places(R, Q, Ranked),
     member(_-(Surface-Point), Ranked).
 
-place_why(Object, S, point(X, Y, Z), Q, Score, Why) :-
-    object_radius(Object, R),
-    supporting_why(S, Q, SWhy),
+% ranked_places(+RadiusM, +Q, -Ranked): Ranked = [Score-(Surface-Point)], best first, for an
+% object of footprint radius RadiusM.  The ranking depends on nothing but the radius, the
+% query parameters Q, the map and the ontology, so it is kept (place_ranked/5) for the map's
+% generation (map_generation/1) and the RDF store's (rdf_generation/1): a planner asking
+% again before the map or the ontology changed gets the same list without ranking again.
+% A ranking computed while the map changed is not kept.
+:- dynamic place_ranked/5.              % RadiusM, Q, MapGeneration, RdfGeneration, Ranked
+
+ranked_places(R, Q, Ranked) :-
+    map_generation(MG),
+    rdf_generation(RG),
+    (   place_ranked(R, Q, MG, RG, Ranked0)
+    ->  Ranked = Ranked0
+    ;   robot_prefer(Prefer),
+        findall(Score-(Surface0-Point0),
+                place_score(R, Prefer, Surface0, Point0, Q, Score),
+                Ranked0),
+        sort(1, @>=, Ranked0, Ranked),
+        forall(stale_ranking(MG, RG, R1, Q1, MG1, RG1),
+               retractall(place_ranked(R1, Q1, MG1, RG1, _))),
+        (   map_generation(MG), rdf_generation(RG)
+        ->  assertz(place_ranked(R, Q, MG, RG, Ranked))
+        ;   true
+        )
+    ).
+
+% Rankings of other generations of the map or the ontology will never be asked for again.
+stale_ranking(MG, RG, R1, Q1, MG1, RG1) :-
+    place_ranked(R1, Q1, MG1, RG1, _),
+    (   MG1 \== MG -> true ; RG1 \== RG ).
+
+% robot_prefer(-Prefer): point(X, Y), the robot's latest position, or none.
+robot_prefer(Prefer) :-
+    (   map_robot_position(point(RX, RY, _)) -> Prefer = point(RX, RY) ; Prefer = none ).
+
+% place_score(+RadiusM, +Prefer, ?S, ?Point, +Q, -Score): place_why/6 without the explanation.
+place_score(R, Prefer, S, point(X, Y, Z), Q, Score) :-
+    supporting_why(S, Q, _),
     map_surface(S, _, Props),
     memberchk(occupancy(Grid), Props),
     q(Q, clutter_margin, CM),
     q(Q, edge_margin, EM),
-    (   map_robot_position(point(RX, RY, _)) -> Prefer = point(RX, RY) ; Prefer = none ),
-    domus_free_spot(Grid, R, spot(point(X, Y), CC, EC, Area, _),
-                    [clutter_margin(CM), edge_margin(EM), prefer(Prefer)]),
+    surface_free_spot(S, Grid, R, CM, EM, Prefer, spot(point(X, Y), _, _, Area, _)),
+    place_score_(Props, X, Y, Z, Area, Prefer, Q, _, _, _, _, Score).
+
+place_score_(Props, X, Y, Z, Area, Prefer, Q, Flat, AreaTerm, Near, Dist, Score) :-
     plane_z(Props, X, Y, Z),
     surface_flat_dev(Props, FlatDev, _, _),
     q(Q, max_flat_dev, MaxFlat),
@@ -203,7 +237,52 @@ place_why(Object, S, point(X, Y, Z), Q, Score, Why) :-
     ;   Dist = 0.0
     ),
     Near is 1 / (1 + Dist),
-    Score is 0.3 * Flat + 0.4 * AreaTerm + 0.3 * Near,
+    Score is 0.3 * Flat + 0.4 * AreaTerm + 0.3 * Near.
+
+% surface_free_spot(+S, +Grid, +RadiusM, +ClutterM, +EdgeM, +Prefer, -Spot): domus_free_spot/4
+% of surface S's occupancy grid, kept (free_spot_memo/4) for the grid (its variant_sha1/2
+% hash: a surface perceived anew, or another map's surface of the same name, has another
+% grid) and the parameters, so that only a surface whose grid changed, or a robot that
+% moved, costs a new distance transform.  Per surface only the latest grid and robot position
+% are kept.  Fails (and is remembered to fail) when the object does not fit.
+:- dynamic free_spot_memo/4.            % Surface, GridHash, key(R, CM, EM, Prefer), Spot|none
+
+surface_free_spot(S, Grid, R, CM, EM, Prefer, Spot) :-
+    variant_sha1(Grid, Hash),
+    Key = key(R, CM, EM, Prefer),
+    (   free_spot_memo(S, Hash, Key, Spot0)
+    ->  true
+    ;   (   domus_free_spot(Grid, R, Spot1,
+                            [clutter_margin(CM), edge_margin(EM), prefer(Prefer)])
+        ->  Spot0 = Spot1
+        ;   Spot0 = none
+        ),
+        forall(stale_spot(S, Hash, Key, H1, K1),
+               retractall(free_spot_memo(S, H1, K1, _))),
+        assertz(free_spot_memo(S, Hash, Key, Spot0))
+    ),
+    Spot0 \== none,
+    Spot = Spot0.
+
+% A memo of S for another grid, or for the same object and margins from another position.
+stale_spot(S, Hash, key(R, CM, EM, Prefer), H1, K1) :-
+    free_spot_memo(S, H1, K1, _),
+    (   H1 \== Hash
+    ->  true
+    ;   K1 = key(R1, CM1, EM1, P1),
+        R1 == R, CM1 == CM, EM1 == EM, P1 \== Prefer
+    ).
+
+place_why(Object, S, point(X, Y, Z), Q, Score, Why) :-
+    object_radius(Object, R),
+    robot_prefer(Prefer),
+    supporting_why(S, Q, SWhy),
+    map_surface(S, _, Props),
+    memberchk(occupancy(Grid), Props),
+    q(Q, clutter_margin, CM),
+    q(Q, edge_margin, EM),
+    surface_free_spot(S, Grid, R, CM, EM, Prefer, spot(point(X, Y), CC, EC, Area, _)),
+    place_score_(Props, X, Y, Z, Area, Prefer, Q, Flat, AreaTerm, Near, Dist, Score),
     object_footprint(Object, Shape),
     NeedC is R + CM,
     NeedE is R + EM,
