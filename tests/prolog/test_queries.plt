@@ -113,6 +113,90 @@ test(an_empty_table_is_free_and_takes_a_laptop, [setup(fresh)]) :-
 
 :- end_tests(cluttered_table).
 
+% place_for/3 keeps its ranking and each surface's free spot between questions (caches keyed
+% by the map's generation, the surface's grid and the robot's position): every change of the
+% map must show in the next answer.
+:- begin_tests(place_cache, [setup(fresh), cleanup(fresh)]).
+
+% the table of cluttered_table seen from the origin, with Cups on it
+perceive_table(Cups, Options) :-
+    floor_part(Fl),
+    table_parts(1.5, -0.4, 2.5, 0.4, 0.75, T),
+    maplist(cup_part(0.75), Cups, CupParts),
+    append([[Fl], T, CupParts], Parts),
+    scene_from_parts(Parts, Cloud, Scene, 0.01),
+    horizontal_at(Scene, 0.75, C),
+    furniture_term(f0, dining_table, C, F),
+    recognition_of(Scene, [F], Rec),
+    perceive(Rec, identity, [cloud(Cloud), view(none)|Options]).
+
+full_table_cups(Cups) :-
+    findall(cup(X, Y, 0.04, 0.1),
+            ( between(0, 8, I), between(0, 6, J),
+              X is 1.56 + I * 0.11, Y is -0.34 + J * 0.11 ), Cups).
+
+xy_dist(point(X0, Y0, _), point(X1, Y1, _), D) :-
+    D is sqrt((X0-X1)**2 + (Y0-Y1)**2).
+
+test(a_cached_answer_follows_the_map, [setup(fresh)]) :-
+    perceive_table([], []),
+    findall(S-P, place_for(glass, S, P), [dining_table_1-P1]),
+    findall(S-P, place_for(glass, S, P), A1b),
+    assertion(A1b == [dining_table_1-P1]),              % asked again: the same answer
+    % clutter appears where the glass would go, seen from the same pose: the spot moves off it
+    P1 = point(X1, Y1, _),
+    perceive_table([cup(X1, Y1, 0.04, 0.10)], []),
+    findall(S-P, place_for(glass, S, P), [dining_table_1-P2]),
+    xy_dist(P1, P2, D12),
+    assertion(D12 >= 0.04 + 0.04 + 0.03 - 0.02),
+    % explain/2 measures the same spot as the ranking
+    once(explain(place_for(glass, dining_table_1, P2), W)),
+    assertion(memberchk(measured(clutter_clearance(_), _), W)),
+    tmp_kb_file('place_cache.db', Snap),
+    map_snapshot(Snap),
+    % the table filled up: it drops out
+    full_table_cups(Full),
+    perceive_table(Full, []),
+    assertion(supporting_surface(dining_table_1)),
+    assertion(\+ place_for(glass, _, _)),
+    % map_clear/0: nothing; the empty table again: the first spot again
+    map_clear,
+    assertion(\+ place_for(glass, _, _)),
+    perceive_table([], []),
+    findall(S-P, place_for(glass, S, P), A4),
+    assertion(A4 == [dining_table_1-P1]),
+    % map_attach/1 of the journal with the cup on the table: the spot beside the cup
+    map_attach(Snap),
+    findall(S-P, place_for(glass, S, P), A5),
+    assertion(A5 == [dining_table_1-P2]),
+    map_detach,
+    assertion(\+ place_for(glass, _, _)),
+    delete_file(Snap).
+
+test(a_removed_instance_is_no_place, [setup(fresh)]) :-
+    perceive_table([], []),
+    assertion(place_for(glass, dining_table_1, _)),
+    % not seen where it was expected (view(all)): missing, then removed
+    perceive(recognition(scene([1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0],
+                               identity, [], []), []),
+             identity, [view(all), missing_after(1), remove_after(1)]),
+    assertion(\+ map_instance(dining_table_1, _, _)),
+    assertion(\+ place_for(glass, _, _)).
+
+test(the_robot_moving_moves_the_nearness, [setup(fresh)]) :-
+    perceive_table([], []),
+    once(explain(place_for(glass, dining_table_1, _), W1)),
+    memberchk(measured(distance_to_robot(D1)), W1),
+    % an empty observation from 3 m further away along x (view(none): nothing missed)
+    perceive(recognition(scene([1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0],
+                               identity, [], []), []),
+             [1,0,0,-3.0, 0,1,0,0, 0,0,1,0, 0,0,0,1], [view(none)]),
+    once(explain(place_for(glass, dining_table_1, _), W2)),
+    memberchk(measured(distance_to_robot(D2)), W2),
+    assertion(abs(D2 - (D1 + 3.0)) < 0.05).
+
+:- end_tests(place_cache).
+
 :- begin_tests(bed_and_table, [setup(fresh), cleanup(fresh)]).
 
 bed_table_scene :-
