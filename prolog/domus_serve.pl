@@ -6,6 +6,7 @@
             domus_serve_json/2          % +Term, -JSON
           ]).
 :- use_module(library(http/thread_httpd)).
+:- use_module(library(socket), [tcp_setopt/2, tcp_open_socket/3]).
 :- use_module(library(http/http_dispatch)).
 :- use_module(library(http/json)).
 :- use_module(library(time)).
@@ -123,6 +124,17 @@ domus_serve(Options) :-
     http_server(http_dispatch, [port(Host:Port), workers(Workers)]),
     (   var(Port0) -> Port0 = Port ; true ),
     print_message(informational, domus_serve(listening(Host, Port))).
+
+% Answers are written in one go after the query: without TCP_NODELAY on the server's side a
+% reply longer than the socket stream's buffer (a place_for/3 answer of 100 solutions, ~8 kB)
+% leaves its tail waiting for the client's delayed ACK (~40 ms on Linux) on a kept-alive
+% connection.  So every connection accepted by a thread_httpd server in this process gets
+% nodelay (which only sends sooner).
+:- multifile thread_httpd:open_client_hook/6.
+thread_httpd:open_client_hook(tcp_client(Socket, Goal, Peer), Goal, In, Out,
+                              [peer(Peer), protocol(http)], _Options) :-
+    tcp_setopt(Socket, nodelay),
+    tcp_open_socket(Socket, In, Out).
 
 check_option(Opt) :-
     (   var(Opt)
