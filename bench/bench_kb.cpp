@@ -103,6 +103,37 @@ void BM_kb_place_for_1000(benchmark::State& state) {
 }
 BENCHMARK(BM_kb_place_for_1000)->Iterations(30)->Unit(benchmark::kMillisecond);
 
+// place_for/3 keeps its ranking until the map or the ontology changes, so the question above is
+// answered from that. These two time the first question after a change: before each timed
+// round trip (not timed) the robot perceives an empty observation (view(none): nothing is
+// missed, the 1,000 instances stay as they are), which changes the map's generation.
+//  - after_perceive: from the pose of the last observation, so every surface's free spot is
+//    still kept and the question ranks the 1,000 surfaces from their kept spots;
+//  - after_move: from alternately 0.5 m beside it, so every surface's free spot (the deepest
+//    one nearest the robot) is computed again. The last iteration is back at the first pose.
+void place_after_empty_perceive(benchmark::State& state, bool move) {
+  auto& kb = bench_kb();
+  std::vector<double> us;
+  int i = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const double x = 108.0 + ((move && (state.max_iterations - i) % 2 == 0) ? 0.5 : 0.0);
+    ++i;
+    kb.ask("perceive(recognition(scene([1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], identity, [], []), []), "
+           "[1,0,0," + std::to_string(x) + ", 0,1,0,180.0, 0,0,1,0, 0,0,0,1], [view(none)])");
+    state.ResumeTiming();
+    const auto t0 = Clock::now();
+    auto s = kb.once("place_for", {Value::atom("glass"), Var{"S"}, Var{"P"}});
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    if (!s || !(*s)["P"].is_point()) state.SkipWithError("no place");
+  }
+  report(state, us);
+}
+void BM_kb_place_for_1000_after_perceive(benchmark::State& state) { place_after_empty_perceive(state, false); }
+BENCHMARK(BM_kb_place_for_1000_after_perceive)->Iterations(30)->Unit(benchmark::kMillisecond);
+void BM_kb_place_for_1000_after_move(benchmark::State& state) { place_after_empty_perceive(state, true); }
+BENCHMARK(BM_kb_place_for_1000_after_move)->Iterations(30)->Unit(benchmark::kMillisecond);
+
 // ---------------------------------------------------------------- through the service
 class Connection {
  public:
