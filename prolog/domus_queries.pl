@@ -216,13 +216,28 @@ stale_ranking(MG, RG, R1, Q1, MG1, RG1) :-
 robot_prefer(Prefer) :-
     (   map_robot_position(point(RX, RY, _)) -> Prefer = point(RX, RY) ; Prefer = none ).
 
-% place_score(+RadiusM, +Prefer, ?S, ?Point, +Q, -Score): place_why/6 without the explanation.
+% place_score(+RadiusM, +Prefer, ?S, ?Point, +Q, -Score): place_why/6 without the explanation,
+% for ranking: the tests of supporting_why/3 (the same tests, the cheap ones and those that
+% reject most surfaces - what the class affords - first), each surface read once.
 place_score(R, Prefer, S, point(X, Y, Z), Q, Score) :-
-    supporting_why(S, Q, _),
-    map_surface(S, _, Props),
-    memberchk(occupancy(Grid), Props),
+    q(Q, max_tilt_deg, MaxTilt),
+    q(Q, max_flat_dev, MaxFlat),
+    q(Q, reach, reach(RMin, RMax)),
+    q(Q, unrecognised, Unrec),
     q(Q, clutter_margin, CM),
     q(Q, edge_margin, EM),
+    map_surface(S, I, Props),
+    map_instance(I, Class, present),
+    supporting_affordance(Class, Unrec, _),
+    memberchk(tilt_deg(Tilt), Props),
+    Tilt =< MaxTilt,
+    memberchk(height(H), Props),
+    H >= RMin, H =< RMax,
+    memberchk(occupancy(Grid), Props),
+    surface_flat_dev(Props, FlatDev, _, _),
+    FlatDev =< MaxFlat,
+    memberchk(role(Role), Props),
+    \+ kb_soft_role(Role),
     surface_free_spot(S, Grid, R, CM, EM, Prefer, spot(point(X, Y), _, _, Area, _)),
     place_score_(Props, X, Y, Z, Area, Prefer, Q, _, _, _, _, Score).
 
