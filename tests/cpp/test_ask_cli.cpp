@@ -13,6 +13,7 @@
 #include <regex>
 #include <string>
 
+#include "support/cli_run.hpp"
 #include "support/synthetic_io.hpp"
 
 using nlohmann::json;
@@ -20,23 +21,9 @@ using domus::test::TempDir;
 
 namespace {
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-Outcome run_domus(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string("'") + DOMUS_CLI + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status;
-  r.out = domus::test::read_bytes(out);
-  r.err = domus::test::read_bytes(err);
-  return r;
-}
-
-std::string q(const std::string& s) { return "'" + s + "'"; }
+using domus::test::Outcome;
+using domus::test::q;
+using domus::test::run_domus;
 
 const std::string kOffice = std::string(DOMUS_SOURCE_DIR) + "/data/pcl/office1.pcd";
 

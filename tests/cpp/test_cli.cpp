@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "domus/levelling.hpp"
+#include "support/cli_run.hpp"
 #include "support/synthetic_io.hpp"
 
 using nlohmann::json;
@@ -68,24 +69,9 @@ void write_ascii_pcd(const std::string& path, const std::vector<SynthPoint>& pts
   domus::test::write_pcd(path, pts, o);
 }
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-// Runs `domus ARGS` with stdout and stderr captured in files of dir.
-Outcome run_domus(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string("'") + DOMUS_CLI + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status;  // 1000+: killed by a signal
-  r.out = domus::test::read_bytes(out);
-  r.err = domus::test::read_bytes(err);
-  return r;
-}
-
-std::string q(const std::string& s) { return "'" + s + "'"; }
+using domus::test::Outcome;
+using domus::test::q;
+using domus::test::run_domus;
 
 std::vector<json> of_type(const json& j, const std::string& type) {
   std::vector<json> v;

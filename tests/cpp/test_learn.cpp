@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "support/cli_run.hpp"
 #include "domus/error.hpp"
 #include "domus/learn.hpp"
 #include "domus/output.hpp"
@@ -29,10 +30,7 @@ using namespace domus;
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using CliRun = domus::test::Outcome;
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("domus_learn_" + name + "_" + std::to_string(::getpid()));
@@ -41,23 +39,7 @@ fs::path temp_dir(const std::string& name) {
   return d;
 }
 
-CliRun run(const std::string& args) {
-  const fs::path dir = temp_dir("cli");
-  const std::string err_file = (dir / "stderr").string();
-  const std::string cmd = std::string(DOMUS_CLI) + " " + args + " 2>" + err_file;
-  CliRun r;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  char buf[8192];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe.get())) > 0) r.out.append(buf, n);
-  const int st = pclose(pipe.release());
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  return r;
-}
-
-bool have_swipl() { return std::system("swipl --version >/dev/null 2>&1") == 0; }
+CliRun run(const std::string& args) { return domus::test::run_domus(args); }
 
 // A scene with one piece at the origin (yaw 0: its front faces -x) seen from azimuth az_deg
 // (0 = from +x) at distance dist_m, the camera looking at the piece.
@@ -225,7 +207,6 @@ TEST(Learn, ChairFromViewsWithUnknownPosesRegistersByIcp) {
 }
 
 TEST(Learn, ModelTextPassesTheChecker) {
-  if (!have_swipl()) GTEST_SKIP() << "no swipl";
   std::vector<LearnView> views;
   for (double az : {180.0, 60.0})
     views.push_back(view_of(view_scene(sim::FurnitureClass::chair, kChair, az, 1.6, 5), true, "v"));
@@ -278,7 +259,6 @@ TEST(Learn, ViewsOfDifferentPiecesDoNotRegister) {
 // ---------------------------------------------------------------- the command
 
 TEST(LearnCli, LearnsWritesAndRecognisesAFreshView) {
-  if (!have_swipl()) GTEST_SKIP() << "no swipl";
   const fs::path dir = temp_dir("cli_table");
   const fs::path models = dir / "models";
   std::string views, poses;
@@ -325,7 +305,6 @@ TEST(LearnCli, LearnsWritesAndRecognisesAFreshView) {
 }
 
 TEST(LearnCli, ChairWithoutPosesIsRecognisedWithOnlyItsModel) {
-  if (!have_swipl()) GTEST_SKIP() << "no swipl";
   const fs::path dir = temp_dir("cli_chair");
   std::string views;
   int k = 0;
@@ -341,7 +320,6 @@ TEST(LearnCli, ChairWithoutPosesIsRecognisedWithOnlyItsModel) {
 }
 
 TEST(LearnCli, FromAMesh) {
-  if (!have_swipl()) GTEST_SKIP() << "no swipl";
   const std::string mesh = std::string(DOMUS_SOURCE_DIR) + "/data/meshes/coffee_table.ply";
   const fs::path dir = temp_dir("cli_mesh");
   const std::string out = (dir / "m" / "coffee.pl").string();

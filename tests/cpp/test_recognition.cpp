@@ -47,7 +47,7 @@ const std::vector<domus::Model>& models() {
 
 #define REQUIRE_MODELS()                                                     \
   do {                                                                       \
-    if (models().empty()) GTEST_SKIP() << "swipl could not export the models"; \
+    ASSERT_FALSE(models().empty()) << "swipl could not export the models"; \
   } while (0)
 
 domus::Extraction render_extract(const Scene& s, const Camera& cam) {

@@ -1,5 +1,7 @@
 // `domus detect` as a user runs it: JSON shape (INTERFACES §2), a model file added at run time
 // with --models, bad model files, usage errors. Skips when swipl cannot be run.
+#include "support/cli_run.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -19,29 +21,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using CliRun = domus::test::Outcome;
 
-CliRun run(const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("domus_detect_test_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const std::string err_file = (dir / "stderr").string();
-  const std::string cmd = std::string(DOMUS_CLI) + " " + args + " 2>" + err_file;
-  CliRun r;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  char buf[8192];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe.get())) > 0) r.out.append(buf, n);
-  const int st = pclose(pipe.release());
-  r.code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream in(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(in), {});
-  return r;
-}
-
-bool have_swipl() { return std::system("swipl --version >/dev/null 2>&1") == 0; }
+CliRun run(const std::string& args) { return domus::test::run_domus(args); }
 
 std::string office1() { return std::string(DOMUS_SOURCE_DIR) + "/data/pcl/office1.pcd"; }
 
@@ -53,7 +35,6 @@ fs::path temp_dir(const std::string& name) {
 }
 
 TEST(DetectCli, JsonOnOffice1) {
-  if (!have_swipl()) GTEST_SKIP() << "no swipl";
   const CliRun r = run("detect " + office1() + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);  // exactly one object
@@ -77,7 +58,6 @@ TEST(DetectCli, JsonOnOffice1) {
 }
 
 TEST(DetectCli, NewModelFilePickedUp) {
-  if (!have_swipl()) GTEST_SKIP() << "no swipl";
   const fs::path dir = temp_dir("desk");
   std::ofstream(dir / "desk.pl") << R"(model(desk, [kind(category), description("office desk")]).
 main(desk, top).
@@ -96,7 +76,6 @@ edge(desk, top, side).
 }
 
 TEST(DetectCli, BadModelFile) {
-  if (!have_swipl()) GTEST_SKIP() << "no swipl";
   const fs::path dir = temp_dir("bad");
   std::ofstream(dir / "stool.pl") << R"(model(stool, []).
 main(stool, top).
@@ -123,7 +102,6 @@ TEST(DetectCli, UsageErrors) {
 // a dining table and three chairs; the table and two chairs are recognised where they stand,
 // the far chair's seat (3.1 m) is not extracted, so it counts as missed.
 TEST(EvalCli, FirstSceneOfTheSeed1Dataset) {
-  if (!have_swipl()) GTEST_SKIP() << "no swipl";
   const fs::path dir = temp_dir("eval");
   const CliRun sim = run("simulate --random 1 --seed 1 --out " + dir.string() + " -q");
   ASSERT_EQ(sim.code, 0) << sim.err;
@@ -159,7 +137,6 @@ TEST(EvalCli, FirstSceneOfTheSeed1Dataset) {
 // rebuild): alone, it is the only candidate class, and office1's chair seat (h4, 0.50 m) is not
 // a stool because its backrest rises above it (no vertex of the stool can be a backrest).
 TEST(DetectCli, StoolModelFromAScratchDirectory) {
-  if (!have_swipl()) GTEST_SKIP() << "no swipl";
   const fs::path dir = temp_dir("stool");
   std::ofstream(dir / "stool.pl") << R"(model(stool, [kind(category), description("stool: a seat 0.42-0.65 m high on legs")]).
 main(stool, seat).

@@ -14,6 +14,7 @@
 
 #include "domus/input.hpp"
 #include "domus/simulate.hpp"
+#include "support/cli_run.hpp"
 #include "support/synthetic_io.hpp"
 
 using domus::test::TempDir;
@@ -21,23 +22,9 @@ using nlohmann::json;
 
 namespace {
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
-
-Outcome run_domus(const TempDir& dir, const std::string& args) {
-  const std::string out = dir.file("stdout.txt"), err = dir.file("stderr.txt");
-  const std::string cmd = std::string("'") + DOMUS_CLI + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Outcome r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 1000 + status;
-  r.out = domus::test::read_bytes(out);
-  r.err = domus::test::read_bytes(err);
-  return r;
-}
-
-std::string q(const std::string& s) { return "'" + s + "'"; }
+using domus::test::Outcome;
+using domus::test::q;
+using domus::test::run_domus;
 std::string fixture(const std::string& name) { return std::string(DOMUS_SOURCE_DIR) + "/data/sim/" + name; }
 
 class SimCli : public ::testing::Test {
