@@ -10,6 +10,7 @@
 #include "domus/model.hpp"
 #include "domus/pipeline.hpp"
 #include "domus/recognition.hpp"
+#include "domus/sim_eval.hpp"
 #include "domus/simulate.hpp"
 
 namespace domus::sim {
@@ -66,10 +67,7 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
                                           const Recognition& recognition, const std::vector<Model>& models,
                                           const ExtractionParams& params);
 
-struct ErrStat {  // of absolute errors
-  std::size_t n = 0;
-  double median = 0, p90 = 0;
-};
+using ErrStat = Stat;  // of absolute errors (sim_eval.hpp)
 
 struct ClassScores {
   std::string cls;

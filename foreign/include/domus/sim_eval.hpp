@@ -60,6 +60,9 @@ struct Stat {  // of absolute errors
   double median = 0, p90 = 0;
 };
 
+// Count, median and 90th percentile (linear interpolation between order statistics) of v.
+Stat stat(std::vector<double> v);
+
 struct Bin {
   double lo = 0, hi = 0;
   std::size_t detectable = 0, found = 0;

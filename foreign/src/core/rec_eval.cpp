@@ -31,22 +31,6 @@ double yaw_error(double a, double b, double period) {
   return std::min(d, period - d);
 }
 
-ErrStat stat(std::vector<double> v) {
-  ErrStat s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  auto q = [&](double f) {
-    const double x = f * double(v.size() - 1);
-    const std::size_t i = std::size_t(std::floor(x));
-    const double r = x - double(i);
-    return i + 1 < v.size() ? v[i] * (1 - r) + v[i + 1] * r : v[i];
-  };
-  s.median = q(0.5);
-  s.p90 = q(0.9);
-  return s;
-}
-
 }  // namespace
 
 RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth& truth, const SceneResult& result,

@@ -26,22 +26,6 @@ bool allowed(const std::string& type, PartKind kind) {
   }
 }
 
-Stat stat(std::vector<double> v) {
-  Stat s;
-  s.n = v.size();
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  auto q = [&](double f) {
-    const double x = f * double(v.size() - 1);
-    const std::size_t i = std::size_t(std::floor(x));
-    const double r = x - double(i);
-    return i + 1 < v.size() ? v[i] * (1 - r) + v[i + 1] * r : v[i];
-  };
-  s.median = q(0.5);
-  s.p90 = q(0.9);
-  return s;
-}
-
 const std::vector<double> kDistanceEdges = {0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 6.0};
 const std::vector<double> kOcclusionEdges = {0, 0.1, 0.3, 0.5, 0.7, 1.0001};
 
@@ -71,6 +55,22 @@ std::vector<Bin> bins(const std::vector<const PartOutcome*>& parts, const std::v
 }
 
 }  // namespace
+
+Stat stat(std::vector<double> v) {
+  Stat s;
+  s.n = v.size();
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  auto q = [&](double f) {
+    const double x = f * double(v.size() - 1);
+    const std::size_t i = std::size_t(std::floor(x));
+    const double r = x - double(i);
+    return i + 1 < v.size() ? v[i] * (1 - r) + v[i + 1] * r : v[i];
+  };
+  s.median = q(0.5);
+  s.p90 = q(0.9);
+  return s;
+}
 
 SceneEvaluation evaluate_scene(const Cloud& cloud, const GroundTruth& truth, const PipelineOptions& options,
                                const EvalParams& params) {
