@@ -46,7 +46,15 @@
 #include <SWI-Stream.h>
 #include <SWI-cpp2.h>  // LAST: defines A1..A10
 
+#include "pl_terms.hpp"
+
 namespace {
+
+using domus::pl::check;
+using domus::pl::functor;
+using domus::pl::new_ref;
+using domus::pl::put_atom;
+using domus::pl::put_string;
 
 // ------------------------------------------------------------------ the cloud blob
 
@@ -120,37 +128,8 @@ CloudBox* get_cloud(term_t t) {
 
 // ------------------------------------------------------------------ term helpers
 
-void check(int rc) {
-  if (!rc) throw PlFail();  // a pending Prolog exception (if any) is raised by SWI-Prolog
-}
-
-term_t new_ref() {
-  const term_t t = PL_new_term_ref();
-  if (!t) throw PlFail();
-  return t;
-}
-
-void put_atom(term_t t, const std::string& s) {
-  PL_put_variable(t);
-  check(PL_unify_chars(t, PL_ATOM | REP_UTF8, s.size(), s.data()));
-}
-
-void put_string(term_t t, const std::string& s) {
-  PL_put_variable(t);
-  check(PL_unify_chars(t, PL_STRING | REP_UTF8, s.size(), s.data()));
-}
-
 // Name/Arity. PL_new_atom() adds a reference to the atom; the functor keeps its name alive,
 // so the reference is dropped again (no reference-count creep in long sessions).
-functor_t functor(const char* name, size_t arity) {
-  const atom_t a = PL_new_atom(name);
-  if (!a) throw PlFail();
-  const functor_t f = PL_new_functor(a, arity);
-  PL_unregister_atom(a);
-  if (!f) throw PlFail();
-  return f;
-}
-
 // t = Name(Arg)
 void put_compound1(term_t t, const char* name, term_t arg) {
   check(PL_cons_functor(t, functor(name, 1), arg));

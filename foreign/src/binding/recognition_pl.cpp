@@ -1,6 +1,6 @@
 // SWI-Prolog binding of similarity and recognition (domus/similarity.hpp,
 // domus/recognition.hpp), used by prolog/domus_recognise.pl. Kept apart from domus_pl.cpp
-// (the extraction binding); the few term helpers it needs are repeated here. SWI-cpp2.h is
+// (the extraction binding); the term helpers both need are in pl_terms.hpp. SWI-cpp2.h is
 // included LAST (it defines A1..A10).
 //
 // Foreign predicates (module domus, internal):
@@ -30,36 +30,15 @@
 #define PROLOG_MODULE "domus"
 #include <SWI-cpp2.h>  // LAST
 
+#include "pl_terms.hpp"
+
 namespace {
 
-void check(int rc) {
-  if (!rc) throw PlFail();
-}
-
-term_t new_ref() {
-  const term_t t = PL_new_term_ref();
-  if (!t) throw PlFail();
-  return t;
-}
-
-functor_t functor(const char* name, size_t arity) {
-  const atom_t a = PL_new_atom(name);
-  if (!a) throw PlFail();
-  const functor_t f = PL_new_functor(a, arity);
-  PL_unregister_atom(a);
-  if (!f) throw PlFail();
-  return f;
-}
-
-void put_atom(term_t t, const std::string& s) {
-  PL_put_variable(t);
-  check(PL_unify_chars(t, PL_ATOM | REP_UTF8, s.size(), s.data()));
-}
-
-void put_string(term_t t, const std::string& s) {
-  PL_put_variable(t);
-  check(PL_unify_chars(t, PL_STRING | REP_UTF8, s.size(), s.data()));
-}
+using domus::pl::check;
+using domus::pl::functor;
+using domus::pl::new_ref;
+using domus::pl::put_atom;
+using domus::pl::put_string;
 
 [[noreturn]] void throw_error(term_t formal, term_t pred, const std::string& message) {
   const term_t msg = new_ref();
