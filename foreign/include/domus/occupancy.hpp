@@ -76,8 +76,30 @@ struct FreeSpot {
 
 // The spot deepest inside the region where a disc of object_radius_m fits with both margins;
 // nullopt when there is none. Distances are between cell centres less half a cell (the blocking
-// cell's extent); cells beyond the grid count as outside.
+// cell's extent); cells beyond the grid count as outside. The same as
+// spot_in(*free_region(grid, params), params.prefer).
 std::optional<FreeSpot> find_free_spot(const OccupancyGrid& grid, const FreeSpotParams& params);
+
+// The region where the object fits, before a position chooses a spot in it: what
+// find_free_spot() computes that does not depend on FreeSpotParams::prefer, so that a caller
+// whose robot moves can choose again without a new distance transform.
+struct FreeRegion {
+  struct Cell {
+    Eigen::Vector2d point = Eigen::Vector2d::Zero();  // cell centre [m]
+    double clutter_clearance_m = 0;                   // as in FreeSpot [m]
+    double edge_clearance_m = 0;                      // as in FreeSpot [m]
+  };
+  std::vector<Cell> deepest;      // the deepest cells (within a quarter cell), row order; never empty
+  double free_area_m2 = 0;        // area of all cells where the object's centre fits [m^2]
+  std::size_t fitting_cells = 0;  // number of those cells
+};
+
+// nullopt when the object fits nowhere; params.prefer is not used.
+std::optional<FreeRegion> free_region(const OccupancyGrid& grid, const FreeSpotParams& params);
+
+// The spot of `region` find_free_spot() chooses: the deepest cell nearest `prefer`, the first
+// in row order without one (or among equally near ones).
+FreeSpot spot_in(const FreeRegion& region, const std::optional<Eigen::Vector2d>& prefer);
 
 struct ClutterBlob {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();  // mean of the cell centres [m]

@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <exception>
 #include <memory>
+#include <mutex>
 #include <new>
 #include <optional>
 #include <string>
@@ -38,6 +39,7 @@
 #include "domus/input.hpp"
 #include "domus/levelling.hpp"
 #include "domus/occupancy.hpp"  // knowledge base: free space above surfaces
+#include "domus/placement.hpp"  // knowledge base: ranking the places for an object
 #include "domus/params.hpp"
 #include "domus/pipeline.hpp"
 
@@ -1023,6 +1025,168 @@ NAMED_PREDICATE("$domus_clutter_blobs", domus_clutter_blobs, 3) {
       check(PL_cons_list(list, item, list));
     }
     return PL_unify(A3.C_, list);
+  });
+}
+
+// ------------------------------------------------------------------ the place index blob
+// A domus::PlaceIndex for place_for/4 (prolog/domus_queries.pl), as a blob "domus_place_index"
+// like the cloud blob: the data is a pointer to a heap PlaceBox, deleted by atom GC. Several
+// Prolog threads may share one index (the query service's workers, the C++ API's engines), so
+// every use locks the box's mutex.
+namespace {
+
+struct PlaceBox {
+  std::mutex m;
+  domus::PlaceIndex index;
+  explicit PlaceBox(const domus::PlaceWeights& w) : index(w) {}
+};
+
+int release_place_index(atom_t a) {
+  size_t len = 0;
+  PL_blob_t* type = nullptr;
+  void* data = PL_blob_data(a, &len, &type);
+  if (data != nullptr && len == sizeof(PlaceBox*)) {
+    auto** slot = static_cast<PlaceBox**>(data);
+    delete *slot;
+    *slot = nullptr;
+  }
+  return TRUE;
+}
+
+int write_place_index(IOSTREAM* s, atom_t a, int /*flags*/) {
+  size_t len = 0;
+  PL_blob_t* type = nullptr;
+  void* data = PL_blob_data(a, &len, &type);
+  const PlaceBox* b = data != nullptr && len == sizeof(PlaceBox*) ? *static_cast<PlaceBox**>(data) : nullptr;
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "<domus_place_index>(%p)", static_cast<const void*>(b));
+  return Sfputs(buf, s) >= 0;
+}
+
+PL_blob_t make_place_blob_type() {
+  PL_blob_t t{};
+  t.magic = PL_BLOB_MAGIC;
+  t.flags = 0;
+  t.name = "domus_place_index";
+  t.release = release_place_index;
+  t.write = write_place_index;
+  return t;
+}
+
+PL_blob_t g_place_blob = make_place_blob_type();
+
+PlaceBox* require_place_index(term_t t, term_t pred) {
+  void* data = nullptr;
+  size_t len = 0;
+  PL_blob_t* type = nullptr;
+  if (!PL_get_blob(t, &data, &len, &type) || type != &g_place_blob || len != sizeof(PlaceBox*) ||
+      *static_cast<PlaceBox**>(data) == nullptr)
+    throw_type_error("domus_place_index", t, pred, "expected a place index");
+  return *static_cast<PlaceBox**>(data);
+}
+
+}  // namespace
+
+// '$domus_place_index_new'(+weights(Flatness, FreeArea, FullAreaM2, Nearness), +Pred, -Index)
+NAMED_PREDICATE("$domus_place_index_new", domus_place_index_new, 3) {
+  const Subject s{A2.C_, A1.C_, 0};
+  return guard(s, [&]() -> foreign_t {
+    domus::PlaceWeights w;
+    w.flatness = get_number(get_arg_of(A1.C_, "weights", 4, 1, A2.C_, "weights"), A2.C_, "weights");
+    w.free_area = get_number(get_arg_of(A1.C_, "weights", 4, 2, A2.C_, "weights"), A2.C_, "weights");
+    w.full_area_m2 = get_number(get_arg_of(A1.C_, "weights", 4, 3, A2.C_, "weights"), A2.C_, "weights");
+    w.nearness = get_number(get_arg_of(A1.C_, "weights", 4, 4, A2.C_, "weights"), A2.C_, "weights");
+    auto box = std::make_unique<PlaceBox>(w);
+    PlaceBox* raw = box.get();
+    const term_t blob = new_ref();
+    if (!PL_put_blob(blob, &raw, sizeof raw, &g_place_blob)) throw PlFail();
+    box.release();  // owned by the blob now
+    return PL_unify(A3.C_, blob);
+  });
+}
+
+// '$domus_place_index_put'(+Index, +Surface, +Instance, +FlatnessTerm,
+//                          +plane(point(X,Y,Z), normal(NX,NY,NZ)), +Grid,
+//                          +fit(RadiusM, ClutterMarginM, EdgeMarginM), +Pred)
+// Keeps Surface's free region for that object; fails (keeping nothing for Surface) when the
+// object fits nowhere on it.
+NAMED_PREDICATE("$domus_place_index_put", domus_place_index_put, 8) {
+  const Subject s{A8.C_, A2.C_, 0};
+  return guard(s, [&]() -> foreign_t {
+    PlaceBox* box = require_place_index(A1.C_, A8.C_);
+    domus::PlaceSurface ps;
+    ps.surface = get_atom_text(A2.C_);
+    ps.instance = get_atom_text(A3.C_);
+    ps.flatness_term = get_number(A4.C_, A8.C_, "flatness");
+    ps.centre = get_xyz(get_arg_of(A5.C_, "plane", 2, 1, A8.C_, "plane"), "point", A8.C_);
+    ps.normal = get_xyz(get_arg_of(A5.C_, "plane", 2, 2, A8.C_, "plane"), "normal", A8.C_);
+    const domus::OccupancyGrid g = get_grid(A6.C_, A8.C_);
+    domus::FreeSpotParams p;
+    p.object_radius_m = get_number(get_arg_of(A7.C_, "fit", 3, 1, A8.C_, "fit"), A8.C_, "radius");
+    p.clutter_margin_m = get_number(get_arg_of(A7.C_, "fit", 3, 2, A8.C_, "fit"), A8.C_, "clutter_margin");
+    p.edge_margin_m = get_number(get_arg_of(A7.C_, "fit", 3, 3, A8.C_, "fit"), A8.C_, "edge_margin");
+    std::optional<domus::FreeRegion> region = domus::free_region(g, p);
+    if (!region) return false;
+    ps.region = std::move(*region);
+    const std::lock_guard<std::mutex> lock(box->m);
+    box->index.put(std::move(ps));
+    return true;
+  });
+}
+
+// '$domus_place_index_remove'(+Index, +Instance, +Pred, -Removed): drops Instance's surfaces.
+NAMED_PREDICATE("$domus_place_index_remove", domus_place_index_remove, 4) {
+  const Subject s{A3.C_, A2.C_, 0};
+  return guard(s, [&]() -> foreign_t {
+    PlaceBox* box = require_place_index(A1.C_, A3.C_);
+    const std::string instance = get_atom_text(A2.C_);
+    std::size_t n = 0;
+    {
+      const std::lock_guard<std::mutex> lock(box->m);
+      n = box->index.remove_instance(instance);
+    }
+    const term_t out = new_ref();
+    put_int(out, static_cast<long long>(n));
+    return PL_unify(A4.C_, out);
+  });
+}
+
+// '$domus_place_rank'(+Index, +Prefer, +Pred, -Ranked): Prefer none or point(X, Y) (the
+// robot); Ranked = [Score-(Surface-point(X,Y,Z)), ...] best first.
+NAMED_PREDICATE("$domus_place_rank", domus_place_rank, 4) {
+  const Subject s{A3.C_, A1.C_, 0};
+  return guard(s, [&]() -> foreign_t {
+    PlaceBox* box = require_place_index(A1.C_, A3.C_);
+    std::optional<Eigen::Vector2d> robot;
+    if (PL_is_functor(A2.C_, functor("point", 2))) {
+      robot = Eigen::Vector2d(get_number(get_arg_of(A2.C_, "point", 2, 1, A3.C_, "point"), A3.C_, "prefer"),
+                              get_number(get_arg_of(A2.C_, "point", 2, 2, A3.C_, "point"), A3.C_, "prefer"));
+    } else {
+      char* a = nullptr;
+      if (!PL_get_atom_chars(A2.C_, &a) || std::string(a) != "none")
+        throw_domain_error("prefer", A2.C_, A3.C_, "prefer is none or point(X, Y)");
+    }
+    const functor_t minus = functor("-", 2), point = functor("point", 3);
+    const term_t list = new_ref();
+    check(PL_put_nil(list));
+    {
+      const std::lock_guard<std::mutex> lock(box->m);
+      const std::vector<domus::RankedPlace> ranked = box->index.rank(robot);
+      const term_t a = PL_new_term_refs(3);
+      const term_t sp = new_ref(), item = new_ref();
+      if (!a) throw PlFail();
+      for (std::size_t i = ranked.size(); i-- > 0;) {
+        const domus::RankedPlace& r = ranked[i];
+        for (int k = 0; k < 3; ++k) put_float(a + k, r.point[k]);
+        check(PL_cons_functor_v(sp, point, a));
+        put_atom(item, r.surface->surface);
+        check(PL_cons_functor(sp, minus, item, sp));
+        put_float(item, r.score);
+        check(PL_cons_functor(item, minus, item, sp));
+        check(PL_cons_list(list, item, list));
+      }
+    }
+    return PL_unify(A4.C_, list);
   });
 }
 

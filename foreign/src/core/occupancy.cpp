@@ -215,7 +215,7 @@ OccupancyGrid surface_occupancy(const Cloud& cloud, const Eigen::Matrix4d& T, co
   return g;
 }
 
-std::optional<FreeSpot> find_free_spot(const OccupancyGrid& g, const FreeSpotParams& p) {
+std::optional<FreeRegion> free_region(const OccupancyGrid& g, const FreeSpotParams& p) {
   validate_grid(g);
   if (!(p.object_radius_m > 0) || !finite(p.object_radius_m)) domain("object radius must be > 0 m", "radius");
   if (!(p.clutter_margin_m >= 0) || !finite(p.clutter_margin_m)) domain("clutter margin must be >= 0 m", "clutter_margin");
@@ -252,26 +252,41 @@ std::optional<FreeSpot> find_free_spot(const OccupancyGrid& g, const FreeSpotPar
       fit.push_back({c, r, depth, ce, cc});
       best_depth = std::max(best_depth, depth);
     }
-  std::optional<FreeSpot> best;
-  double best_pref = std::numeric_limits<double>::infinity();
-  // The deepest spots (within a quarter cell), the one nearest `prefer` (first in row order without).
-  for (const Candidate& k : fit) {
-    if (k.depth < best_depth - 0.25 * g.cell_m) continue;
-    const Eigen::Vector2d x = g.centre(k.c, k.r);
-    const double pref = p.prefer ? (x - *p.prefer).norm() : 0.0;
-    if (best && !(pref < best_pref)) continue;
-    best = FreeSpot{};
-    best->point = x;
-    best->clutter_clearance_m = k.cc;
-    best->edge_clearance_m = k.ce;
-    best_pref = pref;
+  if (fit.empty()) return std::nullopt;
+  FreeRegion region;
+  for (const Candidate& k : fit)
+    if (k.depth >= best_depth - 0.25 * g.cell_m) region.deepest.push_back({g.centre(k.c, k.r), k.cc, k.ce});
+  region.fitting_cells = fit.size();
+  region.free_area_m2 = fit.size() * g.cell_m * g.cell_m;
+  return region;
+}
+
+FreeSpot spot_in(const FreeRegion& region, const std::optional<Eigen::Vector2d>& prefer) {
+  if (region.deepest.empty()) domain("a free region has at least one deepest cell", "region");
+  const FreeRegion::Cell* best = &region.deepest.front();
+  if (prefer) {
+    double best_d = (best->point - *prefer).norm();
+    for (const FreeRegion::Cell& k : region.deepest) {
+      const double d = (k.point - *prefer).norm();
+      if (d < best_d) {
+        best = &k;
+        best_d = d;
+      }
+    }
   }
-  const std::size_t fitting = fit.size();
-  if (best) {
-    best->fitting_cells = fitting;
-    best->free_area_m2 = fitting * g.cell_m * g.cell_m;
-  }
-  return best;
+  FreeSpot s;
+  s.point = best->point;
+  s.clutter_clearance_m = best->clutter_clearance_m;
+  s.edge_clearance_m = best->edge_clearance_m;
+  s.free_area_m2 = region.free_area_m2;
+  s.fitting_cells = region.fitting_cells;
+  return s;
+}
+
+std::optional<FreeSpot> find_free_spot(const OccupancyGrid& g, const FreeSpotParams& p) {
+  const std::optional<FreeRegion> region = free_region(g, p);
+  if (!region) return std::nullopt;
+  return spot_in(*region, p.prefer);
 }
 
 std::vector<ClutterBlob> clutter_blobs(const OccupancyGrid& g) {
