@@ -19,7 +19,8 @@
             map_last_observation/1,     % -N
             map_updates/2,              % ?N, -Updates
             map_robot_position/1,       % -Point
-            map_generation/1            % -Generation
+            map_generation/1,           % -Generation
+            map_changes_since/2         % +Generation, -Instances
           ]).
 :- use_module(library(persistency)).
 :- use_module(library(error)).
@@ -84,7 +85,10 @@ empties it.  Without map_attach/1 the map lives in memory only.
     st_observation/2,       % N, Props
     st_update/2,            % N, Updates
     st_counter/2,           % Class, LastK
-    st_generation/1.        % G: bumped on every change of the map (caches of the queries)
+    st_generation/1,        % G: bumped on every change of the map (caches of the queries)
+    st_touched/2,           % G, Id: instance Id changed in the event that made generation G
+    st_reset/1,             % G: the whole map may have changed at generation G
+    st_last_observation/1.  % N: the greatest N of st_observation/2 (map_last_observation/1)
 
                  /*******************************
                  *           PERCEIVE           *
@@ -158,7 +162,8 @@ record_event(Stamp, Event) :-
     ;   assertz(event(Seq, Stamp, Event))
     ),
     apply_event(Seq, Stamp, Event),
-    bump_generation.
+    bump_generation,
+    (   Event = checkpoint(_) -> reset_changes ; true ).   % restored the whole map
 
 next_seq(Seq) :-
     (   aggregate_all(max(S), event(S, _, _), Max)
@@ -366,6 +371,7 @@ apply_event(N, Stamp, observation(MList, View, Dets, params(Gate, MA, RA))) :-
     length(Dets, NDets),
     assertz(st_observation(N, [stamp(Stamp), map_from_base(MList),
                                robot(point(RX, RY, RZ)), detections(NDets), view(View)])),
+    note_observation(N),
     numlist_dets(Dets, Indexed),
     findall(D-(I-Id),
             ( member(I-det(Class, _, P, _, _, _), Indexed),
@@ -390,7 +396,7 @@ apply_event(N, _Stamp, checkpoint(State)) :-
     forall(member(X, Is), assertz(X)),
     forall(member(X, Ps), assertz(X)),
     forall(member(X, Ss), assertz(X)),
-    forall(member(X, Os), assertz(X)),
+    forall(member(X, Os), ( assertz(X), X = st_observation(K, _), note_observation(K) )),
     forall(member(X, Us), assertz(X)),
     forall(member(X, Cs), assertz(X)),
     debug(domus_map, 'checkpoint at event ~w restored', [N]).
@@ -414,12 +420,14 @@ greedy_match([D-(I-Id)|Ps], UD, UI, Ms) :-
 
 apply_detection(N, Matches, I-det(Class, Score, P, Yaw, Surfaces, _Src), Ups0, Ups) :-
     (   memberchk(D-(I-Id), Matches)
-    ->  retract(st_instance(Id, Class, _, _, First, _, _)),
+    ->  touch(Id),
+        retract(st_instance(Id, Class, _, _, First, _, _)),
         assertz(st_instance(Id, Class, Score, present, First, N, 0)),
         assertz(st_pose(Id, N, P, Yaw)),
         store_surfaces(Id, Surfaces),
         Ups = [updated(Id, D)|Ups0]
     ;   new_instance_id(Class, Id),
+        touch(Id),
         assertz(st_instance(Id, Class, Score, present, N, N, 0)),
         assertz(st_pose(Id, N, P, Yaw)),
         store_surfaces(Id, Surfaces),
@@ -452,6 +460,7 @@ apply_unseen(N, View, Matched, MA, RA, Id, Ups0, Ups) :-
         current_pose(Id, P, _),
         expected_in_view(View, P)
     ->  Unseen is Unseen0 + 1,
+        touch(Id),
         (   Unseen >= RA
         ->  retractall(st_instance(Id, _, _, _, _, _, _)),
             retractall(st_pose(Id, _, _, _)),
@@ -473,23 +482,49 @@ clear_state :-
     retractall(st_pose(_, _, _, _)),
     retractall(st_surface(_, _, _, _)),
     retractall(st_observation(_, _)),
+    retractall(st_last_observation(_)),
     retractall(st_update(_, _)),
     retractall(st_counter(_, _)),
-    bump_generation.
+    bump_generation,
+    reset_changes.
 
 rebuild :-
     clear_state,
     findall(S-(St-E), event(S, St, E), Es0),
     keysort(Es0, Es),
     forall(member(S-(St-E), Es), apply_event(S, St, E)),
-    bump_generation.
+    bump_generation,
+    reset_changes.
+
+% The change log (map_changes_since/2).  touch(Id) records that instance Id (its status, pose
+% or surfaces) changes in the event being applied, which will make the next generation.  A
+% reset (clear_state, rebuild, a checkpoint restored) changes everything, so the log before it
+% is dropped and st_reset/1 says from which generation on the log is complete: set after the
+% operation's last bump, so that a cache built from a half-done reset (a reader does not take
+% the map's mutex) is never trusted.  The log keeps the last change_log_generations
+% generations only.
+change_log_generations(1000).
+
+touch(Id) :-
+    map_generation(G0),
+    G is G0 + 1,
+    assertz(st_touched(G, Id)).
+
+reset_changes :-
+    map_generation(G),
+    retractall(st_touched(_, _)),
+    retractall(st_reset(_)),
+    assertz(st_reset(G)).
 
 % The generation is never reset (not by map_clear/0 nor map_attach/1), so a cache keyed by it
 % cannot mistake a new map for an old one.
 bump_generation :-
     (   retract(st_generation(G0)) -> true ; G0 = 0 ),
     G is G0 + 1,
-    assertz(st_generation(G)).
+    assertz(st_generation(G)),
+    change_log_generations(K),
+    Old is G - K,
+    retractall(st_touched(Old, _)).
 
 current_state(state(Is, Ps, Ss, Os, Us, Cs)) :-
     findall(st_instance(A,B,C,D,E,F,G), st_instance(A,B,C,D,E,F,G), Is),
@@ -765,7 +800,16 @@ map_observation(N, Props) :-
 %!  map_last_observation(-N) is semidet.
 
 map_last_observation(N) :-
-    aggregate_all(max(K), st_observation(K, _), N).
+    st_last_observation(N).
+
+% note_observation(+N): st_observation(N, _) was stored; keeps the greatest N, so that the
+% latest observation (the robot's position, asked by every place_for/4) is found at once.
+note_observation(N) :-
+    (   st_last_observation(M), M >= N
+    ->  true
+    ;   retractall(st_last_observation(_)),
+        assertz(st_last_observation(N))
+    ).
 
 %!  map_updates(?N, -Updates) is nondet.
 %
@@ -794,6 +838,28 @@ map_robot_position(P) :-
 
 map_generation(G) :-
     (   st_generation(G0) -> G = G0 ; G = 0 ).
+
+%!  map_changes_since(+Generation, -Instances) is semidet.
+%
+%   Instances (a sorted list of instance ids) are those whose status,
+%   pose or surfaces changed since the map had Generation (see
+%   map_generation/1): added, matched again, unseen, missing or removed.
+%   Fails when that cannot be told: the whole map changed since
+%   (map_clear/0, map_attach/1, map_detach/0, a checkpoint restored), or
+%   Generation is older than the last 1,000 generations, or not one of
+%   this process.  A cache keyed by generations (place_for/4's) then
+%   starts again; otherwise it needs to look at Instances only.
+
+map_changes_since(G0, Instances) :-
+    must_be(integer, G0),
+    map_generation(G),
+    G0 =< G,
+    (   st_reset(R) -> R =< G0 ; true ),
+    change_log_generations(K),
+    G - G0 < K,
+    G1 is G0 + 1,
+    findall(I, ( between(G1, G, Gi), st_touched(Gi, I) ), Is),
+    sort(Is, Instances).
 
                  /*******************************
                  *   HOOKS OF THE EMBEDDING     *

@@ -151,6 +151,70 @@ test(bad_input, [setup(fresh)]) :-
 recognition_empty(recognition(scene(T, identity, [], []), [])) :-
     T = [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0].
 
+% map_changes_since/2: what a cache keyed by the map's generation must look at again.
+:- begin_tests(map_changes, [setup(fresh), cleanup(fresh)]).
+
+empty_view(Pose) :-
+    perceive(recognition(scene([1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0],
+                               identity, [], []), []),
+             Pose, [view(none)]).
+
+test(changes_name_the_instances_touched, [setup(fresh)]) :-
+    map_generation(G0),
+    hand_recognition(chair, 1.0, 0.0, 0.45, RA),
+    perceive(RA, identity),
+    map_generation(G1),
+    assertion(G1 > G0),
+    map_changes_since(G0, C1),
+    assertion(C1 == [chair_1]),
+    hand_recognition(dining_table, 3.0, 2.0, 0.75, RB),
+    perceive(RB, identity, [view(none)]),            % the chair is not expected in view
+    map_generation(G2),
+    map_changes_since(G1, C2),
+    assertion(C2 == [dining_table_1]),
+    map_changes_since(G0, C02),
+    assertion(C02 == [chair_1, dining_table_1]),
+    empty_view([1,0,0,5.0, 0,1,0,0, 0,0,1,0, 0,0,0,1]),  % nothing seen, nothing missed
+    map_changes_since(G2, C3),
+    assertion(C3 == []),
+    map_generation(G3),
+    assertion(map_changes_since(G3, [])),
+    % seen again (matched), and a miss with view(all): both instances change
+    perceive(RA, identity, [view(all), missing_after(5), remove_after(9)]),
+    map_changes_since(G3, C4),
+    assertion(C4 == [chair_1, dining_table_1]).
+
+test(a_reset_cannot_be_told_apart, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, RA),
+    perceive(RA, identity),
+    map_generation(G0),
+    map_clear,
+    assertion(\+ map_changes_since(G0, _)),          % cleared: start again
+    map_generation(G1),
+    assertion(map_changes_since(G1, [])),             % from the cleared map on: complete
+    perceive(RA, identity),
+    assertion(map_changes_since(G1, [chair_1])),
+    map_generation(G2),
+    catch(map_changes_since(G2 + 1, _), E0, true),    % not an integer
+    assertion(E0 = error(type_error(integer, G2 + 1), _)),
+    G3 is G2 + 1,
+    assertion(\+ map_changes_since(G3, _)),          % a generation still to come
+    catch(map_changes_since(_, _), E, true),
+    assertion(E = error(instantiation_error, _)).
+
+test(the_log_keeps_1000_generations, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, RA),
+    perceive(RA, identity),
+    map_generation(G0),
+    forall(between(1, 1000, _), empty_view(identity)),
+    assertion(\+ map_changes_since(G0, _)),           % too old to tell
+    G1 is G0 + 1,
+    assertion(map_changes_since(G1, [])),
+    aggregate_all(count, domus_map:st_touched(_, _), N),
+    assertion(N =:= 0).                               % chair_1's entry was trimmed
+
+:- end_tests(map_changes).
+
 :- begin_tests(map_persistence, [setup(fresh), cleanup(fresh)]).
 
 journal(Name, F) :-
