@@ -37,6 +37,7 @@ KnowledgeBase& bench_kb() {
     auto* k = new KnowledgeBase(o);
     k->ask("domus_load_cloud(" + domus::kb::quoted(DOMUS_SOURCE_DIR "/data/pcl/office1.pcd") + ", C), "
            "domus_scene(C, Scene, []), scene_recognition(Scene, Rec, []), "
+           "assertz(user:bench_office1(C, Rec)), "
            "forall(between(0, 249, K), "
            "  ( X is (K mod 16) * 12.0, Y is (K // 16) * 12.0, "
            "    perceive(Rec, [1,0,0,X, 0,1,0,Y, 0,0,1,0, 0,0,0,1], [cloud(C)]) ))");
@@ -133,6 +134,32 @@ void BM_kb_place_for_1000_after_perceive(benchmark::State& state) { place_after_
 BENCHMARK(BM_kb_place_for_1000_after_perceive)->Iterations(30)->Unit(benchmark::kMillisecond);
 void BM_kb_place_for_1000_after_move(benchmark::State& state) { place_after_empty_perceive(state, true); }
 BENCHMARK(BM_kb_place_for_1000_after_move)->Iterations(30)->Unit(benchmark::kMillisecond);
+
+// The first question after an observation that saw furniture: before each timed round trip
+// (not timed) the robot perceives office1 again, with its cloud, from the pose of one of the
+// 250 earlier observations, so that its four instances are matched and their surfaces stored
+// anew; the question then re-ranks those four surfaces (their distance transforms) and ranks
+// the 1,000 from the index. The poses cycle through the 250, so each observation moves the
+// robot 12 m or more.
+void BM_kb_place_for_1000_after_seeing(benchmark::State& state) {
+  auto& kb = bench_kb();
+  std::vector<double> us;
+  int k = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    const double x = (k % 16) * 12.0, y = ((k / 16) % 16) * 12.0;
+    k = (k + 37) % 250;
+    kb.ask("user:bench_office1(C, Rec), perceive(Rec, [1,0,0," + std::to_string(x) + ", 0,1,0," +
+           std::to_string(y) + ", 0,0,1,0, 0,0,0,1], [cloud(C)])");
+    state.ResumeTiming();
+    const auto t0 = Clock::now();
+    auto s = kb.once("place_for", {Value::atom("glass"), Var{"S"}, Var{"P"}});
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    if (!s || !(*s)["P"].is_point()) state.SkipWithError("no place");
+  }
+  report(state, us);
+}
+BENCHMARK(BM_kb_place_for_1000_after_seeing)->Iterations(30)->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------- through the service
 class Connection {

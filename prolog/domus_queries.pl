@@ -160,7 +160,8 @@ surface_flat_dev(Props, FlatDev, Dev, Noise) :-
 %   (map frame), the spot deepest inside the free region of that surface.
 %   Only surfaces perceived with their cloud have free-space information.
 %
-%   Answers come best first, by the score
+%   Answers come best first (equal scores in the order the surfaces were
+%   stored in the map), by the score
 %   0.3 * flatness + 0.4 * free area + 0.3 * nearness, where flatness =
 %   1 - flat_dev/max_flat_dev, free area = min(1, A/0.5 m^2) with A the
 %   area where the object's centre fits, and nearness = 1/(1 + d), d the
@@ -181,85 +182,113 @@ place_for(Object, Surface, Point, Options) :-
     ranked_places(R, Q, Ranked),
     member(_-(Surface-Point), Ranked).
 
-% ranked_places(+RadiusM, +Q, -Ranked): Ranked = [Score-(Surface-Point)], best first, for an
-% object of footprint radius RadiusM.  The ranking depends on nothing but the radius, the
-% query parameters Q, the map and the ontology, so it is kept (place_ranked/5) for the map's
-% generation (map_generation/1) and the RDF store's (rdf_generation/1): a planner asking
-% again before the map or the ontology changed gets the same list without ranking again.
-% A ranking computed while the map changed is not kept.
-:- dynamic place_ranked/5.              % RadiusM, Q, MapGeneration, RdfGeneration, Ranked
-
+% ranked_places(+RadiusM, +Q, -Ranked): Ranked = [Score-(Surface-Point)], best first (equal
+% scores: the surface kept first in the place index), for an object of footprint radius
+% RadiusM, ranked from the place index (place_index/5) for the robot's latest position.
 ranked_places(R, Q, Ranked) :-
-    map_generation(MG),
     rdf_generation(RG),
-    (   place_ranked(R, Q, MG, RG, Ranked0)
-    ->  Ranked = Ranked0
-    ;   robot_prefer(Prefer),
-        findall(Score-(Surface0-Point0),
-                place_score(R, Prefer, Surface0, Point0, Q, Score),
-                Ranked0),
-        sort(1, @>=, Ranked0, Ranked),
-        forall(stale_ranking(MG, RG, R1, Q1, MG1, RG1),
-               retractall(place_ranked(R1, Q1, MG1, RG1, _))),
-        (   map_generation(MG), rdf_generation(RG)
-        ->  assertz(place_ranked(R, Q, MG, RG, Ranked))
-        ;   true
+    robot_prefer(Prefer),
+    with_mutex(domus_place_index,
+               (   current_place_index(R, Q, RG, Index),
+                   domus:'$domus_place_rank'(Index, Prefer, place_for/4, Ranked)
+               )).
+
+% The place index of (RadiusM, Q): a C++ domus::PlaceIndex ('$domus_place_index_new'/3)
+% holding, per supporting surface, everything of its score and spot that does not depend on
+% where the robot is: its flatness, plane and free region (the deepest free cells).  Ranking
+% from it ('$domus_place_rank'/4) is one pass in C++: no distance transform, so a robot that
+% moved costs no more than one that did not.  The index is kept for the ontology's generation
+% and brought up to the map's by putting again only the instances map_changes_since/2 names;
+% when that cannot be told (the map was cleared or attached), it is built anew.
+:- dynamic place_index/5.               % RadiusM, Q, RdfGeneration, MapGeneration, Index
+
+current_place_index(R, Q, RG, Index) :-
+    map_generation(MG),
+    (   place_index(R, Q, RG, G0, Index0),
+        map_changes_since(G0, Changed)
+    ->  Index = Index0,
+        forall(member(I, Changed), index_instance(Index, R, Q, I)),
+        (   G0 == MG
+        ->  true
+        ;   retractall(place_index(R, Q, RG, G0, _)),
+            assertz(place_index(R, Q, RG, MG, Index))
         )
+    ;   retractall(place_index(R, Q, _, _, _)),
+        forall(( place_index(R1, Q1, RG1, _, _), RG1 \== RG ),
+               retractall(place_index(R1, Q1, RG1, _, _))),
+        place_weights(W),
+        domus:'$domus_place_index_new'(W, place_for/4, Index),
+        forall(map_surface(S, I, Props), index_surface(Index, R, Q, S, I, Props)),
+        assertz(place_index(R, Q, RG, MG, Index))
     ).
 
-% Rankings of other generations of the map or the ontology will never be asked for again.
-stale_ranking(MG, RG, R1, Q1, MG1, RG1) :-
-    place_ranked(R1, Q1, MG1, RG1, _),
-    (   MG1 \== MG -> true ; RG1 \== RG ).
+index_instance(Index, R, Q, I) :-
+    domus:'$domus_place_index_remove'(Index, I, place_for/4, _),
+    forall(map_surface(S, I, Props), index_surface(Index, R, Q, S, I, Props)).
+
+% index_surface(+Index, +RadiusM, +Q, +S, +I, +Props): keeps S in Index when it is a
+% supporting surface for the query (the tests of supporting_why/3, the cheap ones and those
+% that reject most surfaces - what the class affords - first) and the object fits on it.
+index_surface(Index, R, Q, S, I, Props) :-
+    (   q(Q, max_tilt_deg, MaxTilt),
+        q(Q, max_flat_dev, MaxFlat),
+        q(Q, reach, reach(RMin, RMax)),
+        q(Q, unrecognised, Unrec),
+        q(Q, clutter_margin, CM),
+        q(Q, edge_margin, EM),
+        map_instance(I, Class, present),
+        supporting_affordance(Class, Unrec, _),
+        memberchk(tilt_deg(Tilt), Props),
+        Tilt =< MaxTilt,
+        memberchk(height(H), Props),
+        H >= RMin, H =< RMax,
+        memberchk(occupancy(Grid), Props),
+        surface_flat_dev(Props, FlatDev, _, _),
+        FlatDev =< MaxFlat,
+        memberchk(role(Role), Props),
+        \+ kb_soft_role(Role),
+        flatness_term(FlatDev, MaxFlat, Flat),
+        memberchk(center(point(CX, CY, CZ)), Props),
+        memberchk(normal(NX, NY, NZ), Props),
+        domus:'$domus_place_index_put'(Index, S, I, Flat,
+                                       plane(point(CX, CY, CZ), normal(NX, NY, NZ)), Grid,
+                                       fit(R, CM, EM), place_for/4)
+    ->  true
+    ;   true
+    ).
 
 % robot_prefer(-Prefer): point(X, Y), the robot's latest position, or none.
 robot_prefer(Prefer) :-
     (   map_robot_position(point(RX, RY, _)) -> Prefer = point(RX, RY) ; Prefer = none ).
 
-% place_score(+RadiusM, +Prefer, ?S, ?Point, +Q, -Score): place_why/6 without the explanation,
-% for ranking: the tests of supporting_why/3 (the same tests, the cheap ones and those that
-% reject most surfaces - what the class affords - first), each surface read once.
-place_score(R, Prefer, S, point(X, Y, Z), Q, Score) :-
-    q(Q, max_tilt_deg, MaxTilt),
-    q(Q, max_flat_dev, MaxFlat),
-    q(Q, reach, reach(RMin, RMax)),
-    q(Q, unrecognised, Unrec),
-    q(Q, clutter_margin, CM),
-    q(Q, edge_margin, EM),
-    map_surface(S, I, Props),
-    map_instance(I, Class, present),
-    supporting_affordance(Class, Unrec, _),
-    memberchk(tilt_deg(Tilt), Props),
-    Tilt =< MaxTilt,
-    memberchk(height(H), Props),
-    H >= RMin, H =< RMax,
-    memberchk(occupancy(Grid), Props),
-    surface_flat_dev(Props, FlatDev, _, _),
-    FlatDev =< MaxFlat,
-    memberchk(role(Role), Props),
-    \+ kb_soft_role(Role),
-    surface_free_spot(S, Grid, R, CM, EM, Prefer, spot(point(X, Y), _, _, Area, _)),
-    place_score_(Props, X, Y, Z, Area, Prefer, Q, _, _, _, _, Score).
+% place_weights(-Weights): the score's weights(Flatness, FreeArea, FullAreaM2, Nearness), as
+% place_for/4 documents them; the place index (C++) and place_score_/12 (explain) both use it.
+place_weights(weights(0.3, 0.4, 0.5, 0.3)).
+
+flatness_term(FlatDev, MaxFlat, Flat) :-
+    (   MaxFlat > 0 -> Flat is 1 - FlatDev / MaxFlat ; Flat = 1.0 ).
 
 place_score_(Props, X, Y, Z, Area, Prefer, Q, Flat, AreaTerm, Near, Dist, Score) :-
+    place_weights(weights(WF, WA, FullArea, WN)),
     plane_z(Props, X, Y, Z),
     surface_flat_dev(Props, FlatDev, _, _),
     q(Q, max_flat_dev, MaxFlat),
-    (   MaxFlat > 0 -> Flat is 1 - FlatDev / MaxFlat ; Flat = 1.0 ),
-    AreaTerm is min(1.0, Area / 0.5),
+    flatness_term(FlatDev, MaxFlat, Flat),
+    AreaTerm is min(1.0, Area / FullArea),
     (   Prefer = point(PX, PY)
-    ->  Dist is sqrt((X-PX)**2 + (Y-PY)**2)
+    ->  Dist is sqrt((X-PX)*(X-PX) + (Y-PY)*(Y-PY))
     ;   Dist = 0.0
     ),
     Near is 1 / (1 + Dist),
-    Score is 0.3 * Flat + 0.4 * AreaTerm + 0.3 * Near.
+    Score is WF * Flat + WA * AreaTerm + WN * Near.
 
 % surface_free_spot(+S, +Grid, +RadiusM, +ClutterM, +EdgeM, +Prefer, -Spot): domus_free_spot/4
 % of surface S's occupancy grid, kept (free_spot_memo/4) for the grid (its variant_sha1/2
 % hash: a surface perceived anew, or another map's surface of the same name, has another
-% grid) and the parameters, so that only a surface whose grid changed, or a robot that
-% moved, costs a new distance transform.  Per surface only the latest grid and robot position
-% are kept.  Fails (and is remembered to fail) when the object does not fit.
+% grid) and the parameters, for explain/2 (the ranking uses the place index): explaining the
+% answers of one question costs one distance transform per surface.  Per surface only the
+% latest grid and robot position are kept.  Fails (and is remembered to fail) when the object
+% does not fit.
 :- dynamic free_spot_memo/4.            % Surface, GridHash, key(R, CM, EM, Prefer), Spot|none
 
 surface_free_spot(S, Grid, R, CM, EM, Prefer, Spot) :-

@@ -195,6 +195,63 @@ test(the_robot_moving_moves_the_nearness, [setup(fresh)]) :-
     memberchk(measured(distance_to_robot(D2)), W2),
     assertion(abs(D2 - (D1 + 3.0)) < 0.05).
 
+% the table of perceive_table/2 seen from the robot pose (DX, DY): a second instance in the map
+% when that is beyond the matching gate
+perceive_table_from(DX, DY, Cups) :-
+    floor_part(Fl),
+    table_parts(1.5, -0.4, 2.5, 0.4, 0.75, T),
+    maplist(cup_part(0.75), Cups, CupParts),
+    append([[Fl], T, CupParts], Parts),
+    scene_from_parts(Parts, Cloud, Scene, 0.01),
+    horizontal_at(Scene, 0.75, C),
+    furniture_term(f0, dining_table, C, F),
+    recognition_of(Scene, [F], Rec),
+    perceive(Rec, [1,0,0,DX, 0,1,0,DY, 0,0,1,0, 0,0,0,1], [cloud(Cloud), view(none)]).
+
+% place_for's answers from the kept place index, and from one built anew
+answers_kept_and_anew(Kept, Anew) :-
+    findall(S-P, place_for(glass, S, P), Kept),
+    retractall(domus_queries:place_index(_, _, _, _, _)),
+    findall(S-P, place_for(glass, S, P), Anew).
+
+% the ranking's scores (C++) and explain's (Prolog) for the same answers
+ranked_and_explained_scores(Ranked, Explained) :-
+    domus_queries:object_radius(glass, R),
+    domus_queries:query_options([], Q),
+    domus_queries:ranked_places(R, Q, L),
+    pairs_keys(L, Ranked),
+    findall(Sc, ( member(_-(S-P), L),
+                  once(explain(place_for(glass, S, P), W)),
+                  memberchk(derived(score(Sc), _), W) ), Explained).
+
+test(the_kept_index_ranks_as_one_built_anew, [setup(fresh)]) :-
+    perceive_table_from(0.0, 0.0, []),
+    perceive_table_from(0.0, 3.0, []),                % robot at (0, 3): the second table nearer
+    answers_kept_and_anew(A1, A1n),
+    assertion(A1 == A1n),
+    assertion(pairs_keys(A1, [dining_table_2, dining_table_1])),
+    ranked_and_explained_scores(R1, E1),
+    assertion(R1 == E1),                              % the same score, to the last bit
+    assertion(msort(R1, [_, _])), R1 = [S11, S12], assertion(S11 > S12),
+    % a cup on the second table's spot (incremental: only dining_table_2 is put again)
+    A1 = [_-point(X2, Y2, _)|_],
+    LX is X2, LY is Y2 - 3.0,
+    perceive_table_from(0.0, 3.0, [cup(LX, LY, 0.04, 0.10)]),
+    answers_kept_and_anew(A2, A2n),
+    assertion(A2 == A2n),
+    memberchk(dining_table_2-Q2, A2),
+    xy_dist(point(X2, Y2, 0), Q2, D2),
+    assertion(D2 >= 0.09),
+    % the robot moves to (0, -3): the first table is nearer; no surface changed
+    perceive(recognition(scene([1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0],
+                               identity, [], []), []),
+             [1,0,0,0.0, 0,1,0,-3.0, 0,0,1,0, 0,0,0,1], [view(none)]),
+    answers_kept_and_anew(A3, A3n),
+    assertion(A3 == A3n),
+    assertion(pairs_keys(A3, [dining_table_1, dining_table_2])),
+    ranked_and_explained_scores(R3, E3),
+    assertion(R3 == E3).
+
 :- end_tests(place_cache).
 
 :- begin_tests(bed_and_table, [setup(fresh), cleanup(fresh)]).
