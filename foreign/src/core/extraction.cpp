@@ -128,26 +128,32 @@ struct Piece {
   std::vector<detail::Cell> uz;
 };
 
+// One line segment of a floor-projection blob.
+struct Segment {
+  std::vector<int> cells;  // indices into the mask cell list
+  Eigen::Vector2d a, b;    // chord end points [m]
+};
+
 // Scratch memory of extract(), kept per thread between calls: a 640x480 frame needs about
 // 10 MB of arrays, and fresh pages from the kernel (a page fault and zeroing per 4 KB) cost
 // more than the passes that use them. Only capacity is kept; every call sets what it reads.
 struct Workspace {
   std::vector<std::uint32_t> idx0, cell0, all_hist, fill, lstart, member_k, touched, hcell_id,
-      vcell_id, cstart, cpts, seg_ids;
+      vcell_id, cstart, cpts, seg_ids, seg_first, gidx, pgidx, pstart;
   std::vector<std::uint16_t> bin0;
   std::vector<std::uint8_t> flag, used;
   std::vector<float> czmin, czmax;
   std::vector<std::uint32_t> n_band, n_near, n_above;
   std::vector<std::int32_t> cell_label;
   std::vector<detail::Cell> hcells, vcells, uz;
-  std::vector<int> labels, vlabels, ul;
+  std::vector<int> labels, vlabels, ul, bcells, at, run_label, width;
+  std::vector<Segment> segs;
+  detail::GridRuns runs;
   std::vector<std::pair<std::uint32_t, int>> border;
   std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts;
   std::vector<Eigen::Vector2d> pos;
   detail::Mask mask;
   detail::Moments moments;
-  std::vector<detail::Moments> piece_moments;
-  std::vector<Piece> pieces;
   Kept kept;
 };
 
@@ -161,12 +167,6 @@ struct FloorGrid {
   int nx = 0, ny = 0;
   int gx(std::uint32_t c) const { return static_cast<int>(c % static_cast<std::uint32_t>(nx)); }
   int gy(std::uint32_t c) const { return static_cast<int>(c / static_cast<std::uint32_t>(nx)); }
-};
-
-// One line segment of a floor-projection blob.
-struct Segment {
-  std::vector<int> cells;  // indices into the blob's cell list
-  Eigen::Vector2d a, b;    // chord end points [m]
 };
 
 double dist_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
@@ -224,23 +224,13 @@ void split_lines(const std::vector<Eigen::Vector2d>& pos, std::vector<int> cells
 
 
 // A piece that stands on legs (a backrest on a chair's back legs, an apron on table legs) is
-// split where its occupied width on the own-plane grid jumps from leg-like to plane-like.
-// Returns the z cell row to split at (points below it are the legs), or INT_MIN.
-int leg_split_row(const std::vector<detail::Cell>& uz, const ExtractionParams& P) {
-  if (uz.empty()) return INT_MIN;
-  int umin = INT_MAX, umax = INT_MIN, zmin = INT_MAX, zmax = INT_MIN;
-  for (const auto& c : uz) {
-    umin = std::min(umin, c.first); umax = std::max(umax, c.first);
-    zmin = std::min(zmin, c.second); zmax = std::max(zmax, c.second);
-  }
-  const int W = umax - umin + 1, H = zmax - zmin + 1;
+// split where its occupied width on the own-plane grid jumps from leg-like to plane-like. W is
+// the piece's width in cells, width[r] its occupied cells in z row zmin + r. Returns the z cell
+// row to split at (points below it are the legs), or INT_MIN.
+int leg_split_row(int W, const std::vector<int>& width, int zmin, const ExtractionParams& P) {
+  const int H = static_cast<int>(width.size());
   const int legw = std::max(1, static_cast<int>(std::ceil(P.leg_max_width_m / P.cell_m)));
   if (W <= 3 * legw || H < 6) return INT_MIN;  // too narrow to be a plane on legs
-  std::vector<std::uint8_t> occ(static_cast<std::size_t>(W) * H, 0);
-  for (const auto& c : uz) occ[static_cast<std::size_t>(c.second - zmin) * W + (c.first - umin)] = 1;
-  std::vector<int> width(static_cast<std::size_t>(H), 0);
-  for (int r = 0; r < H; ++r)
-    for (int u = 0; u < W; ++u) width[static_cast<std::size_t>(r)] += occ[static_cast<std::size_t>(r) * W + u];
   if (zmin * P.cell_m > P.leg_max_bottom_m) return INT_MIN;  // does not reach the floor
   int r = 0;
   while (r < H && width[static_cast<std::size_t>(r)] <= 2 * legw) ++r;  // rows of one or two legs
@@ -585,47 +575,71 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       }
     }
     detail::close_mask(mkv, 1);
-    std::vector<detail::Cell>& vcells0 = W.hcells;
-    std::vector<std::uint32_t>& vcell_id0 = W.hcell_id;
-    vcells0.clear();
-    vcell_id0.clear();
+    // Mask cells in row-major order, and their blobs (8-connected components).
+    std::vector<detail::Cell>& vcells = W.vcells;
+    std::vector<std::uint32_t>& vcell_id = W.vcell_id;
+    vcells.clear();
+    vcell_id.clear();
     for (int y = 0; y < GH; ++y)
       for (int x = 0; x < GW; ++x)
         if (mkv.at(x, y)) {
-          vcells0.emplace_back(x, y);
-          vcell_id0.push_back(static_cast<std::uint32_t>(y) * GW + x);
+          vcells.emplace_back(x, y);
+          vcell_id.push_back(static_cast<std::uint32_t>(y) * GW + x);
         }
-    std::vector<int>& labels0 = W.labels;
-    const int nb = detail::label_cells(vcells0, 1, labels0);
-    // Renumber the cells blob by blob (counting sort on the label), so that the points of a
-    // blob form one contiguous run below.
-    std::vector<detail::Cell>& vcells = W.vcells;
-    std::vector<std::uint32_t>& vcell_id = W.vcell_id;
     std::vector<int>& labels = W.vlabels;
+    const int nb = detail::label_cells(vcells, 1, labels);
+    std::vector<Eigen::Vector2d>& pos = W.pos;
+    pos.resize(vcells.size());
+    for (std::size_t i = 0; i < vcells.size(); ++i)
+      pos[i] = Eigen::Vector2d(G.x0 + (vcells[i].first + 0.5) * G.cell, G.y0 + (vcells[i].second + 0.5) * G.cell);
+    // The cells of each blob (in row-major order), then its line segments (cells only). Blobs
+    // and segments too small for a leg are dropped before any point is touched.
+    std::vector<std::uint32_t>& bstart = W.lstart;
+    bstart.assign(static_cast<std::size_t>(nb) + 1, 0);
+    for (int l : labels) ++bstart[static_cast<std::size_t>(l) + 1];
+    for (int b = 0; b < nb; ++b) bstart[static_cast<std::size_t>(b) + 1] += bstart[static_cast<std::size_t>(b)];
+    std::vector<int>& bcells = W.bcells;
+    bcells.resize(vcells.size());
     {
-      std::vector<std::uint32_t>& bfill = W.lstart;
-      bfill.assign(static_cast<std::size_t>(nb) + 1, 0);
-      for (int l : labels0) ++bfill[static_cast<std::size_t>(l) + 1];
-      for (int b = 0; b < nb; ++b) bfill[static_cast<std::size_t>(b) + 1] += bfill[static_cast<std::size_t>(b)];
-      vcells.resize(vcells0.size());
-      vcell_id.resize(vcells0.size());
-      labels.resize(vcells0.size());
-      for (std::size_t i = 0; i < vcells0.size(); ++i) {
-        const std::size_t j = bfill[static_cast<std::size_t>(labels0[i])]++;
-        vcells[j] = vcells0[i];
-        vcell_id[j] = vcell_id0[i];
-        labels[j] = labels0[i];
+      std::vector<std::uint32_t>& bfill = W.fill;
+      bfill.assign(bstart.begin(), bstart.end() - 1);
+      for (std::size_t i = 0; i < vcells.size(); ++i) bcells[bfill[static_cast<std::size_t>(labels[i])]++] = static_cast<int>(i);
+    }
+    auto points_of = [&](const std::vector<int>& cells) {
+      std::size_t n = 0;
+      for (int i : cells) n += count[vcell_id[static_cast<std::size_t>(i)]];
+      return n;
+    };
+    std::vector<Segment>& segs = W.segs;
+    segs.clear();
+    {
+      std::vector<Segment> blob_segs;
+      std::vector<int> cells;
+      for (int b = 0; b < nb; ++b) {
+        cells.assign(bcells.begin() + bstart[static_cast<std::size_t>(b)], bcells.begin() + bstart[static_cast<std::size_t>(b) + 1]);
+        if (points_of(cells) < P.min_leg_points) continue;
+        blob_segs.clear();
+        split_lines(pos, cells, 0, P, blob_segs);
+        for (Segment& s : blob_segs)
+          if (points_of(s.cells) >= P.min_leg_points) segs.push_back(std::move(s));
       }
     }
-    std::vector<std::int32_t>& cell_index = cell_label;  // cell -> index in vcells (all -1 again)
-    for (std::size_t i = 0; i < vcells.size(); ++i) cell_index[vcell_id[i]] = static_cast<std::int32_t>(i);
-    // Points of each blob cell, grouped by cell, with a compact copy of the points so later
-    // passes read memory in order.
+    // The points of every segment, grouped by cell in the segment's cell order, each segment one
+    // contiguous run (counting sort; cstart[q] starts the q-th cell of that order).
+    std::vector<std::int32_t>& cell_index = cell_label;  // cell -> place in that order (all -1 again)
     std::vector<std::uint32_t>& cstart = W.cstart;
-    cstart.assign(vcells.size() + 1, 0);
-    for (std::size_t k = 0; k < N; ++k)
-      if (!used[k] && cell_index[K.cell[k]] >= 0) ++cstart[static_cast<std::size_t>(cell_index[K.cell[k]]) + 1];
-    for (std::size_t i = 0; i < vcells.size(); ++i) cstart[i + 1] += cstart[i];
+    std::vector<std::uint32_t>& seg_first = W.seg_first;  // first place of each segment
+    cstart.assign(1, 0);
+    seg_first.clear();
+    for (const Segment& s : segs) {
+      seg_first.push_back(static_cast<std::uint32_t>(cstart.size() - 1));
+      for (int i : s.cells) {
+        const std::uint32_t c = vcell_id[static_cast<std::size_t>(i)];
+        cell_index[c] = static_cast<std::int32_t>(cstart.size() - 1);
+        cstart.push_back(cstart.back() + count[c]);
+      }
+    }
+    seg_first.push_back(static_cast<std::uint32_t>(cstart.size() - 1));
     std::vector<std::uint32_t>& cpts = W.cpts;
     std::vector<Eigen::Vector3f>& cxyz = W.cxyz;
     cpts.resize(cstart.back());
@@ -642,13 +656,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         cxyz[r] = K.p[k];
       }
     }
-    std::vector<std::vector<int>> blobs(static_cast<std::size_t>(nb));
-    for (std::size_t i = 0; i < vcells.size(); ++i) blobs[static_cast<std::size_t>(labels[i])].push_back(static_cast<int>(i));
-    std::vector<Eigen::Vector2d>& pos = W.pos;
-    pos.resize(vcells.size());
-    for (std::size_t i = 0; i < vcells.size(); ++i)
-      pos[i] = Eigen::Vector2d(G.x0 + (vcells[i].first + 0.5) * G.cell, G.y0 + (vcells[i].second + 0.5) * G.cell);
-    for (std::size_t i = 0; i < vcells.size(); ++i) cell_index[vcell_id[i]] = -1;
+    for (const Segment& s : segs)
+      for (int i : s.cells) cell_index[vcell_id[static_cast<std::size_t>(i)]] = -1;
     stage("vertical_image");
 
     // A piece becomes a leg (first PCA axis vertical, the others small, tall enough) or a
@@ -678,21 +687,49 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       }
     };
     const int reach = std::max(1, static_cast<int>(std::lround(P.vertical_gap_m / P.cell_m)) - 1);
-    // Splits a piece standing on legs and emits what it is made of.
-    auto emit_piece = [&](const std::uint32_t* ids, detail::PointSpan pts, const std::vector<detail::Cell>& uz,
-                          const detail::Moments* known = nullptr) {
+    // The own-plane grid of the segment being processed: gw x gh cells from (gu0, gz0); `at`
+    // holds the run of every occupied cell, gidx the cell of every point.
+    std::vector<int>& at = W.at;
+    std::vector<std::uint32_t>& gidx = W.gidx;
+    detail::GridRuns& runs = W.runs;
+    int gw = 0, gh = 0, gu0 = 0, gz0 = 0;
+    std::vector<int>& run_label = W.run_label;  // run -> piece
+    // A piece standing on legs is split where its width jumps (leg_split_row, on the piece's
+    // own-plane cells: the runs of piece q, or all runs when q < 0).
+    auto split_row = [&](int q) {
+      int umin = INT_MAX, umax = INT_MIN, zmin = INT_MAX, zmax = INT_MIN;
+      for (std::size_t r = 0; r < runs.runs.size(); ++r) {
+        if (q >= 0 && run_label[r] != q) continue;
+        const auto& R = runs.runs[r];
+        umin = std::min(umin, R.x0); umax = std::max(umax, R.x1);
+        zmin = std::min(zmin, R.y); zmax = std::max(zmax, R.y);
+      }
+      if (umin > umax) return INT_MIN;
+      std::vector<int>& width = W.width;
+      width.assign(static_cast<std::size_t>(zmax - zmin + 1), 0);
+      for (std::size_t r = 0; r < runs.runs.size(); ++r) {
+        if (q >= 0 && run_label[r] != q) continue;
+        const auto& R = runs.runs[r];
+        width[static_cast<std::size_t>(R.y - zmin)] += R.x1 - R.x0 + 1;
+      }
+      return leg_split_row(umax - umin + 1, width, gz0 + zmin, P);
+    };
+    // Emits a piece, split first into the plane above `row` and the legs below when it stands on legs.
+    auto emit_piece = [&](const std::uint32_t* ids, detail::PointSpan pts, const std::uint32_t* g, int row,
+                          const detail::Moments* known) {
       if (pts.size() < P.min_leg_points) return;
-      const int row = leg_split_row(uz, P);
       if (row == INT_MIN) {
         emit(ids, pts, known);
         return;
       }
       Piece upper, lower;
       for (std::size_t j = 0; j < pts.size(); ++j) {
-        Piece& dst = uz[j].second < row ? lower : upper;
+        const int iz = gz0 + static_cast<int>(g[j] / static_cast<std::uint32_t>(gw));
+        const int iu = gu0 + static_cast<int>(g[j] % static_cast<std::uint32_t>(gw));
+        Piece& dst = iz < row ? lower : upper;
         dst.ids.push_back(ids[j]);
         dst.pts.push_back(pts[j]);
-        dst.uz.push_back(uz[j]);
+        dst.uz.push_back({iu, iz});
       }
       if (upper.ids.size() >= P.min_leg_points) emit(upper.ids.data(), upper.pts);
       std::vector<int> ll;
@@ -705,95 +742,98 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       for (Piece& lg : legs_of)
         if (lg.ids.size() >= P.min_leg_points) emit(lg.ids.data(), lg.pts);
     };
-    std::vector<Segment> segs;
-    for (auto& blob : blobs) {
-      std::size_t npts = 0;
-      for (int i : blob) npts += cstart[static_cast<std::size_t>(i) + 1] - cstart[static_cast<std::size_t>(i)];
-      if (npts < P.min_leg_points) continue;
-      segs.clear();
-      split_lines(pos, blob, 0, P, segs);
-      for (const Segment& s : segs) {
-        // Own-plane clustering: (u along the chord, z) grid; separate pieces become separate
-        // components (planes on one line at different heights, a leg under a plane).
-        Eigen::Vector2d dir = s.b - s.a;
-        if (dir.norm() < 1e-9) dir = Eigen::Vector2d(1, 0);
-        dir.normalize();
-        std::size_t ns = 0;
-        for (int i : s.cells) ns += cstart[static_cast<std::size_t>(i) + 1] - cstart[static_cast<std::size_t>(i)];
-        if (ns < P.min_leg_points) continue;
-        const std::uint32_t* ids = nullptr;
-        detail::PointSpan pts;
-        if (segs.size() == 1) {
-          // The whole blob: its cells are consecutive, and so are its points.
-          const std::uint32_t r0 = cstart[static_cast<std::size_t>(blob.front())];
-          ids = cpts.data() + r0;
-          pts = detail::PointSpan(cxyz.data() + r0, ns);
-        } else {
-          std::vector<std::uint32_t>& sid = W.seg_ids;
-          std::vector<Eigen::Vector3f>& spt = W.seg_pts;
-          sid.clear();
-          spt.clear();
-          for (int i : s.cells) {
-            const std::uint32_t r0 = cstart[static_cast<std::size_t>(i)], r1 = cstart[static_cast<std::size_t>(i) + 1];
-            sid.insert(sid.end(), cpts.begin() + r0, cpts.begin() + r1);
-            spt.insert(spt.end(), cxyz.begin() + r0, cxyz.begin() + r1);
-          }
-          ids = sid.data();
-          pts = detail::PointSpan(spt);
+    const float inv = static_cast<float>(1.0 / P.cell_m);
+    for (std::size_t si = 0; si < segs.size(); ++si) {
+      const Segment& s = segs[si];
+      // Own-plane clustering: (u along the chord, z) grid; separate pieces become separate
+      // components (planes on one line at different heights, a leg under a plane).
+      Eigen::Vector2d dir = s.b - s.a;
+      if (dir.norm() < 1e-9) dir = Eigen::Vector2d(1, 0);
+      dir.normalize();
+      const std::uint32_t r0 = cstart[seg_first[si]], ns = cstart[seg_first[si + 1]] - r0;
+      const std::uint32_t* ids = cpts.data() + r0;
+      const detail::PointSpan pts(cxyz.data() + r0, ns);
+      const float ax = static_cast<float>(s.a.x()), ay = static_cast<float>(s.a.y());
+      const float dx = static_cast<float>(dir.x()), dy = static_cast<float>(dir.y());
+      // The grid's extent from the cells: a point lies within a cell diagonal of its cell's
+      // centre (a margin of 3 cells in u), and within its cell's z extent.
+      {
+        float umin = std::numeric_limits<float>::max(), umax = -umin, zlo = umin, zhi = -umin;
+        for (int i : s.cells) {
+          const Eigen::Vector2d& c = pos[static_cast<std::size_t>(i)];
+          const float u = (static_cast<float>(c.x()) - ax) * dx + (static_cast<float>(c.y()) - ay) * dy;
+          umin = std::min(umin, u); umax = std::max(umax, u);
+          const std::uint32_t id = vcell_id[static_cast<std::size_t>(i)];
+          zlo = std::min(zlo, czmin[id]); zhi = std::max(zhi, czmax[id]);
         }
-        std::vector<detail::Cell>& uz = W.uz;
-        uz.resize(ns);
-        const float inv = static_cast<float>(1.0 / P.cell_m);
-        const float ax = static_cast<float>(s.a.x()), ay = static_cast<float>(s.a.y());
-        const float dx = static_cast<float>(dir.x()), dy = static_cast<float>(dir.y());
-        // The segment's moments on the way: a segment that is one piece needs no second pass.
-        detail::Moments& mo = W.moments;
-        mo.start(pts[0]);
+        gu0 = static_cast<int>(std::floor(umin * inv)) - 3;
+        gw = static_cast<int>(std::floor(umax * inv)) + 3 - gu0 + 1;
+        gz0 = static_cast<int>(zlo * inv) - 1;
+        gh = static_cast<int>(zhi * inv) + 1 - gz0 + 1;
+      }
+      at.assign(static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh), -1);
+      gidx.resize(ns);
+      // The segment's moments on the way: a segment that is one piece needs no second pass.
+      detail::Moments& mo = W.moments;
+      mo.start(pts[0]);
+      for (std::size_t j = 0; j < ns; ++j) {
+        const Eigen::Vector3f& p = pts[j];
+        mo.add(p);
+        const float u = (p.x() - ax) * dx + (p.y() - ay) * dy;
+        // Truncation of a positive value is the floor (u shifted by 65536 cells, more than
+        // max_range_m allows; z >= floor_cut_m >= 0). The clamps never bind (margins above).
+        const int iu = std::clamp(static_cast<int>(u * inv + 65536.f) - 65536 - gu0, 0, gw - 1);
+        const int iz = std::clamp(static_cast<int>(p.z() * inv) - gz0, 0, gh - 1);
+        const std::uint32_t g = static_cast<std::uint32_t>(iz) * static_cast<std::uint32_t>(gw) + static_cast<std::uint32_t>(iu);
+        gidx[j] = g;
+        at[g] = -2;
+      }
+      // Connected pieces with a gap tolerance; a piece standing on legs is split where its
+      // width jumps, and its legs are separated again.
+      const int npieces = runs.label(at, gw, gh, reach);
+      run_label.assign(runs.runs.size(), -1);
+      if (npieces == 1) {
+        if (ns >= P.min_leg_points) emit_piece(ids, pts, gidx.data(), split_row(-1), &mo);
+        continue;
+      }
+      // Pieces numbered in the order of their first point; their points placed piece by piece
+      // (counting sort, segment order kept within a piece).
+      std::vector<int>& ul = W.ul;
+      ul.resize(ns);
+      int nq = 0;
+      for (std::size_t j = 0; j < ns; ++j) {
+        const int root = runs.find(at[gidx[j]]);
+        int& l = run_label[static_cast<std::size_t>(root)];
+        if (l < 0) l = nq++;
+        ul[j] = l;
+      }
+      for (std::size_t r = 0; r < runs.runs.size(); ++r) run_label[r] = run_label[static_cast<std::size_t>(runs.find(static_cast<int>(r)))];
+      std::vector<std::uint32_t>& pstart = W.pstart;
+      pstart.assign(static_cast<std::size_t>(nq) + 1, 0);
+      for (std::size_t j = 0; j < ns; ++j) ++pstart[static_cast<std::size_t>(ul[j]) + 1];
+      for (int q = 0; q < nq; ++q) pstart[static_cast<std::size_t>(q) + 1] += pstart[static_cast<std::size_t>(q)];
+      std::vector<std::uint32_t>& pids = W.seg_ids;
+      std::vector<Eigen::Vector3f>& ppts = W.seg_pts;
+      std::vector<std::uint32_t>& pg = W.pgidx;
+      pids.resize(ns);
+      ppts.resize(ns);
+      pg.resize(ns);
+      {
+        std::vector<std::uint32_t>& pf = W.fill;
+        pf.assign(pstart.begin(), pstart.end() - 1);
         for (std::size_t j = 0; j < ns; ++j) {
-          const Eigen::Vector3f& p = pts[j];
-          mo.add(p);
-          const float u = (p.x() - ax) * dx + (p.y() - ay) * dy;
-          // Truncation of a positive value is the floor (u shifted by 65536 cells, more than
-          // max_range_m allows; z >= floor_cut_m >= 0).
-          uz[j] = {static_cast<int>(u * inv + 65536.f) - 65536, static_cast<int>(p.z() * inv)};
+          const std::uint32_t d = pf[static_cast<std::size_t>(ul[j])]++;
+          pids[d] = ids[j];
+          ppts[d] = pts[j];
+          pg[d] = gidx[j];
         }
-        // Connected pieces with a gap tolerance; a piece standing on legs is split where its
-        // width jumps, and its legs are separated again.
-        std::vector<int>& ul = W.ul;
-        const int npieces = detail::label_cells(uz, reach, ul);
-        if (npieces == 1) {
-          emit_piece(ids, pts, uz, &mo);
-          continue;
-        }
-        std::vector<Piece>& pieces = W.pieces;
-        if (pieces.size() < static_cast<std::size_t>(npieces)) pieces.resize(static_cast<std::size_t>(npieces));
-        std::vector<std::uint32_t>& psize = W.fill;
-        psize.assign(static_cast<std::size_t>(npieces), 0);
-        for (std::size_t j = 0; j < ns; ++j) ++psize[static_cast<std::size_t>(ul[j])];
-        std::vector<detail::Moments>& pm = W.piece_moments;
-        pm.resize(static_cast<std::size_t>(npieces));
-        for (int q = 0; q < npieces; ++q) {
-          Piece& pc = pieces[static_cast<std::size_t>(q)];
-          pc.ids.clear();
-          pc.pts.clear();
-          pc.uz.clear();
-          pc.ids.reserve(psize[static_cast<std::size_t>(q)]);
-          pc.pts.reserve(psize[static_cast<std::size_t>(q)]);
-          pc.uz.reserve(psize[static_cast<std::size_t>(q)]);
-        }
-        for (std::size_t j = 0; j < ns; ++j) {
-          const std::size_t q = static_cast<std::size_t>(ul[j]);
-          Piece& pc = pieces[q];
-          if (pc.pts.empty()) pm[q].start(pts[j]);
-          pm[q].add(pts[j]);
-          pc.ids.push_back(ids[j]);
-          pc.pts.push_back(pts[j]);
-          pc.uz.push_back(uz[j]);
-        }
-        for (int q = 0; q < npieces; ++q) {
-          const Piece& pc = pieces[static_cast<std::size_t>(q)];
-          emit_piece(pc.ids.data(), pc.pts, pc.uz, &pm[static_cast<std::size_t>(q)]);
-        }
+      }
+      for (int q = 0; q < nq; ++q) {
+        const std::uint32_t a = pstart[static_cast<std::size_t>(q)], e = pstart[static_cast<std::size_t>(q) + 1];
+        if (e - a < P.min_leg_points) continue;
+        const detail::PointSpan qp(ppts.data() + a, e - a);
+        const detail::Moments qm = detail::moments(qp);
+        emit_piece(pids.data() + a, qp, pg.data() + a, split_row(q), &qm);
       }
     }
     stage("vertical_segments");

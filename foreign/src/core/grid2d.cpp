@@ -102,12 +102,64 @@ void close_mask(Mask& mask, int r) {
   unpack(b, mask);
 }
 
-// Labels on a dense grid over the cells' bounding box; labels[i] is the component of cells[i].
+int GridRuns::find(int i) {
+  while (parent[static_cast<std::size_t>(i)] != i) {
+    parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    i = parent[static_cast<std::size_t>(i)];
+  }
+  return i;
+}
+
 // The occupied cells of each grid row form runs; two runs are joined (union-find) when they lie
 // at most `reach` rows apart and their x intervals, one widened by `reach`, overlap - exactly
 // when some cell of one is within `reach` of some cell of the other in x and y. That costs a
-// few operations per run instead of the (2 reach + 1)^2 neighbours a flood fill visits per
-// cell. Labels are numbered in the order the cells are given, as a flood fill seeded in that
+// few operations per run instead of the (2 reach + 1)^2 neighbours a flood fill visits per cell.
+int GridRuns::label(std::vector<int>& at, int W, int H, int reach) {
+  runs.clear();
+  row_start.assign(static_cast<std::size_t>(H) + 1, 0);
+  for (int y = 0; y < H; ++y) {
+    row_start[static_cast<std::size_t>(y)] = static_cast<int>(runs.size());
+    int* row = at.data() + static_cast<std::size_t>(y) * W;
+    for (int x = 0; x < W;) {
+      if (row[x] != -2) { ++x; continue; }
+      const int x0 = x, id = static_cast<int>(runs.size());
+      while (x < W && row[x] == -2) row[x++] = id;
+      runs.push_back({x0, x - 1, y});
+    }
+  }
+  row_start[static_cast<std::size_t>(H)] = static_cast<int>(runs.size());
+  parent.resize(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) parent[i] = static_cast<int>(i);
+  int n = static_cast<int>(runs.size());
+  auto unite = [&](int a, int b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) {
+      parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+      --n;
+    }
+  };
+  for (int y = 0; y < H; ++y) {
+    const int a0 = row_start[static_cast<std::size_t>(y)], a1 = row_start[static_cast<std::size_t>(y) + 1];
+    // The same row: consecutive runs at most `reach` apart.
+    for (int a = a0 + 1; a < a1; ++a)
+      if (runs[static_cast<std::size_t>(a)].x0 - runs[static_cast<std::size_t>(a) - 1].x1 <= reach) unite(a, a - 1);
+    // The rows above, up to `reach` back; runs are sorted by x, so one pointer per row pair.
+    for (int k = 1; k <= reach && y - k >= 0; ++k) {
+      const int b0 = row_start[static_cast<std::size_t>(y - k)], b1 = row_start[static_cast<std::size_t>(y - k) + 1];
+      int b = b0;
+      for (int a = a0; a < a1; ++a) {
+        const Run& A = runs[static_cast<std::size_t>(a)];
+        while (b < b1 && runs[static_cast<std::size_t>(b)].x1 + reach < A.x0) ++b;
+        for (int j = b; j < b1 && runs[static_cast<std::size_t>(j)].x0 <= A.x1 + reach; ++j) unite(a, j);
+      }
+    }
+  }
+  return n;
+}
+
+// Labels on a dense grid over the cells' bounding box (GridRuns); labels[i] is the component of
+// cells[i]. Labels are numbered in the order the cells are given, as a flood fill seeded in that
 // order would number them.
 int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& labels) {
   labels.assign(cells.size(), -1);
@@ -132,56 +184,13 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
     }
     return next;
   }
-  struct Run { int x0, x1; };
-  static thread_local std::vector<Run> runs;
-  static thread_local std::vector<int> row_start, parent, label_of;
-  runs.clear();
-  row_start.assign(static_cast<std::size_t>(H) + 1, 0);
-  for (int y = 0; y < H; ++y) {
-    row_start[static_cast<std::size_t>(y)] = static_cast<int>(runs.size());
-    int* row = at.data() + static_cast<std::size_t>(y) * W;
-    for (int x = 0; x < W;) {
-      if (row[x] != -2) { ++x; continue; }
-      const int x0 = x, id = static_cast<int>(runs.size());
-      while (x < W && row[x] == -2) row[x++] = id;
-      runs.push_back({x0, x - 1});
-    }
-  }
-  row_start[static_cast<std::size_t>(H)] = static_cast<int>(runs.size());
-  parent.resize(runs.size());
-  for (std::size_t i = 0; i < runs.size(); ++i) parent[i] = static_cast<int>(i);
-  auto find = [&](int i) {
-    while (parent[static_cast<std::size_t>(i)] != i) {
-      parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
-      i = parent[static_cast<std::size_t>(i)];
-    }
-    return i;
-  };
-  auto unite = [&](int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-  };
-  for (int y = 0; y < H; ++y) {
-    const int a0 = row_start[static_cast<std::size_t>(y)], a1 = row_start[static_cast<std::size_t>(y) + 1];
-    // The same row: consecutive runs at most `reach` apart.
-    for (int a = a0 + 1; a < a1; ++a)
-      if (runs[static_cast<std::size_t>(a)].x0 - runs[static_cast<std::size_t>(a) - 1].x1 <= reach) unite(a, a - 1);
-    // The rows above, up to `reach` back; runs are sorted by x, so one pointer per row pair.
-    for (int k = 1; k <= reach && y - k >= 0; ++k) {
-      const int b0 = row_start[static_cast<std::size_t>(y - k)], b1 = row_start[static_cast<std::size_t>(y - k) + 1];
-      int b = b0;
-      for (int a = a0; a < a1; ++a) {
-        const Run& A = runs[static_cast<std::size_t>(a)];
-        while (b < b1 && runs[static_cast<std::size_t>(b)].x1 + reach < A.x0) ++b;
-        for (int j = b; j < b1 && runs[static_cast<std::size_t>(j)].x0 <= A.x1 + reach; ++j) unite(a, j);
-      }
-    }
-  }
-  label_of.assign(runs.size(), -1);
+  static thread_local GridRuns gr;
+  gr.label(at, W, H, reach);
+  static thread_local std::vector<int> label_of;
+  label_of.assign(gr.runs.size(), -1);
   int next = 0;
   for (std::size_t i = 0; i < cells.size(); ++i) {
-    const int r = find(at[pos(cells[i])]);
+    const int r = gr.find(at[pos(cells[i])]);
     int& l = label_of[static_cast<std::size_t>(r)];
     if (l < 0) l = next++;
     labels[i] = l;

@@ -30,6 +30,19 @@ void close_mask(Mask& mask, int r);
 // per input cell (0..n-1) and the number of labels.
 int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& labels);
 
+// The connected components of the occupied cells of a dense W x H grid, with the neighbourhood
+// of label_cells (reach >= 1): the occupied cells of each row form runs, joined by union-find.
+// label() takes at[] with -2 for an occupied cell (anything else is empty), turns each occupied
+// entry into the index of its run and returns the number of components; find(run) gives the
+// run's representative (the lowest run index of its component).
+struct GridRuns {
+  struct Run { int x0, x1, y; };
+  std::vector<Run> runs;
+  std::vector<int> parent, row_start;
+  int label(std::vector<int>& at, int W, int H, int reach);
+  int find(int i);
+};
+
 // Convex hull (counter-clockwise, no repeated first point) of 2D points, Andrew's monotone chain.
 std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double, double>> pts);
 
