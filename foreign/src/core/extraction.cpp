@@ -139,14 +139,14 @@ struct Segment {
 // more than the passes that use them. Only capacity is kept; every call sets what it reads.
 struct Workspace {
   std::vector<std::uint32_t> idx0, cell0, all_hist, fill, lstart, member_k, touched, hcell_id,
-      vcell_id, cstart, cpts, seg_ids, seg_first, gidx, pgidx, pstart;
+      vcell_id, cstart, cpts, seg_ids, seg_first, gidx, pgidx, pstart, psize;
   std::vector<std::uint16_t> bin0;
   std::vector<std::uint8_t> flag, used;
   std::vector<float> czmin, czmax;
   std::vector<std::uint32_t> n_band, n_near, n_above;
   std::vector<std::int32_t> cell_label;
   std::vector<detail::Cell> hcells, vcells, uz;
-  std::vector<int> labels, vlabels, ul, bcells, at, run_label, width;
+  std::vector<int> labels, vlabels, ul, bcells, at, run_label, width, root_of;
   std::vector<Segment> segs;
   detail::GridRuns runs;
   std::vector<std::pair<std::uint32_t, int>> border;
@@ -773,12 +773,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       }
       at.assign(static_cast<std::size_t>(gw) * static_cast<std::size_t>(gh), -1);
       gidx.resize(ns);
-      // The segment's moments on the way: a segment that is one piece needs no second pass.
-      detail::Moments& mo = W.moments;
-      mo.start(pts[0]);
       for (std::size_t j = 0; j < ns; ++j) {
         const Eigen::Vector3f& p = pts[j];
-        mo.add(p);
         const float u = (p.x() - ax) * dx + (p.y() - ay) * dy;
         // Truncation of a positive value is the floor (u shifted by 65536 cells, more than
         // max_range_m allows; z >= floor_cut_m >= 0). The clamps never bind (margins above).
@@ -793,36 +789,53 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       const int npieces = runs.label(at, gw, gh, reach);
       run_label.assign(runs.runs.size(), -1);
       if (npieces == 1) {
-        if (ns >= P.min_leg_points) emit_piece(ids, pts, gidx.data(), split_row(-1), &mo);
+        detail::Moments& mo = W.moments;
+        mo.start(pts[0]);
+        mo.add_all(pts.begin(), ns);
+        emit_piece(ids, pts, gidx.data(), split_row(-1), &mo);
         continue;
       }
-      // Pieces numbered in the order of their first point; their points placed piece by piece
-      // (counting sort, segment order kept within a piece).
+      // Pieces numbered in the order of their first point (run_label: run -> piece).
+      std::vector<int>& root_of = W.root_of;
+      root_of.resize(runs.runs.size());
+      for (std::size_t r = 0; r < runs.runs.size(); ++r) root_of[r] = runs.find(static_cast<int>(r));
       std::vector<int>& ul = W.ul;
       ul.resize(ns);
-      int nq = 0;
+      std::vector<std::uint32_t>& psize = W.psize;
+      psize.clear();
       for (std::size_t j = 0; j < ns; ++j) {
-        const int root = runs.find(at[gidx[j]]);
-        int& l = run_label[static_cast<std::size_t>(root)];
-        if (l < 0) l = nq++;
+        int& l = run_label[static_cast<std::size_t>(root_of[static_cast<std::size_t>(at[gidx[j]])])];
+        if (l < 0) {
+          l = static_cast<int>(psize.size());
+          psize.push_back(0);
+        }
+        ++psize[static_cast<std::size_t>(l)];
         ul[j] = l;
       }
-      for (std::size_t r = 0; r < runs.runs.size(); ++r) run_label[r] = run_label[static_cast<std::size_t>(runs.find(static_cast<int>(r)))];
+      const int nq = static_cast<int>(psize.size());
+      for (std::size_t r = 0; r < runs.runs.size(); ++r) run_label[r] = run_label[static_cast<std::size_t>(root_of[r])];
+      // The points of the pieces large enough to matter, placed piece by piece (counting sort,
+      // segment order kept within a piece).
       std::vector<std::uint32_t>& pstart = W.pstart;
       pstart.assign(static_cast<std::size_t>(nq) + 1, 0);
-      for (std::size_t j = 0; j < ns; ++j) ++pstart[static_cast<std::size_t>(ul[j]) + 1];
-      for (int q = 0; q < nq; ++q) pstart[static_cast<std::size_t>(q) + 1] += pstart[static_cast<std::size_t>(q)];
+      for (int q = 0; q < nq; ++q)
+        pstart[static_cast<std::size_t>(q) + 1] = pstart[static_cast<std::size_t>(q)] +
+            (psize[static_cast<std::size_t>(q)] >= P.min_leg_points ? psize[static_cast<std::size_t>(q)] : 0);
+      const std::uint32_t placed = pstart.back();
+      if (placed == 0) continue;
       std::vector<std::uint32_t>& pids = W.seg_ids;
       std::vector<Eigen::Vector3f>& ppts = W.seg_pts;
       std::vector<std::uint32_t>& pg = W.pgidx;
-      pids.resize(ns);
-      ppts.resize(ns);
-      pg.resize(ns);
+      pids.resize(placed);
+      ppts.resize(placed);
+      pg.resize(placed);
       {
         std::vector<std::uint32_t>& pf = W.fill;
         pf.assign(pstart.begin(), pstart.end() - 1);
         for (std::size_t j = 0; j < ns; ++j) {
-          const std::uint32_t d = pf[static_cast<std::size_t>(ul[j])]++;
+          const std::size_t q = static_cast<std::size_t>(ul[j]);
+          if (psize[q] < P.min_leg_points) continue;
+          const std::uint32_t d = pf[q]++;
           pids[d] = ids[j];
           ppts[d] = pts[j];
           pg[d] = gidx[j];

@@ -26,7 +26,7 @@ Moments moments(PointSpan pts) {
   Moments m;
   if (pts.size() == 0) return m;
   m.start(pts[0]);
-  for (const Eigen::Vector3f& p : pts) m.add(p);
+  m.add_all(pts.begin(), pts.size());
   return m;
 }
 
@@ -120,7 +120,7 @@ void compute_extent(PointSpan pts, const Moments& box, Component& c, const Extra
     const int ia = std::min(aw - 1, static_cast<int>((a - ao) * inv));
     const int ib = std::min(bh - 1, static_cast<int>((b - bo) * inv));
     mask.m[static_cast<std::size_t>(ib + pad) * mask.w + (ia + pad)] = 1;
-    const int col = std::min(nxcol - 1, static_cast<int>((p.x() - xmin) / cell));
+    const int col = std::min(nxcol - 1, static_cast<int>((p.x() - xmin) * inv));
     col_lo[static_cast<std::size_t>(col)] = std::min(col_lo[static_cast<std::size_t>(col)], p.y());
     col_hi[static_cast<std::size_t>(col)] = std::max(col_hi[static_cast<std::size_t>(col)], p.y());
   }

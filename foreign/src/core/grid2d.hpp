@@ -69,10 +69,13 @@ struct PointSpan {
 // normal_xy) and extent (own-plane occupancy area, floor footprint; needs the shape).
 // Both work on consecutive points (sequential memory).
 //
-// Moments accumulates pass 1 (sums relative to the first point: float products, double
-// accumulators, for speed and precision; and the bounding box), so that a caller already
-// walking the points can fill it on the way; shape_from_moments finishes it.
+// Moments accumulates pass 1 (sums relative to the first point and the bounding box), so that
+// a caller already walking the points can fill it on the way; shape_from_moments finishes it.
+// Sums are taken in float over blocks of at most kBlock points (relative to the first point,
+// so each term is small) and the block sums added in double: as precise as double
+// accumulators for the covariances here, at a fraction of the cost (no conversion per point).
 struct Moments {
+  static constexpr std::size_t kBlock = 32;
   Eigen::Vector3f ref = Eigen::Vector3f::Zero();
   std::size_t n = 0;
   double sx = 0, sy = 0, sz = 0, sxx = 0, syy = 0, szz = 0, sxy = 0, sxz = 0, syz = 0;
@@ -84,15 +87,26 @@ struct Moments {
     ymin = ymax = first.y();
     zmin = zmax = first.z();
   }
-  void add(const Eigen::Vector3f& p) {
-    const float dx = p.x() - ref.x(), dy = p.y() - ref.y(), dz = p.z() - ref.z();
-    ++n;
-    sx += dx; sy += dy; sz += dz;
-    sxx += dx * dx; syy += dy * dy; szz += dz * dz;
-    sxy += dx * dy; sxz += dx * dz; syz += dy * dz;
-    xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
-    ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
-    zmin = std::min(zmin, p.z()); zmax = std::max(zmax, p.z());
+  // A block of at most kBlock points (more points lose float precision, not correctness).
+  void add_block(const Eigen::Vector3f* p, std::size_t count) {
+    float bx = 0, by = 0, bz = 0, bxx = 0, byy = 0, bzz = 0, bxy = 0, bxz = 0, byz = 0;
+    float x0 = xmin, x1 = xmax, y0 = ymin, y1 = ymax, z0 = zmin, z1 = zmax;
+    for (std::size_t i = 0; i < count; ++i) {
+      const float px = p[i].x(), py = p[i].y(), pz = p[i].z();
+      const float dx = px - ref.x(), dy = py - ref.y(), dz = pz - ref.z();
+      bx += dx; by += dy; bz += dz;
+      bxx += dx * dx; byy += dy * dy; bzz += dz * dz;
+      bxy += dx * dy; bxz += dx * dz; byz += dy * dz;
+      x0 = std::min(x0, px); x1 = std::max(x1, px);
+      y0 = std::min(y0, py); y1 = std::max(y1, py);
+      z0 = std::min(z0, pz); z1 = std::max(z1, pz);
+    }
+    n += count;
+    sx += bx; sy += by; sz += bz; sxx += bxx; syy += byy; szz += bzz; sxy += bxy; sxz += bxz; syz += byz;
+    xmin = x0; xmax = x1; ymin = y0; ymax = y1; zmin = z0; zmax = z1;
+  }
+  void add_all(const Eigen::Vector3f* p, std::size_t count) {
+    for (std::size_t i = 0; i < count; i += kBlock) add_block(p + i, std::min(kBlock, count - i));
   }
 };
 Moments moments(PointSpan pts);
