@@ -139,7 +139,7 @@ struct Segment {
 // more than the passes that use them. Only capacity is kept; every call sets what it reads.
 struct Workspace {
   std::vector<std::uint32_t> idx0, cell0, all_hist, fill, lstart, member_k, touched, hcell_id,
-      vcell_id, cstart, cpts, seg_ids, seg_first, gidx, pgidx, pstart, psize;
+      vcell_id, cstart, cpts, seg_ids, gidx, pgidx, pstart, psize;
   std::vector<std::uint16_t> bin0;
   std::vector<std::uint8_t> flag, used;
   std::vector<float> czmin, czmax;
@@ -150,7 +150,7 @@ struct Workspace {
   std::vector<Segment> segs;
   detail::GridRuns runs;
   std::vector<std::pair<std::uint32_t, int>> border;
-  std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts;
+  std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts, p0;
   std::vector<Eigen::Vector2d> pos;
   detail::Mask mask;
   detail::Moments moments;
@@ -332,6 +332,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   // Pass 1: the floor cut; kept points get their height bin.
   W.idx0.resize(cloud.size());
   W.bin0.resize(cloud.size());
+  W.p0.resize(cloud.size());
   std::vector<std::uint32_t>& all_hist = W.all_hist;
   all_hist.assign(static_cast<std::size_t>(nbins), 0);
   std::size_t valid = 0, n = 0;
@@ -349,6 +350,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     const int b = std::min(nbins - 1, static_cast<int>((z - fcut) * inv_bin));
     W.idx0[n] = static_cast<std::uint32_t>(i);
     W.bin0[n] = static_cast<std::uint16_t>(b);
+    W.p0[n] = p;
     ++n;
     ++all_hist[static_cast<std::size_t>(b)];
     xmin = std::min(xmin, x); xmax = std::max(xmax, x);
@@ -390,7 +392,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   czmin.assign(ncell, std::numeric_limits<float>::max());
   czmax.assign(ncell, -std::numeric_limits<float>::max());
   for (std::size_t k = 0; k < N; ++k) {
-    const Eigen::Vector3f& p = xyz[W.idx0[k]];
+    const Eigen::Vector3f& p = W.p0[k];
     const int ix = static_cast<int>((p.x() - gx0) * inv_cell);
     const int iy = static_cast<int>((p.y() - gy0) * inv_cell);
     const std::uint32_t c = static_cast<std::uint32_t>(iy) * static_cast<std::uint32_t>(G.nx) + static_cast<std::uint32_t>(ix);
@@ -425,7 +427,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       const std::uint32_t i = W.idx0[k];
       K.idx[r] = i;
       K.cell[r] = c;
-      K.p[r] = xyz[i];
+      K.p[r] = W.p0[k];
       X.height_histogram[b] += thin_cell[c];
     }
   }
@@ -616,30 +618,31 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       std::vector<Segment> blob_segs;
       std::vector<int> cells;
       for (int b = 0; b < nb; ++b) {
+        std::size_t npts = 0;
+        for (std::uint32_t j = bstart[static_cast<std::size_t>(b)]; j < bstart[static_cast<std::size_t>(b) + 1]; ++j)
+          npts += count[vcell_id[static_cast<std::size_t>(bcells[j])]];
+        if (npts < P.min_leg_points) continue;
         cells.assign(bcells.begin() + bstart[static_cast<std::size_t>(b)], bcells.begin() + bstart[static_cast<std::size_t>(b) + 1]);
-        if (points_of(cells) < P.min_leg_points) continue;
         blob_segs.clear();
         split_lines(pos, cells, 0, P, blob_segs);
         for (Segment& s : blob_segs)
           if (points_of(s.cells) >= P.min_leg_points) segs.push_back(std::move(s));
       }
     }
-    // The points of every segment, grouped by cell in the segment's cell order, each segment one
-    // contiguous run (counting sort; cstart[q] starts the q-th cell of that order).
-    std::vector<std::int32_t>& cell_index = cell_label;  // cell -> place in that order (all -1 again)
+    // The points of every segment as one contiguous run, in height order (counting sort by
+    // segment: few destinations, so the writes stay in cache; cstart[s] starts segment s).
+    std::vector<std::int32_t>& cell_index = cell_label;  // cell -> its segment (all -1 again)
     std::vector<std::uint32_t>& cstart = W.cstart;
-    std::vector<std::uint32_t>& seg_first = W.seg_first;  // first place of each segment
-    cstart.assign(1, 0);
-    seg_first.clear();
-    for (const Segment& s : segs) {
-      seg_first.push_back(static_cast<std::uint32_t>(cstart.size() - 1));
-      for (int i : s.cells) {
+    cstart.assign(segs.size() + 1, 0);
+    for (std::size_t si = 0; si < segs.size(); ++si) {
+      std::uint32_t ns = 0;
+      for (int i : segs[si].cells) {
         const std::uint32_t c = vcell_id[static_cast<std::size_t>(i)];
-        cell_index[c] = static_cast<std::int32_t>(cstart.size() - 1);
-        cstart.push_back(cstart.back() + count[c]);
+        cell_index[c] = static_cast<std::int32_t>(si);
+        ns += count[c];
       }
+      cstart[si + 1] = cstart[si] + ns;
     }
-    seg_first.push_back(static_cast<std::uint32_t>(cstart.size() - 1));
     std::vector<std::uint32_t>& cpts = W.cpts;
     std::vector<Eigen::Vector3f>& cxyz = W.cxyz;
     cpts.resize(cstart.back());
@@ -750,7 +753,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       Eigen::Vector2d dir = s.b - s.a;
       if (dir.norm() < 1e-9) dir = Eigen::Vector2d(1, 0);
       dir.normalize();
-      const std::uint32_t r0 = cstart[seg_first[si]], ns = cstart[seg_first[si + 1]] - r0;
+      const std::uint32_t r0 = cstart[si], ns = cstart[si + 1] - r0;
       const std::uint32_t* ids = cpts.data() + r0;
       const detail::PointSpan pts(cxyz.data() + r0, ns);
       const float ax = static_cast<float>(s.a.x()), ay = static_cast<float>(s.a.y());
