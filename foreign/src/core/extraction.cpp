@@ -454,17 +454,22 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   for (const Band& band : bands) {
     const int wlo = std::max(0, band.lo - win), whi = std::min(nbins - 1, band.hi + win);
     touched.clear();
-    for (int b = wlo; b <= whi; ++b) {
-      const bool in_band = b >= band.lo && b <= band.hi, above = b > band.hi;
-      for (std::uint32_t r = K.start[static_cast<std::size_t>(b)]; r < K.start[static_cast<std::size_t>(b) + 1]; ++r) {
-        const std::uint32_t c = K.cell[r];
-        if (n_band[c] == 0 && n_near[c] == 0) touched.push_back(c);
-        if (in_band) {
-          ++n_band[c];
-        } else {
-          ++n_near[c];
-          n_above[c] += above;
-        }
+    // The band's points first (the cells they touch, in order), then the window around it:
+    // only cells holding band points can be horizontal, so only theirs are counted there.
+    const std::uint32_t rb0 = K.start[static_cast<std::size_t>(band.lo)], rb1 = K.start[static_cast<std::size_t>(band.hi) + 1];
+    for (std::uint32_t r = rb0; r < rb1; ++r) {
+      const std::uint32_t c = K.cell[r];
+      if (n_band[c]++ == 0) touched.push_back(c);
+    }
+    for (std::uint32_t r = K.start[static_cast<std::size_t>(wlo)]; r < rb0; ++r) {
+      const std::uint32_t c = K.cell[r];
+      if (n_band[c] != 0) ++n_near[c];
+    }
+    for (std::uint32_t r = rb1; r < K.start[static_cast<std::size_t>(whi) + 1]; ++r) {
+      const std::uint32_t c = K.cell[r];
+      if (n_band[c] != 0) {
+        ++n_near[c];
+        ++n_above[c];
       }
     }
     std::vector<detail::Cell>& hcells = W.hcells;
