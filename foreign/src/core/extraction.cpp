@@ -145,7 +145,7 @@ struct Workspace {
   std::vector<float> czmin, czmax;
   std::vector<std::uint32_t> n_band, n_near, n_above;
   std::vector<std::int32_t> cell_label;
-  std::vector<detail::Cell> hcells, vcells, uz;
+  std::vector<detail::Cell> hcells, vcells;
   std::vector<int> labels, vlabels, ul, bcells, at, run_label, width, root_of;
   std::vector<Segment> segs;
   detail::GridRuns runs;
