@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <array>
 
 #include <cmath>
@@ -319,6 +320,56 @@ TEST(Simulate, GroundTruthOfATableAndAnOccludedChair) {
   EXPECT_TRUE(back.sensor_to_base.isApprox(gt.sensor_to_base, 1e-12));
   EXPECT_EQ(back.instances[2].parts[0].points, seat.points);
   EXPECT_EQ(to_json(back), to_json(gt));
+}
+
+// The observed share of a main plane (docs/evaluation.md, "Recognition"): a table top whose
+// far part is seen at more than 85 deg incidence (where the sensor returns no depth) is in
+// view and hidden by nothing (visible_fraction 1), but that part is not observed. Expected
+// value: the share of the top nearer than 0.25 m * tan(85 deg) = 2.86 m to the camera (0.25 m
+// above the top), integrated on a 1 mm grid, against the simulator's 1 cm samples.
+TEST(Simulate, ObservedFractionOfATopSeenAtGrazingIncidence) {
+  SceneDescription s;
+  s.sensor.enabled = false;  // the measure uses the sensor's incidence limit all the same
+  s.camera.height_m = 1.0;
+  s.camera.pitch_deg = 5;
+  FurnitureSpec table;
+  table.cls = FurnitureClass::dining_table;
+  table.position_m = {2.8, 0.0};
+  table.dims = {{"length", 1.2}, {"depth", 0.8}, {"height", 0.75}};  // depth along x at yaw 0
+  s.furniture = {table};
+  const SimResult r = simulate(s);
+  const PartTruth& top = r.truth.instances[1].parts[0];
+  ASSERT_EQ(top.name, "top");
+  EXPECT_NEAR(top.visible_fraction, 1.0, 0.01);
+  EXPECT_NEAR(top.occluded_fraction, 0.0, 0.01);
+  const Eigen::Vector3d o = s.camera.sensor_to_base().block<3, 1>(0, 3);
+  const double limit_m = (o.z() - 0.75) * std::tan(85.0 * M_PI / 180.0);
+  std::size_t in = 0, n = 0;
+  for (double x = 2.4005; x < 3.2; x += 0.001)
+    for (double y = -0.5995; y < 0.6; y += 0.001, ++n) in += std::hypot(x - o.x(), y - o.y()) < limit_m;
+  const double expected = double(in) / double(n);
+  EXPECT_GT(expected, 0.3);
+  EXPECT_LT(expected, 0.7);
+  EXPECT_NEAR(top.observed_fraction, expected, 0.02);
+  // a top 5 cm under the camera, 2.4-3.2 m away: beyond 85 deg everywhere, nothing observed
+  SceneDescription s2 = s;
+  s2.camera.height_m = 0.80;
+  s2.camera.pitch_deg = 0;
+  const SimResult r2 = simulate(s2);
+  const PartTruth& top2 = r2.truth.instances[1].parts[0];
+  EXPECT_GT(top2.visible_fraction, 0.9);
+  EXPECT_DOUBLE_EQ(top2.observed_fraction, 0.0);
+  // a top above the camera is not observed at all (and visible_fraction says 0 too)
+  SceneDescription s3 = s;
+  s3.camera.height_m = 0.70;
+  s3.camera.pitch_deg = 0;
+  EXPECT_DOUBLE_EQ(simulate(s3).truth.instances[1].parts[0].observed_fraction, 0.0);
+  // nearer, at 1.6-2.4 m (81-84 deg), the top is thinned by dropouts but observed all over
+  SceneDescription s4 = s;
+  s4.furniture[0].position_m = {2.0, 0.0};
+  EXPECT_NEAR(simulate(s4).truth.instances[1].parts[0].observed_fraction, 1.0, 0.01);
+  // the truth JSON carries it
+  EXPECT_DOUBLE_EQ(parse_truth(to_json(r.truth)).instances[1].parts[0].observed_fraction, top.observed_fraction);
 }
 
 TEST(Simulate, DescriptionFormat) {

@@ -156,6 +156,11 @@ struct PartTruth {
   double in_view_fraction = 0;  // share inside the image and the range limits
   double occluded_fraction = 0; // share in view but hidden by something else
   double visible_area_m2 = 0;   // visible_fraction * surface_area_m2 [m^2]
+  double observed_fraction = 0; // share of the reference surface the sensor observes: visible
+                                //   samples seen at less than grazing_max_deg incidence (beyond
+                                //   it the sensor returns no depth), whether or not the dropout
+                                //   is on; for a horizontal part the reference is its whole
+                                //   upper face (docs/evaluation.md, "Recognition")
   double height_m = 0;          // horizontal parts: height of the top face; others: mean z of
                                 //   the noise-free points hit above 0.10 m (the papers' floor
                                 //   cut; the centre's z when none) [m]
@@ -189,6 +194,7 @@ struct GroundTruth {
 // for the room, clutter and meshes. The truth JSON repeats its occlusion per instance as
 // "main_horizontal_plane".
 const PartTruth* main_horizontal_plane(const InstanceTruth& inst);
+
 
 std::string to_json(const GroundTruth& truth, int indent = 2);
 GroundTruth parse_truth(const std::string& json_text, const std::string& source = "truth");

@@ -128,7 +128,7 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
     po.scene = truth.name;
     po.instance = instance;
     po.cls = m.inst->cls;
-    po.occlusion = 1.0 - m.part->visible_fraction;
+    po.occlusion = 1.0 - m.part->observed_fraction;
     po.distance_m = m.part->distance_m;
     const auto a = above.find(m.part->label);
     const std::size_t n = a == above.end() ? 0 : a->second;
@@ -173,7 +173,7 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
     if (x.share >= 0.5 && m != mains.end()) {
       e.on = "other part";
       e.instance = inst;
-      e.occlusion = 1.0 - m->second.part->visible_fraction;
+      e.occlusion = 1.0 - m->second.part->observed_fraction;
     } else {
       e.on = "background";
     }

@@ -272,8 +272,9 @@ SimResult simulate(const SceneDescription& scene) {
       pt.expected_type = expected_component_type(part.kind);
       pt.center_m = part.bbox.center();
       pt.distance_m = (pt.center_m - o.cast<double>()).norm();
-      double facing = 0, in_view = 0, visible = 0;
+      double total = 0, facing = 0, in_view = 0, visible = 0, observed = 0;
       for (const auto& s : part.samples) {
+        total += s.area;
         const Eigen::Vector3f to_cam = o - s.p;
         if (s.n.dot(to_cam) <= 0) continue;
         facing += s.area;
@@ -283,13 +284,20 @@ SimResult simulate(const SceneDescription& scene) {
         if (pu < -0.5 || pv < -0.5 || pu >= W - 0.5 || pv >= H - 0.5) continue;
         in_view += s.area;
         const Eigen::Vector3f target = s.p + 0.002f * s.n;
-        if (!rs.occluded(o, target - o, 0.9999f)) visible += s.area;
+        if (rs.occluded(o, target - o, 0.9999f)) continue;
+        visible += s.area;
+        const double cos_i = double(s.n.dot(to_cam)) / (double(s.n.norm()) * double(to_cam.norm()));
+        if (cos_i > std::cos(sm.grazing_max_deg * M_PI / 180.0)) observed += s.area;
       }
       pt.surface_area_m2 = facing;
       pt.visible_fraction = facing > 0 ? visible / facing : 0;
       pt.in_view_fraction = facing > 0 ? in_view / facing : 0;
       pt.occluded_fraction = in_view > 0 ? (in_view - visible) / in_view : 0;
       pt.visible_area_m2 = visible;
+      // a horizontal part's reference surface is its upper face, seen or not (a top above the
+      // camera is not observed at all); another part's is its side towards the camera
+      const double reference = part.horizontal ? total : facing;
+      pt.observed_fraction = reference > 0 ? std::min(1.0, observed / reference) : 0;
       const auto pl = per_label.find(part.label);
       const auto np = points.find(part.label);
       pt.points = np == points.end() ? 0 : np->second;
@@ -335,6 +343,7 @@ std::string to_json(const GroundTruth& g, int indent) {
                              {"in_view_fraction", p.in_view_fraction},
                              {"occluded_fraction", p.occluded_fraction},
                              {"visible_area_m2", p.visible_area_m2},
+                             {"observed_fraction", p.observed_fraction},
                              {"height_m", p.height_m},
                              {"points", p.points},
                              {"distance_m", p.distance_m},
@@ -345,7 +354,8 @@ std::string to_json(const GroundTruth& g, int indent) {
                                      {"height_m", m->height_m},
                                      {"visible_fraction", m->visible_fraction},
                                      {"in_view_fraction", m->in_view_fraction},
-                                     {"occluded_fraction", m->occluded_fraction}};
+                                     {"occluded_fraction", m->occluded_fraction},
+                                     {"observed_fraction", m->observed_fraction}};
     else
       ji["main_horizontal_plane"] = nullptr;
     j["instances"].push_back(ji);
@@ -387,6 +397,8 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
         p.in_view_fraction = jp.at("in_view_fraction").get<double>();
         p.occluded_fraction = jp.at("occluded_fraction").get<double>();
         p.visible_area_m2 = jp.at("visible_area_m2").get<double>();
+        // truth written before observed_fraction existed: no incidence limit known
+        p.observed_fraction = jp.value("observed_fraction", p.visible_fraction);
         p.height_m = jp.at("height_m").get<double>();
         p.points = jp.at("points").get<std::size_t>();
         p.distance_m = jp.at("distance_m").get<double>();
