@@ -169,12 +169,73 @@ TEST(Recognition, HighShelfIsNotFurniture) {
     EXPECT_LT(x.components[static_cast<std::size_t>(d.main_component)].height, 1.5);
 }
 
+// A chair whose backrest is one panel with its rear legs (seen from the side the extraction
+// gives one vertical plane from the floor cut to the backrest's top, across the seat's level,
+// as on simulated chairs 3-4 m away): that upright at the seat's back edge is its backrest,
+// and it rules out the centre table. Without the upright rule (upright_max_rise_m = 0) it is
+// neither, and the seat on its legs is a centre table. The rendered chair's backrest plane is
+// extended down to 0.10 m to stand for that extraction.
+TEST(Recognition, BackrestOnItsRearLegsIsAnUpright) {
+  REQUIRE_MODELS();
+  Scene s;
+  add_chair(s, 2.0, 0.0, 0.0);
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  domus::Extraction x = render_extract(s, cam);
+  int backs = 0;
+  for (auto& c : x.components)
+    if (c.type == ComponentType::vertical && c.z_min > 0.4) {
+      c.z_min = 0.10;
+      c.height = 0.55;
+      c.height_dev = 0.22;
+      ++backs;
+    }
+  ASSERT_EQ(backs, 1);
+  const domus::Recognition r = domus::recognise(x.components, models(), {});
+  SCOPED_TRACE(explain(r, x));
+  const domus::Detection* d = detection_at(r, x, {2.0, 0.0});
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->label, "chair");
+  for (const auto& h : d->hypotheses)
+    if (models()[static_cast<std::size_t>(h.model)].name == "centre_table") { EXPECT_FALSE(h.consistent); }
+  domus::RecognitionParams off;
+  off.upright_max_rise_m = 0;
+  const domus::Recognition r0 = domus::recognise(x.components, models(), off);
+  const domus::Detection* d0 = detection_at(r0, x, {2.0, 0.0});
+  ASSERT_NE(d0, nullptr);
+  EXPECT_EQ(d0->label, "centre_table");
+}
+
+// The top of a thick board 0.22 x 1.8 m at 0.78 m (a couch's backrest, at a dining table's
+// height) is a strip, no candidate main plane; with the strip rule off it is taken for a piece.
+TEST(Recognition, NarrowStripIsNoMainPlane) {
+  REQUIRE_MODELS();
+  Scene s;
+  s.add_box(box_from_z(2.5, 0.0, 0.22, 1.8, 0.0, 0.78));
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  const domus::Extraction x = render_extract(s, cam);
+  const domus::Recognition r = domus::recognise(x.components, models(), {});
+  SCOPED_TRACE(explain(r, x));
+  EXPECT_EQ(detection_at(r, x, {2.5, 0.0}), nullptr);
+  domus::RecognitionParams off;
+  off.strip_max_width_m = 0;
+  const domus::Recognition r0 = domus::recognise(x.components, models(), off);
+  const domus::Detection* d0 = detection_at(r0, x, {2.5, 0.0});
+  ASSERT_NE(d0, nullptr);
+  EXPECT_NE(d0->label, "unknown");
+}
+
 TEST(Recognition, ParamsValidated) {
   domus::RecognitionParams p;
   p.candidate_threshold = 1.5;
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
   p = {};
   p.yaw_tolerance_deg = 0;
+  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  p = {};
+  p.strip_min_aspect = 0.5;
+  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  p = {};
+  p.upright_max_rise_m = -1;
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
 }
 

@@ -28,6 +28,14 @@ struct RecognitionParams {
                                      //   piece's yaw within this [deg]
   double view_slack_m = 0.10;        // the robot may be this far on the wrong side of a quadrant [m]
   double min_match_similarity = 0.05;// a scene component matches a vertex only above this similarity
+  double upright_max_rise_m = 0.70;  // a vertical plane touching the main plane's edge (within
+                                     //   touch_distance_m / 3) from below it up to at most this
+                                     //   above it is an upright: a backrest on the rear legs (one
+                                     //   plane from the floor up), which counts as rising above [m]
+  double strip_max_width_m = 0.35;   // a horizontal plane narrower than this (smallest rectangle
+  double strip_min_aspect = 3.0;     //   around its footprint) and longer than strip_min_aspect
+                                     //   times its width is a strip (the top of a backrest or an
+                                     //   arm, a wall's step), no candidate main plane [m]
 };
 
 // Throws domus::Error(domain) for out-of-range parameters.

@@ -127,6 +127,7 @@ Vec2 rotate(const Vec2& v, double yaw) {
 // How an adjacent component relates to the main plane of height H.
 struct Relations {
   bool leg_under = false, above = false, below = false, across = false, vertical = false;
+  bool upright = false;  // across, touching the plane's edge, rising at most upright_max_rise_m
 };
 
 Relations relations_of(const Component& c, double H, const RecognitionParams& p) {
@@ -148,7 +149,7 @@ Relations relations_of(const Component& c, double H, const RecognitionParams& p)
 bool relation_ok(Relation want, const Relations& r, ComponentType type) {
   switch (want) {
     case Relation::under: return type == ComponentType::leg && r.leg_under;
-    case Relation::above: return r.above;
+    case Relation::above: return r.above || r.upright;
     case Relation::below: return r.below;
     case Relation::across: return r.across;
     case Relation::touching: return type == ComponentType::leg ? r.leg_under : r.vertical;
@@ -298,6 +299,39 @@ bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, co
   return false;
 }
 
+// The width and length of the smallest rectangle around a polygon (its sides along one of the
+// polygon's edges: exact for a convex polygon).
+std::pair<double, double> width_length(const Poly& poly) {
+  double best_area = std::numeric_limits<double>::infinity(), w = 0, l = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 e = poly[(i + 1) % poly.size()] - poly[i];
+    if (e.norm() < 1e-9) continue;
+    const Vec2 u = e.normalized(), v(-u.y(), u.x());
+    double a0 = std::numeric_limits<double>::infinity(), a1 = -a0, b0 = a0, b1 = -a0;
+    for (const Vec2& q : poly) {
+      a0 = std::min(a0, q.dot(u));
+      a1 = std::max(a1, q.dot(u));
+      b0 = std::min(b0, q.dot(v));
+      b1 = std::max(b1, q.dot(v));
+    }
+    if ((a1 - a0) * (b1 - b0) < best_area) {
+      best_area = (a1 - a0) * (b1 - b0);
+      w = std::min(a1 - a0, b1 - b0);
+      l = std::max(a1 - a0, b1 - b0);
+    }
+  }
+  return {w, l};
+}
+
+// Whether horizontal component `h` is a narrow strip (narrower than strip_max_width_m and
+// longer than strip_min_aspect times its width): the top of a couch's backrest or arm, or a
+// depth step of a wall, not a surface to sit on or put things on.
+bool narrow_strip(const Component& h, const RecognitionParams& p) {
+  if (h.footprint.size() < 3) return false;
+  const auto [w, l] = width_length(h.footprint);
+  return w < p.strip_max_width_m && l > p.strip_min_aspect * w;
+}
+
 }  // namespace
 
 void validate(const RecognitionParams& p) {
@@ -315,6 +349,9 @@ void validate(const RecognitionParams& p) {
   check(p.yaw_tolerance_deg > 0 && p.yaw_tolerance_deg <= 180, "yaw_tolerance_deg");
   check(p.view_slack_m >= 0 && std::isfinite(p.view_slack_m), "view_slack_m");
   check(p.min_match_similarity >= 0 && p.min_match_similarity <= 1, "min_match_similarity");
+  check(p.upright_max_rise_m >= 0 && std::isfinite(p.upright_max_rise_m), "upright_max_rise_m");
+  check(p.strip_max_width_m >= 0 && std::isfinite(p.strip_max_width_m), "strip_max_width_m");
+  check(p.strip_min_aspect >= 1 && std::isfinite(p.strip_min_aspect), "strip_min_aspect");
 }
 
 std::vector<int> adjacent_components(const std::vector<Component>& comps, int main,
@@ -370,6 +407,12 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   for (std::size_t a = 0; a < adjacent.size(); ++a) {
     const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
     rel[a] = relations_of(c, h.height, p);
+    // A chair's rear legs often continue up into the backrest's uprights: the extraction then
+    // gives one vertical plane from near the floor to the backrest's top, across the seat's
+    // level. Touching the plane's edge and rising no more than a backrest (a wall or a tall
+    // cupboard rises higher) it counts as rising above the plane.
+    rel[a].upright = rel[a].across && c.z_max <= h.height + p.upright_max_rise_m &&
+                     polygon_distance(footprint_of(c), footprint_of(h)) <= p.touch_distance_m / 3;
     // Only a plane rising clearly above (more than reach_m: a backrest) counts; pillows on a
     // bed or a cushion on a seat rise less. A leg counts when it stands free: a narrow piece
     // on an adjacent vertical plane (a fragment of a couch's front or arm) is no support leg.
@@ -381,12 +424,17 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     // stands inside the plane (clutter) must rise more than reach_m.
     const double margin = at_edge(c, h, p) ? p.level_tolerance_m : p.reach_m;
     const bool rising = rel[a].above && c.z_max > h.height + margin;
-    if (!free_leg && !rising) continue;
+    if (!free_leg && !rising && !rel[a].upright) continue;
     bool fits = false;
     for (int pos : s.order) {
       const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
       if (may_be(v, c, rel[a])) fits = true;
     }
+    // an upright only rules out a model none of whose vertices it could be: seen from behind,
+    // a headboard shows its back, which the back views leave out but which is still the bed's
+    if (!free_leg && !rising)
+      for (std::size_t j = 0; j < model.vertices.size(); ++j)
+        if (static_cast<int>(j) != model.main && may_be(model.vertices[j], c, rel[a])) fits = true;
     if (!fits) {
       hyp.reason = "component " + c.id +
                    (free_leg ? " (a leg under the plane)" : " (a plane rising above it)") +
@@ -533,6 +581,7 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
   for (std::size_t i = 0; i < comps.size(); ++i) {
     if (comps[i].type != ComponentType::horizontal) continue;
     if (centred_on_vertical_plane(comps, static_cast<int>(i), p)) continue;
+    if (narrow_strip(comps[i], p)) continue;
     Detection d = recognise_main(comps, static_cast<int>(i), models, p, true);
     if (d.candidates.empty()) continue;
     r.detections.push_back(std::move(d));
