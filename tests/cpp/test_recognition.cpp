@@ -224,6 +224,40 @@ TEST(Recognition, NarrowStripIsNoMainPlane) {
   EXPECT_NE(d0->label, "unknown");
 }
 
+// A chest of drawers at a dining table's height (0.76 m), seen square from the front: only
+// its top and front are seen, and the front is a closed panel under the top along its whole
+// width, which rules out the dining table (a table on legs). Without the rule
+// (closed_panel_min_cover above 1) it is taken for a dining table. A desk with a drawer
+// pedestal under one end (0.4 of its 1.4 m) stays a table.
+TEST(Recognition, ClosedPanelRulesOutATableOnLegs) {
+  REQUIRE_MODELS();
+  Scene s;
+  s.add_box(box_from_z(2.5, 0.0, 0.45, 0.9, 0.0, 0.76));
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  const domus::Extraction x = render_extract(s, cam);
+  const domus::Recognition r = domus::recognise(x.components, models(), {});
+  SCOPED_TRACE(explain(r, x));
+  const domus::Detection* d = detection_at(r, x, {2.5, 0.0});
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->label, "chest_of_drawers");
+  domus::RecognitionParams off;
+  off.closed_panel_min_cover = 1.5;
+  const domus::Recognition r0 = domus::recognise(x.components, models(), off);
+  const domus::Detection* d0 = detection_at(r0, x, {2.5, 0.0});
+  ASSERT_NE(d0, nullptr);
+  EXPECT_EQ(d0->label, "dining_table");
+
+  Scene desk;
+  desk.add_table(2.6, 0.0, 0.7, 1.4, 0.75, 0.05, 0.03, 0.03);
+  desk.add_box(box_from_z(2.6, -0.45, 0.6, 0.4, 0.0, 0.72));
+  const domus::Extraction xd = render_extract(desk, cam);
+  const domus::Recognition rd = domus::recognise(xd.components, models(), {});
+  SCOPED_TRACE(explain(rd, xd));
+  const domus::Detection* dd = detection_at(rd, xd, {2.6, 0.0}, 0.4);
+  ASSERT_NE(dd, nullptr);
+  EXPECT_EQ(dd->label, "dining_table");
+}
+
 TEST(Recognition, ParamsValidated) {
   domus::RecognitionParams p;
   p.candidate_threshold = 1.5;

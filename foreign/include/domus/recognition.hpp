@@ -36,6 +36,10 @@ struct RecognitionParams {
   double strip_min_aspect = 3.0;     //   around its footprint) and longer than strip_min_aspect
                                      //   times its width is a strip (the top of a backrest or an
                                      //   arm, a wall's step), no candidate main plane [m]
+  double closed_panel_min_cover = 0.8;  // a vertical plane under the main plane, touching its
+                                        //   edge, deeper than reach_m and along at least this
+                                        //   share of its extent is a closed panel (a chest's
+                                        //   front): it rules out views with no vertex for it
 };
 
 // Throws domus::Error(domain) for out-of-range parameters.

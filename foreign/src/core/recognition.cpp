@@ -323,6 +323,45 @@ std::pair<double, double> width_length(const Poly& poly) {
   return {w, l};
 }
 
+// The direction of the long side of the smallest rectangle around a footprint (sides along
+// one of its edges; for two points, the segment's direction); zero when degenerate.
+Vec2 long_axis(const Poly& pf) {
+  if (pf.size() == 2) return (pf[1] - pf[0]).norm() > 1e-9 ? Vec2((pf[1] - pf[0]).normalized()) : Vec2(0, 0);
+  Vec2 u(0, 0);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < pf.size(); ++i) {
+    const Vec2 e = pf[(i + 1) % pf.size()] - pf[i];
+    if (e.norm() < 1e-9) continue;
+    const Vec2 a = e.normalized(), b(-a.y(), a.x());
+    double a0 = 1e18, a1 = -1e18, b0 = 1e18, b1 = -1e18;
+    for (const Vec2& q : pf) {
+      a0 = std::min(a0, q.dot(a)), a1 = std::max(a1, q.dot(a));
+      b0 = std::min(b0, q.dot(b)), b1 = std::max(b1, q.dot(b));
+    }
+    if ((a1 - a0) * (b1 - b0) < best) {
+      best = (a1 - a0) * (b1 - b0);
+      u = a1 - a0 >= b1 - b0 ? a : b;
+    }
+  }
+  return u;
+}
+
+// The share of horizontal plane `h`'s length that vertical plane `c` covers, when c runs along
+// h's long side (within 30 deg); 0 otherwise. A chest's front or back runs along its top's long
+// side; a desk pedestal's side runs along the desk's depth, its front covers a part.
+double panel_cover(const Component& c, const Component& h) {
+  if (c.footprint.size() < 2 || h.footprint.size() < 3) return 0;
+  const Vec2 u = long_axis(c.footprint), w = long_axis(h.footprint);
+  if (u.norm() < 0.5 || w.norm() < 0.5 || std::abs(u.dot(w)) < std::cos(30.0 * kPi / 180.0)) return 0;
+  auto extent = [&](const Poly& poly) {
+    double lo = 1e18, hi = -1e18;
+    for (const Vec2& q : poly) lo = std::min(lo, q.dot(u)), hi = std::max(hi, q.dot(u));
+    return hi - lo;
+  };
+  const double eh = extent(h.footprint);
+  return eh > 0 ? extent(c.footprint) / eh : 0;
+}
+
 // Whether horizontal component `h` is a narrow strip (narrower than strip_max_width_m and
 // longer than strip_min_aspect times its width): the top of a couch's backrest or arm, or a
 // depth step of a wall, not a surface to sit on or put things on.
@@ -352,6 +391,7 @@ void validate(const RecognitionParams& p) {
   check(p.upright_max_rise_m >= 0 && std::isfinite(p.upright_max_rise_m), "upright_max_rise_m");
   check(p.strip_max_width_m >= 0 && std::isfinite(p.strip_max_width_m), "strip_max_width_m");
   check(p.strip_min_aspect >= 1 && std::isfinite(p.strip_min_aspect), "strip_min_aspect");
+  check(p.closed_panel_min_cover >= 0 && std::isfinite(p.closed_panel_min_cover), "closed_panel_min_cover");
 }
 
 std::vector<int> adjacent_components(const std::vector<Component>& comps, int main,
@@ -424,7 +464,15 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     // stands inside the plane (clutter) must rise more than reach_m.
     const double margin = at_edge(c, h, p) ? p.level_tolerance_m : p.reach_m;
     const bool rising = rel[a].above && c.z_max > h.height + margin;
-    if (!free_leg && !rising && !rel[a].upright) continue;
+    // A closed panel under the plane: a vertical plane below it, touching its edge, from its
+    // underside down more than reach_m (deeper than a table's apron), along its long side and
+    // over at least closed_panel_min_cover of its length — a chest's front or back, a couch's
+    // front. A table on legs has none; a desk's drawer pedestal covers a part of its length.
+    const bool closed_panel = c.type == ComponentType::vertical && rel[a].below &&
+                              c.z_max >= h.height - p.reach_m && c.z_min <= h.height - p.reach_m &&
+                              polygon_distance(footprint_of(c), footprint_of(h)) <= p.touch_distance_m / 3 &&
+                              panel_cover(c, h) >= p.closed_panel_min_cover;
+    if (!free_leg && !rising && !rel[a].upright && !closed_panel) continue;
     bool fits = false;
     for (int pos : s.order) {
       const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
@@ -432,12 +480,12 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     }
     // an upright only rules out a model none of whose vertices it could be: seen from behind,
     // a headboard shows its back, which the back views leave out but which is still the bed's
-    if (!free_leg && !rising)
+    if (!free_leg && !rising && !closed_panel)
       for (std::size_t j = 0; j < model.vertices.size(); ++j)
         if (static_cast<int>(j) != model.main && may_be(model.vertices[j], c, rel[a])) fits = true;
     if (!fits) {
       hyp.reason = "component " + c.id +
-                   (free_leg ? " (a leg under the plane)" : " (a plane rising above it)") +
+                   (free_leg ? " (a leg under the plane)" : closed_panel ? " (a closed panel under it)" : " (a plane rising above it)") +
                    " matches no vertex of the view";
       break;
     }
