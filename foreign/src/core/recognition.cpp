@@ -71,25 +71,6 @@ Poly footprint_of(const Component& c) {
   return {c.center.head<2>()};
 }
 
-// The centre of a polygon's area (the mean of its vertices when it is degenerate).
-Vec2 area_centroid(const Poly& poly) {
-  double a = 0;
-  Vec2 c(0, 0);
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Vec2& p = poly[i];
-    const Vec2& q = poly[(i + 1) % poly.size()];
-    const double w = cross(p, q);
-    a += w;
-    c += w * (p + q);
-  }
-  if (std::abs(a) < 1e-12) {
-    Vec2 m(0, 0);
-    for (const Vec2& p : poly) m += p;
-    return poly.empty() ? m : Vec2(m / double(poly.size()));
-  }
-  return c / (3 * a);
-}
-
 double wrap(double a) {
   while (a > kPi) a -= 2 * kPi;
   while (a <= -kPi) a += 2 * kPi;
@@ -299,51 +280,41 @@ bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, co
   return false;
 }
 
-// The width and length of the smallest rectangle around a polygon (its sides along one of the
-// polygon's edges: exact for a convex polygon).
-std::pair<double, double> width_length(const Poly& poly) {
-  double best_area = std::numeric_limits<double>::infinity(), w = 0, l = 0;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Vec2 e = poly[(i + 1) % poly.size()] - poly[i];
-    if (e.norm() < 1e-9) continue;
-    const Vec2 u = e.normalized(), v(-u.y(), u.x());
-    double a0 = std::numeric_limits<double>::infinity(), a1 = -a0, b0 = a0, b1 = -a0;
-    for (const Vec2& q : poly) {
-      a0 = std::min(a0, q.dot(u));
-      a1 = std::max(a1, q.dot(u));
-      b0 = std::min(b0, q.dot(v));
-      b1 = std::max(b1, q.dot(v));
-    }
-    if ((a1 - a0) * (b1 - b0) < best_area) {
-      best_area = (a1 - a0) * (b1 - b0);
-      w = std::min(a1 - a0, b1 - b0);
-      l = std::max(a1 - a0, b1 - b0);
-    }
+// The smallest rectangle around a polygon, its sides along one of the polygon's edges (exact
+// for a convex polygon): centre, long-side direction, width (short side) and length.
+struct Rect {
+  Vec2 centre = Vec2::Zero(), axis = Vec2::Zero();
+  double width = 0, length = 0;
+};
+Rect min_rect(const Poly& pf) {
+  Rect r;
+  if (pf.size() == 2) {
+    const Vec2 e = pf[1] - pf[0];
+    r.centre = (pf[0] + pf[1]) / 2;
+    if (e.norm() > 1e-9) r.axis = e.normalized();
+    r.length = e.norm();
+    return r;
   }
-  return {w, l};
-}
-
-// The direction of the long side of the smallest rectangle around a footprint (sides along
-// one of its edges; for two points, the segment's direction); zero when degenerate.
-Vec2 long_axis(const Poly& pf) {
-  if (pf.size() == 2) return (pf[1] - pf[0]).norm() > 1e-9 ? Vec2((pf[1] - pf[0]).normalized()) : Vec2(0, 0);
-  Vec2 u(0, 0);
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < pf.size(); ++i) {
     const Vec2 e = pf[(i + 1) % pf.size()] - pf[i];
     if (e.norm() < 1e-9) continue;
-    const Vec2 a = e.normalized(), b(-a.y(), a.x());
-    double a0 = 1e18, a1 = -1e18, b0 = 1e18, b1 = -1e18;
+    const Vec2 u = e.normalized(), v(-u.y(), u.x());
+    double a0 = std::numeric_limits<double>::infinity(), a1 = -a0, b0 = a0, b1 = -a0;
     for (const Vec2& q : pf) {
-      a0 = std::min(a0, q.dot(a)), a1 = std::max(a1, q.dot(a));
-      b0 = std::min(b0, q.dot(b)), b1 = std::max(b1, q.dot(b));
+      a0 = std::min(a0, q.dot(u)), a1 = std::max(a1, q.dot(u));
+      b0 = std::min(b0, q.dot(v)), b1 = std::max(b1, q.dot(v));
     }
-    if ((a1 - a0) * (b1 - b0) < best) {
-      best = (a1 - a0) * (b1 - b0);
-      u = a1 - a0 >= b1 - b0 ? a : b;
+    const double area = (a1 - a0) * (b1 - b0);
+    if (area < best) {
+      best = area;
+      r.centre = (a0 + a1) / 2 * u + (b0 + b1) / 2 * v;
+      r.axis = a1 - a0 >= b1 - b0 ? u : v;
+      r.width = std::min(a1 - a0, b1 - b0);
+      r.length = std::max(a1 - a0, b1 - b0);
     }
   }
-  return u;
+  return r;
 }
 
 // The share of horizontal plane `h`'s length that vertical plane `c` covers, when c runs along
@@ -351,7 +322,7 @@ Vec2 long_axis(const Poly& pf) {
 // side; a desk pedestal's side runs along the desk's depth, its front covers a part.
 double panel_cover(const Component& c, const Component& h) {
   if (c.footprint.size() < 2 || h.footprint.size() < 3) return 0;
-  const Vec2 u = long_axis(c.footprint), w = long_axis(h.footprint);
+  const Vec2 u = min_rect(c.footprint).axis, w = min_rect(h.footprint).axis;
   if (u.norm() < 0.5 || w.norm() < 0.5 || std::abs(u.dot(w)) < std::cos(30.0 * kPi / 180.0)) return 0;
   auto extent = [&](const Poly& poly) {
     double lo = 1e18, hi = -1e18;
@@ -367,8 +338,8 @@ double panel_cover(const Component& c, const Component& h) {
 // depth step of a wall, not a surface to sit on or put things on.
 bool narrow_strip(const Component& h, const RecognitionParams& p) {
   if (h.footprint.size() < 3) return false;
-  const auto [w, l] = width_length(h.footprint);
-  return w < p.strip_max_width_m && l > p.strip_min_aspect * w;
+  const Rect r = min_rect(h.footprint);
+  return r.width < p.strip_max_width_m && r.length > p.strip_min_aspect * r.width;
 }
 
 }  // namespace
@@ -576,11 +547,14 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
   Detection d;
   d.main_component = main;
   const Component& h = comps.at(static_cast<std::size_t>(main));
-  // The centre of the main plane's area, not the mean of its points: a plane seen at a slant
-  // has many more points on its near side, and their mean leans towards the robot (by 0.3 m on
-  // a dining table 3.5 m away).
+  // The centre of the smallest rectangle around the main plane's footprint, not the mean of
+  // its points (a plane seen at a slant has many more points on its near side: their mean
+  // leans towards the robot by 0.3 m on a dining table 3.5 m away) nor the centre of its area
+  // (a notch or hole where something nearer hides the plane pulls that away from the hidden
+  // part; the main planes of the six are rectangles, and the rectangle spans the visible
+  // extent: median error on seed-1 beds 9.5 -> 4 cm).
   d.position = h.center;
-  if (h.footprint.size() >= 3) d.position.head<2>() = area_centroid(h.footprint);
+  if (h.footprint.size() >= 3) d.position.head<2>() = min_rect(h.footprint).centre;
   d.adjacent = adjacent_components(comps, main, p);
   for (std::size_t m = 0; m < models.size(); ++m) {
     const ModelVertex& mv = models[m].main_vertex();
