@@ -293,13 +293,20 @@ TEST(LearnCli, LearnsWritesAndRecognisesAFreshView) {
   EXPECT_TRUE(candidate) << j.dump();
 
   // the learned instance is specific: a table 0.04 m lower with a 1.8 x 1.0 m top scores clearly
-  // lower against it
+  // lower against it — or is no candidate at all, its top being larger than the instance's
+  // (occlusion only hides: RecognitionParams::max_area_excess); that counts as 0
   std::map<std::string, double> other = kTable;
   other["height"] = 0.70;
   other["length"] = 1.80;
   other["depth"] = 1.00;
   const std::string pcd2 = write_view(view_scene(sim::FurnitureClass::dining_table, other, 200, 2.6, 7), dir, "other");
-  const double diff = score_of(pcd2, models, "my_table", false);
+  double diff = 0;
+  const nlohmann::json j2 = detect_json(pcd2, models, false);
+  ASSERT_TRUE(j2.contains("furniture")) << j2.dump();
+  ASSERT_FALSE(j2["furniture"].empty()) << j2.dump();  // the other table is still found
+  for (const auto& f : j2["furniture"])
+    for (const auto& c : f["candidates"])
+      if (c["class"] == "my_table") diff = std::max(diff, c["score"].get<double>());
   std::cout << "my_table scores: the same piece " << same << ", the other table " << diff << "\n";
   EXPECT_LT(diff, same - 0.05);
 }

@@ -92,7 +92,8 @@ TEST(Recognition, Table4DiningTableAndChair) {
   const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
   const domus::Extraction x = render_extract(s, cam);
   domus::RecognitionParams p;
-  p.max_occlusion = 1.0;  // the paper's procedure: no main-area gate
+  p.max_occlusion = 1.0;    // the paper's procedure: no main-area gates (neither the
+  p.max_area_excess = 1e9;  //   smallest nor the largest area of the model's main node)
   const domus::Recognition r = domus::recognise(x.components, models(), p);
   SCOPED_TRACE(explain(r, x));
   const domus::Detection* table = detection_at(r, x, {2.8, 0.4});
@@ -256,6 +257,30 @@ TEST(Recognition, ClosedPanelRulesOutATableOnLegs) {
   const domus::Detection* dd = detection_at(rd, xd, {2.6, 0.0}, 0.4);
   ASSERT_NE(dd, nullptr);
   EXPECT_EQ(dd->label, "dining_table");
+}
+
+// Occlusion only hides: a low platform 1.6 x 2.0 m at 0.45 m (a double mattress) is larger
+// than any couch seat the model allows (1.0 + 0.6 m2, +20 %), so the couch is no candidate;
+// with the rule off (max_area_excess very large) it is one.
+TEST(Recognition, PlaneLargerThanTheModelAllowsIsNoCandidate) {
+  REQUIRE_MODELS();
+  Scene s;
+  s.add_box(box_from_z(3.0, 0.0, 2.0, 1.6, 0.0, 0.45));
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  const domus::Extraction x = render_extract(s, cam);
+  auto candidate = [&](const domus::RecognitionParams& p, const std::string& cls) {
+    const domus::Recognition r = domus::recognise(x.components, models(), p);
+    const domus::Detection* d = detection_at(r, x, {3.0, 0.0}, 0.5);
+    if (!d) return false;
+    for (const auto& c : d->candidates)
+      if (models()[static_cast<std::size_t>(c.model)].name == cls) return true;
+    return false;
+  };
+  EXPECT_FALSE(candidate({}, "couch"));
+  EXPECT_TRUE(candidate({}, "bed"));
+  domus::RecognitionParams off;
+  off.max_area_excess = 100;
+  EXPECT_TRUE(candidate(off, "couch"));
 }
 
 TEST(Recognition, ParamsValidated) {

@@ -108,8 +108,9 @@ test(type_mismatch_is_zero) :-
 test(table4_lab_models, [setup(make_lab_models)]) :-
     table4_scene(Scene),
     lab_models(Ms),
-    % max_occlusion(1.0): no main-area gate, the paper's procedure (the gate is ours)
-    domus_recognise(Scene, recognition(Scene, Fs), [models(Ms), max_occlusion(1.0)]),
+    % max_occlusion(1.0), max_area_excess(1.0e9): no main-area gates, the paper's
+    % procedure (the gates are ours)
+    domus_recognise(Scene, recognition(Scene, Fs), [models(Ms), max_occlusion(1.0), max_area_excess(1.0e9)]),
     length(Fs, 2),
     piece(Fs, h0, T), piece(Fs, h1, C),
     % node similarity: H0 is a candidate for the table and the chest of drawers only,
@@ -131,12 +132,14 @@ test(table4_lab_models, [setup(make_lab_models)]) :-
     SCouch > 0, SCouch < SC,
     ST > 0.6, SC > 0.5,
     memberchk(view(full), TP),
-    memberchk(position(point(2.0, 0.3, 0.75)), TP).
+    % the centre of the smallest rectangle around the top's footprint
+    memberchk(position(point(PX, PY, PZ)), TP),
+    abs(PX - 2.0) < 1e-9, abs(PY - 0.3) < 1e-9, abs(PZ - 0.75) < 1e-9.
 
 test(table4_category_models) :-
     table4_scene(Scene),
     domus_recognise(Scene, recognition(_, Fs), [models([dining_table, chair, couch, centre_table, bed, chest_of_drawers]),
-                                                max_occlusion(1.0)]),
+                                                max_occlusion(1.0), max_area_excess(1.0e9)]),
     piece(Fs, h0, furniture(f0, dining_table, _, TP)),
     piece(Fs, h1, furniture(f1, chair, _, CP)),
     % with the wider category tolerances more models pass the 0.6 node threshold, but the

@@ -40,6 +40,8 @@ struct RecognitionParams {
                                         //   edge, deeper than reach_m and along at least this
                                         //   share of its extent is a closed panel (a chest's
                                         //   front): it rules out views with no vertex for it
+  double max_area_excess = 0.2;      // a main plane larger than (1 + this) * the model's largest
+                                     //   main area (value + epsilon) is no candidate for it
 };
 
 // Throws domus::Error(domain) for out-of-range parameters.

@@ -363,6 +363,7 @@ void validate(const RecognitionParams& p) {
   check(p.strip_max_width_m >= 0 && std::isfinite(p.strip_max_width_m), "strip_max_width_m");
   check(p.strip_min_aspect >= 1 && std::isfinite(p.strip_min_aspect), "strip_min_aspect");
   check(p.closed_panel_min_cover >= 0 && std::isfinite(p.closed_panel_min_cover), "closed_panel_min_cover");
+  check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
 }
 
 std::vector<int> adjacent_components(const std::vector<Component>& comps, int main,
@@ -560,7 +561,11 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
     const ModelVertex& mv = models[m].main_vertex();
     const double ms = component_similarity(mv, h, p.similarity).similarity;
     const bool large = h.area >= (1.0 - p.max_occlusion) * (mv.area.value - mv.area.eps);
-    if (apply_threshold && (ms < p.candidate_threshold || !large)) continue;
+    // occlusion only hides: a main plane larger than the model's largest (value + epsilon) by
+    // more than the extraction's area error is not that model (a double bed's mattress is no
+    // couch seat)
+    const bool too_large = h.area > (1.0 + p.max_area_excess) * (mv.area.value + mv.area.eps);
+    if (apply_threshold && (ms < p.candidate_threshold || !large || too_large)) continue;
     Candidate c;
     c.model = static_cast<int>(m);
     c.main_similarity = ms;
