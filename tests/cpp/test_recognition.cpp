@@ -204,6 +204,25 @@ TEST(Recognition, BackrestOnItsRearLegsIsAnUpright) {
   const domus::Detection* d0 = detection_at(r0, x, {2.0, 0.0});
   ASSERT_NE(d0, nullptr);
   EXPECT_EQ(d0->label, "centre_table");
+  // seen from the side the same upright is a narrow piece (a "leg" from 0.10 to 0.90 m at the
+  // seat's back edge): adjacent, a backrest seen edge-on, and again no centre table
+  domus::Extraction side = x;
+  for (auto& c : side.components)
+    if (c.type == ComponentType::vertical && c.z_min < 0.2) {
+      c.type = ComponentType::leg;
+      const Eigen::Vector2d q = c.center.head<2>();
+      c.footprint = {q + Eigen::Vector2d(-0.015, -0.02), q + Eigen::Vector2d(0.015, -0.02),
+                     q + Eigen::Vector2d(0.015, 0.02), q + Eigen::Vector2d(-0.015, 0.02)};
+      c.area = 0.03;
+    }
+  const domus::Recognition rs = domus::recognise(side.components, models(), {});
+  SCOPED_TRACE(explain(rs, side));
+  const domus::Detection* ds = detection_at(rs, side, {2.0, 0.0});
+  ASSERT_NE(ds, nullptr);
+  EXPECT_EQ(ds->label, "chair");
+  const domus::Detection* ds0 = detection_at(domus::recognise(side.components, models(), off), side, {2.0, 0.0});
+  ASSERT_NE(ds0, nullptr);
+  EXPECT_EQ(ds0->label, "centre_table");
 }
 
 // The top of a thick board 0.22 x 1.8 m at 0.78 m (a couch's backrest, at a dining table's

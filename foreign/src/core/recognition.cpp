@@ -143,7 +143,8 @@ bool relation_ok(Relation want, const Relations& r, ComponentType type) {
 // board seen edge-on: a leg rising above the plane for a vertical vertex that rises above it.
 bool may_be(const ModelVertex& v, const Component& c, const Relations& r) {
   if (v.type == c.type) return relation_ok(v.relation, r, c.type);
-  return v.type == ComponentType::vertical && v.relation == Relation::above && c.type == ComponentType::leg && r.above;
+  return v.type == ComponentType::vertical && v.relation == Relation::above && c.type == ComponentType::leg &&
+         (r.above || r.upright);
 }
 
 bool same_vertex_kind(const ModelVertex& a, const ModelVertex& b) {
@@ -381,7 +382,12 @@ std::vector<int> adjacent_components(const std::vector<Component>& comps, int ma
                          point_polygon_distance(c.center.head<2>(), mf) <= p.leg_margin_m;
       const bool edge_on = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m &&
                            c.z_min <= H + p.reach_m && point_polygon_distance(c.center.head<2>(), mf) <= p.touch_distance_m;
-      if (under || edge_on) out.push_back(static_cast<int>(i));
+      // a board seen edge-on that also reaches below the plane (a chair's rear leg and
+      // backrest upright from the side), at the plane's edge, rising no more than a backrest
+      const bool upright = c.z_min < H - p.level_tolerance_m && c.z_max > H + p.level_tolerance_m &&
+                           c.z_max <= H + p.upright_max_rise_m &&
+                           point_polygon_distance(c.center.head<2>(), mf) <= p.touch_distance_m / 3;
+      if (under || edge_on || upright) out.push_back(static_cast<int>(i));
     } else if (c.type == ComponentType::vertical) {
       if (c.z_min <= H + p.reach_m && c.z_max >= H - p.reach_m &&
           polygon_distance(footprint_of(c), mf) <= p.touch_distance_m)
@@ -423,7 +429,11 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     // gives one vertical plane from near the floor to the backrest's top, across the seat's
     // level. Touching the plane's edge and rising no more than a backrest (a wall or a tall
     // cupboard rises higher) it counts as rising above the plane.
-    rel[a].upright = rel[a].across && c.z_max <= h.height + p.upright_max_rise_m &&
+    const bool crosses = c.type == ComponentType::vertical
+                             ? rel[a].across
+                             : c.type == ComponentType::leg && c.z_min < h.height - p.level_tolerance_m &&
+                                   c.z_max > h.height + p.level_tolerance_m;
+    rel[a].upright = crosses && c.z_max <= h.height + p.upright_max_rise_m &&
                      polygon_distance(footprint_of(c), footprint_of(h)) <= p.touch_distance_m / 3;
     // Only a plane rising clearly above (more than reach_m: a backrest) counts; pillows on a
     // bed or a cushion on a seat rise less. A leg counts when it stands free: a narrow piece
@@ -452,9 +462,13 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     }
     // an upright only rules out a model none of whose vertices it could be: seen from behind,
     // a headboard shows its back, which the back views leave out but which is still the bed's
+    // (an edge-on upright may be a post of any vertical vertex: a headboard's, a footboard's)
     if (!free_leg && !rising && !closed_panel)
       for (std::size_t j = 0; j < model.vertices.size(); ++j)
-        if (static_cast<int>(j) != model.main && may_be(model.vertices[j], c, rel[a])) fits = true;
+        if (static_cast<int>(j) != model.main &&
+            (may_be(model.vertices[j], c, rel[a]) ||
+             (c.type == ComponentType::leg && model.vertices[j].type == ComponentType::vertical)))
+          fits = true;
     if (!fits) {
       hyp.reason = "component " + c.id +
                    (free_leg ? " (a leg under the plane)" : closed_panel ? " (a closed panel under it)" : " (a plane rising above it)") +
