@@ -92,7 +92,8 @@ TEST(Recognition, Table4DiningTableAndChair) {
   const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
   const domus::Extraction x = render_extract(s, cam);
   domus::RecognitionParams p;
-  p.max_occlusion = 1.0;  // the paper's procedure: no main-area gate
+  p.max_occlusion = 1.0;    // the paper's procedure: no main-area gates (neither the
+  p.max_area_excess = 1e9;  //   smallest nor the largest area of the model's main node)
   const domus::Recognition r = domus::recognise(x.components, models(), p);
   SCOPED_TRACE(explain(r, x));
   const domus::Detection* table = detection_at(r, x, {2.8, 0.4});
@@ -169,12 +170,150 @@ TEST(Recognition, HighShelfIsNotFurniture) {
     EXPECT_LT(x.components[static_cast<std::size_t>(d.main_component)].height, 1.5);
 }
 
+// A chair whose backrest is one panel with its rear legs (seen from the side the extraction
+// gives one vertical plane from the floor cut to the backrest's top, across the seat's level,
+// as on simulated chairs 3-4 m away): that upright at the seat's back edge is its backrest,
+// and it rules out the centre table. Without the upright rule (upright_max_rise_m = 0) it is
+// neither, and the seat on its legs is a centre table. The rendered chair's backrest plane is
+// extended down to 0.10 m to stand for that extraction.
+TEST(Recognition, BackrestOnItsRearLegsIsAnUpright) {
+  REQUIRE_MODELS();
+  Scene s;
+  add_chair(s, 2.0, 0.0, 0.0);
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  domus::Extraction x = render_extract(s, cam);
+  int backs = 0;
+  for (auto& c : x.components)
+    if (c.type == ComponentType::vertical && c.z_min > 0.4) {
+      c.z_min = 0.10;
+      c.height = 0.55;
+      c.height_dev = 0.22;
+      ++backs;
+    }
+  ASSERT_EQ(backs, 1);
+  const domus::Recognition r = domus::recognise(x.components, models(), {});
+  SCOPED_TRACE(explain(r, x));
+  const domus::Detection* d = detection_at(r, x, {2.0, 0.0});
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->label, "chair");
+  for (const auto& h : d->hypotheses)
+    if (models()[static_cast<std::size_t>(h.model)].name == "centre_table") { EXPECT_FALSE(h.consistent); }
+  domus::RecognitionParams off;
+  off.upright_max_rise_m = 0;
+  const domus::Recognition r0 = domus::recognise(x.components, models(), off);
+  const domus::Detection* d0 = detection_at(r0, x, {2.0, 0.0});
+  ASSERT_NE(d0, nullptr);
+  EXPECT_EQ(d0->label, "centre_table");
+  // seen from the side the same upright is a narrow piece (a "leg" from 0.10 to 0.90 m at the
+  // seat's back edge): adjacent, a backrest seen edge-on, and again no centre table
+  domus::Extraction side = x;
+  for (auto& c : side.components)
+    if (c.type == ComponentType::vertical && c.z_min < 0.2) {
+      c.type = ComponentType::leg;
+      const Eigen::Vector2d q = c.center.head<2>();
+      c.footprint = {q + Eigen::Vector2d(-0.015, -0.02), q + Eigen::Vector2d(0.015, -0.02),
+                     q + Eigen::Vector2d(0.015, 0.02), q + Eigen::Vector2d(-0.015, 0.02)};
+      c.area = 0.03;
+    }
+  const domus::Recognition rs = domus::recognise(side.components, models(), {});
+  SCOPED_TRACE(explain(rs, side));
+  const domus::Detection* ds = detection_at(rs, side, {2.0, 0.0});
+  ASSERT_NE(ds, nullptr);
+  EXPECT_EQ(ds->label, "chair");
+  const domus::Detection* ds0 = detection_at(domus::recognise(side.components, models(), off), side, {2.0, 0.0});
+  ASSERT_NE(ds0, nullptr);
+  EXPECT_EQ(ds0->label, "centre_table");
+}
+
+// The top of a thick board 0.22 x 1.8 m at 0.78 m (a couch's backrest, at a dining table's
+// height) is a strip, no candidate main plane; with the strip rule off it is taken for a piece.
+TEST(Recognition, NarrowStripIsNoMainPlane) {
+  REQUIRE_MODELS();
+  Scene s;
+  s.add_box(box_from_z(2.5, 0.0, 0.22, 1.8, 0.0, 0.78));
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  const domus::Extraction x = render_extract(s, cam);
+  const domus::Recognition r = domus::recognise(x.components, models(), {});
+  SCOPED_TRACE(explain(r, x));
+  EXPECT_EQ(detection_at(r, x, {2.5, 0.0}), nullptr);
+  domus::RecognitionParams off;
+  off.strip_max_width_m = 0;
+  const domus::Recognition r0 = domus::recognise(x.components, models(), off);
+  const domus::Detection* d0 = detection_at(r0, x, {2.5, 0.0});
+  ASSERT_NE(d0, nullptr);
+  EXPECT_NE(d0->label, "unknown");
+}
+
+// A chest of drawers at a dining table's height (0.76 m), seen square from the front: only
+// its top and front are seen, and the front is a closed panel under the top along its whole
+// width, which rules out the dining table (a table on legs). Without the rule
+// (closed_panel_min_cover above 1) it is taken for a dining table. A desk with a drawer
+// pedestal under one end (0.4 of its 1.4 m) stays a table.
+TEST(Recognition, ClosedPanelRulesOutATableOnLegs) {
+  REQUIRE_MODELS();
+  Scene s;
+  s.add_box(box_from_z(2.5, 0.0, 0.45, 0.9, 0.0, 0.76));
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  const domus::Extraction x = render_extract(s, cam);
+  const domus::Recognition r = domus::recognise(x.components, models(), {});
+  SCOPED_TRACE(explain(r, x));
+  const domus::Detection* d = detection_at(r, x, {2.5, 0.0});
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->label, "chest_of_drawers");
+  domus::RecognitionParams off;
+  off.closed_panel_min_cover = 1.5;
+  const domus::Recognition r0 = domus::recognise(x.components, models(), off);
+  const domus::Detection* d0 = detection_at(r0, x, {2.5, 0.0});
+  ASSERT_NE(d0, nullptr);
+  EXPECT_EQ(d0->label, "dining_table");
+
+  Scene desk;
+  desk.add_table(2.6, 0.0, 0.7, 1.4, 0.75, 0.05, 0.03, 0.03);
+  desk.add_box(box_from_z(2.6, -0.45, 0.6, 0.4, 0.0, 0.72));
+  const domus::Extraction xd = render_extract(desk, cam);
+  const domus::Recognition rd = domus::recognise(xd.components, models(), {});
+  SCOPED_TRACE(explain(rd, xd));
+  const domus::Detection* dd = detection_at(rd, xd, {2.6, 0.0}, 0.4);
+  ASSERT_NE(dd, nullptr);
+  EXPECT_EQ(dd->label, "dining_table");
+}
+
+// Occlusion only hides: a low platform 1.6 x 2.0 m at 0.45 m (a double mattress) is larger
+// than any couch seat the model allows (1.0 + 0.6 m2, +20 %), so the couch is no candidate;
+// with the rule off (max_area_excess very large) it is one.
+TEST(Recognition, PlaneLargerThanTheModelAllowsIsNoCandidate) {
+  REQUIRE_MODELS();
+  Scene s;
+  s.add_box(box_from_z(3.0, 0.0, 2.0, 1.6, 0.0, 0.45));
+  const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
+  const domus::Extraction x = render_extract(s, cam);
+  auto candidate = [&](const domus::RecognitionParams& p, const std::string& cls) {
+    const domus::Recognition r = domus::recognise(x.components, models(), p);
+    const domus::Detection* d = detection_at(r, x, {3.0, 0.0}, 0.5);
+    if (!d) return false;
+    for (const auto& c : d->candidates)
+      if (models()[static_cast<std::size_t>(c.model)].name == cls) return true;
+    return false;
+  };
+  EXPECT_FALSE(candidate({}, "couch"));
+  EXPECT_TRUE(candidate({}, "bed"));
+  domus::RecognitionParams off;
+  off.max_area_excess = 100;
+  EXPECT_TRUE(candidate(off, "couch"));
+}
+
 TEST(Recognition, ParamsValidated) {
   domus::RecognitionParams p;
   p.candidate_threshold = 1.5;
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
   p = {};
   p.yaw_tolerance_deg = 0;
+  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  p = {};
+  p.strip_min_aspect = 0.5;
+  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  p = {};
+  p.upright_max_rise_m = -1;
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
 }
 

@@ -71,25 +71,6 @@ Poly footprint_of(const Component& c) {
   return {c.center.head<2>()};
 }
 
-// The centre of a polygon's area (the mean of its vertices when it is degenerate).
-Vec2 area_centroid(const Poly& poly) {
-  double a = 0;
-  Vec2 c(0, 0);
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Vec2& p = poly[i];
-    const Vec2& q = poly[(i + 1) % poly.size()];
-    const double w = cross(p, q);
-    a += w;
-    c += w * (p + q);
-  }
-  if (std::abs(a) < 1e-12) {
-    Vec2 m(0, 0);
-    for (const Vec2& p : poly) m += p;
-    return poly.empty() ? m : Vec2(m / double(poly.size()));
-  }
-  return c / (3 * a);
-}
-
 double wrap(double a) {
   while (a > kPi) a -= 2 * kPi;
   while (a <= -kPi) a += 2 * kPi;
@@ -127,6 +108,7 @@ Vec2 rotate(const Vec2& v, double yaw) {
 // How an adjacent component relates to the main plane of height H.
 struct Relations {
   bool leg_under = false, above = false, below = false, across = false, vertical = false;
+  bool upright = false;  // across, touching the plane's edge, rising at most upright_max_rise_m
 };
 
 Relations relations_of(const Component& c, double H, const RecognitionParams& p) {
@@ -148,7 +130,7 @@ Relations relations_of(const Component& c, double H, const RecognitionParams& p)
 bool relation_ok(Relation want, const Relations& r, ComponentType type) {
   switch (want) {
     case Relation::under: return type == ComponentType::leg && r.leg_under;
-    case Relation::above: return r.above;
+    case Relation::above: return r.above || r.upright;
     case Relation::below: return r.below;
     case Relation::across: return r.across;
     case Relation::touching: return type == ComponentType::leg ? r.leg_under : r.vertical;
@@ -161,7 +143,8 @@ bool relation_ok(Relation want, const Relations& r, ComponentType type) {
 // board seen edge-on: a leg rising above the plane for a vertical vertex that rises above it.
 bool may_be(const ModelVertex& v, const Component& c, const Relations& r) {
   if (v.type == c.type) return relation_ok(v.relation, r, c.type);
-  return v.type == ComponentType::vertical && v.relation == Relation::above && c.type == ComponentType::leg && r.above;
+  return v.type == ComponentType::vertical && v.relation == Relation::above && c.type == ComponentType::leg &&
+         (r.above || r.upright);
 }
 
 bool same_vertex_kind(const ModelVertex& a, const ModelVertex& b) {
@@ -298,6 +281,68 @@ bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, co
   return false;
 }
 
+// The smallest rectangle around a polygon, its sides along one of the polygon's edges (exact
+// for a convex polygon): centre, long-side direction, width (short side) and length.
+struct Rect {
+  Vec2 centre = Vec2::Zero(), axis = Vec2::Zero();
+  double width = 0, length = 0;
+};
+Rect min_rect(const Poly& pf) {
+  Rect r;
+  if (pf.size() == 2) {
+    const Vec2 e = pf[1] - pf[0];
+    r.centre = (pf[0] + pf[1]) / 2;
+    if (e.norm() > 1e-9) r.axis = e.normalized();
+    r.length = e.norm();
+    return r;
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < pf.size(); ++i) {
+    const Vec2 e = pf[(i + 1) % pf.size()] - pf[i];
+    if (e.norm() < 1e-9) continue;
+    const Vec2 u = e.normalized(), v(-u.y(), u.x());
+    double a0 = std::numeric_limits<double>::infinity(), a1 = -a0, b0 = a0, b1 = -a0;
+    for (const Vec2& q : pf) {
+      a0 = std::min(a0, q.dot(u)), a1 = std::max(a1, q.dot(u));
+      b0 = std::min(b0, q.dot(v)), b1 = std::max(b1, q.dot(v));
+    }
+    const double area = (a1 - a0) * (b1 - b0);
+    if (area < best) {
+      best = area;
+      r.centre = (a0 + a1) / 2 * u + (b0 + b1) / 2 * v;
+      r.axis = a1 - a0 >= b1 - b0 ? u : v;
+      r.width = std::min(a1 - a0, b1 - b0);
+      r.length = std::max(a1 - a0, b1 - b0);
+    }
+  }
+  return r;
+}
+
+// The share of horizontal plane `h`'s length that vertical plane `c` covers, when c runs along
+// h's long side (within 30 deg); 0 otherwise. A chest's front or back runs along its top's long
+// side; a desk pedestal's side runs along the desk's depth, its front covers a part.
+double panel_cover(const Component& c, const Component& h) {
+  if (c.footprint.size() < 2 || h.footprint.size() < 3) return 0;
+  const Vec2 u = min_rect(c.footprint).axis, w = min_rect(h.footprint).axis;
+  if (u.norm() < 0.5 || w.norm() < 0.5 || std::abs(u.dot(w)) < std::cos(30.0 * kPi / 180.0)) return 0;
+  auto extent = [&](const Poly& poly) {
+    double lo = 1e18, hi = -1e18;
+    for (const Vec2& q : poly) lo = std::min(lo, q.dot(u)), hi = std::max(hi, q.dot(u));
+    return hi - lo;
+  };
+  const double eh = extent(h.footprint);
+  return eh > 0 ? extent(c.footprint) / eh : 0;
+}
+
+// Whether horizontal component `h` is a narrow strip (narrower than strip_max_width_m and
+// longer than strip_min_aspect times its width): the top of a couch's backrest or arm, or a
+// depth step of a wall, not a surface to sit on or put things on.
+bool narrow_strip(const Component& h, const RecognitionParams& p) {
+  if (h.footprint.size() < 3) return false;
+  const Rect r = min_rect(h.footprint);
+  return r.width < p.strip_max_width_m && r.length > p.strip_min_aspect * r.width;
+}
+
 }  // namespace
 
 void validate(const RecognitionParams& p) {
@@ -315,6 +360,11 @@ void validate(const RecognitionParams& p) {
   check(p.yaw_tolerance_deg > 0 && p.yaw_tolerance_deg <= 180, "yaw_tolerance_deg");
   check(p.view_slack_m >= 0 && std::isfinite(p.view_slack_m), "view_slack_m");
   check(p.min_match_similarity >= 0 && p.min_match_similarity <= 1, "min_match_similarity");
+  check(p.upright_max_rise_m >= 0 && std::isfinite(p.upright_max_rise_m), "upright_max_rise_m");
+  check(p.strip_max_width_m >= 0 && std::isfinite(p.strip_max_width_m), "strip_max_width_m");
+  check(p.strip_min_aspect >= 1 && std::isfinite(p.strip_min_aspect), "strip_min_aspect");
+  check(p.closed_panel_min_cover >= 0 && std::isfinite(p.closed_panel_min_cover), "closed_panel_min_cover");
+  check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
 }
 
 std::vector<int> adjacent_components(const std::vector<Component>& comps, int main,
@@ -332,7 +382,12 @@ std::vector<int> adjacent_components(const std::vector<Component>& comps, int ma
                          point_polygon_distance(c.center.head<2>(), mf) <= p.leg_margin_m;
       const bool edge_on = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m &&
                            c.z_min <= H + p.reach_m && point_polygon_distance(c.center.head<2>(), mf) <= p.touch_distance_m;
-      if (under || edge_on) out.push_back(static_cast<int>(i));
+      // a board seen edge-on that also reaches below the plane (a chair's rear leg and
+      // backrest upright from the side), at the plane's edge, rising no more than a backrest
+      const bool upright = c.z_min < H - p.level_tolerance_m && c.z_max > H + p.level_tolerance_m &&
+                           c.z_max <= H + p.upright_max_rise_m &&
+                           point_polygon_distance(c.center.head<2>(), mf) <= p.touch_distance_m / 3;
+      if (under || edge_on || upright) out.push_back(static_cast<int>(i));
     } else if (c.type == ComponentType::vertical) {
       if (c.z_min <= H + p.reach_m && c.z_max >= H - p.reach_m &&
           polygon_distance(footprint_of(c), mf) <= p.touch_distance_m)
@@ -370,6 +425,16 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   for (std::size_t a = 0; a < adjacent.size(); ++a) {
     const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
     rel[a] = relations_of(c, h.height, p);
+    // A chair's rear legs often continue up into the backrest's uprights: the extraction then
+    // gives one vertical plane from near the floor to the backrest's top, across the seat's
+    // level. Touching the plane's edge and rising no more than a backrest (a wall or a tall
+    // cupboard rises higher) it counts as rising above the plane.
+    const bool crosses = c.type == ComponentType::vertical
+                             ? rel[a].across
+                             : c.type == ComponentType::leg && c.z_min < h.height - p.level_tolerance_m &&
+                                   c.z_max > h.height + p.level_tolerance_m;
+    rel[a].upright = crosses && c.z_max <= h.height + p.upright_max_rise_m &&
+                     polygon_distance(footprint_of(c), footprint_of(h)) <= p.touch_distance_m / 3;
     // Only a plane rising clearly above (more than reach_m: a backrest) counts; pillows on a
     // bed or a cushion on a seat rise less. A leg counts when it stands free: a narrow piece
     // on an adjacent vertical plane (a fragment of a couch's front or arm) is no support leg.
@@ -381,15 +446,32 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     // stands inside the plane (clutter) must rise more than reach_m.
     const double margin = at_edge(c, h, p) ? p.level_tolerance_m : p.reach_m;
     const bool rising = rel[a].above && c.z_max > h.height + margin;
-    if (!free_leg && !rising) continue;
+    // A closed panel under the plane: a vertical plane below it, touching its edge, from its
+    // underside down more than reach_m (deeper than a table's apron), along its long side and
+    // over at least closed_panel_min_cover of its length — a chest's front or back, a couch's
+    // front. A table on legs has none; a desk's drawer pedestal covers a part of its length.
+    const bool closed_panel = c.type == ComponentType::vertical && rel[a].below &&
+                              c.z_max >= h.height - p.reach_m && c.z_min <= h.height - p.reach_m &&
+                              polygon_distance(footprint_of(c), footprint_of(h)) <= p.touch_distance_m / 3 &&
+                              panel_cover(c, h) >= p.closed_panel_min_cover;
+    if (!free_leg && !rising && !rel[a].upright && !closed_panel) continue;
     bool fits = false;
     for (int pos : s.order) {
       const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
       if (may_be(v, c, rel[a])) fits = true;
     }
+    // an upright only rules out a model none of whose vertices it could be: seen from behind,
+    // a headboard shows its back, which the back views leave out but which is still the bed's
+    // (an edge-on upright may be a post of any vertical vertex: a headboard's, a footboard's)
+    if (!free_leg && !rising && !closed_panel)
+      for (std::size_t j = 0; j < model.vertices.size(); ++j)
+        if (static_cast<int>(j) != model.main &&
+            (may_be(model.vertices[j], c, rel[a]) ||
+             (c.type == ComponentType::leg && model.vertices[j].type == ComponentType::vertical)))
+          fits = true;
     if (!fits) {
       hyp.reason = "component " + c.id +
-                   (free_leg ? " (a leg under the plane)" : " (a plane rising above it)") +
+                   (free_leg ? " (a leg under the plane)" : closed_panel ? " (a closed panel under it)" : " (a plane rising above it)") +
                    " matches no vertex of the view";
       break;
     }
@@ -480,17 +562,24 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
   Detection d;
   d.main_component = main;
   const Component& h = comps.at(static_cast<std::size_t>(main));
-  // The centre of the main plane's area, not the mean of its points: a plane seen at a slant
-  // has many more points on its near side, and their mean leans towards the robot (by 0.3 m on
-  // a dining table 3.5 m away).
+  // The centre of the smallest rectangle around the main plane's footprint, not the mean of
+  // its points (a plane seen at a slant has many more points on its near side: their mean
+  // leans towards the robot by 0.3 m on a dining table 3.5 m away) nor the centre of its area
+  // (a notch or hole where something nearer hides the plane pulls that away from the hidden
+  // part; the main planes of the six are rectangles, and the rectangle spans the visible
+  // extent: median error on seed-1 beds 9.5 -> 4 cm).
   d.position = h.center;
-  if (h.footprint.size() >= 3) d.position.head<2>() = area_centroid(h.footprint);
+  if (h.footprint.size() >= 3) d.position.head<2>() = min_rect(h.footprint).centre;
   d.adjacent = adjacent_components(comps, main, p);
   for (std::size_t m = 0; m < models.size(); ++m) {
     const ModelVertex& mv = models[m].main_vertex();
     const double ms = component_similarity(mv, h, p.similarity).similarity;
     const bool large = h.area >= (1.0 - p.max_occlusion) * (mv.area.value - mv.area.eps);
-    if (apply_threshold && (ms < p.candidate_threshold || !large)) continue;
+    // occlusion only hides: a main plane larger than the model's largest (value + epsilon) by
+    // more than the extraction's area error is not that model (a double bed's mattress is no
+    // couch seat)
+    const bool too_large = h.area > (1.0 + p.max_area_excess) * (mv.area.value + mv.area.eps);
+    if (apply_threshold && (ms < p.candidate_threshold || !large || too_large)) continue;
     Candidate c;
     c.model = static_cast<int>(m);
     c.main_similarity = ms;
@@ -533,6 +622,7 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
   for (std::size_t i = 0; i < comps.size(); ++i) {
     if (comps[i].type != ComponentType::horizontal) continue;
     if (centred_on_vertical_plane(comps, static_cast<int>(i), p)) continue;
+    if (narrow_strip(comps[i], p)) continue;
     Detection d = recognise_main(comps, static_cast<int>(i), models, p, true);
     if (d.candidates.empty()) continue;
     r.detections.push_back(std::move(d));
