@@ -70,6 +70,9 @@ const domus::Detection* detection_at(const domus::Recognition& r, const domus::E
     if ((x.components[static_cast<std::size_t>(d.main_component)].center.head<2>() - xy).norm() < max_m) return &d;
   return nullptr;
 }
+// The detection points into the recognition: a temporary one would be gone before its use.
+const domus::Detection* detection_at(const domus::Recognition&& r, const domus::Extraction& x,
+                                     const Eigen::Vector2d& xy, double max_m = 0.3) = delete;
 
 std::string explain(const domus::Recognition& r, const domus::Extraction& x) {
   std::string s;
@@ -220,7 +223,8 @@ TEST(Recognition, BackrestOnItsRearLegsIsAnUpright) {
   const domus::Detection* ds = detection_at(rs, side, {2.0, 0.0});
   ASSERT_NE(ds, nullptr);
   EXPECT_EQ(ds->label, "chair");
-  const domus::Detection* ds0 = detection_at(domus::recognise(side.components, models(), off), side, {2.0, 0.0});
+  const domus::Recognition rs0 = domus::recognise(side.components, models(), off);  // outlives ds0
+  const domus::Detection* ds0 = detection_at(rs0, side, {2.0, 0.0});
   ASSERT_NE(ds0, nullptr);
   EXPECT_EQ(ds0->label, "centre_table");
 }
