@@ -200,6 +200,12 @@ std::string to_json(const GroundTruth& truth, int indent = 2);
 GroundTruth parse_truth(const std::string& json_text, const std::string& source = "truth");
 GroundTruth load_truth(const std::string& path);
 
+// The scenes of a dataset directory (what `domus simulate --random` writes): the paths without
+// extension of every STEM.json that has a STEM.pcd beside it (not *.scene.json), sorted, at
+// most `limit` of them (0: all). Throws Error(existence) when dir is not a directory and
+// Error(empty) when it holds no such pair.
+std::vector<std::string> dataset_stems(const std::string& dir, std::size_t limit = 0);
+
 // ---------------------------------------------------------------- simulation
 struct SimResult {
   Cloud cloud;                     // organized, optical frame, with label

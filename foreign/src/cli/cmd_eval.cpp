@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -49,18 +48,7 @@ class EvalCommand : public Command {
     for (const auto& a : params_) set_param(base.extraction, base.levelling, a);
     validate(base.extraction);
     base.extraction.keep_indices = true;
-    namespace fs = std::filesystem;
-    if (!fs::is_directory(dir_)) throw Error(ErrorKind::existence, "'" + dir_ + "' is not a directory", dir_);
-    std::vector<std::string> stems;
-    for (const auto& e : fs::directory_iterator(dir_)) {
-      const auto p = e.path();
-      if (p.extension() == ".json" && p.stem().extension() != ".scene" &&
-          fs::exists(fs::path(p).replace_extension(".pcd")))
-        stems.push_back(fs::path(p).replace_extension("").string());
-    }
-    std::sort(stems.begin(), stems.end());
-    if (limit_ > 0 && stems.size() > std::size_t(limit_)) stems.resize(std::size_t(limit_));
-    if (stems.empty()) throw Error(ErrorKind::empty, "no STEM.pcd + STEM.json pair in '" + dir_ + "'", dir_);
+    const std::vector<std::string> stems = sim::dataset_stems(dir_, limit_ > 0 ? std::size_t(limit_) : 0);
 
     std::vector<sim::RecognitionSceneEval> evals;
     {

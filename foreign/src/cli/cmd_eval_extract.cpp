@@ -43,16 +43,7 @@ class EvalExtractCommand : public Command {
     validate(base.extraction);
     validate(base.levelling);
     namespace fs = std::filesystem;
-    if (!fs::is_directory(dir_)) throw Error(ErrorKind::existence, "'" + dir_ + "' is not a directory", dir_);
-    std::vector<std::string> stems;
-    for (const auto& e : fs::directory_iterator(dir_)) {
-      const auto p = e.path();
-      if (p.extension() == ".json" && p.stem().extension() != ".scene" && fs::exists(fs::path(p).replace_extension(".pcd")))
-        stems.push_back(fs::path(p).replace_extension("").string());
-    }
-    std::sort(stems.begin(), stems.end());
-    if (limit_ > 0 && stems.size() > std::size_t(limit_)) stems.resize(std::size_t(limit_));
-    if (stems.empty()) throw Error(ErrorKind::empty, "no STEM.pcd + STEM.json pair in '" + dir_ + "'", dir_);
+    const std::vector<std::string> stems = sim::dataset_stems(dir_, limit_ > 0 ? std::size_t(limit_) : 0);
 
     std::vector<std::string> modes;
     if (levelling_ != "estimated") modes.push_back("given");

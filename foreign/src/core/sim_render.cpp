@@ -415,6 +415,21 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
   return g;
 }
 
+std::vector<std::string> dataset_stems(const std::string& dir, std::size_t limit) {
+  namespace fs = std::filesystem;
+  if (!fs::is_directory(dir)) throw Error(ErrorKind::existence, "'" + dir + "' is not a directory", dir);
+  std::vector<std::string> stems;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const fs::path p = e.path();
+    if (p.extension() == ".json" && p.stem().extension() != ".scene" && fs::exists(fs::path(p).replace_extension(".pcd")))
+      stems.push_back(fs::path(p).replace_extension("").string());
+  }
+  std::sort(stems.begin(), stems.end());
+  if (limit > 0 && stems.size() > limit) stems.resize(limit);
+  if (stems.empty()) throw Error(ErrorKind::empty, "no STEM.pcd + STEM.json pair in '" + dir + "'", dir);
+  return stems;
+}
+
 GroundTruth load_truth(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(ErrorKind::existence, "'" + path + "' does not exist", path);
   std::ifstream in(path);
