@@ -104,24 +104,24 @@ void BM_kb_place_for_1000(benchmark::State& state) {
 }
 BENCHMARK(BM_kb_place_for_1000)->Iterations(30)->Unit(benchmark::kMillisecond);
 
-// place_for/3 keeps its ranking until the map or the ontology changes, so the question above is
-// answered from that. These two time the first question after a change: before each timed
-// round trip (not timed) the robot perceives an empty observation (view(none): nothing is
-// missed, the 1,000 instances stay as they are), which changes the map's generation.
-//  - after_perceive: from the pose of the last observation, so every surface's free spot is
-//    still kept and the question ranks the 1,000 surfaces from their kept spots;
-//  - after_move: from alternately 0.5 m beside it, so every surface's free spot (the deepest
-//    one nearest the robot) is computed again. The last iteration is back at the first pose.
-void place_after_empty_perceive(benchmark::State& state, bool move) {
+// place_for/3 keeps a place index (each surface's flatness, plane and free region) that the
+// first iteration above builds and the others rank from. The benchmarks below time the first
+// question after a change: before each timed round trip (not timed) the robot perceives an
+// empty observation (view(none): nothing is missed, the 1,000 instances stay as they are),
+// which changes the map's generation but no instance.
+//  - after_perceive: from the pose of the last observation;
+//  - after_move: from alternately 0.5 m beside it, so every surface's spot (the deepest cell
+//    nearest the robot) is chosen again. The last iteration is back at the first pose.
+// One timed place_for round trip per iteration, each after the untimed observation goal
+// observe(i) (i = 0, 1, ...).
+template <class Observe>
+void place_after(benchmark::State& state, Observe&& observe) {
   auto& kb = bench_kb();
   std::vector<double> us;
   int i = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    const double x = 108.0 + ((move && (state.max_iterations - i) % 2 == 0) ? 0.5 : 0.0);
-    ++i;
-    kb.ask("perceive(recognition(scene([1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], identity, [], []), []), "
-           "[1,0,0," + std::to_string(x) + ", 0,1,0,180.0, 0,0,1,0, 0,0,0,1], [view(none)])");
+    kb.ask(observe(i++));
     state.ResumeTiming();
     const auto t0 = Clock::now();
     auto s = kb.once("place_for", {Value::atom("glass"), Var{"S"}, Var{"P"}});
@@ -129,6 +129,14 @@ void place_after_empty_perceive(benchmark::State& state, bool move) {
     if (!s || !(*s)["P"].is_point()) state.SkipWithError("no place");
   }
   report(state, us);
+}
+
+void place_after_empty_perceive(benchmark::State& state, bool move) {
+  place_after(state, [&](int i) {
+    const double x = 108.0 + ((move && (state.max_iterations - i) % 2 == 0) ? 0.5 : 0.0);
+    return "perceive(recognition(scene([1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], identity, [], []), []), "
+           "[1,0,0," + std::to_string(x) + ", 0,1,0,180.0, 0,0,1,0, 0,0,0,1], [view(none)])";
+  });
 }
 void BM_kb_place_for_1000_after_perceive(benchmark::State& state) { place_after_empty_perceive(state, false); }
 BENCHMARK(BM_kb_place_for_1000_after_perceive)->Iterations(30)->Unit(benchmark::kMillisecond);
@@ -142,22 +150,12 @@ BENCHMARK(BM_kb_place_for_1000_after_move)->Iterations(30)->Unit(benchmark::kMil
 // the 1,000 from the index. The poses cycle through the 250, so each observation moves the
 // robot 12 m or more.
 void BM_kb_place_for_1000_after_seeing(benchmark::State& state) {
-  auto& kb = bench_kb();
-  std::vector<double> us;
-  int k = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    const double x = (k % 16) * 12.0, y = ((k / 16) % 16) * 12.0;
-    k = (k + 37) % 250;
-    kb.ask("user:bench_office1(C, Rec), perceive(Rec, [1,0,0," + std::to_string(x) + ", 0,1,0," +
-           std::to_string(y) + ", 0,0,1,0, 0,0,0,1], [cloud(C)])");
-    state.ResumeTiming();
-    const auto t0 = Clock::now();
-    auto s = kb.once("place_for", {Value::atom("glass"), Var{"S"}, Var{"P"}});
-    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
-    if (!s || !(*s)["P"].is_point()) state.SkipWithError("no place");
-  }
-  report(state, us);
+  place_after(state, [](int i) {
+    const int k = (i * 37) % 250;
+    const double x = (k % 16) * 12.0, y = (k / 16) * 12.0;
+    return "user:bench_office1(C, Rec), perceive(Rec, [1,0,0," + std::to_string(x) + ", 0,1,0," +
+           std::to_string(y) + ", 0,0,1,0, 0,0,0,1], [cloud(C)])";
+  });
 }
 BENCHMARK(BM_kb_place_for_1000_after_seeing)->Iterations(30)->Unit(benchmark::kMillisecond);
 
