@@ -73,17 +73,20 @@ struct CloudBox {
   CloudBox& operator=(const CloudBox&) = delete;
 };
 
-CloudBox** box_slot(atom_t a) {
+// The Box pointer a blob of ours holds (its data), nullptr when the blob holds none.
+template <class Box>
+Box** blob_slot(atom_t a) {
   size_t len = 0;
   PL_blob_t* type = nullptr;
   void* data = PL_blob_data(a, &len, &type);
-  if (data == nullptr || len != sizeof(CloudBox*)) return nullptr;
-  return static_cast<CloudBox**>(data);
+  if (data == nullptr || len != sizeof(Box*)) return nullptr;
+  return static_cast<Box**>(data);
 }
+
 
 // Called by atom GC (possibly in the gc thread): must not call Prolog.
 int release_cloud(atom_t a) {
-  if (CloudBox** slot = box_slot(a)) {
+  if (CloudBox** slot = blob_slot<CloudBox>(a)) {
     delete *slot;
     *slot = nullptr;
   }
@@ -93,7 +96,7 @@ int release_cloud(atom_t a) {
 // <domus_cloud>(0x55d0c8a4f2a0, 640x480, 254456 valid)
 int write_cloud(IOSTREAM* s, atom_t a, int /*flags*/) {
   char buf[160];
-  CloudBox** slot = box_slot(a);
+  CloudBox** slot = blob_slot<CloudBox>(a);
   if (slot == nullptr || *slot == nullptr) {
     std::snprintf(buf, sizeof buf, "<domus_cloud>(%p, released)",
                   slot ? static_cast<void*>(*slot) : nullptr);
@@ -894,6 +897,17 @@ domus::OccupancyGrid get_grid(term_t t, term_t pred) {
   return g;
 }
 
+// Prefer: none, or point(X, Y) [m] (a robot position).
+std::optional<Eigen::Vector2d> get_prefer(term_t t, term_t pred) {
+  if (PL_is_functor(t, functor("point", 2)))
+    return Eigen::Vector2d(get_number(get_arg_of(t, "point", 2, 1, pred, "point"), pred, "prefer"),
+                           get_number(get_arg_of(t, "point", 2, 2, pred, "point"), pred, "prefer"));
+  char* a = nullptr;
+  if (!PL_get_atom_chars(t, &a) || std::string(a) != "none")
+    throw_domain_error("prefer", t, pred, "prefer is none or point(X, Y)");
+  return std::nullopt;
+}
+
 void put_int(term_t t, long long v) { check(PL_put_int64(t, static_cast<int64_t>(v))); }
 
 void put_grid(term_t t, const domus::OccupancyGrid& g) {
@@ -974,14 +988,7 @@ NAMED_PREDICATE("$domus_free_spot", domus_free_spot, 7) {
     p.object_radius_m = get_number(A2.C_, A6.C_, "radius");
     p.clutter_margin_m = get_number(A3.C_, A6.C_, "clutter_margin");
     p.edge_margin_m = get_number(A4.C_, A6.C_, "edge_margin");
-    if (PL_is_functor(A5.C_, functor("point", 2))) {
-      p.prefer = Eigen::Vector2d(get_number(get_arg_of(A5.C_, "point", 2, 1, A6.C_, "point"), A6.C_, "prefer"),
-                                 get_number(get_arg_of(A5.C_, "point", 2, 2, A6.C_, "point"), A6.C_, "prefer"));
-    } else {
-      char* a = nullptr;
-      if (!PL_get_atom_chars(A5.C_, &a) || std::string(a) != "none")
-        throw_domain_error("prefer", A5.C_, A6.C_, "prefer is none or point(X, Y)");
-    }
+    p.prefer = get_prefer(A5.C_, A6.C_);
     const auto spot = domus::find_free_spot(g, p);
     if (!spot) return false;
     const term_t a = PL_new_term_refs(5);
@@ -1042,11 +1049,7 @@ struct PlaceBox {
 };
 
 int release_place_index(atom_t a) {
-  size_t len = 0;
-  PL_blob_t* type = nullptr;
-  void* data = PL_blob_data(a, &len, &type);
-  if (data != nullptr && len == sizeof(PlaceBox*)) {
-    auto** slot = static_cast<PlaceBox**>(data);
+  if (PlaceBox** slot = blob_slot<PlaceBox>(a)) {
     delete *slot;
     *slot = nullptr;
   }
@@ -1054,10 +1057,8 @@ int release_place_index(atom_t a) {
 }
 
 int write_place_index(IOSTREAM* s, atom_t a, int /*flags*/) {
-  size_t len = 0;
-  PL_blob_t* type = nullptr;
-  void* data = PL_blob_data(a, &len, &type);
-  const PlaceBox* b = data != nullptr && len == sizeof(PlaceBox*) ? *static_cast<PlaceBox**>(data) : nullptr;
+  PlaceBox** slot = blob_slot<PlaceBox>(a);
+  const PlaceBox* b = slot ? *slot : nullptr;
   char buf[96];
   std::snprintf(buf, sizeof buf, "<domus_place_index>(%p)", static_cast<const void*>(b));
   return Sfputs(buf, s) >= 0;
@@ -1157,15 +1158,7 @@ NAMED_PREDICATE("$domus_place_rank", domus_place_rank, 4) {
   const Subject s{A3.C_, A1.C_, 0};
   return guard(s, [&]() -> foreign_t {
     PlaceBox* box = require_place_index(A1.C_, A3.C_);
-    std::optional<Eigen::Vector2d> robot;
-    if (PL_is_functor(A2.C_, functor("point", 2))) {
-      robot = Eigen::Vector2d(get_number(get_arg_of(A2.C_, "point", 2, 1, A3.C_, "point"), A3.C_, "prefer"),
-                              get_number(get_arg_of(A2.C_, "point", 2, 2, A3.C_, "point"), A3.C_, "prefer"));
-    } else {
-      char* a = nullptr;
-      if (!PL_get_atom_chars(A2.C_, &a) || std::string(a) != "none")
-        throw_domain_error("prefer", A2.C_, A3.C_, "prefer is none or point(X, Y)");
-    }
+    const std::optional<Eigen::Vector2d> robot = get_prefer(A2.C_, A3.C_);
     const functor_t minus = functor("-", 2), point = functor("point", 3);
     const term_t list = new_ref();
     check(PL_put_nil(list));
