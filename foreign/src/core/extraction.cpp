@@ -152,7 +152,7 @@ struct Workspace {
   std::vector<std::pair<std::uint32_t, int>> border;
   std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts, p0;
   std::vector<Eigen::Vector2d> pos;
-  detail::Mask mask;
+  detail::BitGrid mask;
   detail::Moments moments;
   Kept kept;
 };
@@ -169,32 +169,34 @@ struct FloorGrid {
   int gy(std::uint32_t c) const { return static_cast<int>(c / static_cast<std::uint32_t>(nx)); }
 };
 
-double dist_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+// Squared distance from p to the segment [a, b] [m^2] (squared: compared, never summed).
+double dist2_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const Eigen::Vector2d ab = b - a;
   const double L2 = ab.squaredNorm();
   const double t = L2 > 0 ? std::clamp((p - a).dot(ab) / L2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
+  return (a + t * ab - p).squaredNorm();
 }
 
 // Splits a blob at its corners: the chord between the extremes along the principal axis, the
 // cell farthest from it is a joint when farther than corner_split_m (polygon approximation,
-// Douglas-Peucker style), recursively.
-void split_lines(const std::vector<Eigen::Vector2d>& pos, std::vector<int> cells, int depth,
+// Douglas-Peucker style), recursively. `cells` is sorted in place into the pieces' order.
+void split_lines(const std::vector<Eigen::Vector2d>& pos, int* cells, std::size_t n, int depth,
                  const ExtractionParams& P, std::vector<Segment>& out) {
-  if (cells.empty()) return;
+  if (n == 0) return;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (int i : cells) mean += pos[static_cast<std::size_t>(i)];
-  mean /= static_cast<double>(cells.size());
+  for (std::size_t k = 0; k < n; ++k) mean += pos[static_cast<std::size_t>(cells[k])];
+  mean /= static_cast<double>(n);
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (int i : cells) {
-    const Eigen::Vector2d d = pos[static_cast<std::size_t>(i)] - mean;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector2d d = pos[static_cast<std::size_t>(cells[k])] - mean;
     cov += d * d.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
   const Eigen::Vector2d axis = es.eigenvectors().col(1);
   int ia = cells[0], ib = cells[0];
   double tmin = 1e300, tmax = -1e300;
-  for (int i : cells) {
+  for (std::size_t k = 0; k < n; ++k) {
+    const int i = cells[k];
     const double t = (pos[static_cast<std::size_t>(i)] - mean).dot(axis);
     if (t < tmin) { tmin = t; ia = i; }
     if (t > tmax) { tmax = t; ib = i; }
@@ -202,24 +204,26 @@ void split_lines(const std::vector<Eigen::Vector2d>& pos, std::vector<int> cells
   const Eigen::Vector2d A = pos[static_cast<std::size_t>(ia)], B = pos[static_cast<std::size_t>(ib)];
   double dmax = -1;
   int ic = -1;
-  for (int i : cells) {
-    const double d = dist_to_segment(pos[static_cast<std::size_t>(i)], A, B);
-    if (d > dmax) { dmax = d; ic = i; }
+  for (std::size_t k = 0; k < n; ++k) {
+    const double d = dist2_to_segment(pos[static_cast<std::size_t>(cells[k])], A, B);
+    if (d > dmax) { dmax = d; ic = cells[k]; }
   }
-  if (dmax > P.corner_split_m && depth < 4 && cells.size() >= 8) {
+  if (dmax > P.corner_split_m * P.corner_split_m && depth < 4 && n >= 8) {
     const Eigen::Vector2d C = pos[static_cast<std::size_t>(ic)];
-    std::vector<int> left, right;
-    for (int i : cells) {
+    // The cells nearer the chord A-C first, then those nearer C-B, each in their order.
+    auto left = [&](int i) {
       const Eigen::Vector2d& p = pos[static_cast<std::size_t>(i)];
-      (dist_to_segment(p, A, C) <= dist_to_segment(p, C, B) ? left : right).push_back(i);
-    }
-    if (!left.empty() && !right.empty()) {
-      split_lines(pos, std::move(left), depth + 1, P, out);
-      split_lines(pos, std::move(right), depth + 1, P, out);
+      return dist2_to_segment(p, A, C) <= dist2_to_segment(p, C, B);
+    };
+    int* mid = std::stable_partition(cells, cells + n, left);
+    const std::size_t nl = static_cast<std::size_t>(mid - cells);
+    if (nl > 0 && nl < n) {
+      split_lines(pos, cells, nl, depth + 1, P, out);
+      split_lines(pos, mid, n - nl, depth + 1, P, out);
       return;
     }
   }
-  out.push_back({std::move(cells), A, B});
+  out.push_back({std::vector<int>(cells, cells + n), A, B});
 }
 
 
@@ -567,7 +571,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     for (std::size_t c = 0; c < ncell; ++c)
       if (count[c] >= static_cast<std::uint32_t>(P.min_cell_points) && czmax[c] - czmin[c] >= P.min_vertical_span_m)
         grey[c] = count[c];
-    detail::Mask& mkv = W.mask;
+    detail::BitGrid& mkv = W.mask;
     mkv.reset(0, 0, GW, GH);
     for (int y = 1; y + 1 < GH; ++y) {
       const std::uint32_t* g0 = grey.data() + static_cast<std::size_t>(y - 1) * GW;
@@ -578,23 +582,33 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         const std::uint32_t s = g0[x - 1] + g0[x] + g0[x + 1] + g1[x - 1] + g1[x] + g1[x + 1] + g2[x - 1] + g2[x] + g2[x + 1];
         // A cell is kept when the smoothed image is bright enough and the cell itself is
         // vertical; the closing then joins broken lines.
-        if (s >= static_cast<std::uint32_t>(2 * P.min_cell_points)) mkv.at(x, y) = 1;
+        if (s >= static_cast<std::uint32_t>(2 * P.min_cell_points)) mkv.set(x, y);
       }
     }
-    detail::close_mask(mkv, 1);
-    // Mask cells in row-major order, and their blobs (8-connected components).
+    mkv.close(1);
+    // Mask cells in row-major order, and their blobs (8-connected components: the mask's runs
+    // joined, numbered in the order of their first cell).
     std::vector<detail::Cell>& vcells = W.vcells;
     std::vector<std::uint32_t>& vcell_id = W.vcell_id;
     vcells.clear();
     vcell_id.clear();
-    for (int y = 0; y < GH; ++y)
-      for (int x = 0; x < GW; ++x)
-        if (mkv.at(x, y)) {
-          vcells.emplace_back(x, y);
-          vcell_id.push_back(static_cast<std::uint32_t>(y) * GW + x);
-        }
+    detail::GridRuns& mruns = W.runs;
+    mruns.label(mkv, 1);
     std::vector<int>& labels = W.vlabels;
-    const int nb = detail::label_cells(vcells, 1, labels);
+    labels.clear();
+    std::vector<int>& blob_of = W.root_of;  // root run -> blob
+    blob_of.assign(mruns.runs.size(), -1);
+    int nb = 0;
+    for (std::size_t r = 0; r < mruns.runs.size(); ++r) {
+      const auto& R = mruns.runs[r];
+      int& b = blob_of[static_cast<std::size_t>(mruns.find(static_cast<int>(r)))];
+      if (b < 0) b = nb++;
+      for (int x = R.x0; x <= R.x1; ++x) {
+        vcells.emplace_back(x, R.y);
+        vcell_id.push_back(static_cast<std::uint32_t>(R.y) * GW + x);
+        labels.push_back(b);
+      }
+    }
     std::vector<Eigen::Vector2d>& pos = W.pos;
     pos.resize(vcells.size());
     for (std::size_t i = 0; i < vcells.size(); ++i)
@@ -629,7 +643,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         if (npts < P.min_leg_points) continue;
         cells.assign(bcells.begin() + bstart[static_cast<std::size_t>(b)], bcells.begin() + bstart[static_cast<std::size_t>(b) + 1]);
         blob_segs.clear();
-        split_lines(pos, cells, 0, P, blob_segs);
+        split_lines(pos, cells.data(), cells.size(), 0, P, blob_segs);
         for (Segment& s : blob_segs)
           if (points_of(s.cells) >= P.min_leg_points) segs.push_back(std::move(s));
       }

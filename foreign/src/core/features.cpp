@@ -107,7 +107,7 @@ void compute_extent(PointSpan pts, const Moments& box, Component& c, const Extra
   const int a0 = static_cast<int>(std::floor(amin * inv)), b0 = static_cast<int>(std::floor(bmin * inv));
   const int aw = static_cast<int>(std::floor(amax * inv)) - a0 + 1;
   const int bh = static_cast<int>(std::floor(bmax * inv)) - b0 + 1;
-  Mask mask;
+  static thread_local BitGrid mask;  // scratch kept per thread between calls
   mask.reset(a0 - pad, b0 - pad, aw + 2 * pad, bh + 2 * pad);
   const int nxcol = static_cast<int>(std::floor((xmax - xmin) / cell)) + 1;
   std::vector<float> col_lo(static_cast<std::size_t>(nxcol), std::numeric_limits<float>::max());
@@ -119,14 +119,13 @@ void compute_extent(PointSpan pts, const Moments& box, Component& c, const Extra
     // a >= ao and b >= bo, so truncation is the floor (clamped against rounding at the top).
     const int ia = std::min(aw - 1, static_cast<int>((a - ao) * inv));
     const int ib = std::min(bh - 1, static_cast<int>((b - bo) * inv));
-    mask.m[static_cast<std::size_t>(ib + pad) * mask.w + (ia + pad)] = 1;
+    mask.set(a0 + ia, b0 + ib);
     const int col = std::min(nxcol - 1, static_cast<int>((p.x() - xmin) * inv));
     col_lo[static_cast<std::size_t>(col)] = std::min(col_lo[static_cast<std::size_t>(col)], p.y());
     col_hi[static_cast<std::size_t>(col)] = std::max(col_hi[static_cast<std::size_t>(col)], p.y());
   }
-  close_mask(mask, P.closing_cells);
-  std::size_t occupied = 0;
-  for (auto v : mask.m) occupied += v;
+  mask.close(P.closing_cells);
+  const std::size_t occupied = mask.count();
   c.area = static_cast<double>(occupied) * cell * cell;
   std::vector<std::pair<double, double>> ext;
   ext.reserve(static_cast<std::size_t>(nxcol) * 2);

@@ -10,35 +10,8 @@
 namespace domus::detail {
 
 namespace {
-// The mask as bits, 64 cells per word, row by row (bit i of word j of a row = cell 64j + i).
-// Dilation and erosion along x are shifts of whole words, along y ORs / ANDs of whole rows:
-// about 64 times fewer operations than on bytes. Cells outside the mask count as empty.
-struct Bits {
-  int w = 0, h = 0, nw = 0;
-  std::vector<std::uint64_t> v, tmp;
-  std::uint64_t last_word_mask() const { return (w % 64) ? (~0ULL >> (64 - w % 64)) : ~0ULL; }
-  std::uint64_t* row(std::vector<std::uint64_t>& a, int y) { return a.data() + static_cast<std::size_t>(y) * nw; }
-};
-
-void pack(const Mask& mk, Bits& b) {
-  b.w = mk.w;
-  b.h = mk.h;
-  b.nw = (mk.w + 63) / 64;
-  b.v.assign(static_cast<std::size_t>(b.nw) * b.h, 0);
-  for (int y = 0; y < mk.h; ++y) {
-    const std::uint8_t* in = mk.m.data() + static_cast<std::size_t>(y) * mk.w;
-    std::uint64_t* out = b.row(b.v, y);
-    for (int x = 0; x < mk.w; ++x) out[x >> 6] |= static_cast<std::uint64_t>(in[x] != 0) << (x & 63);
-  }
-}
-
-void unpack(const Bits& b, Mask& mk) {
-  for (int y = 0; y < b.h; ++y) {
-    const std::uint64_t* in = b.v.data() + static_cast<std::size_t>(y) * b.nw;
-    std::uint8_t* out = mk.m.data() + static_cast<std::size_t>(y) * mk.w;
-    for (int x = 0; x < b.w; ++x) out[x] = static_cast<std::uint8_t>((in[x >> 6] >> (x & 63)) & 1U);
-  }
-}
+std::uint64_t last_word_mask(const BitGrid& b) { return (b.w % 64) ? (~0ULL >> (64 - b.w % 64)) : ~0ULL; }
+std::uint64_t* row(std::vector<std::uint64_t>& a, const BitGrid& b, int y) { return a.data() + static_cast<std::size_t>(y) * b.nw; }
 
 // Row bits moved so that bit x receives cell x + d (d in [-63, 63]); cells outside are 0.
 inline std::uint64_t shifted(const std::uint64_t* row, int nw, int j, int d) {
@@ -52,12 +25,12 @@ inline std::uint64_t shifted(const std::uint64_t* row, int nw, int j, int d) {
   return (row[j] << e) | (prev >> (64 - e));
 }
 
-void pass_x(Bits& b, int r, bool dilate) {
+void pass_x(BitGrid& b, int r, bool dilate) {
   b.tmp.resize(b.v.size());
-  const std::uint64_t last = b.last_word_mask();
+  const std::uint64_t last = last_word_mask(b);
   for (int y = 0; y < b.h; ++y) {
-    const std::uint64_t* in = b.row(b.v, y);
-    std::uint64_t* out = b.row(b.tmp, y);
+    const std::uint64_t* in = row(b.v, b, y);
+    std::uint64_t* out = row(b.tmp, b, y);
     for (int j = 0; j < b.nw; ++j) {
       std::uint64_t acc = in[j];
       for (int d = 1; d <= r; ++d) {
@@ -71,16 +44,16 @@ void pass_x(Bits& b, int r, bool dilate) {
   b.v.swap(b.tmp);
 }
 
-void pass_y(Bits& b, int r, bool dilate) {
+void pass_y(BitGrid& b, int r, bool dilate) {
   b.tmp.assign(b.v.size(), 0);
   for (int y = 0; y < b.h; ++y) {
-    std::uint64_t* out = b.row(b.tmp, y);
+    std::uint64_t* out = row(b.tmp, b, y);
     if (!dilate && (y - r < 0 || y + r >= b.h)) continue;  // the window leaves the mask: empty
     const int k0 = std::max(0, y - r), k1 = std::min(b.h - 1, y + r);
-    const std::uint64_t* first = b.row(b.v, k0);
+    const std::uint64_t* first = row(b.v, b, k0);
     std::copy(first, first + b.nw, out);
     for (int k = k0 + 1; k <= k1; ++k) {
-      const std::uint64_t* in = b.row(b.v, k);
+      const std::uint64_t* in = row(b.v, b, k);
       if (dilate)
         for (int j = 0; j < b.nw; ++j) out[j] |= in[j];
       else
@@ -91,15 +64,18 @@ void pass_y(Bits& b, int r, bool dilate) {
 }
 }  // namespace
 
-void close_mask(Mask& mask, int r) {
-  if (r <= 0 || mask.m.empty()) return;
-  static thread_local Bits b;  // scratch kept per thread between calls
-  pack(mask, b);
-  pass_x(b, std::min(r, 63), true);
-  pass_y(b, r, true);
-  pass_x(b, std::min(r, 63), false);
-  pass_y(b, r, false);
-  unpack(b, mask);
+std::size_t BitGrid::count() const {
+  std::size_t n = 0;
+  for (std::uint64_t word : v) n += static_cast<std::size_t>(__builtin_popcountll(word));
+  return n;
+}
+
+void BitGrid::close(int r) {
+  if (r <= 0 || v.empty()) return;
+  pass_x(*this, std::min(r, 63), true);
+  pass_y(*this, r, true);
+  pass_x(*this, std::min(r, 63), false);
+  pass_y(*this, r, false);
 }
 
 int GridRuns::find(int i) {
@@ -110,10 +86,7 @@ int GridRuns::find(int i) {
   return i;
 }
 
-// The occupied cells of each grid row form runs; two runs are joined (union-find) when they lie
-// at most `reach` rows apart and their x intervals, one widened by `reach`, overlap - exactly
-// when some cell of one is within `reach` of some cell of the other in x and y. That costs a
-// few operations per run instead of the (2 reach + 1)^2 neighbours a flood fill visits per cell.
+// The occupied cells of each grid row form runs, joined by unite_runs().
 int GridRuns::label(std::vector<int>& at, int W, int H, int reach) {
   runs.clear();
   row_start.assign(static_cast<std::size_t>(H) + 1, 0);
@@ -128,6 +101,47 @@ int GridRuns::label(std::vector<int>& at, int W, int H, int reach) {
     }
   }
   row_start[static_cast<std::size_t>(H)] = static_cast<int>(runs.size());
+  return unite_runs(H, reach);
+}
+
+int GridRuns::label(const BitGrid& g, int reach) {
+  runs.clear();
+  row_start.assign(static_cast<std::size_t>(g.h) + 1, 0);
+  for (int y = 0; y < g.h; ++y) {
+    row_start[static_cast<std::size_t>(y)] = static_cast<int>(runs.size());
+    const std::uint64_t* row = g.v.data() + static_cast<std::size_t>(y) * g.nw;
+    int open = -1;  // start of the run being read, or -1
+    for (int j = 0; j < g.nw; ++j) {
+      std::uint64_t word = row[j];
+      int base = 64 * j;
+      // Alternate between the next set bit (a run starts) and the next clear bit (it ends).
+      int pos = 0;
+      while (pos < 64) {
+        if (open < 0) {
+          const std::uint64_t rest = pos ? word >> pos : word;
+          if (!rest) break;
+          pos += __builtin_ctzll(rest);
+          open = base + pos;
+        } else {
+          const std::uint64_t rest = ~(pos ? word >> pos : word) & (pos ? (~0ULL >> pos) : ~0ULL);
+          if (!rest) break;
+          pos += __builtin_ctzll(rest);
+          runs.push_back({open, base + pos - 1, y});
+          open = -1;
+        }
+      }
+    }
+    if (open >= 0) runs.push_back({open, g.w - 1, y});
+  }
+  row_start[static_cast<std::size_t>(g.h)] = static_cast<int>(runs.size());
+  return unite_runs(g.h, reach);
+}
+
+// Two runs are joined (union-find) when they lie at most `reach` rows apart and their x
+// intervals, one widened by `reach`, overlap - exactly when some cell of one is within `reach`
+// of some cell of the other in x and y. That costs a few operations per run instead of the
+// (2 reach + 1)^2 neighbours a flood fill visits per cell.
+int GridRuns::unite_runs(int H, int reach) {
   parent.resize(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) parent[i] = static_cast<int>(i);
   int n = static_cast<int>(runs.size());

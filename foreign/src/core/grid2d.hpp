@@ -10,20 +10,32 @@ namespace domus::detail {
 
 using Cell = std::pair<int, int>;
 
-// A dense byte mask over an axis-aligned box of cells [x0, x0+w) x [y0, y0+h).
-struct Mask {
-  int x0 = 0, y0 = 0, w = 0, h = 0;
-  std::vector<std::uint8_t> m;
+// A dense bit mask over an axis-aligned box of cells [x0, x0+w) x [y0, y0+h): 64 cells per
+// word, row by row (bit i of word j of a row is cell x0 + 64 j + i). The closing works on whole
+// words (about 64 times fewer operations than on a byte per cell).
+struct BitGrid {
+  int x0 = 0, y0 = 0, w = 0, h = 0, nw = 0;  // nw: words per row
+  std::vector<std::uint64_t> v, tmp;
   void reset(int x0_, int y0_, int w_, int h_) {
     x0 = x0_; y0 = y0_; w = w_; h = h_;
-    m.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), 0);
+    nw = (w + 63) / 64;
+    v.assign(static_cast<std::size_t>(nw) * static_cast<std::size_t>(h), 0);
   }
-  std::uint8_t& at(int x, int y) { return m[static_cast<std::size_t>(y - y0) * w + (x - x0)]; }
-  bool inside(int x, int y) const { return x >= x0 && y >= y0 && x < x0 + w && y < y0 + h; }
+  // Cell (x, y), absolute coordinates inside the box.
+  void set(int x, int y) {
+    const int dx = x - x0;
+    v[static_cast<std::size_t>(y - y0) * nw + static_cast<std::size_t>(dx >> 6)] |= std::uint64_t{1} << (dx & 63);
+  }
+  bool get(int x, int y) const {
+    const int dx = x - x0;
+    return (v[static_cast<std::size_t>(y - y0) * nw + static_cast<std::size_t>(dx >> 6)] >> (dx & 63)) & 1U;
+  }
+  std::size_t count() const;  // set cells
+  // Morphological closing (dilation then erosion) with a (2r+1)^2 square, separable. Cells
+  // outside the box count as empty, so the erosion clears the r cells along the box's edge:
+  // pad the box by r for a closing that keeps what touches it.
+  void close(int r);
 };
-
-// Morphological closing (dilation then erosion) with a (2r+1)^2 square, separable.
-void close_mask(Mask& mask, int r);
 
 // Connected components of a set of cells (repeats allowed, e.g. one per point), where two cells are neighbours when they
 // are at most `reach` cells apart in x and in y (reach 1 = 8-connectivity). Returns one label
@@ -40,7 +52,11 @@ struct GridRuns {
   std::vector<Run> runs;
   std::vector<int> parent, row_start;
   int label(std::vector<int>& at, int W, int H, int reach);
+  // The same for the set cells of a bit grid (run coordinates relative to its box).
+  int label(const BitGrid& grid, int reach);
   int find(int i);
+ private:
+  int unite_runs(int H, int reach);  // after runs and row_start are filled
 };
 
 // Convex hull (counter-clockwise, no repeated first point) of 2D points, Andrew's monotone chain.

@@ -1,0 +1,126 @@
+// The 2D grid helpers of the extraction (foreign/src/core/grid2d.hpp): the bit grid, its
+// closing, and the connected runs read from its words.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+#include <vector>
+
+#include "../../foreign/src/core/grid2d.hpp"
+
+using domus::detail::BitGrid;
+using domus::detail::GridRuns;
+
+namespace {
+
+// The components of a grid by the reference path (GridRuns on an int grid, -2 = occupied):
+// per occupied cell in row-major order, its component's lowest run index.
+std::vector<int> reference_roots(const std::vector<std::vector<bool>>& occ, int reach, int& n) {
+  const int H = static_cast<int>(occ.size()), W = static_cast<int>(occ[0].size());
+  std::vector<int> at(static_cast<std::size_t>(W) * H, -1);
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      if (occ[y][x]) at[static_cast<std::size_t>(y) * W + x] = -2;
+  GridRuns gr;
+  n = gr.label(at, W, H, reach);
+  std::vector<int> roots;
+  for (int y = 0; y < H; ++y)
+    for (int x = 0; x < W; ++x)
+      if (occ[y][x]) roots.push_back(gr.find(at[static_cast<std::size_t>(y) * W + x]));
+  return roots;
+}
+
+}  // namespace
+
+TEST(BitGrid, SetGetCountWithAnOffsetBox) {
+  BitGrid g;
+  g.reset(-5, 10, 130, 3);  // three words a row, the last one partial
+  EXPECT_EQ(g.nw, 3);
+  g.set(-5, 10);    // first cell
+  g.set(58, 10);    // bit 63 of word 0
+  g.set(59, 11);    // bit 0 of word 1
+  g.set(124, 12);   // last cell (x0 + w - 1)
+  g.set(124, 12);   // twice: still one cell
+  EXPECT_TRUE(g.get(-5, 10));
+  EXPECT_TRUE(g.get(58, 10));
+  EXPECT_TRUE(g.get(59, 11));
+  EXPECT_TRUE(g.get(124, 12));
+  EXPECT_FALSE(g.get(59, 10));
+  EXPECT_FALSE(g.get(123, 12));
+  EXPECT_EQ(g.count(), 4u);
+}
+
+TEST(BitGrid, ClosingFillsGapsUpToTwiceItsRadiusAndErodesAtTheBox) {
+  // A row of cells with a one-cell and a three-cell gap: closing with r = 1 fills the first
+  // gap only. Cells outside the box count as empty, so the erosion takes the r cells at each
+  // end of the row (callers pad their boxes by the radius).
+  BitGrid g;
+  g.reset(0, 0, 100, 5);
+  for (int x = 0; x < 100; ++x)
+    if (x != 40 && (x < 70 || x > 72)) g.set(x, 2);
+  g.close(1);
+  EXPECT_TRUE(g.get(40, 2));
+  EXPECT_FALSE(g.get(71, 2));
+  EXPECT_FALSE(g.get(0, 2));
+  EXPECT_TRUE(g.get(1, 2));
+  EXPECT_TRUE(g.get(98, 2));
+  EXPECT_FALSE(g.get(99, 2));
+  EXPECT_FALSE(g.get(50, 1));  // no growth off the line
+  EXPECT_FALSE(g.get(50, 3));
+  EXPECT_EQ(g.count(), 95u);   // 96 set, the one-cell gap filled, the two ends eroded
+  // r = 2 fills the three-cell gap too (a gap of up to 2r cells closes).
+  BitGrid h;
+  h.reset(0, 0, 100, 5);
+  for (int x = 0; x < 100; ++x)
+    if (x < 70 || x > 72) h.set(x, 2);
+  h.close(2);
+  EXPECT_TRUE(h.get(71, 2));
+  EXPECT_EQ(h.count(), 96u);  // all 100 but two cells at each end
+}
+
+TEST(GridRuns, RunsFromBitsJoinAsTheIntGridDoes) {
+  // Seeded random grids whose widths put runs across word boundaries and at the last column:
+  // the bit path gives the same runs, the same number of components and the same
+  // representative for every cell as the int-grid path, for every reach.
+  std::mt19937 rng(20261216);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int W = 1 + static_cast<int>(rng() % 200), H = 1 + static_cast<int>(rng() % 20);
+    const double density = 0.2 + 0.7 * (rng() % 1000) / 1000.0;
+    std::bernoulli_distribution on(density);
+    std::vector<std::vector<bool>> occ(static_cast<std::size_t>(H), std::vector<bool>(static_cast<std::size_t>(W)));
+    BitGrid g;
+    g.reset(3, -7, W, H);
+    for (int y = 0; y < H; ++y)
+      for (int x = 0; x < W; ++x)
+        if (on(rng)) {
+          occ[y][x] = true;
+          g.set(3 + x, -7 + y);
+        }
+    for (int reach : {1, 2, 3}) {
+      int n_ref = 0;
+      const std::vector<int> ref = reference_roots(occ, reach, n_ref);
+      GridRuns gr;
+      const int n = gr.label(g, reach);
+      ASSERT_EQ(n, n_ref) << "trial " << trial << " reach " << reach;
+      std::vector<int> roots;
+      for (std::size_t r = 0; r < gr.runs.size(); ++r)
+        for (int x = gr.runs[r].x0; x <= gr.runs[r].x1; ++x) {
+          ASSERT_TRUE(occ[gr.runs[r].y][x]);
+          roots.push_back(gr.find(static_cast<int>(r)));
+        }
+      ASSERT_EQ(roots, ref) << "trial " << trial << " reach " << reach;
+    }
+  }
+}
+
+TEST(GridRuns, AFullRowIsOneRunAcrossWords) {
+  BitGrid g;
+  g.reset(0, 0, 200, 2);
+  for (int x = 0; x < 200; ++x) g.set(x, 1);
+  GridRuns gr;
+  EXPECT_EQ(gr.label(g, 1), 1);
+  ASSERT_EQ(gr.runs.size(), 1u);
+  EXPECT_EQ(gr.runs[0].x0, 0);
+  EXPECT_EQ(gr.runs[0].x1, 199);
+  EXPECT_EQ(gr.runs[0].y, 1);
+}
