@@ -390,6 +390,11 @@ domus_live_clouds(Count) :-
 %       horizontal cell from a vertical one [m], in [0, 1].  Default 0.10.
 %     - horizontal_dominance(+F): a cell is horizontal when its band points
 %       outnumber F times the points in the window, >= 0.  Default 1.
+%     - residual_max_bands(+N): once the planes of the bands found are
+%       taken, the histogram of the points left is searched once more and at
+%       most N new bands (the most prominent) are taken: a small far surface
+%       makes no peak beside a large near one [bands], integer in [0, 16]
+%       (0: one search).  Default 3.
 %
 %   *Clustering on the floor projection*:
 %

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -500,6 +501,8 @@ TEST(Params, BadValuesAreDomainErrors) {
       {"peak_half_width_m", [](ExtractionParams& p) { p.peak_half_width_m = 0; }},
       {"vertical_window_m", [](ExtractionParams& p) { p.vertical_window_m = -0.1; }},
       {"horizontal_dominance", [](ExtractionParams& p) { p.horizontal_dominance = -1; }},
+      {"residual_max_bands", [](ExtractionParams& p) { p.residual_max_bands = -1; }},
+      {"residual_max_bands", [](ExtractionParams& p) { p.residual_max_bands = 17; }},
       {"cluster_gap_cells", [](ExtractionParams& p) { p.cluster_gap_cells = 0; }},
       {"closing_cells", [](ExtractionParams& p) { p.closing_cells = -1; }},
       {"min_horizontal_area_m2", [](ExtractionParams& p) { p.min_horizontal_area_m2 = -0.1; }},
@@ -709,6 +712,73 @@ TEST(Features, VerticalGridNormalFacesTheOrigin) {
   EXPECT_NEAR(comp.height, 0.6, 1e-5);
   EXPECT_NEAR(std::abs(comp.pca_vectors(2, 0)), 1.0, 1e-6);  // smallest axis = the normal (x)
   EXPECT_NEAR(comp.pca_values(2), 0.0, 1e-9);
+}
+
+// The second search of the height histogram (residual_max_bands). A 1 m x 1 m plane near the
+// robot, 40,000 points in one height bin, and a small far one (0.4 m x 0.4 m, 1,600 points
+// spread over +-2 cm by range noise, its highest bin about 330): the far plane's peak is under
+// 4 % of the highest bin, so the first search has no band for it; with the near plane's
+// points taken away the second search finds it.
+Cloud near_and_far_planes(double far_x, double far_z) {
+  Cloud c;
+  for (int i = 0; i < 200; ++i)
+    for (int j = 0; j < 200; ++j) c.xyz.emplace_back(1.0f + 0.005f * i, -0.5f + 0.005f * j, 0.445f);
+  std::mt19937 rng(7);
+  std::normal_distribution<float> noise(0.0f, 0.01f);
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j)
+      c.xyz.emplace_back(static_cast<float>(far_x) + 0.01f * i, -0.2f + 0.01f * j,
+                         static_cast<float>(far_z) + std::clamp(noise(rng), -0.02f, 0.02f));
+  c.width = static_cast<std::uint32_t>(c.xyz.size());
+  return c;
+}
+
+std::string describe_all(const std::vector<Component>& cs) {
+  std::string s;
+  for (const Component& c : cs) s += describe(c) + "\n";
+  return s;
+}
+
+std::vector<Component> horizontals_of(const Extraction& x) {
+  std::vector<Component> out;
+  for (const Component& c : x.components)
+    if (c.type == ComponentType::horizontal) out.push_back(c);
+  return out;
+}
+
+TEST(ResidualPeaks, SmallFarPlaneBesideALargeNearOneIsFound) {
+  const Cloud c = near_and_far_planes(3.5, 0.475);
+  ExtractionParams P;
+  P.adapt_density = false;  // the thresholds of a full frame
+  P.residual_max_bands = 0;
+  const std::vector<Component> one = horizontals_of(domus::extract(c, P));
+  ASSERT_EQ(one.size(), 1u) << describe_all(one);
+  EXPECT_NEAR(one[0].height, 0.445, 1e-3);
+  EXPECT_EQ(one[0].points, 40000u);
+
+  P.residual_max_bands = ExtractionParams{}.residual_max_bands;
+  const std::vector<Component> two = horizontals_of(domus::extract(c, P));
+  ASSERT_EQ(two.size(), 2u) << describe_all(two);
+  const Component& far = two[0].center.x() > two[1].center.x() ? two[0] : two[1];
+  EXPECT_NEAR(far.center.x(), 3.7, 0.02);
+  EXPECT_NEAR(far.center.y(), 0.0, 0.02);
+  EXPECT_NEAR(far.height, 0.475, 0.005);
+  EXPECT_GT(far.points, 1000u);   // most of its 1,600 points (those of its band)
+  EXPECT_NEAR(far.area, 0.16, 0.03);
+}
+
+// A plane the second search gives that touches one already taken, within vertical_window_m of
+// its height, is the rest of that surface (its noisy far edge), not a surface of its own.
+TEST(ResidualPeaks, RestOfATakenPlaneIsNoPlaneOfItsOwn) {
+  ExtractionParams P;
+  P.adapt_density = false;
+  // the small plane against the near one's far edge (x = 2.0): dropped
+  const std::vector<Component> touching = horizontals_of(domus::extract(near_and_far_planes(2.0, 0.475), P));
+  ASSERT_EQ(touching.size(), 1u) << describe_all(touching);
+  EXPECT_NEAR(touching[0].height, 0.445, 1e-3);
+  // the same 0.5 m away: a plane of its own
+  const std::vector<Component> apart = horizontals_of(domus::extract(near_and_far_planes(2.5, 0.475), P));
+  EXPECT_EQ(apart.size(), 2u) << describe_all(apart);
 }
 
 TEST(Features, EmptyComponentIsAnError) {

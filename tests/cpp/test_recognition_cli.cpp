@@ -99,8 +99,9 @@ TEST(DetectCli, UsageErrors) {
 }  // namespace
 
 // `domus eval` on the first scene of the seed-1 random dataset (the one of docs/evaluation.md):
-// a dining table and three chairs; the table and two chairs are recognised where they stand,
-// the far chair's seat (3.1 m) is not extracted, so it counts as missed.
+// a dining table and three chairs, all recognised where they stand (the far chair's seat, 3.1 m
+// away and 2 cm above a near one, is found by the second search of the height histogram:
+// before it, it was not extracted and counted as missed).
 TEST(EvalCli, FirstSceneOfTheSeed1Dataset) {
   const fs::path dir = temp_dir("eval");
   const CliRun sim = run("simulate --random 1 --seed 1 --out " + dir.string() + " -q");
@@ -111,14 +112,14 @@ TEST(EvalCli, FirstSceneOfTheSeed1Dataset) {
   const auto& w = j["within"];
   EXPECT_EQ(w["scenes"], 1);
   EXPECT_EQ(w["pieces"], 4);
-  EXPECT_EQ(w["correct"], 3);
+  EXPECT_EQ(w["correct"], 4);
   EXPECT_EQ(w["confusion"]["dining_table"]["dining_table"], 1);
-  EXPECT_EQ(w["confusion"]["chair"]["chair"], 2);
-  EXPECT_EQ(w["confusion"]["chair"]["missed"], 1);
+  EXPECT_EQ(w["confusion"]["chair"]["chair"], 3);
+  EXPECT_EQ(w["confusion"]["chair"]["missed"], 0);
   EXPECT_EQ(w["per_class"]["chair"]["truth"], 3);
   EXPECT_DOUBLE_EQ(w["per_class"]["chair"]["precision"].get<double>(), 1.0);
-  EXPECT_NEAR(w["per_class"]["chair"]["recall"].get<double>(), 2.0 / 3.0, 1e-9);
-  EXPECT_EQ(w["position_err_m"]["n"], 3);
+  EXPECT_NEAR(w["per_class"]["chair"]["recall"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(w["position_err_m"]["n"], 4);
   EXPECT_LT(w["position_err_m"]["median"].get<double>(), 0.05);
   // every row of the confusion matrix sums to the class's pieces
   for (const auto& [cls, row] : w["confusion"].items()) {

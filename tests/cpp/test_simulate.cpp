@@ -36,9 +36,11 @@ std::string shared_dir() {
 
 // The floors of docs/evaluation.md ("Extraction on simulated scenes", "What the tests
 // guard"): the 40 scenes of `domus simulate --random 40 --seed 99` with the true transform gave
-// recall 0.735 / 0.885 / 0.933 (horizontal / vertical / leg), precision 0.901 (horizontal) and
-// 0.529 (leg), purity 0.979 (vertical); the floors are a little under.
-constexpr double DOC_H_RECALL = 0.70, DOC_H_PRECISION = 0.85, DOC_V_RECALL = 0.85, DOC_V_PURITY = 0.95,
+// recall 0.892 / 0.885 / 0.939 (horizontal / vertical / leg), precision 0.764 (horizontal) and
+// 0.526 (leg), purity 0.989 (vertical); the floors are a little under. (Before the second
+// search of the height histogram, residual_max_bands: horizontal recall 0.735, precision
+// 0.901; the planes it adds beyond the far pieces' tops are mostly strips on walls.)
+constexpr double DOC_H_RECALL = 0.85, DOC_H_PRECISION = 0.75, DOC_V_RECALL = 0.85, DOC_V_PURITY = 0.95,
                  DOC_L_RECALL = 0.90, DOC_L_PRECISION = 0.50;
 
 // A wall facing the camera at distance d (camera 3 m up at x = y = 0, looking along +x, level):

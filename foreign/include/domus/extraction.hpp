@@ -23,6 +23,13 @@ struct ExtractionParams {
   double peak_half_width_m = 0.03;  // at most this far from a peak's summit a band extends [m]
   double vertical_window_m = 0.10;  // a cell is horizontal if its points in the band outnumber
   double horizontal_dominance = 1.0;//   dominance * (points within vertical_window above/below)
+  int residual_max_bands = 3;       // once the planes of the bands found are taken, the
+                                    //   histogram of the points left is searched once more (its
+                                    //   own highest bin: small far surfaces make no peak beside
+                                    //   large near ones) and at most this many new bands, the
+                                    //   most prominent, are taken; a new plane touching a taken
+                                    //   one within vertical_window_m of its height is its rest
+                                    //   and dropped. 0 = one search only [bands]
   // --- clustering on the floor projection ---
   double cell_m = 0.02;             // floor-grid and own-plane occupancy cell [m]
   int cluster_gap_cells = 3;        // cells of gap bridged when clustering (8-neighbour) [cells]

@@ -60,6 +60,10 @@ struct Band {
   double prominence;
 };
 
+// At most this many height bands are searched for planes, over both searches (the first and
+// the residual one, see add_residual_bands).
+constexpr std::size_t kMaxBands = 16;
+
 // Peaks of the simplified curve, ranked by prominence, turned into disjoint bin bands.
 std::vector<Band> find_peaks(const std::vector<std::uint32_t>& hist, const ExtractionParams& P) {
   std::vector<Band> bands;
@@ -108,9 +112,44 @@ std::vector<Band> find_peaks(const std::vector<std::uint32_t>& hist, const Extra
       }
     }
     if (!clash && c.lo <= c.hi) bands.push_back(c);
-    if (bands.size() >= 16) break;
+    if (bands.size() >= kMaxBands) break;
   }
   return bands;
+}
+
+// The second look at the height histogram (residual_max_bands): `residual` is the histogram less
+// the points of the planes the first bands gave. A large near surface (a dining table's top,
+// tens of thousands of points in one bin) sets the prominence threshold (a share of the
+// highest bin) above what a small far one (a chair's seat 3 m away: a few thousand points
+// over 5-7 bins) can reach, and a far surface a few centimetres from a near one lies on its
+// flank. With the planes already found taken away the same search, relative to what is left,
+// finds them. Bands whose summit lies inside a band already taken are not searched again, nor
+// those with fewer points left (`left`, every cell) than a plane needs; the residual_max_bands
+// most prominent of the others are (each costs a pass over its window's points).
+void add_residual_bands(const std::vector<std::uint32_t>& residual, const std::vector<std::uint32_t>& left,
+                        const ExtractionParams& P, std::vector<Band>& bands) {
+  const std::size_t first = bands.size();
+  for (const Band& c : find_peaks(residual, P)) {
+    if (bands.size() >= kMaxBands || bands.size() - first >= static_cast<std::size_t>(P.residual_max_bands)) break;
+    bool inside = false;
+    for (std::size_t k = 0; k < first; ++k)
+      if (c.summit >= bands[k].lo && c.summit <= bands[k].hi) inside = true;
+    // a band with fewer points left (in any cell) than a plane needs can give none
+    std::size_t held = 0;
+    for (int b = c.lo; b <= c.hi; ++b) held += left[static_cast<std::size_t>(b)];
+    if (!inside && held >= P.min_horizontal_points) bands.push_back(c);
+  }
+}
+
+// A plane of a residual band that touches (within the cluster gap) a plane already taken
+// within vertical_window_m of its height is the rest of that one's surface, left out of its
+// band by noise (the far edge of a top seen at a slant), not a surface of its own.
+bool continues_a_plane(const Component& c, const std::vector<Component>& taken, const ExtractionParams& P) {
+  const double gap = (P.cluster_gap_cells + 1) * P.cell_m;
+  for (const Component& h : taken)
+    if (std::abs(h.height - c.height) <= P.vertical_window_m && detail::convex_distance(c.footprint, h.footprint) <= gap)
+      return true;
+  return false;
 }
 
 // Points kept after the floor cut, in height order (counting sort by height bin).
@@ -143,7 +182,7 @@ struct Workspace {
   std::vector<std::uint16_t> bin0;
   std::vector<std::uint8_t> flag, used;
   std::vector<float> czmin, czmax;
-  std::vector<std::uint32_t> n_band, n_near, n_above;
+  std::vector<std::uint32_t> n_band, n_near, n_above, residual, left;
   std::vector<std::int32_t> cell_label;
   std::vector<detail::Cell> hcells, vcells;
   std::vector<int> labels, vlabels, ul, bcells, at, run_label, width, root_of;
@@ -265,6 +304,7 @@ void validate(const ExtractionParams& P) {
        "must be in [0, 1] m");
   need(fin(P.horizontal_dominance) && P.horizontal_dominance >= 0, "horizontal_dominance", "must be >= 0");
   need(fin(P.cell_m) && P.cell_m >= 0.005 && P.cell_m <= 0.5, "cell_m", "must be in [0.005, 0.5] m");
+  need(P.residual_max_bands >= 0 && P.residual_max_bands <= static_cast<int>(kMaxBands), "residual_max_bands", "must be in [0, 16]");
   need(P.cluster_gap_cells >= 1 && P.cluster_gap_cells <= 10, "cluster_gap_cells", "must be in [1, 10]");
   need(P.closing_cells >= 0 && P.closing_cells <= 10, "closing_cells", "must be in [0, 10]");
   need(fin(P.min_horizontal_area_m2) && P.min_horizontal_area_m2 >= 0, "min_horizontal_area_m2", "must be >= 0");
@@ -434,7 +474,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   stage("binning");
 
   // ---- height histogram: Douglas-Peucker, peak search -------------------------------------
-  const std::vector<Band> bands = find_peaks(X.height_histogram, P);
+  std::vector<Band> bands = find_peaks(X.height_histogram, P);
   stage("height_peaks");
 
   // ---- horizontal planes: per band, cells dominated by the band, clustered on the floor ----
@@ -451,14 +491,23 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   cell_label.assign(ncell, -1);
   std::vector<std::uint32_t>& touched = W.touched;
   const int win = static_cast<int>(std::lround(P.vertical_window_m / P.height_bin_m));
-  for (const Band& band : bands) {
+  // residual_max_bands: the histogram less the points of the planes taken (see add_residual_bands)
+  std::vector<std::uint32_t>& residual = W.residual;
+  residual = X.height_histogram;
+  std::vector<std::uint32_t>& left = W.left;  // every kept point not in a plane, per bin
+  left = all_hist;
+  const std::size_t first_round = bands.size();
+  for (std::size_t bi = 0; bi < bands.size(); ++bi) {
+    const Band band = bands[bi];  // a copy: the vector grows after the first round
     const int wlo = std::max(0, band.lo - win), whi = std::min(nbins - 1, band.hi + win);
     touched.clear();
     // The band's points first (the cells they touch, in order), then the window around it:
     // only cells holding band points can be horizontal, so only theirs are counted there.
     const std::uint32_t rb0 = K.start[static_cast<std::size_t>(band.lo)], rb1 = K.start[static_cast<std::size_t>(band.hi) + 1];
+    const bool second = bi >= first_round;
     for (std::uint32_t r = rb0; r < rb1; ++r) {
       const std::uint32_t c = K.cell[r];
+      if (second && used[r]) continue;  // a second look only offers the points left
       if (n_band[c]++ == 0) touched.push_back(c);
     }
     for (std::uint32_t r = K.start[static_cast<std::size_t>(wlo)]; r < rb0; ++r) {
@@ -536,14 +585,20 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       detail::shape_from_moments(mo, c);
       detail::compute_extent(pts, mo, c, P);
       if (c.area < P.min_horizontal_area_m2) continue;
+      if (bi >= first_round && continues_a_plane(c, horizontals, P)) continue;
       c.indices.resize(e - a);
+      int b = band.lo;  // the bin of row mk[j] (rows ascend within a label)
       for (std::uint32_t j = a; j < e; ++j) {
         used[mk[j]] = 1;
         c.indices[j - a] = K.idx[mk[j]];
+        while (mk[j] >= K.start[static_cast<std::size_t>(b) + 1]) ++b;
+        residual[static_cast<std::size_t>(b)] -= thin_cell[K.cell[mk[j]]];
+        --left[static_cast<std::size_t>(b)];
       }
       horizontals.push_back(std::move(c));
     }
     for (std::uint32_t c : touched) { n_band[c] = 0; n_near[c] = 0; n_above[c] = 0; cell_label[c] = -1; }
+    if (bi + 1 == first_round && P.residual_max_bands > 0) add_residual_bands(residual, left, P, bands);
   }
   stage("horizontal");
 
