@@ -3,6 +3,7 @@
 // library(domus_models) (swipl; the tests skip when swipl cannot be run).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -306,6 +307,75 @@ TEST(Recognition, PlaneLargerThanTheModelAllowsIsNoCandidate) {
   EXPECT_TRUE(candidate(off, "couch"));
 }
 
+// A horizontal component built by hand: a w x d rectangle (w along x) centred at (x, y), z h.
+domus::Component plane(const std::string& id, double x, double y, double w, double d, double h) {
+  domus::Component c;
+  c.id = id;
+  c.type = ComponentType::horizontal;
+  c.points = 2000;
+  c.height = h;
+  c.height_dev = 0.005;
+  c.area = w * d;
+  c.center = {x, y, h};
+  c.z_min = h - 0.01;
+  c.z_max = h + 0.01;
+  const bool along_x = w >= d;
+  c.pca_values = {std::pow(std::max(w, d), 2) / 12, std::pow(std::min(w, d), 2) / 12, 1e-5};
+  c.pca_vectors << (along_x ? 1 : 0), (along_x ? 0 : 1), 0, (along_x ? 0 : 1), (along_x ? 1 : 0), 0, 0, 0, 1;
+  c.footprint = {{x - w / 2, y - d / 2}, {x + w / 2, y - d / 2}, {x + w / 2, y + d / 2}, {x - w / 2, y + d / 2}};
+  return c;
+}
+
+domus::Component leg(const std::string& id, double x, double y, double top) {
+  domus::Component c;
+  c.id = id;
+  c.type = ComponentType::leg;
+  c.points = 300;
+  c.z_min = 0.10;
+  c.z_max = top;
+  c.height = (c.z_min + c.z_max) / 2;
+  c.height_dev = (c.z_max - c.z_min) / std::sqrt(12.0);
+  c.area = 0.03 * (c.z_max - c.z_min);
+  c.center = {x, y, c.height};
+  c.pca_vectors << 0, 0, 1, 1, 0, 0, 0, 1, 0;
+  c.pca_values = {c.height_dev * c.height_dev, 1e-4, 1e-4};
+  c.footprint = {{x - 0.015, y - 0.015}, {x + 0.015, y - 0.015}, {x + 0.015, y + 0.015}, {x - 0.015, y + 0.015}};
+  return c;
+}
+
+// A table top at 0.76 m (1.4 m x 0.9 m) with a 0.45 m x 0.45 m plane 0.30 m lower on four
+// legs: wholly under the top it is a shelf (shelf_margin_m), no candidate main plane; the same
+// plane and legs moved out 0.40 m from under the top (a chair half pushed under a table) are
+// recognised as a piece.
+TEST(Recognition, ShelfUnderATopIsNoMainPlane) {
+  REQUIRE_MODELS();
+  auto scene = [](double y) {
+    std::vector<domus::Component> cs = {plane("h0", 2.5, 0.0, 1.4, 0.9, 0.76), plane("h1", 2.5, y, 0.45, 0.45, 0.46)};
+    int k = 0;
+    for (double dx : {-0.2, 0.2})
+      for (double dy : {-0.2, 0.2}) cs.push_back(leg("l" + std::to_string(k++), 2.5 + dx, y + dy, 0.44));
+    return cs;
+  };
+  auto on = [](const domus::Recognition& r, int main) -> const domus::Detection* {
+    for (const domus::Detection& d : r.detections)
+      if (d.main_component == main) return &d;
+    return nullptr;
+  };
+  const std::vector<domus::Component> under = scene(0.1);
+  const domus::Recognition r = domus::recognise(under, models(), {});
+  EXPECT_EQ(on(r, 1), nullptr);
+  ASSERT_NE(on(r, 0), nullptr);  // the top itself is still a piece
+  const std::vector<domus::Component> out = scene(0.6);
+  const domus::Recognition r2 = domus::recognise(out, models(), {});
+  const domus::Detection* d = on(r2, 1);
+  ASSERT_NE(d, nullptr);
+  EXPECT_NE(d->label, "unknown");
+  // a margin of 0.5 m takes in the moved plane too
+  domus::RecognitionParams wide;
+  wide.shelf_margin_m = 0.5;
+  EXPECT_EQ(on(domus::recognise(out, models(), wide), 1), nullptr);
+}
+
 TEST(Recognition, ParamsValidated) {
   domus::RecognitionParams p;
   p.candidate_threshold = 1.5;
@@ -318,6 +388,9 @@ TEST(Recognition, ParamsValidated) {
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
   p = {};
   p.upright_max_rise_m = -1;
+  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  p = {};
+  p.shelf_margin_m = -0.01;
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
 }
 

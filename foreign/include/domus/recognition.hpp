@@ -40,6 +40,9 @@ struct RecognitionParams {
                                         //   edge, deeper than reach_m and along at least this
                                         //   share of its extent is a closed panel (a chest's
                                         //   front): it rules out views with no vertex for it
+  double shelf_margin_m = 0.05;      // a horizontal plane whose footprint lies within this of a
+                                     //   plane more than level_tolerance_m above it (all of it)
+                                     //   is a shelf under a top, no candidate main plane [m]
   double max_area_excess = 0.2;      // a main plane larger than (1 + this) * the model's largest
                                      //   main area (value + epsilon) is no candidate for it
 };

@@ -343,6 +343,29 @@ bool narrow_strip(const Component& h, const RecognitionParams& p) {
   return r.width < p.strip_max_width_m && r.length > p.strip_min_aspect * r.width;
 }
 
+// Whether horizontal component `h` lies wholly under a higher horizontal plane (more than
+// level_tolerance_m above it; every vertex of h's footprint within shelf_margin_m of that
+// plane's footprint): a shelf under a table's top or in a cupboard, no surface of a piece of
+// its own. A chair pushed under a table leaves its seat's front out from under the top.
+bool under_a_plane(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
+  const Component& h = comps[static_cast<std::size_t>(main)];
+  if (h.footprint.size() < 3) return false;
+  for (std::size_t j = 0; j < comps.size(); ++j) {
+    const Component& t = comps[j];
+    if (static_cast<int>(j) == main || t.type != ComponentType::horizontal || t.footprint.size() < 3 ||
+        t.height <= h.height + p.level_tolerance_m)
+      continue;
+    bool all = true;
+    for (const Vec2& q : h.footprint)
+      if (point_polygon_distance(q, t.footprint) > p.shelf_margin_m) {
+        all = false;
+        break;
+      }
+    if (all) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void validate(const RecognitionParams& p) {
@@ -360,6 +383,7 @@ void validate(const RecognitionParams& p) {
   check(p.yaw_tolerance_deg > 0 && p.yaw_tolerance_deg <= 180, "yaw_tolerance_deg");
   check(p.view_slack_m >= 0 && std::isfinite(p.view_slack_m), "view_slack_m");
   check(p.min_match_similarity >= 0 && p.min_match_similarity <= 1, "min_match_similarity");
+  check(p.shelf_margin_m >= 0 && std::isfinite(p.shelf_margin_m), "shelf_margin_m");
   check(p.upright_max_rise_m >= 0 && std::isfinite(p.upright_max_rise_m), "upright_max_rise_m");
   check(p.strip_max_width_m >= 0 && std::isfinite(p.strip_max_width_m), "strip_max_width_m");
   check(p.strip_min_aspect >= 1 && std::isfinite(p.strip_min_aspect), "strip_min_aspect");
@@ -623,6 +647,7 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
     if (comps[i].type != ComponentType::horizontal) continue;
     if (centred_on_vertical_plane(comps, static_cast<int>(i), p)) continue;
     if (narrow_strip(comps[i], p)) continue;
+    if (under_a_plane(comps, static_cast<int>(i), p)) continue;
     Detection d = recognise_main(comps, static_cast<int>(i), models, p, true);
     if (d.candidates.empty()) continue;
     r.detections.push_back(std::move(d));
