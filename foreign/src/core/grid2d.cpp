@@ -1,4 +1,3 @@
-#include <limits>
 #include "grid2d.hpp"
 
 #include <algorithm>
@@ -7,6 +6,8 @@
 #include <boost/geometry/geometries/polygon.hpp>
 #include <boost/geometry/geometries/multi_point.hpp>
 #include <climits>
+#include <cstdint>
+#include <limits>
 
 namespace domus::detail {
 
@@ -129,6 +130,33 @@ int GridRuns::label(std::vector<int>& at, int W, int H, int reach) {
     }
   }
   row_start[static_cast<std::size_t>(H)] = static_cast<int>(runs.size());
+  return unite(H, reach);
+}
+
+int GridRuns::label_sorted(const std::vector<std::pair<std::int64_t, int>>& sorted, int W, int H,
+                           std::vector<int>& run_of) {
+  runs.clear();
+  row_start.assign(static_cast<std::size_t>(H) + 1, 0);
+  std::int64_t prev = -2;
+  for (const auto& [key, i] : sorted) {
+    const int y = static_cast<int>(key / W), x = static_cast<int>(key % W);
+    if (key != prev) {
+      if (!runs.empty() && key == prev + 1 && runs.back().y == y) runs.back().x1 = x;
+      else runs.push_back({x, x, y});
+      prev = key;
+    }
+    run_of[static_cast<std::size_t>(i)] = static_cast<int>(runs.size()) - 1;
+  }
+  // row_start[y]: the first run of row y or of a later row
+  std::size_t r = 0;
+  for (int y = 0; y <= H; ++y) {
+    while (r < runs.size() && runs[r].y < y) ++r;
+    row_start[static_cast<std::size_t>(y)] = static_cast<int>(r);
+  }
+  return static_cast<int>(runs.size());
+}
+
+int GridRuns::unite(int H, int reach) {
   parent.resize(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) parent[i] = static_cast<int>(i);
   int n = static_cast<int>(runs.size());
@@ -173,10 +201,10 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
   const int W = xmax - xmin + 1, H = ymax - ymin + 1;
   // Per grid position: -1 empty, -2 occupied, then the index of its run.
   static thread_local std::vector<int> at;  // scratch kept per thread between calls
-  at.assign(static_cast<std::size_t>(W) * H, -1);
   auto pos = [&](const Cell& c) { return static_cast<std::size_t>(c.second - ymin) * W + (c.first - xmin); };
-  for (const auto& c : cells) at[pos(c)] = -2;
   if (reach <= 0) {  // no neighbours: each distinct cell is its own component
+    at.assign(static_cast<std::size_t>(W) * H, -1);
+    for (const auto& c : cells) at[pos(c)] = -2;
     int next = 0;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       int& a = at[pos(cells[i])];
@@ -186,6 +214,30 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
     return next;
   }
   static thread_local GridRuns gr;
+  // Few cells over a large box (a height band's surface cells spread over a room): runs from
+  // the cells sorted by position, without the dense grid; the same runs and joins either way.
+  if (static_cast<std::size_t>(W) * static_cast<std::size_t>(H) > 16 * cells.size()) {
+    static thread_local std::vector<std::pair<std::int64_t, int>> sorted;
+    static thread_local std::vector<int> run_of;
+    sorted.resize(cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      sorted[i] = {static_cast<std::int64_t>(cells[i].second - ymin) * W + (cells[i].first - xmin), static_cast<int>(i)};
+    std::sort(sorted.begin(), sorted.end());
+    run_of.resize(cells.size());
+    gr.label_sorted(sorted, W, H, run_of);
+    gr.unite(H, reach);
+    static thread_local std::vector<int> first_label;
+    first_label.assign(gr.runs.size(), -1);
+    int next = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      int& l = first_label[static_cast<std::size_t>(gr.find(run_of[i]))];
+      if (l < 0) l = next++;
+      labels[i] = l;
+    }
+    return next;
+  }
+  at.assign(static_cast<std::size_t>(W) * H, -1);
+  for (const auto& c : cells) at[pos(c)] = -2;
   gr.label(at, W, H, reach);
   static thread_local std::vector<int> label_of;
   label_of.assign(gr.runs.size(), -1);

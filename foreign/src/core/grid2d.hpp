@@ -40,6 +40,10 @@ struct GridRuns {
   std::vector<Run> runs;
   std::vector<int> parent, row_start;
   int label(std::vector<int>& at, int W, int H, int reach);
+  // The runs of cells given as (y * W + x, input index) pairs sorted by the first (repeats
+  // allowed); run_of[index] is its cell's run. Then unite() joins them as label() does.
+  int label_sorted(const std::vector<std::pair<std::int64_t, int>>& sorted, int W, int H, std::vector<int>& run_of);
+  int unite(int H, int reach);
   int find(int i);
 };
 
