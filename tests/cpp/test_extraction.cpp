@@ -503,6 +503,7 @@ TEST(Params, BadValuesAreDomainErrors) {
       {"horizontal_dominance", [](ExtractionParams& p) { p.horizontal_dominance = -1; }},
       {"residual_max_bands", [](ExtractionParams& p) { p.residual_max_bands = -1; }},
       {"residual_max_bands", [](ExtractionParams& p) { p.residual_max_bands = 17; }},
+      {"on_top_max_rise_m", [](ExtractionParams& p) { p.on_top_max_rise_m = -0.1; }},
       {"cluster_gap_cells", [](ExtractionParams& p) { p.cluster_gap_cells = 0; }},
       {"closing_cells", [](ExtractionParams& p) { p.closing_cells = -1; }},
       {"min_horizontal_area_m2", [](ExtractionParams& p) { p.min_horizontal_area_m2 = -0.1; }},
@@ -779,6 +780,34 @@ TEST(ResidualPeaks, RestOfATakenPlaneIsNoPlaneOfItsOwn) {
   // the same 0.5 m away: a plane of its own
   const std::vector<Component> apart = horizontals_of(domus::extract(near_and_far_planes(2.5, 0.475), P));
   EXPECT_EQ(apart.size(), 2u) << describe_all(apart);
+}
+
+// A small plane of the second search lying on a larger plane already taken (pillows 0.15 m
+// above a mattress, centred over it) is something on that surface, not a surface of its own
+// (on_top_max_rise_m 0.25); 0.30 m above it is one.
+TEST(ResidualPeaks, PlaneLyingOnATakenPlaneIsNoPlaneOfItsOwn) {
+  ExtractionParams P;
+  P.adapt_density = false;
+  // the small plane over the near one's middle, which it hides from the camera (no near-plane
+  // points under it)
+  auto scene = [](double dz) {
+    Cloud c = near_and_far_planes(1.3, 0.445 + dz);
+    std::vector<Eigen::Vector3f> kept;
+    for (const Eigen::Vector3f& p : c.xyz)
+      if (!(std::abs(p.z() - 0.445f) < 1e-4f && p.x() >= 1.28f && p.x() <= 1.72f && p.y() >= -0.22f && p.y() <= 0.22f))
+        kept.push_back(p);
+    c.xyz = kept;
+    c.width = static_cast<std::uint32_t>(c.xyz.size());
+    return c;
+  };
+  const std::vector<Component> on = horizontals_of(domus::extract(scene(0.15), P));
+  ASSERT_EQ(on.size(), 1u) << describe_all(on);
+  EXPECT_NEAR(on[0].height, 0.445, 1e-3);
+  const std::vector<Component> above = horizontals_of(domus::extract(scene(0.30), P));
+  ASSERT_EQ(above.size(), 2u) << describe_all(above);
+  ExtractionParams low = P;
+  low.on_top_max_rise_m = 0.10;
+  EXPECT_EQ(horizontals_of(domus::extract(scene(0.15), low)).size(), 2u);
 }
 
 TEST(Features, EmptyComponentIsAnError) {

@@ -30,6 +30,10 @@ struct ExtractionParams {
                                     //   most prominent, are taken; a new plane touching a taken
                                     //   one within vertical_window_m of its height is its rest
                                     //   and dropped. 0 = one search only [bands]
+  double on_top_max_rise_m = 0.25;  // a plane of the second search, smaller than a plane
+                                    //   taken, centred over it and at most this higher, lies on
+                                    //   it (pillows on a mattress, a cushion on a seat): dropped,
+                                    //   its points left to the vertical stage [m]
   // --- clustering on the floor projection ---
   double cell_m = 0.02;             // floor-grid and own-plane occupancy cell [m]
   int cluster_gap_cells = 3;        // cells of gap bridged when clustering (8-neighbour) [cells]

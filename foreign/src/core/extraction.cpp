@@ -143,12 +143,20 @@ void add_residual_bands(const std::vector<std::uint32_t>& residual, const std::v
 
 // A plane of a residual band that touches (within the cluster gap) a plane already taken
 // within vertical_window_m of its height is the rest of that one's surface, left out of its
-// band by noise (the far edge of a top seen at a slant), not a surface of its own.
+// band by noise (the far edge of a top seen at a slant), not a surface of its own; one lying on
+// a taken plane (on_top_max_rise_m) is something on that surface. Its points stay free for
+// the vertical stage.
 bool continues_a_plane(const Component& c, const std::vector<Component>& taken, const ExtractionParams& P) {
   const double gap = (P.cluster_gap_cells + 1) * P.cell_m;
-  for (const Component& h : taken)
+  for (const Component& h : taken) {
     if (std::abs(h.height - c.height) <= P.vertical_window_m && detail::convex_distance(c.footprint, h.footprint) <= gap)
       return true;
+    // lying on it: smaller, centred over it, at most on_top_max_rise_m higher (pillows on a
+    // mattress, a cushion on a seat, a box on a table)
+    if (c.height > h.height && c.height <= h.height + P.on_top_max_rise_m && c.area < h.area &&
+        detail::convex_distance({c.center.head<2>()}, h.footprint) == 0)
+      return true;
+  }
   return false;
 }
 
@@ -304,6 +312,7 @@ void validate(const ExtractionParams& P) {
        "must be in [0, 1] m");
   need(fin(P.horizontal_dominance) && P.horizontal_dominance >= 0, "horizontal_dominance", "must be >= 0");
   need(fin(P.cell_m) && P.cell_m >= 0.005 && P.cell_m <= 0.5, "cell_m", "must be in [0.005, 0.5] m");
+  need(fin(P.on_top_max_rise_m) && P.on_top_max_rise_m >= 0, "on_top_max_rise_m", "must be >= 0 m");
   need(P.residual_max_bands >= 0 && P.residual_max_bands <= static_cast<int>(kMaxBands), "residual_max_bands", "must be in [0, 16]");
   need(P.cluster_gap_cells >= 1 && P.cluster_gap_cells <= 10, "cluster_gap_cells", "must be in [1, 10]");
   need(P.closing_cells >= 0 && P.closing_cells <= 10, "closing_cells", "must be in [0, 10]");
