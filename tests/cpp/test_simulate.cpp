@@ -36,7 +36,7 @@ std::string shared_dir() {
 
 // The floors of docs/evaluation.md ("Extraction on simulated scenes", "What the tests
 // guard"): the 40 scenes of `domus simulate --random 40 --seed 99` with the true transform gave
-// recall 0.892 / 0.885 / 0.939 (horizontal / vertical / leg), precision 0.764 (horizontal) and
+// recall 0.892 / 0.885 / 0.939 (horizontal / vertical / leg), precision 0.770 (horizontal) and
 // 0.526 (leg), purity 0.989 (vertical); the floors are a little under. (Before the second
 // search of the height histogram, residual_max_bands: horizontal recall 0.735, precision
 // 0.901; the planes it adds beyond the far pieces' tops are mostly strips on walls.)
