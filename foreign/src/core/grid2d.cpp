@@ -6,6 +6,8 @@
 #include <boost/geometry/geometries/polygon.hpp>
 #include <boost/geometry/geometries/multi_point.hpp>
 #include <climits>
+#include <cstdint>
+#include <limits>
 
 namespace domus::detail {
 
@@ -86,7 +88,7 @@ int GridRuns::find(int i) {
   return i;
 }
 
-// The occupied cells of each grid row form runs, joined by unite_runs().
+// The occupied cells of each grid row form runs, joined by unite().
 int GridRuns::label(std::vector<int>& at, int W, int H, int reach) {
   runs.clear();
   row_start.assign(static_cast<std::size_t>(H) + 1, 0);
@@ -101,7 +103,7 @@ int GridRuns::label(std::vector<int>& at, int W, int H, int reach) {
     }
   }
   row_start[static_cast<std::size_t>(H)] = static_cast<int>(runs.size());
-  return unite_runs(H, reach);
+  return unite(H, reach);
 }
 
 int GridRuns::label(const BitGrid& g, int reach) {
@@ -134,14 +136,37 @@ int GridRuns::label(const BitGrid& g, int reach) {
     if (open >= 0) runs.push_back({open, g.w - 1, y});
   }
   row_start[static_cast<std::size_t>(g.h)] = static_cast<int>(runs.size());
-  return unite_runs(g.h, reach);
+  return unite(g.h, reach);
+}
+
+int GridRuns::label_sorted(const std::vector<std::pair<std::int64_t, int>>& sorted, int W, int H,
+                           std::vector<int>& run_of) {
+  runs.clear();
+  row_start.assign(static_cast<std::size_t>(H) + 1, 0);
+  std::int64_t prev = -2;
+  for (const auto& [key, i] : sorted) {
+    const int y = static_cast<int>(key / W), x = static_cast<int>(key % W);
+    if (key != prev) {
+      if (!runs.empty() && key == prev + 1 && runs.back().y == y) runs.back().x1 = x;
+      else runs.push_back({x, x, y});
+      prev = key;
+    }
+    run_of[static_cast<std::size_t>(i)] = static_cast<int>(runs.size()) - 1;
+  }
+  // row_start[y]: the first run of row y or of a later row
+  std::size_t r = 0;
+  for (int y = 0; y <= H; ++y) {
+    while (r < runs.size() && runs[r].y < y) ++r;
+    row_start[static_cast<std::size_t>(y)] = static_cast<int>(r);
+  }
+  return static_cast<int>(runs.size());
 }
 
 // Two runs are joined (union-find) when they lie at most `reach` rows apart and their x
 // intervals, one widened by `reach`, overlap - exactly when some cell of one is within `reach`
 // of some cell of the other in x and y. That costs a few operations per run instead of the
 // (2 reach + 1)^2 neighbours a flood fill visits per cell.
-int GridRuns::unite_runs(int H, int reach) {
+int GridRuns::unite(int H, int reach) {
   parent.resize(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) parent[i] = static_cast<int>(i);
   int n = static_cast<int>(runs.size());
@@ -186,10 +211,10 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
   const int W = xmax - xmin + 1, H = ymax - ymin + 1;
   // Per grid position: -1 empty, -2 occupied, then the index of its run.
   static thread_local std::vector<int> at;  // scratch kept per thread between calls
-  at.assign(static_cast<std::size_t>(W) * H, -1);
   auto pos = [&](const Cell& c) { return static_cast<std::size_t>(c.second - ymin) * W + (c.first - xmin); };
-  for (const auto& c : cells) at[pos(c)] = -2;
   if (reach <= 0) {  // no neighbours: each distinct cell is its own component
+    at.assign(static_cast<std::size_t>(W) * H, -1);
+    for (const auto& c : cells) at[pos(c)] = -2;
     int next = 0;
     for (std::size_t i = 0; i < cells.size(); ++i) {
       int& a = at[pos(cells[i])];
@@ -199,6 +224,30 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
     return next;
   }
   static thread_local GridRuns gr;
+  // Few cells over a large box (a height band's surface cells spread over a room): runs from
+  // the cells sorted by position, without the dense grid; the same runs and joins either way.
+  if (static_cast<std::size_t>(W) * static_cast<std::size_t>(H) > 16 * cells.size()) {
+    static thread_local std::vector<std::pair<std::int64_t, int>> sorted;
+    static thread_local std::vector<int> run_of;
+    sorted.resize(cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      sorted[i] = {static_cast<std::int64_t>(cells[i].second - ymin) * W + (cells[i].first - xmin), static_cast<int>(i)};
+    std::sort(sorted.begin(), sorted.end());
+    run_of.resize(cells.size());
+    gr.label_sorted(sorted, W, H, run_of);
+    gr.unite(H, reach);
+    static thread_local std::vector<int> first_label;
+    first_label.assign(gr.runs.size(), -1);
+    int next = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      int& l = first_label[static_cast<std::size_t>(gr.find(run_of[i]))];
+      if (l < 0) l = next++;
+      labels[i] = l;
+    }
+    return next;
+  }
+  at.assign(static_cast<std::size_t>(W) * H, -1);
+  for (const auto& c : cells) at[pos(c)] = -2;
   gr.label(at, W, H, reach);
   static thread_local std::vector<int> label_of;
   label_of.assign(gr.runs.size(), -1);
@@ -225,6 +274,49 @@ std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double,
   for (std::size_t i = 0; i + 1 < ring.size(); ++i) out.emplace_back(ring[i].x(), ring[i].y());
   if (ring.size() == 1) out.emplace_back(ring[0].x(), ring[0].y());
   return out;
+}
+
+namespace {
+bool inside_convex(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& poly) {
+  if (poly.size() < 3) return false;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Eigen::Vector2d e = poly[(i + 1) % poly.size()] - poly[i], q = p - poly[i];
+    if (e.x() * q.y() - e.y() * q.x() < 0) return false;
+  }
+  return true;
+}
+double point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const Eigen::Vector2d ab = b - a;
+  const double L2 = ab.squaredNorm();
+  const double t = L2 > 0 ? std::clamp((p - a).dot(ab) / L2, 0.0, 1.0) : 0.0;
+  return (a + t * ab - p).norm();
+}
+// min distance from the vertices of a to the edges (or the point) of b
+double vertex_edge(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+  double d = std::numeric_limits<double>::infinity();
+  for (const auto& p : a)
+    for (std::size_t j = 0; j < b.size(); ++j)
+      d = std::min(d, point_segment(p, b[j], b[(j + 1) % b.size()]));
+  return d;
+}
+}  // namespace
+
+double convex_distance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
+  if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
+  for (const auto& p : a)
+    if (inside_convex(p, b)) return 0;
+  for (const auto& p : b)
+    if (inside_convex(p, a)) return 0;
+  // two convex polygons that do not hold a vertex of each other are apart or cross at edges;
+  // crossing edges give a vertex-edge distance of 0 only in the limit, so test them
+  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      const Eigen::Vector2d &p = a[i], &q = a[(i + 1) % a.size()], &r = b[j], &t = b[(j + 1) % b.size()];
+      const double d1 = cross(q - p, r - p), d2 = cross(q - p, t - p), d3 = cross(t - r, p - r), d4 = cross(t - r, q - r);
+      if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0;
+    }
+  return std::min(vertex_edge(a, b), vertex_edge(b, a));
 }
 
 }  // namespace domus::detail

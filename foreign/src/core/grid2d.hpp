@@ -54,13 +54,20 @@ struct GridRuns {
   int label(std::vector<int>& at, int W, int H, int reach);
   // The same for the set cells of a bit grid (run coordinates relative to its box).
   int label(const BitGrid& grid, int reach);
+  // The runs of cells given as (y * W + x, input index) pairs sorted by the first (repeats
+  // allowed); run_of[index] is its cell's run. Then unite() joins them as label() does.
+  int label_sorted(const std::vector<std::pair<std::int64_t, int>>& sorted, int W, int H, std::vector<int>& run_of);
+  // Joins the runs filled by the above (runs, row_start) and returns the number of components.
+  int unite(int H, int reach);
   int find(int i);
- private:
-  int unite_runs(int H, int reach);  // after runs and row_start are filled
 };
 
 // Convex hull (counter-clockwise, no repeated first point) of 2D points, Andrew's monotone chain.
 std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double, double>> pts);
+
+// Distance between two convex polygons (CCW, as Component::footprint) [m]: 0 when they
+// overlap; a polygon of one or two points is a point or a segment. Empty: infinity.
+double convex_distance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b);
 
 }  // namespace domus::detail
 
