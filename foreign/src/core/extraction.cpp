@@ -13,6 +13,7 @@
 #include "domus/error.hpp"
 #include "domus/extraction.hpp"
 #include "grid2d.hpp"
+#include "polygon2d.hpp"
 
 namespace domus {
 namespace {
@@ -149,12 +150,12 @@ void add_residual_bands(const std::vector<std::uint32_t>& residual, const std::v
 bool continues_a_plane(const Component& c, const std::vector<Component>& taken, const ExtractionParams& P) {
   const double gap = (P.cluster_gap_cells + 1) * P.cell_m;
   for (const Component& h : taken) {
-    if (std::abs(h.height - c.height) <= P.vertical_window_m && detail::convex_distance(c.footprint, h.footprint) <= gap)
+    if (std::abs(h.height - c.height) <= P.vertical_window_m && detail::polygon_distance(c.footprint, h.footprint) <= gap)
       return true;
     // lying on it: smaller, centred over it, at most on_top_max_rise_m higher (pillows on a
     // mattress, a cushion on a seat, a box on a table)
     if (c.height > h.height && c.height <= h.height + P.on_top_max_rise_m && c.area < h.area &&
-        detail::convex_distance({c.center.head<2>()}, h.footprint) == 0)
+        detail::point_polygon_distance(c.center.head<2>(), h.footprint) == 0)
       return true;
   }
   return false;
@@ -216,13 +217,7 @@ struct FloorGrid {
   int gy(std::uint32_t c) const { return static_cast<int>(c / static_cast<std::uint32_t>(nx)); }
 };
 
-// Squared distance from p to the segment [a, b] [m^2] (squared: compared, never summed).
-double dist2_to_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double L2 = ab.squaredNorm();
-  const double t = L2 > 0 ? std::clamp((p - a).dot(ab) / L2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).squaredNorm();
-}
+using detail::point_segment_distance2;
 
 // Splits a blob at its corners: the chord between the extremes along the principal axis, the
 // cell farthest from it is a joint when farther than corner_split_m (polygon approximation,
@@ -252,7 +247,7 @@ void split_lines(const std::vector<Eigen::Vector2d>& pos, int* cells, std::size_
   double dmax = -1;
   int ic = -1;
   for (std::size_t k = 0; k < n; ++k) {
-    const double d = dist2_to_segment(pos[static_cast<std::size_t>(cells[k])], A, B);
+    const double d = point_segment_distance2(pos[static_cast<std::size_t>(cells[k])], A, B);
     if (d > dmax) { dmax = d; ic = cells[k]; }
   }
   if (dmax > P.corner_split_m * P.corner_split_m && depth < 4 && n >= 8) {
@@ -260,7 +255,7 @@ void split_lines(const std::vector<Eigen::Vector2d>& pos, int* cells, std::size_
     // The cells nearer the chord A-C first, then those nearer C-B, each in their order.
     auto left = [&](int i) {
       const Eigen::Vector2d& p = pos[static_cast<std::size_t>(i)];
-      return dist2_to_segment(p, A, C) <= dist2_to_segment(p, C, B);
+      return point_segment_distance2(p, A, C) <= point_segment_distance2(p, C, B);
     };
     int* mid = std::stable_partition(cells, cells + n, left);
     const std::size_t nl = static_cast<std::size_t>(mid - cells);

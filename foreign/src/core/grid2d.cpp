@@ -7,7 +7,6 @@
 #include <boost/geometry/geometries/multi_point.hpp>
 #include <climits>
 #include <cstdint>
-#include <limits>
 
 namespace domus::detail {
 
@@ -274,49 +273,6 @@ std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double,
   for (std::size_t i = 0; i + 1 < ring.size(); ++i) out.emplace_back(ring[i].x(), ring[i].y());
   if (ring.size() == 1) out.emplace_back(ring[0].x(), ring[0].y());
   return out;
-}
-
-namespace {
-bool inside_convex(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& poly) {
-  if (poly.size() < 3) return false;
-  for (std::size_t i = 0; i < poly.size(); ++i) {
-    const Eigen::Vector2d e = poly[(i + 1) % poly.size()] - poly[i], q = p - poly[i];
-    if (e.x() * q.y() - e.y() * q.x() < 0) return false;
-  }
-  return true;
-}
-double point_segment(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double L2 = ab.squaredNorm();
-  const double t = L2 > 0 ? std::clamp((p - a).dot(ab) / L2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-// min distance from the vertices of a to the edges (or the point) of b
-double vertex_edge(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
-  double d = std::numeric_limits<double>::infinity();
-  for (const auto& p : a)
-    for (std::size_t j = 0; j < b.size(); ++j)
-      d = std::min(d, point_segment(p, b[j], b[(j + 1) % b.size()]));
-  return d;
-}
-}  // namespace
-
-double convex_distance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b) {
-  if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
-  for (const auto& p : a)
-    if (inside_convex(p, b)) return 0;
-  for (const auto& p : b)
-    if (inside_convex(p, a)) return 0;
-  // two convex polygons that do not hold a vertex of each other are apart or cross at edges;
-  // crossing edges give a vertex-edge distance of 0 only in the limit, so test them
-  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
-  for (std::size_t i = 0; i < a.size(); ++i)
-    for (std::size_t j = 0; j < b.size(); ++j) {
-      const Eigen::Vector2d &p = a[i], &q = a[(i + 1) % a.size()], &r = b[j], &t = b[(j + 1) % b.size()];
-      const double d1 = cross(q - p, r - p), d2 = cross(q - p, t - p), d3 = cross(t - r, p - r), d4 = cross(t - r, q - r);
-      if (((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0))) return 0;
-    }
-  return std::min(vertex_edge(a, b), vertex_edge(b, a));
 }
 
 }  // namespace domus::detail

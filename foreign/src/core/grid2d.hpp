@@ -65,9 +65,6 @@ struct GridRuns {
 // Convex hull (counter-clockwise, no repeated first point) of 2D points, Andrew's monotone chain.
 std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double, double>> pts);
 
-// Distance between two convex polygons (CCW, as Component::footprint) [m]: 0 when they
-// overlap; a polygon of one or two points is a point or a segment. Empty: infinity.
-double convex_distance(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b);
 
 }  // namespace domus::detail
 

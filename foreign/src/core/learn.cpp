@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "domus/error.hpp"
+#include "polygon2d.hpp"
 #include "domus/levelling.hpp"
 #include "domus/simulate.hpp"
 
@@ -48,33 +49,10 @@ std::string f1(double v) {
 }
 
 // ---------------------------------------------------------------- 2D geometry
-double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
-bool inside(const Vec2& p, const std::vector<Vec2>& poly) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
-}
-
 // Distance from p to a component's floor projection (its footprint, else its centre).
 double distance_to(const Vec2& p, const Component& c) {
-  const auto& poly = c.footprint;
-  if (poly.empty()) return (p - c.center.head<2>()).norm();
-  if (poly.size() >= 3 && inside(p, poly)) return 0.0;
-  double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < poly.size(); ++i)
-    d = std::min(d, point_segment_distance(p, poly[i], poly[(i + 1) % poly.size()]));
-  return d;
+  if (c.footprint.empty()) return (p - c.center.head<2>()).norm();
+  return detail::point_polygon_distance(p, c.footprint);
 }
 
 // ---------------------------------------------------------------- components

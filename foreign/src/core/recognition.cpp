@@ -7,63 +7,20 @@
 #include <limits>
 
 #include "domus/error.hpp"
+#include "polygon2d.hpp"
 
 namespace domus {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-using Vec2 = Eigen::Vector2d;
-using Poly = std::vector<Vec2>;
+using detail::Poly;
+using detail::Vec2;
 
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
-
-double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
-bool segments_cross(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d) {
-  const double d1 = cross(b - a, c - a), d2 = cross(b - a, d - a);
-  const double d3 = cross(d - c, a - c), d4 = cross(d - c, b - c);
-  return ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0));
-}
-
-// Even-odd test; works for any simple polygon.
-bool inside(const Vec2& p, const Poly& poly) {
-  bool in = false;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[j];
-    if ((a.y() > p.y()) != (b.y() > p.y()) &&
-        p.x() < (b.x() - a.x()) * (p.y() - a.y()) / (b.y() - a.y()) + a.x())
-      in = !in;
-  }
-  return in;
-}
-
-double point_polygon_distance(const Vec2& p, const Poly& poly) {
-  if (poly.empty()) return std::numeric_limits<double>::infinity();
-  if (poly.size() >= 3 && inside(p, poly)) return 0.0;
-  double d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < poly.size(); ++i)
-    d = std::min(d, point_segment_distance(p, poly[i], poly[(i + 1) % poly.size()]));
-  return d;
-}
-
-double polygon_distance(const Poly& a, const Poly& b) {
-  if (a.empty() || b.empty()) return std::numeric_limits<double>::infinity();
-  double d = std::numeric_limits<double>::infinity();
-  for (const Vec2& p : a) d = std::min(d, point_polygon_distance(p, b));
-  for (const Vec2& p : b) d = std::min(d, point_polygon_distance(p, a));
-  if (d == 0) return 0;
-  for (std::size_t i = 0; i < a.size(); ++i)
-    for (std::size_t j = 0; j < b.size(); ++j)
-      if (segments_cross(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()])) return 0;
-  return d;
-}
+using detail::inside_polygon;
+using detail::point_polygon_distance;
+using detail::point_segment_distance;
+using detail::polygon_distance;
 
 // A component's floor projection (the footprint, or its centre when it has none).
 Poly footprint_of(const Component& c) {
@@ -251,7 +208,7 @@ struct Search {
 bool at_edge(const Component& c, const Component& h, const RecognitionParams& p) {
   const Poly mf = footprint_of(h);
   const Vec2 q = c.center.head<2>();
-  if (mf.size() < 3 || !inside(q, mf)) return true;
+  if (mf.size() < 3 || !inside_polygon(q, mf)) return true;
   double d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < mf.size(); ++i) d = std::min(d, point_segment_distance(q, mf[i], mf[(i + 1) % mf.size()]));
   return d <= p.touch_distance_m / 3;
