@@ -501,9 +501,11 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   const int win = static_cast<int>(std::lround(P.vertical_window_m / P.height_bin_m));
   // residual_max_bands: the histogram less the points of the planes taken (see add_residual_bands)
   std::vector<std::uint32_t>& residual = W.residual;
-  residual = X.height_histogram;
   std::vector<std::uint32_t>& left = W.left;  // every kept point not in a plane, per bin
-  left = all_hist;
+  if (P.residual_max_bands > 0) {
+    residual = X.height_histogram;
+    left = all_hist;
+  }
   const std::size_t first_round = bands.size();
   for (std::size_t bi = 0; bi < bands.size(); ++bi) {
     const Band band = bands[bi];  // a copy: the vector grows after the first round
@@ -513,6 +515,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     // only cells holding band points can be horizontal, so only theirs are counted there.
     const std::uint32_t rb0 = K.start[static_cast<std::size_t>(band.lo)], rb1 = K.start[static_cast<std::size_t>(band.hi) + 1];
     const bool second = bi >= first_round;
+    const bool tally = !second && P.residual_max_bands > 0;
     for (std::uint32_t r = rb0; r < rb1; ++r) {
       const std::uint32_t c = K.cell[r];
       if (second && used[r]) continue;  // a second look only offers the points left
@@ -595,13 +598,17 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       if (c.area < P.min_horizontal_area_m2) continue;
       if (bi >= first_round && continues_a_plane(c, horizontals, P)) continue;
       c.indices.resize(e - a);
-      int b = band.lo;  // the bin of row mk[j] (rows ascend within a label)
       for (std::uint32_t j = a; j < e; ++j) {
         used[mk[j]] = 1;
         c.indices[j - a] = K.idx[mk[j]];
-        while (mk[j] >= K.start[static_cast<std::size_t>(b) + 1]) ++b;
-        residual[static_cast<std::size_t>(b)] -= thin_cell[K.cell[mk[j]]];
-        --left[static_cast<std::size_t>(b)];
+      }
+      if (tally) {  // the second search will look at what the first round's planes left
+        int b = band.lo;  // the bin of row mk[j] (rows ascend within a label)
+        for (std::uint32_t j = a; j < e; ++j) {
+          while (mk[j] >= K.start[static_cast<std::size_t>(b) + 1]) ++b;
+          residual[static_cast<std::size_t>(b)] -= thin_cell[K.cell[mk[j]]];
+          --left[static_cast<std::size_t>(b)];
+        }
       }
       horizontals.push_back(std::move(c));
     }
