@@ -5,6 +5,9 @@
 #include <cstdint>
 #include <utility>
 #include <vector>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace domus::detail {
 
@@ -109,6 +112,32 @@ struct Moments {
   }
   // A block of at most kBlock points (more points lose float precision, not correctness).
   void add_block(const Eigen::Vector3f* p, std::size_t count) {
+#if defined(__SSE2__)
+    // The same float sums, lane by lane (x, y, z, unused): d, d*d, and d times d rotated
+    // (dx*dy, dy*dz, dz*dx), each accumulated in the same order as the scalar code below, so
+    // the results are the same to the bit.
+    const __m128 r = _mm_setr_ps(ref.x(), ref.y(), ref.z(), 0.f);
+    __m128 s1 = _mm_setzero_ps(), s2 = s1, s3 = s1;
+    __m128 lo = _mm_setr_ps(xmin, ymin, zmin, 0.f), hi = _mm_setr_ps(xmax, ymax, zmax, 0.f);
+    for (std::size_t i = 0; i < count; ++i) {
+      const float* q = p[i].data();
+      // x, y as one 8-byte load and z alone: never reads past the point
+      const __m128 v = _mm_movelh_ps(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(q))), _mm_load_ss(q + 2));
+      const __m128 d = _mm_sub_ps(v, r);
+      s1 = _mm_add_ps(s1, d);
+      s2 = _mm_add_ps(s2, _mm_mul_ps(d, d));
+      s3 = _mm_add_ps(s3, _mm_mul_ps(d, _mm_shuffle_ps(d, d, _MM_SHUFFLE(3, 0, 2, 1))));
+      lo = _mm_min_ps(v, lo);  // (v < lo) ? v : lo, as std::min(lo, v)
+      hi = _mm_max_ps(v, hi);
+    }
+    alignas(16) float a1[4], a2[4], a3[4], l[4], h[4];
+    _mm_store_ps(a1, s1); _mm_store_ps(a2, s2); _mm_store_ps(a3, s3);
+    _mm_store_ps(l, lo); _mm_store_ps(h, hi);
+    n += count;
+    sx += a1[0]; sy += a1[1]; sz += a1[2]; sxx += a2[0]; syy += a2[1]; szz += a2[2];
+    sxy += a3[0]; syz += a3[1]; sxz += a3[2];
+    xmin = l[0]; ymin = l[1]; zmin = l[2]; xmax = h[0]; ymax = h[1]; zmax = h[2];
+#else
     float bx = 0, by = 0, bz = 0, bxx = 0, byy = 0, bzz = 0, bxy = 0, bxz = 0, byz = 0;
     float x0 = xmin, x1 = xmax, y0 = ymin, y1 = ymax, z0 = zmin, z1 = zmax;
     for (std::size_t i = 0; i < count; ++i) {
@@ -124,6 +153,7 @@ struct Moments {
     n += count;
     sx += bx; sy += by; sz += bz; sxx += bxx; syy += byy; szz += bzz; sxy += bxy; sxz += bxz; syz += byz;
     xmin = x0; xmax = x1; ymin = y0; ymax = y1; zmin = z0; zmax = z1;
+#endif
   }
   void add_all(const Eigen::Vector3f* p, std::size_t count) {
     for (std::size_t i = 0; i < count; i += kBlock) add_block(p + i, std::min(kBlock, count - i));
