@@ -92,6 +92,36 @@ TEST_F(Office1, ComponentsAreSane) {
   EXPECT_GE(of_type(frame_->x, ComponentType::vertical).size(), 3u);
 }
 
+// keep_indices off (what recognition and the benchmarks use) carries no cloud index through the
+// stages; every feature of every component stays the same to the bit. office1 has planes,
+// multi-piece and single-piece wall segments, and pieces standing on legs (the split path).
+TEST_F(Office1, KeepIndicesOffChangesNoFeature) {
+  domus::ExtractionParams P;
+  P.keep_indices = false;
+  const Extraction& a = frame_->x;
+  const Extraction b = domus::extract(frame_->base, P);
+  ASSERT_EQ(a.components.size(), b.components.size());
+  std::size_t with_indices = 0;
+  for (std::size_t i = 0; i < a.components.size(); ++i) {
+    const Component& p = a.components[i];
+    const Component& q = b.components[i];
+    SCOPED_TRACE(describe(p));
+    EXPECT_EQ(p.id, q.id);
+    EXPECT_EQ(p.points, q.points);
+    EXPECT_EQ(p.indices.size(), p.points);
+    with_indices += p.indices.empty() ? 0 : 1;
+    EXPECT_TRUE(q.indices.empty());
+    EXPECT_EQ(p.height, q.height);
+    EXPECT_EQ(p.height_dev, q.height_dev);
+    EXPECT_EQ(p.area, q.area);
+    EXPECT_EQ(p.center, q.center);
+    EXPECT_EQ(p.pca_values, q.pca_values);
+    EXPECT_EQ(p.pca_vectors, q.pca_vectors);
+    EXPECT_EQ(p.footprint, q.footprint);
+  }
+  EXPECT_EQ(with_indices, a.components.size());
+}
+
 // The desk at the left of the image (base y > 0), about 0.8 m high.
 TEST_F(Office1, DeskTop) {
   SCOPED_TRACE(describe(frame_->x));

@@ -376,6 +376,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
 
   // ---- binning: floor cut, height bins, floor-grid bounds --------------------------------
   Workspace& W = workspace();
+  // Without keep_indices the points' cloud indices are not carried through the stages at all.
+  const bool keep = P.keep_indices;
   const int nbins = static_cast<int>(std::ceil((P.max_height_m - P.floor_cut_m) / P.height_bin_m));
   // Pass 1: the floor cut; kept points get their height bin.
   W.idx0.resize(cloud.size());
@@ -396,7 +398,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     const float x = p.x(), y = p.y(), z = p.z();
     if (!(z >= fcut && z < zmaxh && std::abs(x) <= range && std::abs(y) <= range)) return;
     const int b = std::min(nbins - 1, static_cast<int>((z - fcut) * inv_bin));
-    W.idx0[n] = static_cast<std::uint32_t>(i);
+    if (keep) W.idx0[n] = static_cast<std::uint32_t>(i);
     W.bin0[n] = static_cast<std::uint16_t>(b);
     W.p0[n] = p;
     ++n;
@@ -472,8 +474,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       const std::uint16_t b = W.bin0[k];
       const std::uint32_t r = fill[b]++;
       const std::uint32_t c = W.cell0[k];
-      const std::uint32_t i = W.idx0[k];
-      K.idx[r] = i;
+      if (keep) K.idx[r] = W.idx0[k];
       K.cell[r] = c;
       K.p[r] = W.p0[k];
       X.height_histogram[b] += thin_cell[c];
@@ -597,10 +598,10 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       detail::compute_extent(pts, mo, c, P);
       if (c.area < P.min_horizontal_area_m2) continue;
       if (bi >= first_round && continues_a_plane(c, horizontals, P)) continue;
-      c.indices.resize(e - a);
-      for (std::uint32_t j = a; j < e; ++j) {
-        used[mk[j]] = 1;
-        c.indices[j - a] = K.idx[mk[j]];
+      for (std::uint32_t j = a; j < e; ++j) used[mk[j]] = 1;
+      if (keep) {
+        c.indices.resize(e - a);
+        for (std::uint32_t j = a; j < e; ++j) c.indices[j - a] = K.idx[mk[j]];
       }
       if (tally) {  // the second search will look at what the first round's planes left
         int b = band.lo;  // the bin of row mk[j] (rows ascend within a label)
@@ -740,7 +741,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         const std::int32_t ci = cell_index[K.cell[k]];
         if (ci < 0) continue;
         const std::uint32_t r = fill[static_cast<std::size_t>(ci)]++;
-        cpts[r] = K.idx[k];
+        if (keep) cpts[r] = K.idx[k];
         cxyz[r] = K.p[k];
       }
     }
@@ -766,7 +767,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       if (!leg && !plane) return;
       detail::compute_extent(pts, mo, c, P);
       if (!leg && c.area < P.min_vertical_area_m2) return;
-      c.indices.assign(ids, ids + pts.size());
+      if (keep) c.indices.assign(ids, ids + pts.size());
       if (leg) {
         c.type = ComponentType::leg;
         legs.push_back(std::move(c));
@@ -924,7 +925,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
           const std::size_t q = static_cast<std::size_t>(ul[j]);
           if (psize[q] < P.min_leg_points) continue;
           const std::uint32_t d = pf[q]++;
-          pids[d] = ids[j];
+          if (keep) pids[d] = ids[j];
           ppts[d] = pts[j];
           pg[d] = gidx[j];
         }
