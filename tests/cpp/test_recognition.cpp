@@ -178,7 +178,8 @@ TEST(Recognition, HighShelfIsNotFurniture) {
 // gives one vertical plane from the floor cut to the backrest's top, across the seat's level,
 // as on simulated chairs 3-4 m away): that upright at the seat's back edge is its backrest,
 // and it rules out the centre table. Without the upright rule (upright_max_rise_m = 0) it is
-// neither, and the seat on its legs is a centre table. The rendered chair's backrest plane is
+// neither, and the seat on its legs is a centre table (with the corner-leg rule off as well).
+// The rendered chair's backrest plane is
 // extended down to 0.10 m to stand for that extraction.
 TEST(Recognition, BackrestOnItsRearLegsIsAnUpright) {
   REQUIRE_MODELS();
@@ -204,6 +205,9 @@ TEST(Recognition, BackrestOnItsRearLegsIsAnUpright) {
     if (models()[static_cast<std::size_t>(h.model)].name == "centre_table") { EXPECT_FALSE(h.consistent); }
   domus::RecognitionParams off;
   off.upright_max_rise_m = 0;
+  // the seat on its four corner legs is also seen whole, which rules out the centre table on
+  // its own (LegsAtTheCornersShowThePlaneWhole): off too, to test the upright alone
+  off.corner_leg_margin_m = 0;
   const domus::Recognition r0 = domus::recognise(x.components, models(), off);
   const domus::Detection* d0 = detection_at(r0, x, {2.0, 0.0});
   ASSERT_NE(d0, nullptr);
@@ -376,6 +380,50 @@ TEST(Recognition, ShelfUnderATopIsNoMainPlane) {
   EXPECT_EQ(on(domus::recognise(out, models(), wide), 1), nullptr);
 }
 
+// A chair's seat whose backrest gives no component: 0.45 m x 0.45 m (0.2025 m2) at 0.46 m.
+// On four legs at its corners it is seen whole: no model whose smallest main area (less the
+// extraction's area error) it does not reach is a candidate, so neither the centre table
+// (0.36 m2 whole) nor the dining table (0.4 m2): it is a chair. With two legs along one edge
+// the rest of a larger top may be hidden, and with corner_leg_margin_m 0 the rule is off:
+// then the centre table is a candidate again (it needs half its smallest top, 0.18 m2).
+TEST(Recognition, LegsAtTheCornersShowThePlaneWhole) {
+  REQUIRE_MODELS();
+  auto scene = [](int legs) {
+    std::vector<domus::Component> cs = {plane("h0", 2.0, 0.3, 0.45, 0.45, 0.46)};
+    const double c[4][2] = {{-0.2, -0.2}, {-0.2, 0.2}, {0.2, -0.2}, {0.2, 0.2}};
+    for (int k = 0; k < legs; ++k) cs.push_back(leg("l" + std::to_string(k), 2.0 + c[k][0], 0.3 + c[k][1], 0.44));
+    return cs;
+  };
+  auto has = [](const domus::Detection& d, const std::string& name) {
+    for (const domus::Candidate& c : d.candidates)
+      if (models()[static_cast<std::size_t>(c.model)].name == name) return true;
+    return false;
+  };
+  const std::vector<domus::Component> four = scene(4);
+  const domus::Detection d4 = domus::recognise_main(four, 0, models(), {});
+  EXPECT_FALSE(has(d4, "centre_table"));
+  EXPECT_FALSE(has(d4, "dining_table"));
+  EXPECT_EQ(d4.label, "chair");
+  // three corners fix the rectangle too
+  const std::vector<domus::Component> three = scene(3);
+  EXPECT_FALSE(has(domus::recognise_main(three, 0, models(), {}), "centre_table"));
+  // two legs along one edge: the plane may be what is left in view of a larger top
+  const std::vector<domus::Component> two = scene(2);
+  const domus::Detection d2 = domus::recognise_main(two, 0, models(), {});
+  EXPECT_TRUE(has(d2, "centre_table"));
+  domus::RecognitionParams off;
+  off.corner_leg_margin_m = 0;
+  const domus::Detection d0 = domus::recognise_main(four, 0, models(), off);
+  EXPECT_TRUE(has(d0, "centre_table"));
+  EXPECT_EQ(d0.label, "centre_table");
+  // legs 0.21 m in from the corners of a 0.5 m x 0.5 m plane (0.25 m2, under the middle of
+  // what is seen of a larger top) are no corner legs
+  std::vector<domus::Component> inner = {plane("h0", 2.0, 0.3, 0.5, 0.5, 0.46)};
+  for (double dx : {-0.1, 0.1})
+    for (double dy : {-0.1, 0.1}) inner.push_back(leg("l", 2.0 + dx, 0.3 + dy, 0.44));
+  EXPECT_TRUE(has(domus::recognise_main(inner, 0, models(), {}), "centre_table"));
+}
+
 TEST(Recognition, ParamsValidated) {
   domus::RecognitionParams p;
   p.candidate_threshold = 1.5;
@@ -391,6 +439,9 @@ TEST(Recognition, ParamsValidated) {
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
   p = {};
   p.shelf_margin_m = -0.01;
+  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  p = {};
+  p.corner_leg_margin_m = -0.1;
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
 }
 

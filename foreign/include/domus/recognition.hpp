@@ -45,6 +45,12 @@ struct RecognitionParams {
                                      //   is a shelf under a top, no candidate main plane [m]
   double max_area_excess = 0.2;      // a main plane larger than (1 + this) * the model's largest
                                      //   main area (value + epsilon) is no candidate for it
+  double corner_leg_margin_m = 0.12; // free legs under the main plane within this of three or
+                                     //   four corners of its smallest rectangle show the plane
+                                     //   whole (legs stand at a piece's corners): a candidate
+                                     //   then needs (1 - max_area_excess) * the model's smallest
+                                     //   main area (value - epsilon), with no allowance for
+                                     //   occlusion (max_occlusion); 0 = off [m]
 };
 
 // Throws domus::Error(domain) for out-of-range parameters.

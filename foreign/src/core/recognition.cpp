@@ -300,6 +300,32 @@ bool narrow_strip(const Component& h, const RecognitionParams& p) {
   return r.width < p.strip_max_width_m && r.length > p.strip_min_aspect * r.width;
 }
 
+// Whether free legs under horizontal plane `main` (legs of its scene graph below its level,
+// centre within leg_margin_m of its footprint, on no adjacent vertical plane) stand within
+// corner_leg_margin_m of at least three corners of the smallest rectangle around its footprint.
+// Legs stand at the corners of a table's top, a chair's seat, a bed's frame: three such
+// corners fix the rectangle, so the plane is seen whole, not a visible remnant of a larger top.
+bool seen_whole(const std::vector<Component>& comps, const std::vector<int>& adjacent, const Component& h,
+                const RecognitionParams& p) {
+  if (p.corner_leg_margin_m <= 0 || h.footprint.size() < 3) return false;
+  const Rect r = min_rect(h.footprint);
+  if (r.axis.norm() < 0.5) return false;
+  const Vec2 u = r.axis, v(-u.y(), u.x());
+  const Poly mf = footprint_of(h);
+  bool corner[4] = {false, false, false, false};
+  for (int a : adjacent) {
+    const Component& c = comps[static_cast<std::size_t>(a)];
+    if (c.type != ComponentType::leg || c.z_max > h.height + p.level_tolerance_m) continue;
+    if (point_polygon_distance(c.center.head<2>(), mf) > p.leg_margin_m) continue;
+    if (on_vertical_plane(comps, adjacent, c, p)) continue;
+    for (int k = 0; k < 4; ++k) {
+      const Vec2 q = r.centre + ((k & 1) ? 0.5 : -0.5) * r.length * u + ((k & 2) ? 0.5 : -0.5) * r.width * v;
+      if ((c.center.head<2>() - q).norm() <= p.corner_leg_margin_m) corner[k] = true;
+    }
+  }
+  return corner[0] + corner[1] + corner[2] + corner[3] >= 3;
+}
+
 // Whether horizontal component `h` lies wholly under a higher horizontal plane (more than
 // level_tolerance_m above it; every vertex of h's footprint within shelf_margin_m of that
 // plane's footprint): a shelf under a table's top or in a cupboard, no surface of a piece of
@@ -346,6 +372,7 @@ void validate(const RecognitionParams& p) {
   check(p.strip_min_aspect >= 1 && std::isfinite(p.strip_min_aspect), "strip_min_aspect");
   check(p.closed_panel_min_cover >= 0 && std::isfinite(p.closed_panel_min_cover), "closed_panel_min_cover");
   check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
+  check(p.corner_leg_margin_m >= 0 && std::isfinite(p.corner_leg_margin_m), "corner_leg_margin_m");
 }
 
 std::vector<int> adjacent_components(const std::vector<Component>& comps, int main,
@@ -552,10 +579,15 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
   d.position = h.center;
   if (h.footprint.size() >= 3) d.position.head<2>() = min_rect(h.footprint).centre;
   d.adjacent = adjacent_components(comps, main, p);
+  // Legs at three or four corners of the plane show it whole: then it may be no larger piece
+  // partly hidden, only the extraction's area error is allowed (a chair's seat on its four
+  // legs is no table, however much of a table's top occlusion may hide).
+  const bool whole = seen_whole(comps, d.adjacent, h, p);
+  const double shown = whole ? 1.0 - p.max_area_excess : 1.0 - p.max_occlusion;
   for (std::size_t m = 0; m < models.size(); ++m) {
     const ModelVertex& mv = models[m].main_vertex();
     const double ms = component_similarity(mv, h, p.similarity).similarity;
-    const bool large = h.area >= (1.0 - p.max_occlusion) * (mv.area.value - mv.area.eps);
+    const bool large = h.area >= shown * (mv.area.value - mv.area.eps);
     // occlusion only hides: a main plane larger than the model's largest (value + epsilon) by
     // more than the extraction's area error is not that model (a double bed's mattress is no
     // couch seat)
