@@ -51,6 +51,7 @@ rec_option(closed_panel_min_cover, float).
 rec_option(max_area_excess, float).
 rec_option(shelf_margin, float).
 rec_option(corner_leg_margin, float).
+rec_option(vertex_top_margin, float).
 rec_option(height_range, float).
 rec_option(method, oneof([graph_paper, earlier_paper])).
 
@@ -95,7 +96,7 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       upright_max_rise(+M) 0.70, strip_max_width(+M) 0.35,
 %       strip_min_aspect(+F) 3.0, closed_panel_min_cover(+F) 0.8,
 %       max_area_excess(+F) 0.2, shelf_margin(+M) 0.05,
-%       corner_leg_margin(+M) 0.12: see
+%       corner_leg_margin(+M) 0.12, vertex_top_margin(+M) 0.10: see
 %       docs/recognition.md (RecognitionParams).
 
 domus_recognise(Input, recognition(Scene, Furniture), Options) :-

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -380,6 +381,61 @@ TEST(Recognition, ShelfUnderATopIsNoMainPlane) {
   EXPECT_EQ(on(domus::recognise(out, models(), wide), 1), nullptr);
 }
 
+// A vertical plane along y at x, from z0 to z1, `width` wide (its normal along x).
+domus::Component wall_piece(const std::string& id, double x, double y, double width, double z0, double z1) {
+  domus::Component c;
+  c.id = id;
+  c.type = ComponentType::vertical;
+  c.points = 3000;
+  c.z_min = z0;
+  c.z_max = z1;
+  c.height = (z0 + z1) / 2;
+  c.height_dev = (z1 - z0) / std::sqrt(12.0);
+  c.area = width * (z1 - z0);
+  c.center = {x, y, c.height};
+  c.pca_vectors << 0, 0, 1, 1, 0, 0, 0, 1, 0;
+  c.pca_values = {width * width / 12, c.height_dev * c.height_dev, 1e-5};
+  c.footprint = {{x - 0.01, y - width / 2}, {x + 0.01, y - width / 2}, {x + 0.01, y + width / 2}, {x - 0.01, y + width / 2}};
+  return c;
+}
+
+// A narrow bed seen from its foot end: a 2.0 m x 0.95 m mattress at 0.50 m (1.9 m2, within
+// 1.2 x the couch's largest seat) and, at its far end, a headboard from the mattress up to
+// 1.18 m. A couch's backrest (mean z 0.64 +- 0.08 m, deviation 0.11 +- 0.04 m) reaches at most
+// 0.72 + sqrt(3) * 0.15 = 0.98 m: the headboard, 0.10 m (vertex_top_margin_m) higher still, is
+// no couch backrest. A board of the same width up to 0.88 m (a couch's backrest) still is.
+TEST(Recognition, PlaneRisingAboveAVertexTopIsNotThatVertex) {
+  REQUIRE_MODELS();
+  auto scene = [](double top) {
+    return std::vector<domus::Component>{plane("h0", 3.0, 0.0, 2.0, 0.95, 0.50),
+                                         wall_piece("v0", 4.01, 0.0, 0.95, 0.48, top)};
+  };
+  const auto couch = std::find_if(models().begin(), models().end(), [](const domus::Model& m) { return m.name == "couch"; });
+  ASSERT_NE(couch, models().end());
+  const int ci = static_cast<int>(couch - models().begin());
+  int backrest = -1;
+  for (std::size_t j = 0; j < couch->vertices.size(); ++j)
+    if (couch->vertices[j].name == "backrest") backrest = static_cast<int>(j);
+  ASSERT_GE(backrest, 0);
+  // does any couch hypothesis match v0 (component 1) to the couch's backrest?
+  auto backrest_taken = [&](const domus::Detection& d) {
+    for (const domus::Hypothesis& h : d.hypotheses)
+      if (h.model == ci)
+        for (const domus::VertexMatch& m : h.matches)
+          if (m.vertex == backrest && m.component == 1) return true;
+    return false;
+  };
+  const std::vector<domus::Component> bed = scene(1.18);
+  const domus::Detection d = domus::recognise_main(bed, 0, models(), {});
+  EXPECT_FALSE(backrest_taken(d));
+  EXPECT_EQ(d.label, "bed");
+  domus::RecognitionParams off;
+  off.vertex_top_margin_m = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(backrest_taken(domus::recognise_main(bed, 0, models(), off)));
+  const std::vector<domus::Component> low = scene(0.88);
+  EXPECT_TRUE(backrest_taken(domus::recognise_main(low, 0, models(), {})));
+}
+
 // A chair's seat whose backrest gives no component: 0.45 m x 0.45 m (0.2025 m2) at 0.46 m.
 // On four legs at its corners it is seen whole: no model whose smallest main area (less the
 // extraction's area error) it does not reach is a candidate, so neither the centre table
@@ -442,6 +498,9 @@ TEST(Recognition, ParamsValidated) {
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
   p = {};
   p.corner_leg_margin_m = -0.1;
+  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  p = {};
+  p.vertex_top_margin_m = -0.1;
   EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
 }
 

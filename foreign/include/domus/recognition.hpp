@@ -45,6 +45,12 @@ struct RecognitionParams {
                                      //   is a shelf under a top, no candidate main plane [m]
   double max_area_excess = 0.2;      // a main plane larger than (1 + this) * the model's largest
                                      //   main area (value + epsilon) is no candidate for it
+  double vertex_top_margin_m = 0.10; // a vertical plane whose top (z_max) rises more than this
+                                     //   above the highest top a vertical vertex's features allow
+                                     //   (a plane of uniform height spread: mean z + sqrt(3) *
+                                     //   deviation, both at value + epsilon) cannot be matched to
+                                     //   that vertex: occlusion hides a part's top, it never
+                                     //   raises it (a 1.2 m headboard is no couch backrest) [m]
   double corner_leg_margin_m = 0.12; // free legs under the main plane within this of three or
                                      //   four corners of its smallest rectangle show the plane
                                      //   whole (legs stand at a piece's corners): a candidate

@@ -265,6 +265,7 @@ void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, t
   else if (name == "max_area_excess") p.max_area_excess = num();
   else if (name == "shelf_margin") p.shelf_margin_m = num();
   else if (name == "corner_leg_margin") p.corner_leg_margin_m = num();
+  else if (name == "vertex_top_margin") p.vertex_top_margin_m = num();
   else if (name == "height_range") p.similarity.height_range_m = num();
   else if (name == "method") {
     const std::string m = atom_text(v, pred, "method");

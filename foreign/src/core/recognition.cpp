@@ -372,6 +372,7 @@ void validate(const RecognitionParams& p) {
   check(p.strip_min_aspect >= 1 && std::isfinite(p.strip_min_aspect), "strip_min_aspect");
   check(p.closed_panel_min_cover >= 0 && std::isfinite(p.closed_panel_min_cover), "closed_panel_min_cover");
   check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
+  check(p.vertex_top_margin_m >= 0, "vertex_top_margin_m");  // +inf = off
   check(p.corner_leg_margin_m >= 0 && std::isfinite(p.corner_leg_margin_m), "corner_leg_margin_m");
 }
 
@@ -500,9 +501,20 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
         break;
       }
     }
+    // The highest top a plane with this vertex's features can have: for points spread evenly
+    // from a to b, mean z = (a + b) / 2 and deviation = (b - a) / sqrt(12), so b = mean +
+    // sqrt(3) * deviation (both at their largest, value + epsilon).
+    const double top_max = v.height.value + v.height.eps + std::sqrt(3.0) * (v.height_dev.value + v.height_dev.eps);
     for (std::size_t a = 0; a < adjacent.size(); ++a) {
       const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
       if (!may_be(v, c, rel[a])) continue;
+      // occlusion may hide a part's top, never raise it: a plane rising higher than a part
+      // above the main plane (a backrest, whose top is a free edge) allows is not that part
+      // (it still counts in the consistency test above). Parts below or across the plane are
+      // left out: a couch's front or a chest's side joins the arms or the top at its upper end.
+      if (v.type == ComponentType::vertical && v.relation == Relation::above &&
+          c.z_max > top_max + p.vertex_top_margin_m)
+        continue;
       const Vec2 d = c.center.head<2>() - h.center.head<2>();
       if (v.has_center) {
         const double dz = c.center.z() - h.center.z();
