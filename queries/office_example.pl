@@ -2,8 +2,9 @@
 
     The frame is levelled and extracted (domus_scene/3) and its furniture recognised by
     library(domus_recognise) (scene_recognition/3): the desk top (h0, 0.81 m) as a
-    dining_table, two chair seats (h2 at 0.55 m, h4 at 0.50 m) as chairs, and a low
-    horizontal (h3, 0.34 m) that no model matches as `unknown`.  Everything - the classes,
+    dining_table, two planes (h3 at 0.34 m, h4 at 0.50 m, the office chair's seat) as
+    chairs, and a plane at 0.55 m (h2) that no model matches well enough as `unknown` (the
+    only vertical plane rising above it reaches 1.55 m: no chair's backrest).  Everything - the classes,
     the measurements, the occupancy above the desk - comes from the frame.
 
     office_map/0 clears the map and perceives the frame; office_move_chair(+DX, +DY)
