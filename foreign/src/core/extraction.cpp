@@ -736,13 +736,22 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     {
       std::vector<std::uint32_t>& fill = W.fill;
       fill.assign(cstart.begin(), cstart.end() - 1);
+      // Consecutive points mostly go to the same segment: its fill position is kept in a
+      // register (a counter in memory would chain every point to the previous one's store).
+      std::int32_t cur = -1;
+      std::uint32_t r = 0;
       for (std::size_t k = 0; k < N; ++k) {
         if (used[k]) continue;
         const std::int32_t ci = cell_index[K.cell[k]];
         if (ci < 0) continue;
-        const std::uint32_t r = fill[static_cast<std::size_t>(ci)]++;
+        if (ci != cur) {
+          if (cur >= 0) fill[static_cast<std::size_t>(cur)] = r;
+          cur = ci;
+          r = fill[static_cast<std::size_t>(ci)];
+        }
         if (keep) cpts[r] = K.idx[k];
         cxyz[r] = K.p[k];
+        ++r;
       }
     }
     for (const Segment& s : segs)
