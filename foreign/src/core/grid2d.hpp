@@ -121,8 +121,10 @@ struct Moments {
     __m128 lo = _mm_setr_ps(xmin, ymin, zmin, 0.f), hi = _mm_setr_ps(xmax, ymax, zmax, 0.f);
     for (std::size_t i = 0; i < count; ++i) {
       const float* q = p[i].data();
-      // x, y as one 8-byte load and z alone: never reads past the point
-      const __m128 v = _mm_movelh_ps(_mm_castpd_ps(_mm_load_sd(reinterpret_cast<const double*>(q))), _mm_load_ss(q + 2));
+      // x, y as one unaligned 8-byte load (_mm_loadl_epi64 reads through an unaligned,
+      // may-alias type) and z alone: never reads past the point
+      const __m128 xy = _mm_castsi128_ps(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(q)));
+      const __m128 v = _mm_movelh_ps(xy, _mm_load_ss(q + 2));
       const __m128 d = _mm_sub_ps(v, r);
       s1 = _mm_add_ps(s1, d);
       s2 = _mm_add_ps(s2, _mm_mul_ps(d, d));
