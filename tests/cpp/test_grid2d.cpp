@@ -4,6 +4,7 @@
 
 #include <random>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "../../foreign/src/core/grid2d.hpp"
@@ -123,4 +124,35 @@ TEST(GridRuns, AFullRowIsOneRunAcrossWords) {
   EXPECT_EQ(gr.runs[0].x0, 0);
   EXPECT_EQ(gr.runs[0].x1, 199);
   EXPECT_EQ(gr.runs[0].y, 1);
+}
+
+// Moments (the first feature pass, SSE2 on x86-64): the count, the sums relative to the first
+// point and the bounding box against plain double arithmetic, on seeded random points far from
+// the origin, for spans that end inside a 32-point block, on one and past it. Every one of the
+// nine sums is checked on its own, so a swapped lane (x*z for y*z) fails.
+TEST(Moments, SumsAndBoxMatchDoubleArithmetic) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  for (std::size_t n : {1u, 2u, 31u, 32u, 33u, 100u, 4099u}) {
+    SCOPED_TRACE("n = " + std::to_string(n));
+    std::vector<Eigen::Vector3f> pts(n);
+    for (auto& p : pts) p = Eigen::Vector3f(3.2f + u(rng), -1.7f + 0.5f * u(rng), 0.9f + 0.2f * u(rng));
+    const domus::detail::Moments m = domus::detail::moments(domus::detail::PointSpan(pts));
+    ASSERT_EQ(m.n, n);
+    EXPECT_EQ(m.ref, pts[0]);
+    double s[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    Eigen::Vector3f lo = pts[0], hi = pts[0];
+    for (const auto& p : pts) {
+      const double dx = double(p.x()) - pts[0].x(), dy = double(p.y()) - pts[0].y(), dz = double(p.z()) - pts[0].z();
+      const double t[9] = {dx, dy, dz, dx * dx, dy * dy, dz * dz, dx * dy, dx * dz, dy * dz};
+      for (int k = 0; k < 9; ++k) s[k] += t[k];
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    const double got[9] = {m.sx, m.sy, m.sz, m.sxx, m.syy, m.szz, m.sxy, m.sxz, m.syz};
+    const char* name[9] = {"sx", "sy", "sz", "sxx", "syy", "szz", "sxy", "sxz", "syz"};
+    for (int k = 0; k < 9; ++k) EXPECT_NEAR(got[k], s[k], 1e-6 * static_cast<double>(n)) << name[k];
+    EXPECT_EQ(Eigen::Vector3f(m.xmin, m.ymin, m.zmin), lo);
+    EXPECT_EQ(Eigen::Vector3f(m.xmax, m.ymax, m.zmax), hi);
+  }
 }
