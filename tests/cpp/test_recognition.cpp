@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -481,27 +482,19 @@ TEST(Recognition, LegsAtTheCornersShowThePlaneWhole) {
 }
 
 TEST(Recognition, ParamsValidated) {
-  domus::RecognitionParams p;
-  p.candidate_threshold = 1.5;
-  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
-  p = {};
-  p.yaw_tolerance_deg = 0;
-  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
-  p = {};
-  p.strip_min_aspect = 0.5;
-  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
-  p = {};
-  p.upright_max_rise_m = -1;
-  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
-  p = {};
-  p.shelf_margin_m = -0.01;
-  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
-  p = {};
-  p.corner_leg_margin_m = -0.1;
-  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
-  p = {};
-  p.vertex_top_margin_m = -0.1;
-  EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  using P = domus::RecognitionParams;
+  const std::vector<std::function<void(P&)>> bad = {
+      [](P& p) { p.candidate_threshold = 1.5; },   [](P& p) { p.yaw_tolerance_deg = 0; },
+      [](P& p) { p.strip_min_aspect = 0.5; },      [](P& p) { p.upright_max_rise_m = -1; },
+      [](P& p) { p.shelf_margin_m = -0.01; },      [](P& p) { p.corner_leg_margin_m = -0.1; },
+      [](P& p) { p.vertex_top_margin_m = -0.1; },
+  };
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    SCOPED_TRACE("bad parameter " + std::to_string(k));
+    P p;
+    bad[k](p);
+    EXPECT_THROW(domus::recognise({}, {}, p), domus::Error);
+  }
 }
 
 }  // namespace

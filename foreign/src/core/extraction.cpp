@@ -597,7 +597,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       detail::shape_from_moments(mo, c);
       detail::compute_extent(pts, mo, c, P);
       if (c.area < P.min_horizontal_area_m2) continue;
-      if (bi >= first_round && continues_a_plane(c, horizontals, P)) continue;
+      if (second && continues_a_plane(c, horizontals, P)) continue;
       for (std::uint32_t j = a; j < e; ++j) used[mk[j]] = 1;
       if (keep) {
         c.indices.resize(e - a);
@@ -967,10 +967,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   k = 0;
   for (auto& c : legs) c.id = "l" + std::to_string(k++);
   for (auto* group : {&horizontals, &verticals, &legs})
-    for (auto& c : *group) {
-      if (!P.keep_indices) { c.indices.clear(); c.indices.shrink_to_fit(); }
-      X.components.push_back(std::move(c));
-    }
+    for (auto& c : *group) X.components.push_back(std::move(c));
   stage("output");
   X.total_ms = ms_since(t_all);
   return X;
