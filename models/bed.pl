@@ -9,8 +9,8 @@
 %        uneven: deviation 0.010-0.050 m (SUN RGB-D 000001/000002 measure 0.02-0.04 m).
 %   headboard: from the floor cut to 0.9-1.2 m: mean z 0.45-0.65 m, deviation
 %        0.20-0.32 m, 0.9-1.8 m wide: 0.6-1.8 m2; stands at the back and faces the front.
-%        Its visible part may start at the mattress (above) or at the floor (across):
-%        relation(touching) accepts either.
+%        Its visible part may start at the mattress (above) or at the floor (across), and
+%        its top is above the mattress either way: relation(rising).
 %   sides and foot: the frame under the mattress, 0.10 m to 0.45-0.60 m: mean z
 %        0.24-0.36 m, deviation 0.08-0.16 m; sides 2.0 m long (0.5-1.1 m2), the foot
 %        0.9-1.8 m wide (0.3-0.9 m2). The two sides are opposite.
@@ -24,7 +24,7 @@ main(bed, mattress).
 
 %      model vertex      type        role      features                                                        placement
 vertex(bed,  mattress,   horizontal, mattress, [height(0.55, 0.10), height_dev(0.030, 0.020), area(2.4, 1.4)],  [faces(up)]).
-vertex(bed,  headboard,  vertical,   headboard,[height(0.55, 0.10), height_dev(0.26, 0.06), area(1.2, 0.6)],    [at(back), faces(front), relation(touching)]).
+vertex(bed,  headboard,  vertical,   headboard,[height(0.55, 0.10), height_dev(0.26, 0.06), area(1.2, 0.6)],    [at(back), faces(front), relation(rising)]).
 vertex(bed,  foot,       vertical,   front,    [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.6, 0.3)],    [at(front), faces(front), relation(below)]).
 vertex(bed,  left_side,  vertical,   side,     [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.8, 0.3)],    [at(left), faces(left), relation(below), opposites([right_side])]).
 vertex(bed,  right_side, vertical,   side,     [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.8, 0.3)],    [at(right), faces(right), relation(below), opposites([left_side])]).

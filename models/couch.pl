@@ -20,8 +20,9 @@
 %   arms: 0.55-0.70 m high, 0.8-0.95 m deep. Seen from the side, the outer face from the
 %        floor cut up: mean z 0.30-0.44 m, deviation 0.11-0.19 m, 0.2-0.6 m2; seen from the
 %        front, the inner face above the seat: mean z 0.48-0.58 m, deviation 0.03-0.08 m,
-%        0.05-0.2 m2. Hence relation touching and height 0.33-0.57 m, deviation 0.03-0.17 m,
-%        0.05-0.6 m2. The left and right arms are opposite.
+%        0.05-0.2 m2. Hence relation rising (the arm's top, 0.55-0.70 m, is always above the
+%        seat, which a bed's side, ending at the mattress's top, is not) and height 0.33-0.57 m,
+%        deviation 0.03-0.17 m, 0.05-0.6 m2. The left and right arms are opposite.
 
 model(couch, [kind(category),
               description("couch: seat cushions 0.38-0.48 m high, backrest, front, rear and two arms")]).
@@ -32,8 +33,8 @@ vertex(couch, seat,      horizontal, seat,     [height(0.43, 0.05), height_dev(0
 vertex(couch, backrest,  vertical,   backrest, [height(0.64, 0.08), height_dev(0.11, 0.04), area(0.8, 0.4)],    [at(back), faces(front), relation(above), opposites([rear])]).
 vertex(couch, front,     vertical,   front,    [height(0.26, 0.06), height_dev(0.09, 0.03), area(0.65, 0.4)],   [at(front), faces(front), relation(touching), opposites([rear])]).
 vertex(couch, rear,      vertical,   back,     [height(0.48, 0.08), height_dev(0.22, 0.05), area(1.3, 0.7)],    [at(back), faces(back), relation(across), opposites([backrest, front])]).
-vertex(couch, left_arm,  vertical,   side,     [height(0.45, 0.12), height_dev(0.10, 0.07), area(0.32, 0.28)],  [at(left), faces(left), relation(touching), opposites([right_arm])]).
-vertex(couch, right_arm, vertical,   side,     [height(0.45, 0.12), height_dev(0.10, 0.07), area(0.32, 0.28)],  [at(right), faces(right), relation(touching), opposites([left_arm])]).
+vertex(couch, left_arm,  vertical,   side,     [height(0.45, 0.12), height_dev(0.10, 0.07), area(0.32, 0.28)],  [at(left), faces(left), relation(rising), opposites([right_arm])]).
+vertex(couch, right_arm, vertical,   side,     [height(0.45, 0.12), height_dev(0.10, 0.07), area(0.32, 0.28)],  [at(right), faces(right), relation(rising), opposites([left_arm])]).
 
 vertex(couch, leg1,      leg,        leg,      [height(0.17, 0.05), height_dev(0.025, 0.025), area(0.016, 0.014)], [relation(under)]).
 vertex(couch, leg2,      leg,        leg,      [height(0.17, 0.05), height_dev(0.025, 0.025), area(0.016, 0.014)], [relation(under)]).

@@ -307,7 +307,7 @@ check_placement(File, Name, V, P, PI) :-
     ->  true
     ;   P = at(S), atom(S), ( side(S) ; S == centre )
     ->  true
-    ;   P = relation(R), atom(R), memberchk(R, [above, below, across, under, touching])
+    ;   P = relation(R), atom(R), memberchk(R, [above, below, across, rising, under, touching])
     ->  true
     ;   P = opposites(Os), is_list(Os), maplist(atom, Os)
     ->  true
@@ -682,7 +682,7 @@ fault_text(unknown_type(V, Ty), T) :- format(string(T), "vertex ~q has unknown c
 fault_text(bad_role(V, R), T) :- format(string(T), "vertex ~q has role ~q, not an atom", [V, R]).
 fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks feature ~w(Value, Epsilon)", [V, F]).
 fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers, epsilon >= 0, height_dev and area >= 0)", [V, F]).
-fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|under|touching), opposites(List))", [V, P]).
+fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), opposites(List))", [V, P]).
 fault_text(unknown_opposite(V, O), T) :- format(string(T), "vertex ~q lists opposite ~q, which is not a vertex", [V, O]).
 fault_text(asymmetric_opposites(V, O), T) :- format(string(T), "vertex ~q lists ~q as opposite but ~q does not list ~q", [V, O, O, V]).
 fault_text(opposites_seen_together(V, O), T) :- format(string(T), "opposite vertices ~q and ~q must each face a side (faces(front|back|left|right)), else a view would show both", [V, O]).

@@ -53,6 +53,7 @@ rec_option(shelf_margin, float).
 rec_option(corner_leg_margin, float).
 rec_option(vertex_top_margin, float).
 rec_option(height_range, float).
+rec_option(yaw_from_normal, oneof([true, false])).
 rec_option(method, oneof([graph_paper, earlier_paper])).
 
 %!  domus_recognise(+CloudOrScene, -Recognition, +Options) is det.
@@ -96,8 +97,9 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       upright_max_rise(+M) 0.70, strip_max_width(+M) 0.35,
 %       strip_min_aspect(+F) 3.0, closed_panel_min_cover(+F) 0.8,
 %       max_area_excess(+F) 0.2, shelf_margin(+M) 0.05,
-%       corner_leg_margin(+M) 0.12, vertex_top_margin(+M) 0.10: see
-%       docs/recognition.md (RecognitionParams).
+%       corner_leg_margin(+M) 0.12, vertex_top_margin(+M) 0.10,
+%       yaw_from_normal(+Bool) true: see docs/recognition.md
+%       (RecognitionParams).
 
 domus_recognise(Input, recognition(Scene, Furniture), Options) :-
     must_be(list, Options),

@@ -498,3 +498,140 @@ TEST(Recognition, ParamsValidated) {
 }
 
 }  // namespace
+
+// A vertical plane from (x0, y0) to (x1, y1) on the floor, from z0 to z1, its normal facing the
+// base origin (as the extraction orients it).
+domus::Component panel(const std::string& id, double x0, double y0, double x1, double y1, double z0, double z1) {
+  domus::Component c;
+  c.id = id;
+  c.type = ComponentType::vertical;
+  c.points = 3000;
+  c.z_min = z0;
+  c.z_max = z1;
+  c.height = (z0 + z1) / 2;
+  c.height_dev = (z1 - z0) / std::sqrt(12.0);
+  const Eigen::Vector2d a(x0, y0), b(x1, y1), u = (b - a).normalized();
+  const double len = (b - a).norm();
+  c.area = len * (z1 - z0);
+  c.center = {(x0 + x1) / 2, (y0 + y1) / 2, c.height};
+  Eigen::Vector2d n(-u.y(), u.x());
+  if (n.dot(-c.center.head<2>()) < 0) n = -n;
+  c.normal_xy = n;
+  c.pca_vectors << u.x(), u.y(), 0, 0, 0, 1, n.x(), n.y(), 0;
+  c.pca_values = {len * len / 12, c.height_dev * c.height_dev, 1e-5};
+  c.footprint = {{x0, y0}, {x1, y1}};
+  return c;
+}
+
+int vertex_index(const domus::Model& m, const std::string& name) {
+  for (std::size_t j = 0; j < m.vertices.size(); ++j)
+    if (m.vertices[j].name == name) return static_cast<int>(j);
+  return -1;
+}
+
+const domus::Model* model_named(const std::string& name) {
+  for (const domus::Model& m : models())
+    if (m.name == name) return &m;
+  return nullptr;
+}
+
+// Does any hypothesis of model `name` in d match component `comp` to one of `vertices`?
+bool matched_as(const domus::Detection& d, const std::string& name, int comp, const std::vector<std::string>& vertices) {
+  const domus::Model* m = model_named(name);
+  if (!m) return false;
+  const int mi = static_cast<int>(m - models().data());
+  for (const domus::Hypothesis& h : d.hypotheses)
+    if (h.model == mi)
+      for (const domus::VertexMatch& vm : h.matches)
+        for (const std::string& v : vertices)
+          if (vm.component == comp && vm.vertex == vertex_index(*m, v)) return true;
+  return false;
+}
+
+// Relation rising (the couch's arms): a 2.0 m x 0.95 m mattress at 0.50 m, seen from its
+// front left, with a plane along its left edge from the floor cut up. A bed's side reaches the
+// mattress's top (0.50 m) and is no couch arm; a plane up to 0.68 m (an arm: 0.55-0.70 m)
+// is, and so is the arm's inner face alone, from the seat up (0.50-0.68 m).
+TEST(Recognition, CouchArmMustRiseAboveTheSeat) {
+  REQUIRE_MODELS();
+  ASSERT_NE(model_named("couch"), nullptr);
+  auto scene = [](double z0, double z1) {
+    return std::vector<domus::Component>{plane("h0", 3.0, 1.0, 2.0, 0.95, 0.50), panel("v0", 2.0, 0.525, 4.0, 0.525, z0, z1)};
+  };
+  const std::vector<std::string> arms = {"left_arm", "right_arm"};
+  const domus::Detection bed = domus::recognise_main(scene(0.10, 0.50), 0, models(), {});
+  EXPECT_FALSE(matched_as(bed, "couch", 1, arms));
+  EXPECT_TRUE(matched_as(bed, "bed", 1, {"left_side", "right_side"}));
+  EXPECT_EQ(bed.label, "bed");
+  EXPECT_TRUE(matched_as(domus::recognise_main(scene(0.10, 0.68), 0, models(), {}), "couch", 1, arms));
+  EXPECT_TRUE(matched_as(domus::recognise_main(scene(0.50, 0.68), 0, models(), {}), "couch", 1, arms));
+}
+
+// yaw_from_normal: a 2.2 m x 0.6 m couch seat facing the robot (its front towards -x), whose
+// backrest is seen only from y = 0.2 m to 1.2 m: the direction from the seat's centre to the
+// backrest's centre is 67 degrees off the couch's back, the backrest's normal is not.
+TEST(Recognition, YawFromThePlaneNormal) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 0.6, 2.2, 0.43),
+                                            panel("v0", 3.3, 0.2, 3.3, 1.2, 0.43, 0.85),
+                                            panel("v1", 2.7, -1.1, 2.7, 1.1, 0.10, 0.40)};
+  const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
+  ASSERT_EQ(d.label, "couch");
+  EXPECT_TRUE(matched_as(d, "couch", 1, {"backrest"}));
+  // yaw: the direction the couch's front faces, here -x (pi)
+  EXPECT_LT(std::abs(std::remainder(d.yaw - kPi, 2 * kPi)), 3 * kPi / 180) << d.yaw;
+  domus::RecognitionParams centres;
+  centres.yaw_from_normal = false;
+  const domus::Detection c = domus::recognise_main(cs, 0, models(), centres);
+  EXPECT_GT(std::abs(std::remainder(c.yaw - kPi, 2 * kPi)), 30 * kPi / 180) << c.yaw;
+}
+
+// A plane on the top edge of a couch's backrest (0.5 m x 1.4 m at 0.85 m) is part of the
+// couch, not a piece of its own, even when what it matches shares no plane with the couch: here
+// a "shelf" model (a top and a low panel in front, a model made for the test) takes the top and
+// a panel of its own. 0.3 m higher, off the backrest's top edge, it is no part of the couch.
+TEST(Recognition, PlaneOnTopOfAnotherPiecesPartIsPartOfIt) {
+  REQUIRE_MODELS();
+  ASSERT_NE(model_named("couch"), nullptr);
+  std::vector<domus::Model> ms = {*model_named("couch")};
+  const std::vector<domus::Model> shelf = domus::models_from_json(R"({"models": [{"name": "shelf", "main": "top",
+    "edges": [["top", "panel"]],
+    "vertices": [
+      {"name": "top", "role": "top", "type": "horizontal", "at": "centre", "faces": "up", "relation": "touching",
+       "height": [1.0, 0.2], "height_dev": [0.01, 0.01], "area": [0.7, 0.3]},
+      {"name": "panel", "role": "front", "type": "vertical", "at": "front", "faces": "front", "relation": "below",
+       "height": [0.40, 0.05], "height_dev": [0.173, 0.03], "area": [0.84, 0.2]}],
+    "views": [{"name": "full", "vertices": ["top", "panel"], "weights": [0.5, 0.5]}]}]})");
+  ms.push_back(shelf.at(0));
+  auto scene = [](double top) {
+    return std::vector<domus::Component>{plane("h0", 3.0, 0.0, 0.6, 2.0, 0.43), plane("h1", 3.45, 0.0, 0.5, 1.4, top),
+                                         panel("v0", 3.3, -1.0, 3.3, 1.0, 0.43, 0.85),
+                                         panel("v1", 2.7, -1.0, 2.7, 1.0, 0.10, 0.40),
+                                         panel("v2", 3.25, -0.7, 3.25, 0.7, 0.10, 0.70)};
+  };
+  auto at = [](const domus::Recognition& r, int main) -> const domus::Detection* {
+    for (const domus::Detection& d : r.detections)
+      if (d.main_component == main) return &d;
+    return nullptr;
+  };
+  auto matched = [](const domus::Detection& d, int comp) {
+    for (const domus::VertexMatch& m : d.hypotheses.at(static_cast<std::size_t>(d.best_hypothesis)).matches)
+      if (m.component == comp) return true;
+    return false;
+  };
+  const domus::Recognition r = domus::recognise(scene(0.85), ms, {});
+  const domus::Detection* couch = at(r, 0);
+  const domus::Detection* top = at(r, 1);
+  ASSERT_NE(couch, nullptr);
+  ASSERT_NE(top, nullptr);
+  EXPECT_EQ(couch->label, "couch");
+  EXPECT_TRUE(matched(*couch, 2));  // the backrest
+  ASSERT_GE(top->best_hypothesis, 0);
+  EXPECT_TRUE(matched(*top, 4));    // the shelf's own panel ...
+  EXPECT_FALSE(matched(*top, 2));   // ... and not the backrest
+  EXPECT_EQ(top->label, "unknown");
+  EXPECT_EQ(top->part_of, static_cast<int>(couch - r.detections.data()));
+  const domus::Recognition r2 = domus::recognise(scene(1.15), ms, {});
+  ASSERT_NE(at(r2, 1), nullptr);
+  EXPECT_EQ(at(r2, 1)->part_of, -1);
+}

@@ -69,6 +69,14 @@ test(chair_graph, [nondet]) :-
     aggregate_all(count, domus_model_vertex(chair, _, leg, _, _, _), 4),
     domus_model_property(chair, edges(5)).
 
+% relation(rising): the couch's arms and the bed's headboard reach above the main plane from
+% wherever they start; a misspelt relation is still a fault.
+test(rising_relation, [nondet]) :-
+    domus_model_vertex(couch, left_arm, vertical, side, _, P1),
+    memberchk(relation(rising), P1),
+    domus_model_vertex(bed, headboard, vertical, headboard, _, P2),
+    memberchk(relation(rising), P2).
+
 test(good_model_loads, [nondet]) :-
     good_text(T),
     write_model('stool.pl', T, Path),
@@ -81,6 +89,9 @@ test(good_model_loads, [nondet]) :-
 test(unknown_type) :-
     good_text(T), replace(T, "leg1, leg, leg", "leg1, pole, leg", B),
     fault_of(B, unknown_type(leg1, pole)).
+test(bad_relation) :-
+    good_text(T), replace(T, "[relation(under)]", "[relation(raising)]", B),
+    fault_of(B, bad_placement(leg1, relation(raising))).
 test(missing_main) :-
     good_text(T), replace(T, "main(stool, top).", "", B),
     fault_of(B, missing_main).

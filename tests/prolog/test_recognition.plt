@@ -194,6 +194,15 @@ test(bad_option, [throws(error(type_error(float, abc), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [min_score(abc)]).
 
+test(yaw_from_normal_option) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, recognition(_, Fs), [yaw_from_normal(false)]),
+    piece(Fs, h1, furniture(_, chair, _, _)).
+
+test(bad_boolean, [throws(error(domain_error(yaw_from_normal, maybe), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [yaw_from_normal(maybe)]).
+
 test(bad_range, [throws(error(domain_error(min_score, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [min_score(2.0)]).

@@ -80,7 +80,8 @@ struct LearnedVertex {
   double center_eps = 0;                             // [m]
   std::string faces = "any";     // up, any, front, back, left, right
   std::string at = "centre";     // centre, front, back, left, right
-  std::string relation;          // "" (main), above, below, across, under, touching
+  std::string relation;          // "" (main), above, below, across, rising (above in some views,
+                                 //   across in others), under, touching
   std::vector<std::string> opposites;
   int views_seen = 0;            // single views in which a corresponding component was found
 };

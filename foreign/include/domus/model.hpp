@@ -25,9 +25,11 @@ enum class Facing { any, up, front, back, left, right };
 // front, y to its left).
 enum class Placement { centre, front, back, left, right };
 // How a vertex relates to the main plane of height H (RecognitionParams::level_tolerance_m):
-// above = rises above it, below = stays under its level, across = spans it, under = a leg
-// under it, touching = any vertical relation, main = the main node itself.
-enum class Relation { main, above, below, across, under, touching };
+// above = rises above it, below = stays under its level, across = spans it, rising = its top
+// reaches above the level from wherever it starts (above or across: a couch's arm, seen from
+// the side or from the front), under = a leg under it, touching = any vertical relation, main =
+// the main node itself.
+enum class Relation { main, above, below, across, rising, under, touching };
 
 struct ModelVertex {
   std::string name;

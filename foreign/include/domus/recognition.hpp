@@ -26,6 +26,12 @@ struct RecognitionParams {
                                      //   and z_max >= H - reach); "above" starts no lower than H - reach [m]
   double yaw_tolerance_deg = 45;     // vertical vertices placed front/back/left/right must agree on the
                                      //   piece's yaw within this [deg]
+  bool yaw_from_normal = true;       // a vertical plane matched to a vertex that faces a side
+                                     //   implies the yaw by its normal, turned by a half turn
+                                     //   when that puts its centre on the wrong side of its
+                                     //   placement (false: by the direction from the main
+                                     //   plane's centre to its centre, off on long pieces seen
+                                     //   in part)
   double view_slack_m = 0.10;        // the robot may be this far on the wrong side of a quadrant [m]
   double min_match_similarity = 0.05;// a scene component matches a vertex only above this similarity
   double upright_max_rise_m = 0.70;  // a vertical plane touching the main plane's edge (within

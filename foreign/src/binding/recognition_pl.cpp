@@ -267,6 +267,11 @@ void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, t
   else if (name == "corner_leg_margin") p.corner_leg_margin_m = num();
   else if (name == "vertex_top_margin") p.vertex_top_margin_m = num();
   else if (name == "height_range") p.similarity.height_range_m = num();
+  else if (name == "yaw_from_normal") {
+    const std::string b = atom_text(v, pred, "yaw_from_normal");
+    if (b != "true" && b != "false") throw_formal2("domain_error", "boolean", v, pred, "yaw_from_normal is true or false");
+    p.yaw_from_normal = b == "true";
+  }
   else if (name == "method") {
     const std::string m = atom_text(v, pred, "method");
     if (m == "graph_paper") p.similarity.method = domus::SimilarityMethod::graph_paper;

@@ -522,6 +522,7 @@ LearnResult learn_model(const std::string& name, const std::vector<LearnView>& v
     const double dz = c.center.z() - h.center.z();
     std::set<std::string> sides;
     bool relation_agrees = true;
+    bool always_rises = true;  // above or across in every view: its top is always seen above the plane
     const std::string rel = k == 0 ? "" : relation_of(c, h.height, ap);
     for (std::size_t i = 0; i < views.size(); ++i) {
       const Component* s = seen[k][i];
@@ -534,7 +535,9 @@ LearnResult learn_model(const std::string& name, const std::vector<LearnView>& v
       const Component& vm = *seen[0][i];
       const Vec2 so = s->center.head<2>() - vm.center.head<2>();
       dc = std::max({dc, std::abs(so.norm() - off.norm()), std::abs((s->center.z() - vm.center.z()) - dz)});
-      if (relation_of(*s, vm.height, ap) != rel) relation_agrees = false;
+      const std::string rel_i = relation_of(*s, vm.height, ap);
+      if (rel_i != rel) relation_agrees = false;
+      if (rel_i != "above" && rel_i != "across") always_rises = false;
       if (c.type == ComponentType::vertical && c.normal_xy.norm() > 0.5) {
         const Vec2 cam = r.views[i].sensor_to_merged.block<2, 1>(0, 3);
         const Vec2 n = c.normal_xy.normalized();
@@ -553,7 +556,7 @@ LearnResult learn_model(const std::string& name, const std::vector<LearnView>& v
       const Vec2 lo = local(off);
       v.center = Eigen::Vector3d(lo.x(), lo.y(), dz);
       v.center_eps = std::max(p.min_center_eps_m, dc);
-      v.relation = relation_agrees ? rel : "touching";
+      v.relation = relation_agrees ? rel : always_rises && c.type == ComponentType::vertical ? "rising" : "touching";
       if (c.type == ComponentType::leg) {
         v.role = "leg";
         v.name = "leg" + std::to_string(++legs);

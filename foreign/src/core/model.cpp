@@ -81,6 +81,7 @@ const char* to_string(Relation r) {
     case Relation::above: return "above";
     case Relation::below: return "below";
     case Relation::across: return "across";
+    case Relation::rising: return "rising";
     case Relation::under: return "under";
     case Relation::touching: return "touching";
   }
@@ -107,7 +108,7 @@ std::vector<Model> models_from_json(const std::string& text) {
                                                        {"right", Placement::right}};
   static const std::map<std::string, Relation> relations{
       {"main", Relation::main},   {"above", Relation::above}, {"below", Relation::below},
-      {"across", Relation::across}, {"under", Relation::under}, {"touching", Relation::touching}};
+      {"across", Relation::across}, {"rising", Relation::rising}, {"under", Relation::under}, {"touching", Relation::touching}};
 
   std::vector<Model> out;
   for (const json& jm : doc["models"]) {

@@ -65,11 +65,13 @@ Vec2 rotate(const Vec2& v, double yaw) {
 // How an adjacent component relates to the main plane of height H.
 struct Relations {
   bool leg_under = false, above = false, below = false, across = false, vertical = false;
+  bool rises = false;    // its top is more than level_tolerance_m above the plane
   bool upright = false;  // across, touching the plane's edge, rising at most upright_max_rise_m
 };
 
 Relations relations_of(const Component& c, double H, const RecognitionParams& p) {
   Relations r;
+  r.rises = c.z_max > H + p.level_tolerance_m;
   if (c.type == ComponentType::leg) {
     r.leg_under = c.z_max <= H + p.level_tolerance_m;
     // a thin board seen edge-on (a backrest from the side) is a narrow piece: a leg rising
@@ -90,6 +92,7 @@ bool relation_ok(Relation want, const Relations& r, ComponentType type) {
     case Relation::above: return r.above || r.upright;
     case Relation::below: return r.below;
     case Relation::across: return r.across;
+    case Relation::rising: return r.vertical && r.rises;
     case Relation::touching: return type == ComponentType::leg ? r.leg_under : r.vertical;
     case Relation::main: return false;
   }
@@ -97,11 +100,13 @@ bool relation_ok(Relation want, const Relations& r, ComponentType type) {
 }
 
 // May scene component `c` (with relations r) be model vertex v? Same type and relation, or a
-// board seen edge-on: a leg rising above the plane for a vertical vertex that rises above it.
+// board seen edge-on: a leg rising above the plane for a vertical vertex that rises above it
+// (relation above), or that reaches above it from wherever it starts (relation rising).
 bool may_be(const ModelVertex& v, const Component& c, const Relations& r) {
   if (v.type == c.type) return relation_ok(v.relation, r, c.type);
-  return v.type == ComponentType::vertical && v.relation == Relation::above && c.type == ComponentType::leg &&
-         (r.above || r.upright);
+  if (v.type != ComponentType::vertical || c.type != ComponentType::leg) return false;
+  if (v.relation == Relation::above) return r.above || r.upright;
+  return v.relation == Relation::rising && r.rises;
 }
 
 bool same_vertex_kind(const ModelVertex& a, const ModelVertex& b) {
@@ -531,11 +536,21 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
         sc = component_similarity(v, board, p.similarity).similarity;
       }
       if (sc <= p.min_match_similarity) continue;
-      s.sim[k][a] = sc;
       if (is_side(v.at) && v.type == ComponentType::vertical && d.norm() > 0.05) {
         const Vec2 m = direction(v.at);
-        s.yaw_of[k][a] = wrap(std::atan2(d.y(), d.x()) - std::atan2(m.y(), m.x()));
+        double implied = wrap(std::atan2(d.y(), d.x()) - std::atan2(m.y(), m.x()));
+        // A plane facing a side tells the yaw by its normal up to a half turn (the face seen
+        // may be the other one: an arm's inner face); the half turn that puts its centre on
+        // the side of its placement is taken.
+        if (p.yaw_from_normal && is_side(v.faces) && c.type == ComponentType::vertical && c.normal_xy.norm() > 0.5) {
+          const Vec2 f = direction(v.faces);
+          double yn = wrap(std::atan2(c.normal_xy.y(), c.normal_xy.x()) - std::atan2(f.y(), f.x()));
+          if (rotate(m, yn).dot(d) < 0) yn = wrap(yn + kPi);
+          implied = yn;
+        }
+        s.yaw_of[k][a] = implied;
       }
+      s.sim[k][a] = sc;
     }
   }
   for (std::size_t k = n; k-- > 0;)
@@ -655,7 +670,9 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
   }
   // A vertical plane belongs to one piece: when two labelled detections match the same one
   // (a couch's backrest is the front of its top edge, too), the one with the larger main plane
-  // keeps it and the other becomes "unknown", part of it.
+  // keeps it and the other becomes "unknown", part of it. So does a detection whose main plane
+  // is the top edge of a plane the larger one matched (adjacent to it, at its z_max within
+  // level_tolerance_m: the top of a couch's backrest), whatever it matched itself.
   std::vector<std::size_t> order(r.detections.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
@@ -673,6 +690,11 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
         d.part_of = owner[static_cast<std::size_t>(m.component)];
         break;
       }
+    const double H = comps[static_cast<std::size_t>(d.main_component)].height;
+    for (int a : d.adjacent)
+      if (d.part_of < 0 && owner[static_cast<std::size_t>(a)] >= 0 &&
+          std::abs(comps[static_cast<std::size_t>(a)].z_max - H) <= p.level_tolerance_m)
+        d.part_of = owner[static_cast<std::size_t>(a)];
     if (d.part_of >= 0) {
       d.label = "unknown";
       d.model = -1;
