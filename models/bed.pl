@@ -23,7 +23,7 @@ model(bed, [kind(category),
 main(bed, mattress).
 
 %      model vertex      type        role      features                                                        placement
-vertex(bed,  mattress,   horizontal, mattress, [height(0.55, 0.10), height_dev(0.030, 0.020), area(2.4, 1.4)],  [faces(up)]).
+vertex(bed,  mattress,   horizontal, mattress, [height(0.55, 0.10), height_dev(0.030, 0.020), area(2.4, 1.4)],  [faces(up), front(short_side)]).
 vertex(bed,  headboard,  vertical,   headboard,[height(0.55, 0.10), height_dev(0.26, 0.06), area(1.2, 0.6)],    [at(back), faces(front), relation(rising)]).
 vertex(bed,  foot,       vertical,   front,    [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.6, 0.3)],    [at(front), faces(front), relation(below)]).
 vertex(bed,  left_side,  vertical,   side,     [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.8, 0.3)],    [at(left), faces(left), relation(below), opposites([right_side])]).

@@ -16,7 +16,7 @@ model(chest_of_drawers, [kind(category),
 main(chest_of_drawers, top).
 
 %      model             vertex      type        role   features                                                        placement
-vertex(chest_of_drawers, top,        horizontal, top,   [height(0.85, 0.15), height_dev(0.010, 0.010), area(0.38, 0.23)], [faces(up)]).
+vertex(chest_of_drawers, top,        horizontal, top,   [height(0.85, 0.15), height_dev(0.010, 0.010), area(0.38, 0.23)], [faces(up), front(long_side)]).
 vertex(chest_of_drawers, front,      vertical,   front, [height(0.47, 0.10), height_dev(0.22, 0.05), area(0.7, 0.4)],     [at(front), faces(front), relation(below), opposites([back])]).
 vertex(chest_of_drawers, back,       vertical,   back,  [height(0.47, 0.10), height_dev(0.22, 0.05), area(0.7, 0.4)],     [at(back), faces(back), relation(below), opposites([front])]).
 vertex(chest_of_drawers, left_side,  vertical,   side,  [height(0.47, 0.10), height_dev(0.22, 0.05), area(0.3, 0.15)],    [at(left), faces(left), relation(below), opposites([right_side])]).

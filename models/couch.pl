@@ -29,7 +29,7 @@ model(couch, [kind(category),
 main(couch, seat).
 
 %      model  vertex     type        role      features                                                        placement
-vertex(couch, seat,      horizontal, seat,     [height(0.43, 0.05), height_dev(0.020, 0.015), area(1.0, 0.6)],  [faces(up)]).
+vertex(couch, seat,      horizontal, seat,     [height(0.43, 0.05), height_dev(0.020, 0.015), area(1.0, 0.6)],  [faces(up), front(long_side)]).
 vertex(couch, backrest,  vertical,   backrest, [height(0.64, 0.08), height_dev(0.11, 0.04), area(0.8, 0.4)],    [at(back), faces(front), relation(above), opposites([rear])]).
 vertex(couch, front,     vertical,   front,    [height(0.26, 0.06), height_dev(0.09, 0.03), area(0.65, 0.4)],   [at(front), faces(front), relation(touching), opposites([rear])]).
 vertex(couch, rear,      vertical,   back,     [height(0.48, 0.08), height_dev(0.22, 0.05), area(1.3, 0.7)],    [at(back), faces(back), relation(across), opposites([backrest, front])]).

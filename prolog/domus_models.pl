@@ -309,6 +309,8 @@ check_placement(File, Name, V, P, PI) :-
     ->  true
     ;   P = relation(R), atom(R), memberchk(R, [above, below, across, rising, under, touching])
     ->  true
+    ;   P = front(S), atom(S), memberchk(S, [long_side, short_side, any])
+    ->  true
     ;   P = opposites(Os), is_list(Os), maplist(atom, Os)
     ->  true
     ;   fault(File, Name, bad_placement(V, P), PI)
@@ -457,7 +459,8 @@ domus_model_property(Name, Property) :-
 %   A vertex of a loaded model as written in its file: Type horizontal,
 %   vertical or leg; Features a list height(V, Eps), height_dev(V, Eps),
 %   area(V, Eps) [m, m, m^2] and optionally center(DX, DY, DZ, Eps) [m];
-%   Placement a list of faces(Side), at(Side), relation(R), opposites(Vs).
+%   Placement a list of faces(Side), at(Side), relation(R), front(Side) (main
+%   node), opposites(Vs).
 
 domus_model_vertex(Name, V, T, R, F, P) :-
     m_vertex(Name, V, T, R, F, P).
@@ -538,8 +541,9 @@ vertex_dict(vertex(V, Type, Role, F, P), D) :-
     ( memberchk(faces(Fa), P) -> true ; Fa = any ),
     ( memberchk(at(At), P) -> true ; At = centre ),
     ( memberchk(relation(R), P) -> true ; default_relation(Type, R) ),
+    ( memberchk(front(Fr), P) -> true ; Fr = any ),
     D0 = _{name: V, type: Type, role: Role, height: [H, HE], height_dev: [S, SE],
-           area: [A, AE], faces: Fa, at: At, relation: R},
+           area: [A, AE], faces: Fa, at: At, relation: R, front: Fr},
     (   memberchk(center(X, Y, Z, CE), F)
     ->  D = D0.put(center, [X, Y, Z, CE])
     ;   D = D0
@@ -682,7 +686,7 @@ fault_text(unknown_type(V, Ty), T) :- format(string(T), "vertex ~q has unknown c
 fault_text(bad_role(V, R), T) :- format(string(T), "vertex ~q has role ~q, not an atom", [V, R]).
 fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks feature ~w(Value, Epsilon)", [V, F]).
 fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers, epsilon >= 0, height_dev and area >= 0)", [V, F]).
-fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), opposites(List))", [V, P]).
+fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), front(long_side|short_side|any), opposites(List))", [V, P]).
 fault_text(unknown_opposite(V, O), T) :- format(string(T), "vertex ~q lists opposite ~q, which is not a vertex", [V, O]).
 fault_text(asymmetric_opposites(V, O), T) :- format(string(T), "vertex ~q lists ~q as opposite but ~q does not list ~q", [V, O, O, V]).
 fault_text(opposites_seen_together(V, O), T) :- format(string(T), "opposite vertices ~q and ~q must each face a side (faces(front|back|left|right)), else a view would show both", [V, O]).

@@ -54,6 +54,8 @@ rec_option(corner_leg_margin, float).
 rec_option(vertex_top_margin, float).
 rec_option(height_range, float).
 rec_option(yaw_from_normal, oneof([true, false])).
+rec_option(front_side_min_aspect, float).
+rec_option(front_side_min_fill, float).
 rec_option(method, oneof([graph_paper, earlier_paper])).
 
 %!  domus_recognise(+CloudOrScene, -Recognition, +Options) is det.
@@ -98,7 +100,9 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       strip_min_aspect(+F) 3.0, closed_panel_min_cover(+F) 0.8,
 %       max_area_excess(+F) 0.2, shelf_margin(+M) 0.05,
 %       corner_leg_margin(+M) 0.12, vertex_top_margin(+M) 0.10,
-%       yaw_from_normal(+Bool) true: see docs/recognition.md
+%       front_side_min_aspect(+F) 1.5, front_side_min_fill(+F) 0.5,
+%       yaw_from_normal(+Bool) true: see
+%       docs/recognition.md
 %       (RecognitionParams).
 
 domus_recognise(Input, recognition(Scene, Furniture), Options) :-

@@ -426,15 +426,19 @@ TEST(Recognition, PlaneRisingAboveAVertexTopIsNotThatVertex) {
           if (m.vertex == backrest && m.component == 1) return true;
     return false;
   };
+  // (front_side_min_aspect 0: the couch's front on its seat's long side, which this narrow
+  // mattress would also rule out, is tested by itself below)
+  domus::RecognitionParams on;
+  on.front_side_min_aspect = 0;
   const std::vector<domus::Component> bed = scene(1.18);
-  const domus::Detection d = domus::recognise_main(bed, 0, models(), {});
+  const domus::Detection d = domus::recognise_main(bed, 0, models(), on);
   EXPECT_FALSE(backrest_taken(d));
   EXPECT_EQ(d.label, "bed");
-  domus::RecognitionParams off;
+  domus::RecognitionParams off = on;
   off.vertex_top_margin_m = std::numeric_limits<double>::infinity();
   EXPECT_TRUE(backrest_taken(domus::recognise_main(bed, 0, models(), off)));
   const std::vector<domus::Component> low = scene(0.88);
-  EXPECT_TRUE(backrest_taken(domus::recognise_main(low, 0, models(), {})));
+  EXPECT_TRUE(backrest_taken(domus::recognise_main(low, 0, models(), on)));
 }
 
 // A chair's seat whose backrest gives no component: 0.45 m x 0.45 m (0.2025 m2) at 0.46 m.
@@ -559,12 +563,14 @@ TEST(Recognition, CouchArmMustRiseAboveTheSeat) {
     return std::vector<domus::Component>{plane("h0", 3.0, 1.0, 2.0, 0.95, 0.50), panel("v0", 2.0, 0.525, 4.0, 0.525, z0, z1)};
   };
   const std::vector<std::string> arms = {"left_arm", "right_arm"};
-  const domus::Detection bed = domus::recognise_main(scene(0.10, 0.50), 0, models(), {});
+  domus::RecognitionParams p;  // the front-side check (tested below) off: arms on the long side
+  p.front_side_min_aspect = 0;
+  const domus::Detection bed = domus::recognise_main(scene(0.10, 0.50), 0, models(), p);
   EXPECT_FALSE(matched_as(bed, "couch", 1, arms));
   EXPECT_TRUE(matched_as(bed, "bed", 1, {"left_side", "right_side"}));
   EXPECT_EQ(bed.label, "bed");
-  EXPECT_TRUE(matched_as(domus::recognise_main(scene(0.10, 0.68), 0, models(), {}), "couch", 1, arms));
-  EXPECT_TRUE(matched_as(domus::recognise_main(scene(0.50, 0.68), 0, models(), {}), "couch", 1, arms));
+  EXPECT_TRUE(matched_as(domus::recognise_main(scene(0.10, 0.68), 0, models(), p), "couch", 1, arms));
+  EXPECT_TRUE(matched_as(domus::recognise_main(scene(0.50, 0.68), 0, models(), p), "couch", 1, arms));
 }
 
 // yaw_from_normal: a 2.2 m x 0.6 m couch seat facing the robot (its front towards -x), whose
@@ -634,4 +640,33 @@ TEST(Recognition, PlaneOnTopOfAnotherPiecesPartIsPartOfIt) {
   const domus::Recognition r2 = domus::recognise(scene(1.15), ms, {});
   ASSERT_NE(at(r2, 1), nullptr);
   EXPECT_EQ(at(r2, 1)->part_of, -1);
+}
+
+// front(long_side | short_side): a narrow bed's mattress (2.0 m x 0.95 m at 0.50 m) with a
+// board across its far short end up to 0.88 m. By its features the board is a couch's
+// backrest, but a couch's backrest runs along its seat's long side: with the check no couch
+// hypothesis takes it, and the bed wins. Off (front_side_min_aspect 0), the couch takes it. A
+// couch's seat (2.0 m x 0.6 m) with the same board along its long side keeps it; an L-shaped
+// seat (filling less than half its rectangle) is not checked.
+TEST(Recognition, FrontOnTheMainPlanesLongOrShortSide) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> bed = {plane("h0", 3.0, 0.0, 2.0, 0.95, 0.50),
+                                             panel("v0", 4.01, -0.475, 4.01, 0.475, 0.50, 0.88)};
+  const domus::Detection d = domus::recognise_main(bed, 0, models(), {});
+  EXPECT_FALSE(matched_as(d, "couch", 1, {"backrest"}));
+  EXPECT_EQ(d.label, "bed");
+  domus::RecognitionParams off;
+  off.front_side_min_aspect = 0;
+  EXPECT_TRUE(matched_as(domus::recognise_main(bed, 0, models(), off), "couch", 1, {"backrest"}));
+  const std::vector<domus::Component> couch = {plane("h0", 3.0, 0.0, 0.6, 2.0, 0.43),
+                                               panel("v0", 3.31, -0.95, 3.31, 0.95, 0.43, 0.85)};
+  const domus::Detection c = domus::recognise_main(couch, 0, models(), {});
+  EXPECT_TRUE(matched_as(c, "couch", 1, {"backrest"}));
+  EXPECT_EQ(c.label, "couch");
+  // the narrow mattress as an L: a 0.95 m wide leg along x and one along y, filling 0.45 of
+  // its 2.0 m x 1.5 m rectangle; not checked, the couch takes the board again
+  std::vector<domus::Component> ell = bed;
+  ell[0].footprint = {{2.0, -0.475}, {4.0, -0.475}, {4.0, 1.025}, {2.0, 1.025}};
+  ell[0].area = 0.45 * 2.0 * 1.5;
+  EXPECT_TRUE(matched_as(domus::recognise_main(ell, 0, models(), {}), "couch", 1, {"backrest"}));
 }

@@ -89,6 +89,13 @@ test(good_model_loads, [nondet]) :-
 test(unknown_type) :-
     good_text(T), replace(T, "leg1, leg, leg", "leg1, pole, leg", B),
     fault_of(B, unknown_type(leg1, pole)).
+test(front_side, [nondet]) :-
+    domus_model_vertex(bed, mattress, horizontal, _, _, P1), memberchk(front(short_side), P1),
+    domus_model_vertex(couch, seat, horizontal, _, _, P2), memberchk(front(long_side), P2),
+    domus_models_json(all, J), sub_string(J, _, _, _, "\"front\":\"short_side\"").
+test(bad_front_side) :-
+    good_text(T), replace(T, "[faces(up)]", "[faces(up), front(wide)]", B),
+    fault_of(B, bad_placement(top, front(wide))).
 test(bad_relation) :-
     good_text(T), replace(T, "[relation(under)]", "[relation(raising)]", B),
     fault_of(B, bad_placement(leg1, relation(raising))).

@@ -30,6 +30,9 @@ enum class Placement { centre, front, back, left, right };
 // the side or from the front), under = a leg under it, touching = any vertical relation, main =
 // the main node itself.
 enum class Relation { main, above, below, across, rising, under, touching };
+// Which side of the main plane is the piece's front (used on the main node): along its long
+// side (a couch, a chest of drawers), along its short side (a bed: the foot end), or either.
+enum class FrontSide { any, long_side, short_side };
 
 struct ModelVertex {
   std::string name;
@@ -44,6 +47,7 @@ struct ModelVertex {
   Facing faces = Facing::any;
   Placement at = Placement::centre;
   Relation relation = Relation::touching;
+  FrontSide front = FrontSide::any;  // main node only: the side of the main plane the front is on
 };
 
 struct ModelView {
@@ -68,5 +72,6 @@ std::vector<Model> models_from_json(const std::string& text);
 const char* to_string(Facing f);
 const char* to_string(Placement p);
 const char* to_string(Relation r);
+const char* to_string(FrontSide f);
 
 }  // namespace domus

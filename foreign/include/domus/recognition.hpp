@@ -57,6 +57,15 @@ struct RecognitionParams {
                                      //   deviation, both at value + epsilon) cannot be matched to
                                      //   that vertex: occlusion hides a part's top, it never
                                      //   raises it (a 1.2 m headboard is no couch backrest) [m]
+  double front_side_min_aspect = 1.5;  // a main plane at least this many times longer than
+                                       //   wide (smallest rectangle around its footprint) shows
+                                       //   where a model's front(long_side | short_side) is:
+                                       //   a hypothesis whose yaw puts the front elsewhere (a
+                                       //   couch's backrest across a narrow bed's head end) is
+                                       //   dropped; 0 = off [ratio]
+  double front_side_min_fill = 0.5;    // ... when its area fills at least this share of that
+                                       //   rectangle (an L-shaped corner sofa's seat does not:
+                                       //   its rectangle's long side is no side of it) [ratio]
   double corner_leg_margin_m = 0.12; // free legs under the main plane within this of three or
                                      //   four corners of its smallest rectangle show the plane
                                      //   whole (legs stand at a piece's corners): a candidate

@@ -266,6 +266,8 @@ void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, t
   else if (name == "shelf_margin") p.shelf_margin_m = num();
   else if (name == "corner_leg_margin") p.corner_leg_margin_m = num();
   else if (name == "vertex_top_margin") p.vertex_top_margin_m = num();
+  else if (name == "front_side_min_aspect") p.front_side_min_aspect = num();
+  else if (name == "front_side_min_fill") p.front_side_min_fill = num();
   else if (name == "height_range") p.similarity.height_range_m = num();
   else if (name == "yaw_from_normal") {
     const std::string b = atom_text(v, pred, "yaw_from_normal");

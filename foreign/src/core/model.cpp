@@ -88,6 +88,15 @@ const char* to_string(Relation r) {
   return "?";
 }
 
+const char* to_string(FrontSide f) {
+  switch (f) {
+    case FrontSide::any: return "any";
+    case FrontSide::long_side: return "long_side";
+    case FrontSide::short_side: return "short_side";
+  }
+  return "?";
+}
+
 std::vector<Model> models_from_json(const std::string& text) {
   json doc;
   try {
@@ -110,6 +119,9 @@ std::vector<Model> models_from_json(const std::string& text) {
       {"main", Relation::main},   {"above", Relation::above}, {"below", Relation::below},
       {"across", Relation::across}, {"rising", Relation::rising}, {"under", Relation::under}, {"touching", Relation::touching}};
 
+  static const std::map<std::string, FrontSide> fronts{
+      {"any", FrontSide::any}, {"long_side", FrontSide::long_side}, {"short_side", FrontSide::short_side}};
+
   std::vector<Model> out;
   for (const json& jm : doc["models"]) {
     Model m;
@@ -129,6 +141,7 @@ std::vector<Model> models_from_json(const std::string& text) {
       v.faces = enum_of(str(jv, "faces", mn), facings, mn, "facing");
       v.at = enum_of(str(jv, "at", mn), places, mn, "placement");
       v.relation = enum_of(str(jv, "relation", mn), relations, mn, "relation");
+      if (jv.contains("front")) v.front = enum_of(str(jv, "front", mn), fronts, mn, "front side");
       if (jv.contains("center")) {
         const json& c = jv["center"];
         if (!c.is_array() || c.size() != 4) bad(mn, "\"center\" is not [dx, dy, dz, epsilon]");

@@ -135,6 +135,8 @@ struct Search {
   double main_term = 0;
   bool best_yaw_known = false;
   double best_yaw = 0;
+  Vec2 long_axis = Vec2::Zero();  // the main plane's long side, when its front side is checked
+  int front_rejections = 0;       // assignments dropped by the front-side check only
 
   void run(std::size_t k, double score, bool yaw_known, double yaw, std::vector<char>& used) {
     if (score + rest[k] <= best + 1e-12) return;
@@ -181,6 +183,16 @@ struct Search {
         if (assign[k] < 0) continue;
         const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(order[k])])];
         if (is_side(v.faces) && rotate(direction(v.faces), yaw).dot(robot) <= 0) return;
+      }
+      // the front on the main plane's long side (a couch) or short side (a bed's foot end):
+      // the front direction across the long side, or along it, within 45 degrees
+      if (long_axis.norm() > 0.5) {
+        const double c = std::abs(std::cos(yaw) * long_axis.x() + std::sin(yaw) * long_axis.y());
+        const bool across = c <= std::sqrt(0.5);
+        if ((model.main_vertex().front == FrontSide::long_side) != across) {
+          ++front_rejections;
+          return;
+        }
       }
     }
     if (!yaw_known) yaw = pca_yaw();
@@ -378,6 +390,8 @@ void validate(const RecognitionParams& p) {
   check(p.closed_panel_min_cover >= 0 && std::isfinite(p.closed_panel_min_cover), "closed_panel_min_cover");
   check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
   check(p.vertex_top_margin_m >= 0, "vertex_top_margin_m");  // +inf = off
+  check(p.front_side_min_aspect >= 0 && std::isfinite(p.front_side_min_aspect), "front_side_min_aspect");
+  check(p.front_side_min_fill >= 0 && p.front_side_min_fill <= 1, "front_side_min_fill");
   check(p.corner_leg_margin_m >= 0 && std::isfinite(p.corner_leg_margin_m), "corner_leg_margin_m");
 }
 
@@ -423,6 +437,11 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   hyp.main_similarity = component_similarity(model.main_vertex(), h, p.similarity).similarity;
 
   Search s{comps, h, adjacent, model, view, p, -h.center.head<2>(), {}, {}, {}, {}, {}, {}, {}};
+  if (model.main_vertex().front != FrontSide::any && p.front_side_min_aspect > 0 && h.footprint.size() >= 3) {
+    const Rect r = min_rect(h.footprint);
+    if (r.width > 0 && r.length >= p.front_side_min_aspect * r.width && h.area >= p.front_side_min_fill * r.width * r.length)
+      s.long_axis = r.axis;
+  }
   std::size_t main_pos = 0;
   for (std::size_t j = 0; j < view.vertices.size(); ++j) {
     if (view.vertices[j] == model.main) {
@@ -567,7 +586,12 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   hyp.matches[main_pos].component = main;
   hyp.matches[main_pos].similarity = hyp.main_similarity;
   if (s.best < 0) {  // no assignment passes the view checks
-    if (hyp.reason.empty()) hyp.reason = "the robot is not on the side of the view";
+    if (hyp.reason.empty())
+      hyp.reason = s.front_rejections > 0
+                       ? std::string("its front would not be on the main plane's ") +
+                             (model.main_vertex().front == FrontSide::long_side ? "long" : "short") +
+                             " side, or the robot is not on the side of the view"
+                       : "the robot is not on the side of the view";
     hyp.score = s.main_term;
     hyp.consistent = false;
     hyp.yaw = s.pca_yaw();
