@@ -98,7 +98,7 @@ empties it.  Without map_attach/1 the map lives in memory only.
 %!  perceive(+Recognition, +MapFromBase, +Options) is det.
 %
 %   Updates the map with Recognition, a term recognition(Scene, Furniture)
-%   (INTERFACES.md §2: Scene the scene/4 term of domus_scene/3, Furniture
+%   (docs/recognition.md §5: Scene the scene/4 term of domus_scene/3, Furniture
 %   a list of furniture(Id, Class, Score, Props)).  MapFromBase is the
 %   robot's pose, `identity` or 16 numbers (row-major 4x4, p_map = T *
 %   p_base); it must keep z up.  When perceive returns the observation is

@@ -129,11 +129,15 @@ domus_load_models(Dir) :-
 %     - no_model, several_models(Names): not exactly one model/2 fact;
 %     - unknown_fact(Term): a term that is not a model fact;
 %     - other_model(Term): a fact about another model than the file's;
+%     - bad_model_name(N), bad_model_properties(P): model/2 with a name that
+%       is not an atom or properties that are not a list;
 %     - missing_main, several_mains(Vs), main_not_vertex(V),
-%       main_not_horizontal(V);
-%     - duplicate_vertex(V), unknown_type(V, Type), bad_role(V, Role);
+%       main_not_horizontal(V), main_faces_side(V, Side) (every view shows
+%       the main node: it faces up or any);
+%     - bad_vertex_name(V), duplicate_vertex(V), unknown_type(V, Type),
+%       bad_role(V, Role);
 %     - missing_feature(V, Name), bad_feature(V, Term) (a value that is not a
-%       finite number, or a negative epsilon or area);
+%       finite number, or a negative epsilon, deviation or area);
 %     - bad_placement(V, Term), unknown_opposite(V, O),
 %       asymmetric_opposites(V, O) (V lists O but O does not list V),
 %       opposites_same_side(V, O), opposites_seen_together(V, O) (one of
@@ -210,10 +214,14 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
     ;   fault(File, Name, several_mains(Mains), PI)
     ),
     check_vertices(File, Name, Vertices, PI),
-    (   memberchk(vertex(Main, MainType, _, _, _), Vertices)
+    (   memberchk(vertex(Main, MainType, _, _, MainP), Vertices)
     ->  (   MainType == horizontal
         ->  true
         ;   fault(File, Name, main_not_horizontal(Main), PI)
+        ),
+        (   memberchk(faces(S), MainP), side(S)   % every view shows the main node
+        ->  fault(File, Name, main_faces_side(Main, S), PI)
+        ;   true
         )
     ;   fault(File, Name, main_not_vertex(Main), PI)
     ),
@@ -680,6 +688,7 @@ fault_text(missing_main, "no main(Model, Vertex) fact: the main node is missing"
 fault_text(several_mains(Vs), T) :- format(string(T), "several main nodes ~w", [Vs]).
 fault_text(main_not_vertex(V), T) :- format(string(T), "the main node ~q is not a vertex", [V]).
 fault_text(main_not_horizontal(V), T) :- format(string(T), "the main node ~q is not a horizontal plane", [V]).
+fault_text(main_faces_side(V, S), T) :- format(string(T), "the main node ~q faces ~q; every view shows it, so it faces up or any", [V, S]).
 fault_text(duplicate_vertex(V), T) :- format(string(T), "vertex ~q is defined twice", [V]).
 fault_text(bad_vertex_name(V), T) :- format(string(T), "vertex name ~q is not an atom", [V]).
 fault_text(unknown_type(V, Ty), T) :- format(string(T), "vertex ~q has unknown component type ~q (horizontal, vertical or leg)", [V, Ty]).

@@ -62,7 +62,7 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %
 %   Recognises the furniture of a cloud (a `domus_cloud` blob, levelled and
 %   extracted with domus_scene/3) or of a scene/4 term of domus_scene/3.
-%   Recognition is recognition(Scene, Furniture) (docs/INTERFACES §2):
+%   Recognition is recognition(Scene, Furniture) (docs/recognition.md §5):
 %   Furniture a list of furniture(Id, Class, Score, Props), Id f0, f1, ...,
 %   one per horizontal component with at least one candidate model; Class a
 %   model name or `unknown`; Score the Eq. 9 similarity in [0, 1]; Props:
@@ -71,12 +71,15 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       (`none` when no view of any candidate is consistent);
 %     - main(ComponentId);
 %     - matches([match(Vertex, ComponentId, Similarity), ...]): the matched
-%       vertices of the best view (main first);
-%     - position(point(X, Y, Z)): the centre of the main plane's area (its footprint's centroid; Z its height), base frame [m];
+%       vertices of the best view, in the view's (the model file's) vertex order;
+%     - position(point(X, Y, Z)): the centre of the smallest rectangle around
+%       the main plane's footprint (Z its height), base frame [m];
 %     - yaw(Rad): the piece's front direction (its x axis) in the base frame;
 %     - candidates([candidate(Class, Score), ...]): every candidate model, best
 %       first, Score its best graph similarity;
 %     - components(Cs): the matched scene components (component/3 terms);
+%     - part_of(FurnitureId): only when the piece is part of a larger one
+%       (its class is then `unknown`; docs/recognition.md §4.4);
 %     - main_similarities([Class-S, ...]): the main-node similarities;
 %     - adjacent(Ids): the scene graph's other components;
 %     - explanation(Hypotheses): every view tried, as
@@ -111,7 +114,11 @@ domus_recognise(Input, recognition(Scene, Furniture), Options) :-
     (   var(Input)
     ->  instantiation_error(Input)
     ;   Input = scene(_, _, _, _)
-    ->  Scene = Input
+    ->  Scene = Input,
+        (   SceneOpts = [Bad|_]   % extraction options need a cloud
+        ->  domain_error(domus_recognise_option, Bad)
+        ;   true
+        )
     ;   domus_is_cloud(Input)
     ->  domus_scene(Input, Scene, SceneOpts)
     ;   type_error(domus_cloud_or_scene, Input)
@@ -154,7 +161,7 @@ numbered_furniture([D|Ds], Cs, I, [F|Fs]) :-
     I1 is I + 1,
     numbered_furniture(Ds, Cs, I1, Fs).
 
-detection_furniture(detection(Main, Label, Score, View, Pos, Yaw, Adj, Cands, Hyps, Best),
+detection_furniture(detection(Main, Label, Score, View, Pos, Yaw, Adj, Cands, Hyps, Best, PartOf),
                     Components, I, furniture(Id, Label, Score, Props)) :-
     atom_concat(f, I, Id),
     findall(match(V, C, S), ( member(match(V, C, S, _), Best), C \== none ), Matches0),
@@ -164,9 +171,14 @@ detection_furniture(detection(Main, Label, Score, View, Pos, Yaw, Adj, Cands, Hy
                     member(Comp, Components), Comp = component(CId, _, _) ), MatchedComps),
     findall(candidate(Cl, GS), member(candidate(Cl, _, GS), Cands), CandTerms),
     findall(Cl-MS, member(candidate(Cl, MS, _), Cands), MainSims),
-    Props = [ view(View), main(Main), matches(Matches), position(Pos), yaw(Yaw),
-              candidates(CandTerms), components(MatchedComps), main_similarities(MainSims),
-              adjacent(Adj), explanation(Hyps) ].
+    Props0 = [ view(View), main(Main), matches(Matches), position(Pos), yaw(Yaw),
+               candidates(CandTerms), components(MatchedComps), main_similarities(MainSims),
+               adjacent(Adj), explanation(Hyps) ],
+    (   PartOf >= 0
+    ->  atom_concat(f, PartOf, Owner),
+        append(Props0, [part_of(Owner)], Props)
+    ;   Props = Props0
+    ).
 
 %!  domus_furniture_property(+Furniture, ?Property) is nondet.
 %
@@ -228,10 +240,11 @@ domus_score_graph(Components, MainId, Model, Result, Options) :-
 
 %!  domus_recognition_dict(+Recognition, -Dict) is det.
 %
-%   The JSON form of a recognition's furniture (INTERFACES §2): a dict
+%   The JSON form of a recognition's furniture (docs/recognition.md §5): a dict
 %   _{furniture: [...]} with per piece id, class, score, view, main,
 %   matches [{vertex, component, similarity}], position [x,y,z], yaw,
-%   candidates [{class, score}].
+%   candidates [{class, score}], and part_of (the id of the piece it is part
+%   of) when the piece is part of another.
 
 domus_recognition_dict(recognition(_, Furniture), _{furniture: Ds}) :-
     maplist(furniture_dict, Furniture, Ds).
@@ -245,8 +258,12 @@ furniture_dict(furniture(Id, Class, Score, Props), D) :-
     memberchk(candidates(Cs), Props),
     maplist([match(V, C, S), _{vertex: V, component: C, similarity: S}]>>true, Ms, MDs),
     maplist([candidate(Cl, CS), _{class: Cl, score: CS}]>>true, Cs, CDs),
-    D = _{id: Id, class: Class, score: Score, view: View, main: Main, matches: MDs,
-          position: [X, Y, Z], yaw: Yaw, candidates: CDs}.
+    D0 = _{id: Id, class: Class, score: Score, view: View, main: Main, matches: MDs,
+           position: [X, Y, Z], yaw: Yaw, candidates: CDs},
+    (   memberchk(part_of(Owner), Props)
+    ->  D = D0.put(part_of, Owner)
+    ;   D = D0
+    ).
 
 %!  domus_instance_from_furniture(+Furniture, +Name, +Options) is det.
 %

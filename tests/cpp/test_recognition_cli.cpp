@@ -1,4 +1,4 @@
-// `domus detect` as a user runs it: JSON shape (INTERFACES §2), a model file added at run time
+// `domus detect` as a user runs it: JSON shape (docs/recognition.md §5), a model file added at run time
 // with --models, bad model files, usage errors. Skips when swipl cannot be run.
 #include "support/cli_run.hpp"
 

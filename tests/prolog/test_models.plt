@@ -96,6 +96,9 @@ test(front_side, [nondet]) :-
 test(bad_front_side) :-
     good_text(T), replace(T, "[faces(up)]", "[faces(up), front(wide)]", B),
     fault_of(B, bad_placement(top, front(wide))).
+test(main_facing_a_side) :-
+    good_text(T), replace(T, "[faces(up)]", "[faces(front)]", B),
+    fault_of(B, main_faces_side(top, front)).
 test(bad_relation) :-
     good_text(T), replace(T, "[relation(under)]", "[relation(raising)]", B),
     fault_of(B, bad_placement(leg1, relation(raising))).

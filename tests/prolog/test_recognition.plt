@@ -203,6 +203,38 @@ test(bad_boolean, [throws(error(domain_error(yaw_from_normal, maybe), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [yaw_from_normal(maybe)]).
 
+% A couch (seat h0, backrest v0, front v1) and a plane h1 on its backrest's top edge that a
+% chest of drawers would take with the backrest as its front: h1 is part of the couch.
+couch_and_top_scene(scene([], given, [H0, H1, V0, V1], [])) :-
+    pca_y_long(P),
+    rect(3.0, 0.0, 0.6, 2.0, F0), rect(3.45, 0.0, 0.5, 1.4, F1),
+    H0 = component(h0, horizontal, [height(0.43), height_dev(0.005), area(1.2),
+                   center(point(3.0, 0.0, 0.43)), z_min(0.42), z_max(0.44),
+                   pca_vectors(P), footprint(F0)]),
+    H1 = component(h1, horizontal, [height(0.85), height_dev(0.005), area(0.7),
+                   center(point(3.45, 0.0, 0.85)), z_min(0.84), z_max(0.86),
+                   pca_vectors(P), footprint(F1)]),
+    V0 = component(v0, vertical, [height(0.64), height_dev(0.121), area(0.84),
+                   center(point(3.3, 0.0, 0.64)), z_min(0.43), z_max(0.85),
+                   normal_xy(-1.0-0.0), footprint([3.3-(-1.0), 3.3-1.0])]),
+    V1 = component(v1, vertical, [height(0.25), height_dev(0.087), area(0.6),
+                   center(point(2.7, 0.0, 0.25)), z_min(0.10), z_max(0.40),
+                   normal_xy(-1.0-0.0), footprint([2.7-(-1.0), 2.7-1.0])]).
+
+test(part_of_property) :-
+    couch_and_top_scene(Scene),
+    domus_recognise(Scene, recognition(_, Fs), []),
+    member(furniture(CId, couch, _, CP), Fs), memberchk(main(h0), CP),
+    member(furniture(_, unknown, _, TP), Fs), memberchk(main(h1), TP),
+    memberchk(part_of(CId), TP),
+    \+ memberchk(part_of(_), CP),
+    domus_recognition_dict(recognition(Scene, Fs), _{furniture: Ds}),
+    member(D, Ds), D.main == h1, D.part_of == CId.
+
+test(scene_input_rejects_extraction_options, [throws(error(domain_error(domus_recognise_option, camera_height(1.2)), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [camera_height(1.2)]).
+
 test(bad_range, [throws(error(domain_error(min_score, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [min_score(2.0)]).

@@ -113,12 +113,14 @@ struct Detection {
   int model = -1;                   // index of the best model, -1 for unknown
   double score = 0;
   int best_hypothesis = -1;         // index into hypotheses (-1 for unknown without any)
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // centre of the main plane's area (its footprint
-                                                       //   polygon's centroid; z its height), base frame [m]
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // centre of the smallest rectangle around the main
+                                                       //   plane's footprint (z its height), base frame [m]
   double yaw = 0;                   // [rad]
   int part_of = -1;                 // recognise(): index of the detection with a larger main plane
-                                    //   that matched a vertical plane this one matched too; the
-                                    //   label is then "unknown" (the best hypothesis is kept)
+                                    //   that matched a vertical plane this one matched too, or
+                                    //   one adjacent to this main plane and ending at its height
+                                    //   (docs/recognition.md §4.4); the label is then "unknown"
+                                    //   (the best hypothesis is kept)
   std::vector<Candidate> candidates;    // models above candidate_threshold, best score first
   std::vector<Hypothesis> hypotheses;   // every model view tried
 };

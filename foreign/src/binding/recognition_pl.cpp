@@ -187,6 +187,7 @@ void put_list(term_t list, const std::vector<term_t>& items) {
 }
 
 term_t make_float(double v) { const term_t t = new_ref(); put_float(t, v); return t; }
+term_t make_int(long v) { const term_t t = new_ref(); check(PL_put_int64(t, v)); return t; }
 term_t make_atom(const std::string& s) { const term_t t = new_ref(); put_atom(t, s); return t; }
 
 term_t make_compound(const char* name, const std::vector<term_t>& args) {
@@ -213,7 +214,8 @@ term_t put_matches(const domus::Hypothesis& h, const domus::Model& m, const std:
 
 // detection(MainId, Label, Score, View, point(X,Y,Z), Yaw, AdjacentIds,
 //           [candidate(Class, MainSim, Score)], [hypothesis(Class, View, MainSim, Score,
-//           Consistent, Reason, Matches, Yaw, YawFrom)], BestMatches)
+//           Consistent, Reason, Matches, Yaw, YawFrom)], BestMatches, PartOf)
+// PartOf: the index of the detection this one is part of (docs/recognition.md §4.4), or -1.
 term_t put_detection(const domus::Detection& d, const std::vector<domus::Model>& models,
                      const std::vector<domus::Component>& comps) {
   std::vector<term_t> adj;
@@ -243,7 +245,7 @@ term_t put_detection(const domus::Detection& d, const std::vector<domus::Model>&
   const term_t pos = make_compound("point", {make_float(d.position.x()), make_float(d.position.y()), make_float(d.position.z())});
   return make_compound("detection", {make_atom(comps[static_cast<std::size_t>(d.main_component)].id), make_atom(d.label),
                                      make_float(d.score), make_atom(view), pos, make_float(d.yaw), make_list(adj),
-                                     make_list(cands), make_list(hyps), best_matches});
+                                     make_list(cands), make_list(hyps), best_matches, make_int(d.part_of)});
 }
 
 void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, term_t pred) {

@@ -50,7 +50,7 @@ class DetectCommand : public Command {
     sub->add_option("--min-score", rp_.min_score, "Graph similarity below which a piece is 'unknown'")
         ->check(CLI::Range(0.0, 1.0))->capture_default_str();
     sub->add_option("--max-occlusion", rp_.max_occlusion,
-                    "Largest hidden share of a model's smallest main plane (1 = no area test)")
+                    "Largest hidden share of a model's smallest main plane (1 = no lower area test for planes not seen whole)")
         ->check(CLI::Range(0.0, 1.0))->capture_default_str();
     sub->add_option("--method", method_, "Component similarity: graph_paper (Eq. 6-8) or earlier_paper (Eq. 1-4)")
         ->check(CLI::IsMember({"graph_paper", "earlier_paper"}))->capture_default_str();
