@@ -670,3 +670,21 @@ TEST(Recognition, FrontOnTheMainPlanesLongOrShortSide) {
   ell[0].area = 0.45 * 2.0 * 1.5;
   EXPECT_TRUE(matched_as(domus::recognise_main(ell, 0, models(), {}), "couch", 1, {"backrest"}));
 }
+
+// A chest's top (0.9 m x 0.5 m at 0.89 m) seen from its front edge holds most of its points
+// there: their centroid lies 3 cm behind the front, whose plane reaches the top. It is a
+// candidate all the same, because the middle of its footprint is 0.25 m behind the front. A
+// step of a far wall (a 0.9 m x 0.1 m plane straddling a vertical plane that crosses its
+// height) is no candidate.
+TEST(Recognition, CentredOnAVerticalPlaneMeansItsFootprintsMiddle) {
+  REQUIRE_MODELS();
+  domus::Component top = plane("h0", 3.0, 0.0, 0.5, 0.9, 0.89);
+  top.center.x() = 2.78;  // the points' centroid, 3 cm behind the front at x = 2.75
+  const std::vector<domus::Component> chest = {top, panel("v0", 2.75, -0.45, 2.75, 0.45, 0.10, 0.90)};
+  const domus::Recognition r = domus::recognise(chest, models(), {});
+  ASSERT_EQ(r.detections.size(), 1u);
+  EXPECT_EQ(r.detections[0].label, "chest_of_drawers");
+  const std::vector<domus::Component> step = {plane("h0", 3.0, 0.0, 0.1, 0.9, 0.89),
+                                              panel("v0", 3.0, -0.45, 3.0, 0.45, 0.10, 1.50)};
+  EXPECT_TRUE(domus::recognise(step, models(), {}).detections.empty());
+}

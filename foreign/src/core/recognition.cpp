@@ -243,18 +243,6 @@ bool on_vertical_plane(const std::vector<Component>& comps, const std::vector<in
   return false;
 }
 
-// Whether horizontal component `main` has its centre on a vertical plane (within
-// touch_distance_m / 3 of its footprint): no surface to sit on or put things on has, but the
-// depth steps of a far wall do.
-bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
-  const Component& h = comps[static_cast<std::size_t>(main)];
-  for (const Component& v : comps)
-    if (v.type == ComponentType::vertical && v.z_min <= h.height && v.z_max >= h.height &&
-        point_polygon_distance(h.center.head<2>(), footprint_of(v)) <= p.touch_distance_m / 3)
-      return true;
-  return false;
-}
-
 // The smallest rectangle around a polygon, its sides along one of the polygon's edges (exact
 // for a convex polygon): centre, long-side direction, width (short side) and length.
 struct Rect {
@@ -290,6 +278,21 @@ Rect min_rect(const Poly& pf) {
     }
   }
   return r;
+}
+
+// Whether horizontal component `main` has its centre (the middle of the smallest rectangle
+// around its footprint) on a vertical plane (within touch_distance_m / 3 of its footprint): no
+// surface to sit on or put things on has, but the depth steps of a far wall do.
+bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
+  const Component& h = comps[static_cast<std::size_t>(main)];
+  // the middle of its footprint, not its points' centroid: a top seen from its front edge
+  // has most of its points there, next to the front's plane
+  const Vec2 mid = h.footprint.size() >= 3 ? min_rect(h.footprint).centre : Vec2(h.center.head<2>());
+  for (const Component& v : comps)
+    if (v.type == ComponentType::vertical && v.z_min <= h.height && v.z_max >= h.height &&
+        point_polygon_distance(mid, footprint_of(v)) <= p.touch_distance_m / 3)
+      return true;
+  return false;
 }
 
 // The share of horizontal plane `h`'s length that vertical plane `c` covers, when c runs along
