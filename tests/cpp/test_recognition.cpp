@@ -575,7 +575,8 @@ TEST(Recognition, CouchArmMustRiseAboveTheSeat) {
 
 // yaw_from_normal: a 2.2 m x 0.6 m couch seat facing the robot (its front towards -x), whose
 // backrest is seen only from y = 0.2 m to 1.2 m: the direction from the seat's centre to the
-// backrest's centre is 67 degrees off the couch's back, the backrest's normal is not.
+// backrest's centre is 67 degrees off the couch's back, the backrest's normal is not. The same
+// for a chair's backrest (faces any), seen in part.
 TEST(Recognition, YawFromThePlaneNormal) {
   REQUIRE_MODELS();
   const std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 0.6, 2.2, 0.43),
@@ -590,6 +591,16 @@ TEST(Recognition, YawFromThePlaneNormal) {
   centres.yaw_from_normal = false;
   const domus::Detection c = domus::recognise_main(cs, 0, models(), centres);
   EXPECT_GT(std::abs(std::remainder(c.yaw - kPi, 2 * kPi)), 30 * kPi / 180) << c.yaw;
+  // A chair's backrest faces any side (a panel seen from both): its normal lies along its
+  // placement's axis. A 0.45 m seat facing -x, its backrest seen from y = 0.0 to 0.22 m only.
+  const std::vector<domus::Component> chair = {plane("h0", 2.0, 0.0, 0.45, 0.45, 0.46),
+                                               panel("v0", 2.22, 0.0, 2.22, 0.22, 0.48, 0.90)};
+  const domus::Detection ch = domus::recognise_main(chair, 0, models(), {});
+  ASSERT_EQ(ch.label, "chair");
+  EXPECT_TRUE(matched_as(ch, "chair", 1, {"backrest"}));
+  EXPECT_LT(std::abs(std::remainder(ch.yaw - kPi, 2 * kPi)), 3 * kPi / 180) << ch.yaw;
+  const domus::Detection chc = domus::recognise_main(chair, 0, models(), centres);
+  EXPECT_GT(std::abs(std::remainder(chc.yaw - kPi, 2 * kPi)), 15 * kPi / 180) << chc.yaw;
 }
 
 // A plane on the top edge of a couch's backrest (0.5 m x 1.4 m at 0.85 m) is part of the

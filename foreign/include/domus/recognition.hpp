@@ -27,6 +27,7 @@ struct RecognitionParams {
   double yaw_tolerance_deg = 45;     // vertical vertices placed front/back/left/right must agree on the
                                      //   piece's yaw within this [deg]
   bool yaw_from_normal = true;       // a vertical plane matched to a vertex that faces a side
+                                     //   (or faces any: then the side of its placement)
                                      //   implies the yaw by its normal, turned by a half turn
                                      //   when that puts its centre on the wrong side of its
                                      //   placement (false: by the direction from the main

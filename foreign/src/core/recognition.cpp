@@ -564,8 +564,11 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
         // A plane facing a side tells the yaw by its normal up to a half turn (the face seen
         // may be the other one: an arm's inner face); the half turn that puts its centre on
         // the side of its placement is taken.
-        if (p.yaw_from_normal && is_side(v.faces) && c.type == ComponentType::vertical && c.normal_xy.norm() > 0.5) {
-          const Vec2 f = direction(v.faces);
+        // A panel seen from either side (faces(any): a chair's backrest) has its normal along
+        // the axis of its placement.
+        if (p.yaw_from_normal && (is_side(v.faces) || v.faces == Facing::any) && c.type == ComponentType::vertical &&
+            c.normal_xy.norm() > 0.5) {
+          const Vec2 f = is_side(v.faces) ? direction(v.faces) : direction(v.at);
           double yn = wrap(std::atan2(c.normal_xy.y(), c.normal_xy.x()) - std::atan2(f.y(), f.x()));
           if (rotate(m, yn).dot(d) < 0) yn = wrap(yn + kPi);
           implied = yn;
