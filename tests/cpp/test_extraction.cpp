@@ -819,3 +819,4 @@ TEST(Features, EmptyComponentIsAnError) {
 }
 
 }  // namespace
+

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "../../foreign/src/core/grid2d.hpp"
+#include "domus/component.hpp"
+#include "domus/extraction.hpp"
 
 using domus::detail::BitGrid;
 using domus::detail::GridRuns;
@@ -155,4 +157,66 @@ TEST(Moments, SumsAndBoxMatchDoubleArithmetic) {
     EXPECT_EQ(Eigen::Vector3f(m.xmin, m.ymin, m.zmin), lo);
     EXPECT_EQ(Eigen::Vector3f(m.xmax, m.ymax, m.zmax), hi);
   }
+}
+
+// merge_side_by_side_legs: five strips of a 0.6 m x 0.7 m panel 3.9 m away (a staircase of
+// 12 cm wide strips, each 1.5 cm deeper than the last, as depth quantisation cuts a panel seen
+// obliquely), each made a leg from its own points, are joined into one vertical plane whose
+// moments equal those of all the points together; two legs 0.4 m apart, or two touching legs
+// whose heights overlap by less than 80 %, stay legs.
+namespace {
+domus::Component strip_leg(std::vector<Eigen::Vector3f>& all, float x, float y0, float z0, float z1) {
+  std::vector<Eigen::Vector3f> pts;
+  for (int i = 0; i < 24; ++i)
+    for (float z = z0; z <= z1 + 1e-6f; z += 0.005f) pts.emplace_back(x + 0.001f * static_cast<float>(i % 3), y0 + 0.005f * static_cast<float>(i), z);
+  all.insert(all.end(), pts.begin(), pts.end());
+  domus::Component c;
+  c.type = domus::ComponentType::leg;
+  domus::detail::compute_shape(pts, c);
+  c.area = 0.12 * (z1 - z0);
+  c.footprint = {{x, y0}, {x + 0.002, y0}, {x + 0.002, y0 + 0.115}, {x, y0 + 0.115}};
+  return c;
+}
+}  // namespace
+
+TEST(LegMerge, StripsOfOnePanelBecomeOnePlaneWithExactMoments) {
+  domus::ExtractionParams P;
+  std::vector<Eigen::Vector3f> all;
+  std::vector<domus::Component> legs;
+  for (int k = 0; k < 5; ++k)
+    legs.push_back(strip_leg(all, 3.9f + 0.015f * static_cast<float>(k), -0.3f + 0.12f * static_cast<float>(k), 0.10f, 0.80f));
+  std::vector<Eigen::Vector3f> other;  // a table's two legs 0.4 m apart
+  legs.push_back(strip_leg(other, 2.0f, 1.0f, 0.10f, 0.70f));
+  legs.push_back(strip_leg(other, 2.0f, 1.5f, 0.10f, 0.70f));
+  const std::vector<domus::Component> planes = domus::detail::merge_side_by_side_legs(legs, P);
+  ASSERT_EQ(planes.size(), 1u);
+  EXPECT_EQ(legs.size(), 2u);  // the table's legs
+  const domus::Component& v = planes[0];
+  EXPECT_EQ(v.type, domus::ComponentType::vertical);
+  domus::Component ref;
+  ref.type = domus::ComponentType::vertical;
+  domus::detail::compute_shape(all, ref);
+  EXPECT_EQ(v.points, all.size());
+  EXPECT_NEAR((v.center - ref.center).norm(), 0.0, 1e-6);
+  EXPECT_NEAR(v.height_dev, ref.height_dev, 1e-6);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(v.pca_values(k), ref.pca_values(k), 1e-6) << k;
+  EXPECT_NEAR(std::abs(v.pca_vectors.row(2).dot(ref.pca_vectors.row(2))), 1.0, 1e-6);
+  EXPECT_NEAR(v.z_min, 0.10, 1e-6);
+  EXPECT_NEAR(v.z_max, 0.80, 1e-3);
+  EXPECT_NEAR(v.area, 5 * 0.12 * 0.70, 1e-6);
+  EXPECT_GT(std::abs(v.normal_xy.x()), 0.9);  // it faces the sensor, along x
+  EXPECT_LT(v.normal_xy.x(), 0.0);
+  // off: nothing joined
+  domus::ExtractionParams off = P;
+  off.leg_merge_gap_m = 0;
+  std::vector<domus::Component> legs2;
+  std::vector<Eigen::Vector3f> scratch;
+  for (int k = 0; k < 5; ++k)
+    legs2.push_back(strip_leg(scratch, 3.9f + 0.015f * static_cast<float>(k), -0.3f + 0.12f * static_cast<float>(k), 0.10f, 0.80f));
+  EXPECT_TRUE(domus::detail::merge_side_by_side_legs(legs2, off).empty());
+  EXPECT_EQ(legs2.size(), 5u);
+  // touching, but 0.45-0.80 m against 0.10-0.50 m: they overlap by 0.05 m, 14 % of the shorter
+  std::vector<domus::Component> legs3 = {strip_leg(scratch, 3.9f, -0.3f, 0.45f, 0.80f), strip_leg(scratch, 3.9f, -0.18f, 0.10f, 0.50f)};
+  EXPECT_TRUE(domus::detail::merge_side_by_side_legs(legs3, P).empty());
+  EXPECT_EQ(legs3.size(), 2u);
 }

@@ -47,6 +47,10 @@ struct ExtractionParams {
   double leg_max_radius_m = 0.035;    // sqrt of the 2nd PCA eigenvalue (cross-section spread) of a leg [m]
   double leg_min_vertical_cos = 0.90; // |first PCA axis . z| of a leg at least this
   double leg_min_length_m = 0.10;     // a leg is at least this tall [m]
+  double leg_merge_gap_m = 0.02;      // legs side by side (footprints this close, z extents
+                                      //   overlapping by 80 %) whose union is a vertical plane
+                                      //   are that plane: the strips a sensor's depth steps cut
+                                      //   a far panel into; 0 = off [m]
   double corner_split_m = 0.08;       // a line whose blob bends this far from its chord is split [m]
   double vertical_gap_m = 0.06;       // gap on the own plane (u, z) that separates two pieces [m]
   double max_plane_thickness_m = 0.06;// sqrt of the smallest PCA eigenvalue of a vertical plane [m]

@@ -3,6 +3,7 @@
 // algorithm and its parameters are described in docs/extraction.md.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <functional>
 #include <chrono>
 #include <climits>
 #include <cmath>
@@ -290,6 +291,99 @@ int leg_split_row(int W, const std::vector<int>& width, int zmin, const Extracti
 
 }  // namespace
 
+// "Legs" standing side by side, their footprints within leg_merge_gap_m of each other and
+// their z extents overlapping by at least 80 % of the shorter: the strips of one panel (a far
+// chest's front, cut into strips of constant depth by the sensor's depth quantisation), not
+// legs. Each group of two or more becomes one component, its moments combined exactly from
+// the parts'; it is a vertical plane when that union passes the vertical-plane tests, and
+// the strips stay legs otherwise. Returns the new vertical planes; `legs` keeps the rest.
+std::vector<Component> detail::merge_side_by_side_legs(std::vector<Component>& legs, const ExtractionParams& P) {
+  std::vector<Component> planes;
+  const std::size_t n = legs.size();
+  if (P.leg_merge_gap_m <= 0 || n < 2) return planes;
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<int(int)> find = [&](int i) { return parent[static_cast<std::size_t>(i)] == i ? i : parent[static_cast<std::size_t>(i)] = find(parent[static_cast<std::size_t>(i)]); };
+  auto gap = [](const Component& a, const Component& b) {
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& p : a.footprint)
+      for (const auto& q : b.footprint) best = std::min(best, (p - q).norm());
+    return best;
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const Component &a = legs[i], &b = legs[j];
+      const double overlap = std::min(a.z_max, b.z_max) - std::max(a.z_min, b.z_min);
+      if (overlap < 0.8 * std::min(a.z_max - a.z_min, b.z_max - b.z_min)) continue;
+      if (gap(a, b) > P.leg_merge_gap_m) continue;
+      parent[static_cast<std::size_t>(find(static_cast<int>(i)))] = find(static_cast<int>(j));
+    }
+  std::vector<std::vector<std::size_t>> groups(n);
+  for (std::size_t i = 0; i < n; ++i) groups[static_cast<std::size_t>(find(static_cast<int>(i)))].push_back(i);
+  std::vector<char> gone(n, 0);
+  for (const auto& g : groups) {
+    if (g.size() < 2) continue;
+    // combined moments: count, mean, covariance (each part's own plus its mean's spread)
+    double N = 0;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t i : g) {
+      N += static_cast<double>(legs[i].points);
+      mean += static_cast<double>(legs[i].points) * legs[i].center;
+    }
+    mean /= N;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    Component u;
+    u.type = ComponentType::vertical;
+    u.z_min = std::numeric_limits<double>::infinity();
+    u.z_max = -u.z_min;
+    std::vector<std::pair<double, double>> hull_pts;
+    for (std::size_t i : g) {
+      const Component& c = legs[i];
+      Eigen::Matrix3d ci = Eigen::Matrix3d::Zero();
+      for (int k = 0; k < 3; ++k) ci += c.pca_values(k) * c.pca_vectors.row(k).transpose() * c.pca_vectors.row(k);
+      const Eigen::Vector3d d = c.center - mean;
+      cov += static_cast<double>(c.points) * (ci + d * d.transpose());
+      u.points += c.points;
+      u.area += c.area;
+      u.z_min = std::min(u.z_min, c.z_min);
+      u.z_max = std::max(u.z_max, c.z_max);
+      for (const auto& q : c.footprint) hull_pts.emplace_back(q.x(), q.y());
+      u.indices.insert(u.indices.end(), c.indices.begin(), c.indices.end());
+    }
+    cov /= N;
+    u.center = mean;
+    u.height = mean.z();
+    u.height_dev = std::sqrt(std::max(0.0, cov(2, 2)));
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+    for (int k = 0; k < 3; ++k) {
+      u.pca_values(k) = std::max(0.0, es.eigenvalues()(2 - k));
+      Eigen::Vector3d v = es.eigenvectors().col(2 - k);
+      int big = 0;
+      v.cwiseAbs().maxCoeff(&big);
+      if (v(big) < 0) v = -v;
+      u.pca_vectors.row(k) = v.transpose();
+    }
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> e2(cov.topLeftCorner<2, 2>().eval());
+    const Eigen::Vector2d along = e2.eigenvectors().col(1).normalized();
+    Eigen::Vector2d nrm(-along.y(), along.x());
+    if (nrm.dot(-u.center.head<2>()) < 0) nrm = -nrm;
+    u.normal_xy = nrm;
+    for (const auto& q : detail::convex_hull(std::move(hull_pts))) u.footprint.emplace_back(q.first, q.second);
+    const bool plane = u.points >= P.min_vertical_points && std::sqrt(u.pca_values(2)) <= P.max_plane_thickness_m &&
+                       std::abs(u.pca_vectors(2, 2)) <= 0.5 && u.area >= P.min_vertical_area_m2 &&
+                       std::sqrt(u.pca_values(1)) > P.leg_max_radius_m;
+    if (!plane) continue;
+    if (!P.keep_indices) u.indices.clear();
+    for (std::size_t i : g) gone[i] = 1;
+    planes.push_back(std::move(u));
+  }
+  std::vector<Component> kept;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!gone[i]) kept.push_back(std::move(legs[i]));
+  legs = std::move(kept);
+  return planes;
+}
+
 void validate(const ExtractionParams& P) {
   auto need = [](bool ok, const char* name, const char* what) {
     if (!ok) throw Error(ErrorKind::domain, std::string("extraction parameter ") + name + " " + what, name);
@@ -323,6 +417,7 @@ void validate(const ExtractionParams& P) {
   need(fin(P.leg_min_vertical_cos) && P.leg_min_vertical_cos >= 0 && P.leg_min_vertical_cos <= 1,
        "leg_min_vertical_cos", "must be in [0, 1]");
   need(fin(P.leg_min_length_m) && P.leg_min_length_m >= 0, "leg_min_length_m", "must be >= 0 m");
+  need(fin(P.leg_merge_gap_m) && P.leg_merge_gap_m >= 0 && P.leg_merge_gap_m <= 1, "leg_merge_gap_m", "must be in [0, 1] m");
   need(fin(P.leg_max_bottom_m) && P.leg_max_bottom_m >= 0, "leg_max_bottom_m", "must be >= 0 m");
   need(fin(P.corner_split_m) && P.corner_split_m > 0, "corner_split_m", "must be > 0 m");
   need(fin(P.vertical_gap_m) && P.vertical_gap_m >= P.cell_m, "vertical_gap_m", "must be at least cell_m");
@@ -952,6 +1047,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     stage("vertical_image");
     stage("vertical_segments");
   }
+
+  for (Component& c : detail::merge_side_by_side_legs(legs, P)) verticals.push_back(std::move(c));
 
   // ---- naming and order ---------------------------------------------------------------------
   auto by_area = [](const Component& a, const Component& b) { return a.area > b.area; };

@@ -166,6 +166,10 @@ void shape_from_moments(const Moments& m, Component& c);
 inline void compute_shape(PointSpan pts, Component& c) { shape_from_moments(moments(pts), c); }
 // Pass 2; `box` gives the points' bounding box (from their Moments).
 void compute_extent(PointSpan pts, const Moments& box, Component& c, const ExtractionParams& P);
+// Legs side by side (footprints within P.leg_merge_gap_m, z extents overlapping by 80 % of the
+// shorter) whose union passes the vertical-plane tests: each such group leaves `legs` and is
+// returned as one vertical plane, its moments combined exactly (extraction.cpp).
+std::vector<Component> merge_side_by_side_legs(std::vector<Component>& legs, const ExtractionParams& P);
 // The points of `indices`; Error(domain) for an index outside the cloud.
 std::vector<Eigen::Vector3f> gather(const Cloud& cloud, const std::vector<std::uint32_t>& indices);
 }  // namespace detail
