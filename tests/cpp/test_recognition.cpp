@@ -699,3 +699,20 @@ TEST(Recognition, CentredOnAVerticalPlaneMeansItsFootprintsMiddle) {
                                               panel("v0", 3.0, -0.45, 3.0, 0.45, 0.10, 1.50)};
   EXPECT_TRUE(domus::recognise(step, models(), {}).detections.empty());
 }
+
+// vertex_top_margin_m for a vertex across the main plane: a couch's rear, from the floor to
+// the backrest's top (mean z 0.48 +- 0.08 m, deviation 0.22 +- 0.05 m: a top of at most
+// 0.56 + sqrt(3) * 0.27 = 1.03 m). Seen from behind, a 2.0 m x 0.6 m seat with a plane along
+// its near long side up to 0.90 m has that plane as its rear; up to 1.25 m (a headboard seen
+// from behind) it has not.
+TEST(Recognition, PlaneRisingAboveARearsTopIsNotTheRear) {
+  REQUIRE_MODELS();
+  auto scene = [](double top) {
+    return std::vector<domus::Component>{plane("h0", 3.0, 0.0, 0.6, 2.0, 0.45), panel("v0", 2.69, -1.0, 2.69, 1.0, 0.10, top)};
+  };
+  EXPECT_TRUE(matched_as(domus::recognise_main(scene(0.90), 0, models(), {}), "couch", 1, {"rear"}));
+  EXPECT_FALSE(matched_as(domus::recognise_main(scene(1.25), 0, models(), {}), "couch", 1, {"rear"}));
+  domus::RecognitionParams off;
+  off.vertex_top_margin_m = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(matched_as(domus::recognise_main(scene(1.25), 0, models(), off), "couch", 1, {"rear"}));
+}

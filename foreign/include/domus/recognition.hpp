@@ -54,6 +54,7 @@ struct RecognitionParams {
                                      //   main area (value + epsilon) is no candidate for it
   double vertex_top_margin_m = 0.10; // a vertical plane whose top (z_max) rises more than this
                                      //   above the highest top a vertical vertex's features allow
+                                     //   (vertices above or across the main plane)
                                      //   (a plane of uniform height spread: mean z + sqrt(3) *
                                      //   deviation, both at value + epsilon) cannot be matched to
                                      //   that vertex: occlusion hides a part's top, it never

@@ -536,10 +536,11 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
       const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
       if (!may_be(v, c, rel[a])) continue;
       // occlusion may hide a part's top, never raise it: a plane rising higher than a part
-      // above the main plane (a backrest, whose top is a free edge) allows is not that part
-      // (it still counts in the consistency test above). Parts below or across the plane are
-      // left out: a couch's front or a chest's side joins the arms or the top at its upper end.
-      if (v.type == ComponentType::vertical && v.relation == Relation::above &&
+      // above or across the main plane (a backrest, a couch's rear: their top is a free edge)
+      // allows is not that part (it still counts in the consistency test above). Parts below,
+      // touching or rising are left out: a couch's front or a chest's side joins the arms or
+      // the top at its upper end, and a couch's arm plane may run on into what stands by it.
+      if (v.type == ComponentType::vertical && (v.relation == Relation::above || v.relation == Relation::across) &&
           c.z_max > top_max + p.vertex_top_margin_m)
         continue;
       const Vec2 d = c.center.head<2>() - h.center.head<2>();
