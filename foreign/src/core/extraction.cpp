@@ -351,23 +351,7 @@ std::vector<Component> detail::merge_side_by_side_legs(std::vector<Component>& l
       u.indices.insert(u.indices.end(), c.indices.begin(), c.indices.end());
     }
     cov /= N;
-    u.center = mean;
-    u.height = mean.z();
-    u.height_dev = std::sqrt(std::max(0.0, cov(2, 2)));
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
-    for (int k = 0; k < 3; ++k) {
-      u.pca_values(k) = std::max(0.0, es.eigenvalues()(2 - k));
-      Eigen::Vector3d v = es.eigenvectors().col(2 - k);
-      int big = 0;
-      v.cwiseAbs().maxCoeff(&big);
-      if (v(big) < 0) v = -v;
-      u.pca_vectors.row(k) = v.transpose();
-    }
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> e2(cov.topLeftCorner<2, 2>().eval());
-    const Eigen::Vector2d along = e2.eigenvectors().col(1).normalized();
-    Eigen::Vector2d nrm(-along.y(), along.x());
-    if (nrm.dot(-u.center.head<2>()) < 0) nrm = -nrm;
-    u.normal_xy = nrm;
+    detail::shape_from_covariance(mean, cov, u);
     for (const auto& q : detail::convex_hull(std::move(hull_pts))) u.footprint.emplace_back(q.first, q.second);
     const bool plane = u.points >= P.min_vertical_points && std::sqrt(u.pca_values(2)) <= P.max_plane_thickness_m &&
                        std::abs(u.pca_vectors(2, 2)) <= 0.5 && u.area >= P.min_vertical_area_m2 &&

@@ -45,11 +45,17 @@ void shape_from_moments(const Moments& mo, Component& c) {
   cov << sxx * inv - m.x() * m.x(), sxy * inv - m.x() * m.y(), sxz * inv - m.x() * m.z(),
          sxy * inv - m.x() * m.y(), syy * inv - m.y() * m.y(), syz * inv - m.y() * m.z(),
          sxz * inv - m.x() * m.z(), syz * inv - m.y() * m.z(), szz * inv - m.z() * m.z();
-  c.center = ref.cast<double>() + m;
-  c.height = c.center.z();
-  c.height_dev = std::sqrt(std::max(0.0, cov(2, 2)));
   c.z_min = zmin;
   c.z_max = zmax;
+  shape_from_covariance(ref.cast<double>() + m, cov, c);
+}
+
+// Centre, height statistics, PCA and (vertical planes, legs) normal_xy from the points' mean
+// and covariance.
+void shape_from_covariance(const Eigen::Vector3d& mean, const Eigen::Matrix3d& cov, Component& c) {
+  c.center = mean;
+  c.height = c.center.z();
+  c.height_dev = std::sqrt(std::max(0.0, cov(2, 2)));
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   // Eigen returns ascending eigenvalues; Domus reports them descending.
   for (int k = 0; k < 3; ++k) {

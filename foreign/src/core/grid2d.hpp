@@ -163,6 +163,7 @@ struct Moments {
 };
 Moments moments(PointSpan pts);
 void shape_from_moments(const Moments& m, Component& c);
+void shape_from_covariance(const Eigen::Vector3d& mean, const Eigen::Matrix3d& cov, Component& c);
 inline void compute_shape(PointSpan pts, Component& c) { shape_from_moments(moments(pts), c); }
 // Pass 2; `box` gives the points' bounding box (from their Moments).
 void compute_extent(PointSpan pts, const Moments& box, Component& c, const ExtractionParams& P);

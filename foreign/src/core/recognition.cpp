@@ -563,10 +563,9 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
         const Vec2 m = direction(v.at);
         double implied = wrap(std::atan2(d.y(), d.x()) - std::atan2(m.y(), m.x()));
         // A plane facing a side tells the yaw by its normal up to a half turn (the face seen
-        // may be the other one: an arm's inner face); the half turn that puts its centre on
-        // the side of its placement is taken.
-        // A panel seen from either side (faces(any): a chair's backrest) has its normal along
-        // the axis of its placement.
+        // may be the other one: an arm's inner face), and so does a panel seen from either
+        // side (faces(any): a chair's backrest), whose normal lies along its placement's axis;
+        // the half turn that puts its centre on the side of its placement is taken.
         if (p.yaw_from_normal && (is_side(v.faces) || v.faces == Facing::any) && c.type == ComponentType::vertical &&
             c.normal_xy.norm() > 0.5) {
           const Vec2 f = is_side(v.faces) ? direction(v.faces) : direction(v.at);
