@@ -428,7 +428,9 @@ domus_live_clouds(Count) :-
 %       0.10.
 %     - leg_merge_gap(+M): legs side by side (footprints this close [m], z
 %       extents overlapping by 80 %) whose union is a vertical plane become
-%       that plane, in [0, 1]; 0 = off.  Default 0.02.
+%       that plane, and so does a leg this close to a vertical plane that
+%       spans the same heights (80 % of the longer), in [0, 1]; 0 = off.
+%       Default 0.02.
 %     - leg_max_bottom(+M): a leg reaches down to at most this height [m],
 %       >= 0.  Default 0.35.
 %     - corner_split(+M): a line whose blob bends this far from its chord is

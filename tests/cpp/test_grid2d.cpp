@@ -220,3 +220,72 @@ TEST(LegMerge, StripsOfOnePanelBecomeOnePlaneWithExactMoments) {
   EXPECT_TRUE(domus::detail::merge_side_by_side_legs(legs3, P).empty());
   EXPECT_EQ(legs3.size(), 2u);
 }
+
+// merge_legs_into_planes: a chest's front, 0.9 m wide and 0.10-0.80 m high, extracted as two
+// plane pieces and a 4 cm "leg" between them (its drawers' gap broke the floor projection),
+// is joined into one plane whose moments equal those of all its points; a table's leg under
+// its 10 cm apron and a lamp's pole by a 2.4 m wall touch their planes but span other
+// heights, and a chair's upright by a chest's side rises above it, so they stay legs.
+namespace {
+domus::Component panel_part(std::vector<Eigen::Vector3f>& all, domus::ComponentType type, float x, float y0, float y1,
+                            float z0, float z1) {
+  std::vector<Eigen::Vector3f> pts;
+  int i = 0;
+  for (float y = y0; y <= y1 + 1e-6f; y += 0.005f, ++i)
+    for (float z = z0; z <= z1 + 1e-6f; z += 0.005f) pts.emplace_back(x + 0.001f * static_cast<float>(i % 3), y, z);
+  all.insert(all.end(), pts.begin(), pts.end());
+  domus::Component c;
+  c.type = type;
+  domus::detail::compute_shape(pts, c);
+  c.area = static_cast<double>(y1 - y0) * static_cast<double>(z1 - z0);
+  c.footprint = {{x, y0}, {x + 0.002, y0}, {x + 0.002, y1}, {x, y1}};
+  return c;
+}
+}  // namespace
+
+TEST(LegMerge, LegInTheLineOfAPlaneIsPartOfIt) {
+  using T = domus::ComponentType;
+  domus::ExtractionParams P;
+  std::vector<Eigen::Vector3f> front, other;
+  std::vector<domus::Component> verticals = {panel_part(front, T::vertical, 2.0f, -0.45f, -0.06f, 0.10f, 0.80f),
+                                             panel_part(front, T::vertical, 2.0f, 0.03f, 0.45f, 0.10f, 0.80f),
+                                             // an apron 0.62-0.72 m and a wall 0.10-2.50 m, elsewhere
+                                             panel_part(other, T::vertical, 3.0f, 1.0f, 2.0f, 0.62f, 0.72f),
+                                             panel_part(other, T::vertical, 4.0f, -1.0f, 1.0f, 0.10f, 2.50f)};
+  std::vector<domus::Component> legs = {panel_part(front, T::leg, 2.0f, -0.045f, 0.015f, 0.10f, 0.80f),
+                                        panel_part(other, T::leg, 3.0f, 1.0f, 1.04f, 0.10f, 0.62f),   // under the apron
+                                        panel_part(other, T::leg, 4.0f, 0.2f, 0.24f, 0.10f, 1.60f)};  // by the wall
+  domus::detail::merge_legs_into_planes(legs, verticals, P);
+  ASSERT_EQ(legs.size(), 2u);
+  EXPECT_NEAR(legs[0].z_max, 0.62, 1e-3);  // the table's leg
+  EXPECT_NEAR(legs[1].z_max, 1.60, 1e-3);  // the pole
+  ASSERT_EQ(verticals.size(), 3u);          // the apron, the wall and the joined front
+  const domus::Component& v = verticals.back();
+  domus::Component ref;
+  ref.type = T::vertical;
+  domus::detail::compute_shape(front, ref);
+  EXPECT_EQ(v.type, T::vertical);
+  EXPECT_EQ(v.points, front.size());
+  EXPECT_NEAR((v.center - ref.center).norm(), 0.0, 1e-6);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(v.pca_values(k), ref.pca_values(k), 1e-6) << k;
+  EXPECT_NEAR(v.area, (0.39 + 0.42 + 0.06) * 0.70, 1e-4);
+  EXPECT_NEAR(v.z_min, 0.10, 1e-6);
+  EXPECT_NEAR(v.z_max, 0.80, 1e-3);
+  // a chair's upright (0.10-0.85 m) by a chest's side (0.10-0.74 m): they overlap by 85 % of
+  // the longer, but the upright rises 11 cm above the side, so the side keeps its top edge
+  std::vector<Eigen::Vector3f> scratch;
+  std::vector<domus::Component> v3 = {panel_part(scratch, T::vertical, 1.0f, 0.0f, 0.45f, 0.10f, 0.74f)};
+  std::vector<domus::Component> l3 = {panel_part(scratch, T::leg, 1.0f, 0.46f, 0.50f, 0.10f, 0.85f)};
+  domus::detail::merge_legs_into_planes(l3, v3, P);
+  EXPECT_EQ(l3.size(), 1u);
+  ASSERT_EQ(v3.size(), 1u);
+  EXPECT_NEAR(v3[0].z_max, 0.74, 1e-3);
+  // off: nothing joined
+  domus::ExtractionParams off = P;
+  off.leg_merge_gap_m = 0;
+  std::vector<domus::Component> v2 = {panel_part(scratch, T::vertical, 2.0f, -0.45f, -0.06f, 0.10f, 0.80f)};
+  std::vector<domus::Component> l2 = {panel_part(scratch, T::leg, 2.0f, -0.045f, 0.015f, 0.10f, 0.80f)};
+  domus::detail::merge_legs_into_planes(l2, v2, off);
+  EXPECT_EQ(l2.size(), 1u);
+  EXPECT_EQ(v2.size(), 1u);
+}

@@ -3,7 +3,6 @@
 // algorithm and its parameters are described in docs/extraction.md.
 #include <Eigen/Eigenvalues>
 #include <algorithm>
-#include <functional>
 #include <chrono>
 #include <climits>
 #include <cmath>
@@ -291,6 +290,63 @@ int leg_split_row(int W, const std::vector<int>& width, int zmin, const Extracti
 
 }  // namespace
 
+namespace {
+
+// One component from `parts` (legs or vertical planes), its moments combined exactly (count,
+// mean, covariance: each part's own plus its mean's spread), its footprint the hull of theirs
+// and its area their sum. Whether it passes the vertical-plane tests.
+bool combine_into_plane(const std::vector<const Component*>& parts, const ExtractionParams& P, Component& u) {
+  double N = 0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Component* c : parts) {
+    N += static_cast<double>(c->points);
+    mean += static_cast<double>(c->points) * c->center;
+  }
+  mean /= N;
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  u = Component();
+  u.type = ComponentType::vertical;
+  u.z_min = std::numeric_limits<double>::infinity();
+  u.z_max = -u.z_min;
+  std::vector<std::pair<double, double>> hull_pts;
+  for (const Component* c : parts) {
+    Eigen::Matrix3d ci = Eigen::Matrix3d::Zero();
+    for (int k = 0; k < 3; ++k) ci += c->pca_values(k) * c->pca_vectors.row(k).transpose() * c->pca_vectors.row(k);
+    const Eigen::Vector3d d = c->center - mean;
+    cov += static_cast<double>(c->points) * (ci + d * d.transpose());
+    u.points += c->points;
+    u.area += c->area;
+    u.z_min = std::min(u.z_min, c->z_min);
+    u.z_max = std::max(u.z_max, c->z_max);
+    for (const auto& q : c->footprint) hull_pts.emplace_back(q.x(), q.y());
+    u.indices.insert(u.indices.end(), c->indices.begin(), c->indices.end());
+  }
+  cov /= N;
+  detail::shape_from_covariance(mean, cov, u);
+  for (const auto& q : detail::convex_hull(std::move(hull_pts))) u.footprint.emplace_back(q.first, q.second);
+  if (!P.keep_indices) u.indices.clear();
+  return u.points >= P.min_vertical_points && std::sqrt(u.pca_values(2)) <= P.max_plane_thickness_m &&
+         std::abs(u.pca_vectors(2, 2)) <= 0.5 && u.area >= P.min_vertical_area_m2 &&
+         std::sqrt(u.pca_values(1)) > P.leg_max_radius_m;
+}
+
+// Overlap of the z extents of a and b [m] (negative when apart).
+double z_overlap(const Component& a, const Component& b) {
+  return std::min(a.z_max, b.z_max) - std::max(a.z_min, b.z_min);
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int i) {
+    while (parent[static_cast<std::size_t>(i)] != i) i = parent[static_cast<std::size_t>(i)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(i)])];
+    return i;
+  }
+  void unite(int a, int b) { parent[static_cast<std::size_t>(find(a))] = find(b); }
+};
+
+}  // namespace
+
 // "Legs" standing side by side, their footprints within leg_merge_gap_m of each other and
 // their z extents overlapping by at least 80 % of the shorter: the strips of one panel (a far
 // chest's front, cut into strips of constant depth by the sensor's depth quantisation), not
@@ -301,9 +357,7 @@ std::vector<Component> detail::merge_side_by_side_legs(std::vector<Component>& l
   std::vector<Component> planes;
   const std::size_t n = legs.size();
   if (P.leg_merge_gap_m <= 0 || n < 2) return planes;
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  std::function<int(int)> find = [&](int i) { return parent[static_cast<std::size_t>(i)] == i ? i : parent[static_cast<std::size_t>(i)] = find(parent[static_cast<std::size_t>(i)]); };
+  UnionFind uf(n);
   auto gap = [](const Component& a, const Component& b) {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& p : a.footprint)
@@ -313,51 +367,19 @@ std::vector<Component> detail::merge_side_by_side_legs(std::vector<Component>& l
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
       const Component &a = legs[i], &b = legs[j];
-      const double overlap = std::min(a.z_max, b.z_max) - std::max(a.z_min, b.z_min);
-      if (overlap < 0.8 * std::min(a.z_max - a.z_min, b.z_max - b.z_min)) continue;
+      if (z_overlap(a, b) < 0.8 * std::min(a.z_max - a.z_min, b.z_max - b.z_min)) continue;
       if (gap(a, b) > P.leg_merge_gap_m) continue;
-      parent[static_cast<std::size_t>(find(static_cast<int>(i)))] = find(static_cast<int>(j));
+      uf.unite(static_cast<int>(i), static_cast<int>(j));
     }
   std::vector<std::vector<std::size_t>> groups(n);
-  for (std::size_t i = 0; i < n; ++i) groups[static_cast<std::size_t>(find(static_cast<int>(i)))].push_back(i);
+  for (std::size_t i = 0; i < n; ++i) groups[static_cast<std::size_t>(uf.find(static_cast<int>(i)))].push_back(i);
   std::vector<char> gone(n, 0);
   for (const auto& g : groups) {
     if (g.size() < 2) continue;
-    // combined moments: count, mean, covariance (each part's own plus its mean's spread)
-    double N = 0;
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (std::size_t i : g) {
-      N += static_cast<double>(legs[i].points);
-      mean += static_cast<double>(legs[i].points) * legs[i].center;
-    }
-    mean /= N;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    std::vector<const Component*> parts;
+    for (std::size_t i : g) parts.push_back(&legs[i]);
     Component u;
-    u.type = ComponentType::vertical;
-    u.z_min = std::numeric_limits<double>::infinity();
-    u.z_max = -u.z_min;
-    std::vector<std::pair<double, double>> hull_pts;
-    for (std::size_t i : g) {
-      const Component& c = legs[i];
-      Eigen::Matrix3d ci = Eigen::Matrix3d::Zero();
-      for (int k = 0; k < 3; ++k) ci += c.pca_values(k) * c.pca_vectors.row(k).transpose() * c.pca_vectors.row(k);
-      const Eigen::Vector3d d = c.center - mean;
-      cov += static_cast<double>(c.points) * (ci + d * d.transpose());
-      u.points += c.points;
-      u.area += c.area;
-      u.z_min = std::min(u.z_min, c.z_min);
-      u.z_max = std::max(u.z_max, c.z_max);
-      for (const auto& q : c.footprint) hull_pts.emplace_back(q.x(), q.y());
-      u.indices.insert(u.indices.end(), c.indices.begin(), c.indices.end());
-    }
-    cov /= N;
-    detail::shape_from_covariance(mean, cov, u);
-    for (const auto& q : detail::convex_hull(std::move(hull_pts))) u.footprint.emplace_back(q.first, q.second);
-    const bool plane = u.points >= P.min_vertical_points && std::sqrt(u.pca_values(2)) <= P.max_plane_thickness_m &&
-                       std::abs(u.pca_vectors(2, 2)) <= 0.5 && u.area >= P.min_vertical_area_m2 &&
-                       std::sqrt(u.pca_values(1)) > P.leg_max_radius_m;
-    if (!plane) continue;
-    if (!P.keep_indices) u.indices.clear();
+    if (!combine_into_plane(parts, P, u)) continue;
     for (std::size_t i : g) gone[i] = 1;
     planes.push_back(std::move(u));
   }
@@ -366,6 +388,58 @@ std::vector<Component> detail::merge_side_by_side_legs(std::vector<Component>& l
     if (!gone[i]) kept.push_back(std::move(legs[i]));
   legs = std::move(kept);
   return planes;
+}
+
+// "Legs" in the line of a vertical plane: a leg whose footprint lies within leg_merge_gap_m of
+// a vertical plane's and whose z extent covers at least 80 % of the longer of the two (they
+// run from about the same bottom to about the same top) is a fragment of that plane (a
+// chest's front broken at its drawers' gaps, between two pieces of it), not a leg standing by
+// it. A table's leg under its apron, a chair's back leg under its backrest or a lamp's pole by
+// a wall span other heights than the plane, and a fragment reaches neither above nor below its
+// plane by more than kFragmentEndM. Planes and legs so joined, through any chain of
+// such pairs, become one plane when their union passes the vertical-plane tests (moments
+// combined exactly); otherwise all stay as they were.
+constexpr double kFragmentEndM = 0.05;  // a fragment's top and bottom lie this close to its plane's [m]
+
+void detail::merge_legs_into_planes(std::vector<Component>& legs, std::vector<Component>& verticals,
+                                    const ExtractionParams& P) {
+  const std::size_t nl = legs.size(), nv = verticals.size();
+  if (P.leg_merge_gap_m <= 0 || nl == 0 || nv == 0) return;
+  auto at = [&](std::size_t i) -> const Component& { return i < nl ? legs[i] : verticals[i - nl]; };
+  UnionFind uf(nl + nv);
+  for (std::size_t i = 0; i < nl; ++i)
+    for (std::size_t j = 0; j < nv; ++j) {
+      const Component &a = legs[i], &b = verticals[j];
+      if (a.footprint.empty() || b.footprint.empty()) continue;
+      if (z_overlap(a, b) < 0.8 * std::max(a.z_max - a.z_min, b.z_max - b.z_min)) continue;
+      // and neither end beyond the plane's by more than kFragmentEndM: a leg that rises above
+      // a chest's side (a chair's upright beside it) would raise the side above the top
+      if (a.z_max > b.z_max + kFragmentEndM || a.z_min < b.z_min - kFragmentEndM) continue;
+      if (detail::polygon_distance(a.footprint, b.footprint) > P.leg_merge_gap_m) continue;
+      uf.unite(static_cast<int>(i), static_cast<int>(nl + j));
+    }
+  std::vector<std::vector<std::size_t>> groups(nl + nv);
+  for (std::size_t i = 0; i < nl + nv; ++i) groups[static_cast<std::size_t>(uf.find(static_cast<int>(i)))].push_back(i);
+  std::vector<char> gone(nl + nv, 0);
+  std::vector<Component> planes;
+  for (const auto& g : groups) {
+    if (g.size() < 2) continue;  // a group holds a leg and a plane at least
+    std::vector<const Component*> parts;
+    for (std::size_t i : g) parts.push_back(&at(i));
+    Component u;
+    if (!combine_into_plane(parts, P, u)) continue;
+    for (std::size_t i : g) gone[i] = 1;
+    planes.push_back(std::move(u));
+  }
+  if (planes.empty()) return;
+  std::vector<Component> kl, kv;
+  for (std::size_t i = 0; i < nl; ++i)
+    if (!gone[i]) kl.push_back(std::move(legs[i]));
+  for (std::size_t j = 0; j < nv; ++j)
+    if (!gone[nl + j]) kv.push_back(std::move(verticals[j]));
+  for (Component& u : planes) kv.push_back(std::move(u));
+  legs = std::move(kl);
+  verticals = std::move(kv);
 }
 
 void validate(const ExtractionParams& P) {
@@ -1033,6 +1107,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   }
 
   for (Component& c : detail::merge_side_by_side_legs(legs, P)) verticals.push_back(std::move(c));
+  detail::merge_legs_into_planes(legs, verticals, P);
 
   // ---- naming and order ---------------------------------------------------------------------
   auto by_area = [](const Component& a, const Component& b) { return a.area > b.area; };

@@ -63,7 +63,7 @@ std::vector<ParamInfo> make_table() {
       DOMUS_EX(leg_max_radius_m, "m", "sqrt of a leg's 2nd PCA eigenvalue is at most this"),
       DOMUS_EX(leg_min_vertical_cos, "", "|first PCA axis . z| of a leg is at least this"),
       DOMUS_EX(leg_min_length_m, "m", "a leg is at least this tall"),
-      DOMUS_EX(leg_merge_gap_m, "m", "legs side by side whose union is a vertical plane become that plane (0 = off)"),
+      DOMUS_EX(leg_merge_gap_m, "m", "legs side by side, or in the line of a vertical plane over the same heights, whose union is a vertical plane become that plane (0 = off)"),
       DOMUS_EX(corner_split_m, "m", "a line whose blob bends this far from its chord is split"),
       DOMUS_EX(vertical_gap_m, "m", "gap on the own plane that separates two pieces"),
       DOMUS_EX(max_plane_thickness_m, "m", "sqrt of the smallest PCA eigenvalue of a vertical plane is at most this"),
