@@ -514,6 +514,8 @@ TEST(Params, BadValuesAreDomainErrors) {
       {"leg_min_vertical_cos", [](ExtractionParams& p) { p.leg_min_vertical_cos = 1.5; }},
       {"leg_min_length_m", [](ExtractionParams& p) { p.leg_min_length_m = -1; }},
       {"leg_max_bottom_m", [](ExtractionParams& p) { p.leg_max_bottom_m = -1; }},
+      {"leg_merge_gap_m", [](ExtractionParams& p) { p.leg_merge_gap_m = -0.01; }},
+      {"leg_merge_gap_m", [](ExtractionParams& p) { p.leg_merge_gap_m = 2; }},
       {"corner_split_m", [](ExtractionParams& p) { p.corner_split_m = 0; }},
       {"vertical_gap_m", [](ExtractionParams& p) { p.vertical_gap_m = 0.01; }},
       {"max_plane_thickness_m", [](ExtractionParams& p) { p.max_plane_thickness_m = 0; }},

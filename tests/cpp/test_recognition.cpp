@@ -491,7 +491,8 @@ TEST(Recognition, ParamsValidated) {
       [](P& p) { p.candidate_threshold = 1.5; },   [](P& p) { p.yaw_tolerance_deg = 0; },
       [](P& p) { p.strip_min_aspect = 0.5; },      [](P& p) { p.upright_max_rise_m = -1; },
       [](P& p) { p.shelf_margin_m = -0.01; },      [](P& p) { p.corner_leg_margin_m = -0.1; },
-      [](P& p) { p.vertex_top_margin_m = -0.1; },
+      [](P& p) { p.vertex_top_margin_m = -0.1; },  [](P& p) { p.front_side_min_aspect = -1; },
+      [](P& p) { p.front_side_min_fill = 1.5; },
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE("bad parameter " + std::to_string(k));
