@@ -574,6 +574,29 @@ TEST(Recognition, CouchArmMustRiseAboveTheSeat) {
   EXPECT_TRUE(matched_as(domus::recognise_main(scene(0.50, 0.68), 0, models(), p), "couch", 1, arms));
 }
 
+// bulk_top: a 1.94 m x 0.91 m mattress at 0.58 m (seed 5 scene_0081), its headboard at the
+// far end rising to 0.93 m, and its side along the near long edge extracted together with the
+// headboard's post at the corner: z from 0.10 up to 0.93 m, but with mean z 0.35 m and
+// deviation 0.166 m, the bulk of its points ends at 0.35 + sqrt(3) * 0.166 = 0.64 m, at the
+// mattress. By its bulk it is the bed's side; by z_max it crosses the mattress's level, a
+// couch's rear, and the bed loses it.
+TEST(Recognition, ASidesBulkEndsAtTheMattressEvenWithAPostOnIt) {
+  REQUIRE_MODELS();
+  domus::Component side = panel("v1", 2.03, -0.455, 3.97, -0.455, 0.10, 0.93);
+  side.height = 0.35;
+  side.height_dev = 0.166;
+  const std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 1.94, 0.91, 0.58),
+                                            panel("v0", 3.97, -0.455, 3.97, 0.455, 0.56, 0.93), side};
+  const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
+  EXPECT_EQ(d.label, "bed");
+  EXPECT_TRUE(matched_as(d, "bed", 2, {"left_side", "right_side"}));
+  domus::RecognitionParams zmax;
+  zmax.bulk_top = false;
+  const domus::Detection z = domus::recognise_main(cs, 0, models(), zmax);
+  EXPECT_FALSE(matched_as(z, "bed", 2, {"left_side", "right_side"}));
+  EXPECT_NE(z.label, "bed");
+}
+
 // yaw_from_normal: a 2.2 m x 0.6 m couch seat facing the robot (its front towards -x), whose
 // backrest is seen only from y = 0.2 m to 1.2 m: the direction from the seat's centre to the
 // backrest's centre is 67 degrees off the couch's back, the backrest's normal is not. The same

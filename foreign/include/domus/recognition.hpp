@@ -26,6 +26,12 @@ struct RecognitionParams {
                                      //   and z_max >= H - reach); "above" starts no lower than H - reach [m]
   double yaw_tolerance_deg = 45;     // vertical vertices placed front/back/left/right must agree on the
                                      //   piece's yaw within this [deg]
+  bool bulk_top = true;              // a vertical plane's top, for its relation to H (below,
+                                     //   across, above, rising), is that of the bulk of its
+                                     //   points: min(z_max, mean z + sqrt(3) * z deviation), the
+                                     //   top of points spread evenly in z (false: z_max). A bed's
+                                     //   side joined to its headboard's post reaches z_max at the
+                                     //   post; its bulk ends at the mattress
   bool yaw_from_normal = true;       // a vertical plane matched to a vertex that faces a side
                                      //   (or faces any: then the side of its placement)
                                      //   implies the yaw by its normal, turned by a half turn

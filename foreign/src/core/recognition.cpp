@@ -79,9 +79,14 @@ Relations relations_of(const Component& c, double H, const RecognitionParams& p)
     r.above = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
   } else if (c.type == ComponentType::vertical) {
     r.vertical = true;
-    r.above = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
-    r.below = c.z_max <= H + p.level_tolerance_m;
-    r.across = c.z_min < H - p.level_tolerance_m && c.z_max > H + p.level_tolerance_m;
+    // the top of its bulk (bulk_top): points spread evenly from a to b have mean (a + b) / 2
+    // and deviation (b - a) / sqrt(12), so b = mean + sqrt(3) * deviation; a few points higher
+    // up (a bed's side joined to its headboard's post at the corner) do not lift it
+    const double top = p.bulk_top ? std::min(c.z_max, c.height + std::sqrt(3.0) * c.height_dev) : c.z_max;
+    r.rises = top > H + p.level_tolerance_m;
+    r.above = top > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
+    r.below = top <= H + p.level_tolerance_m;
+    r.across = c.z_min < H - p.level_tolerance_m && top > H + p.level_tolerance_m;
   }
   return r;
 }
