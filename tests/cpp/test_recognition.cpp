@@ -724,6 +724,24 @@ TEST(Recognition, CentredOnAVerticalPlaneMeansItsFootprintsMiddle) {
   EXPECT_TRUE(domus::recognise(step, models(), {}).detections.empty());
 }
 
+// A book standing in the middle of a chest's top (a 0.2 m wide plane from the top's level,
+// 0.89 m, up to 1.06 m; seed 4 scene_0023) lies on the top's centre, but it does not run from
+// below the top: the top is still a candidate, and the chest is found. A wall's depth step
+// straddling a plane from the floor stays no candidate (above).
+TEST(Recognition, APlaneStandingOnATopsMiddleLeavesItACandidate) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> chest = {plane("h0", 3.0, 0.0, 0.5, 0.9, 0.89),
+                                               panel("v0", 2.75, -0.45, 2.75, 0.45, 0.10, 0.90),
+                                               panel("v1", 3.0, -0.1, 3.0, 0.1, 0.89, 1.06)};
+  const domus::Recognition r = domus::recognise(chest, models(), {});
+  ASSERT_EQ(r.detections.size(), 1u);
+  EXPECT_EQ(r.detections[0].label, "chest_of_drawers");
+  // the same plane from 0.70 m up crosses the top's level from below: the top is no candidate
+  std::vector<domus::Component> crossed = chest;
+  crossed[2] = panel("v1", 3.0, -0.1, 3.0, 0.1, 0.70, 1.06);
+  EXPECT_TRUE(domus::recognise(crossed, models(), {}).detections.empty());
+}
+
 // vertex_top_margin_m for a vertex across the main plane: a couch's rear, from the floor to
 // the backrest's top (mean z 0.48 +- 0.08 m, deviation 0.22 +- 0.05 m: a top of at most
 // 0.56 + sqrt(3) * 0.27 = 1.03 m). Seen from behind, a 2.0 m x 0.6 m seat with a plane along
