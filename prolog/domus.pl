@@ -394,7 +394,7 @@ domus_live_clouds(Count) :-
 %       taken, the histogram of the points left is searched once more and at
 %       most N new bands (the most prominent) are taken: a small far surface
 %       makes no peak beside a large near one [bands], integer in [0, 16]
-%       (0: one search).  Default 3.
+%       (0: one search).  Default 4.
 %     - on_top_max_rise(+M): a plane of that second search, smaller than a
 %       plane already taken, centred over it and at most M higher, lies on it
 %       (pillows on a mattress) and is dropped [m], >= 0.  Default 0.25.

@@ -36,12 +36,14 @@ std::string shared_dir() {
 
 // The floors of docs/evaluation.md ("Extraction on simulated scenes", "What the tests
 // guard"): the 40 scenes of `domus simulate --random 40 --seed 99` with the true transform gave
-// recall 0.892 / 0.885 / 0.939 (horizontal / vertical / leg), precision 0.770 (horizontal) and
-// 0.526 (leg), purity 0.989 (vertical); the floors are a little under. (Before the second
+// recall 0.912 / 0.885 / 0.927 (horizontal / vertical / leg), precision 0.743 (horizontal) and
+// 0.889 (leg), purity 0.983 (vertical); the floors are a little under. (Before the second
 // search of the height histogram, residual_max_bands: horizontal recall 0.735, precision
-// 0.901; the planes it adds beyond the far pieces' tops are mostly strips on walls.)
-constexpr double DOC_H_RECALL = 0.85, DOC_H_PRECISION = 0.75, DOC_V_RECALL = 0.85, DOC_V_PURITY = 0.95,
-                 DOC_L_RECALL = 0.90, DOC_L_PRECISION = 0.50;
+// 0.901; the planes it adds beyond the far pieces' tops are mostly strips on walls. With 3
+// bands instead of 4: recall 0.892, precision 0.770. Before the leg merges, leg_merge_gap_m:
+// leg precision 0.526.)
+constexpr double DOC_H_RECALL = 0.88, DOC_H_PRECISION = 0.72, DOC_V_RECALL = 0.85, DOC_V_PURITY = 0.95,
+                 DOC_L_RECALL = 0.90, DOC_L_PRECISION = 0.85;
 
 // A wall facing the camera at distance d (camera 3 m up at x = y = 0, looking along +x, level):
 // it fills the image up to d = 6 m.

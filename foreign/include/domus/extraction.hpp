@@ -23,7 +23,7 @@ struct ExtractionParams {
   double peak_half_width_m = 0.03;  // at most this far from a peak's summit a band extends [m]
   double vertical_window_m = 0.10;  // a cell is horizontal if its points in the band outnumber
   double horizontal_dominance = 1.0;//   dominance * (points within vertical_window above/below)
-  int residual_max_bands = 3;       // once the planes of the bands found are taken, the
+  int residual_max_bands = 4;       // once the planes of the bands found are taken, the
                                     //   histogram of the points left is searched once more (its
                                     //   own highest bin: small far surfaces make no peak beside
                                     //   large near ones) and at most this many new bands, the
