@@ -258,7 +258,7 @@ TEST(Recognition, NarrowStripIsNoMainPlane) {
 // A chest of drawers at a dining table's height (0.76 m), seen square from the front: only
 // its top and front are seen, and the front is a closed panel under the top along its whole
 // width, which rules out the dining table (a table on legs). Without the rule
-// (closed_panel_min_cover above 1) it is taken for a dining table. A desk with a drawer
+// (closed_panel_min_cover above 1, and rule 22 off) it is taken for a dining table. A desk with a drawer
 // pedestal under one end (0.4 of its 1.4 m) stays a table.
 TEST(Recognition, ClosedPanelRulesOutATableOnLegs) {
   REQUIRE_MODELS();
@@ -273,6 +273,7 @@ TEST(Recognition, ClosedPanelRulesOutATableOnLegs) {
   EXPECT_EQ(d->label, "chest_of_drawers");
   domus::RecognitionParams off;
   off.closed_panel_min_cover = 1.5;
+  off.unseen_face_min_angle_deg = 90;  // rule 22 (its sides, edge-on, leave the view) gives the chest too
   const domus::Recognition r0 = domus::recognise(x.components, models(), off);
   const domus::Detection* d0 = detection_at(r0, x, {2.5, 0.0});
   ASSERT_NE(d0, nullptr);
@@ -492,7 +493,7 @@ TEST(Recognition, ParamsValidated) {
       [](P& p) { p.strip_min_aspect = 0.5; },      [](P& p) { p.upright_max_rise_m = -1; },
       [](P& p) { p.shelf_margin_m = -0.01; },      [](P& p) { p.corner_leg_margin_m = -0.1; },
       [](P& p) { p.vertex_top_margin_m = -0.1; },  [](P& p) { p.front_side_min_aspect = -1; },
-      [](P& p) { p.front_side_min_fill = 1.5; },
+      [](P& p) { p.front_side_min_fill = 1.5; },    [](P& p) { p.unseen_face_min_angle_deg = 200; },
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE("bad parameter " + std::to_string(k));
@@ -740,6 +741,43 @@ TEST(Recognition, APlaneStandingOnATopsMiddleLeavesItACandidate) {
   std::vector<domus::Component> crossed = chest;
   crossed[2] = panel("v1", 3.0, -0.1, 3.0, 0.1, 0.70, 1.06);
   EXPECT_TRUE(domus::recognise(crossed, models(), {}).detections.empty());
+}
+
+// unseen_face_min_angle_deg: a chest of drawers (0.9 m x 0.5 m top at 0.78 m) seen straight
+// from its front, 3 m away, the front's right third hidden (so no closed panel over 80 % of the
+// top's length rules a table out): its sides face +-y, at 90 degrees from the direction to the
+// robot, so they cannot be seen and leave the front-left view; top and front alone score 1 and
+// the chest wins. Counted as unmatched (the angle at 90: off), the side costs the chest 0.22
+// and the top alone is a dining table (0.83 of its weight) that beats it.
+TEST(Recognition, ABoxsSidesSeenEdgeOnLeaveTheView) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 0.5, 0.9, 0.78),
+                                            panel("v0", 2.75, -0.45, 2.75, 0.15, 0.10, 0.79)};
+  const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
+  ASSERT_EQ(d.label, "chest_of_drawers");
+  EXPECT_GT(d.score, 0.99);
+  const domus::Hypothesis& h = d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)];
+  double sum = 0;
+  for (const domus::VertexMatch& m : h.matches) {
+    sum += m.weight;
+    if (m.component < 0) {
+      EXPECT_EQ(m.weight, 0.0) << "an unseen side keeps no weight";
+    }
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-9);
+  domus::RecognitionParams off;
+  off.unseen_face_min_angle_deg = 90;
+  const domus::Detection o = domus::recognise_main(cs, 0, models(), off);
+  EXPECT_EQ(o.label, "dining_table");
+  // the rule is for boxes only: the same chest model with a vertex that rises above its top
+  // (a mirror; a bed's headboard, a couch's arms) is no box, its unseen side counts 0 again
+  domus::Model mirror = *model_named("chest_of_drawers");
+  domus::ModelVertex up = mirror.vertices.at(1);
+  up.name = "mirror";
+  up.relation = domus::Relation::rising;
+  mirror.vertices.push_back(up);
+  const std::vector<domus::Model> ms = {mirror, *model_named("dining_table")};
+  EXPECT_EQ(domus::recognise_main(cs, 0, ms, {}).label, "dining_table");
 }
 
 // vertex_top_margin_m for a vertex across the main plane: a couch's rear, from the floor to

@@ -212,6 +212,15 @@ test(bad_bulk_top, [throws(error(domain_error(bulk_top, 1), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [bulk_top(1)]).
 
+test(unseen_face_min_angle_option) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, recognition(_, Fs), [unseen_face_min_angle(90)]),
+    piece(Fs, h1, furniture(_, chair, _, _)).
+
+test(bad_unseen_face_min_angle, [throws(error(domain_error(_, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [unseen_face_min_angle(120)]).
+
 % A couch (seat h0, backrest v0, front v1) and a plane h1 on its backrest's top edge that a
 % chest of drawers would take with the backrest as its front: h1 is part of the couch.
 couch_and_top_scene(scene([], given, [H0, H1, V0, V1], [])) :-

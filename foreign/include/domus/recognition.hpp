@@ -40,6 +40,13 @@ struct RecognitionParams {
                                      //   plane's centre to its centre, off on long pieces seen
                                      //   in part)
   double view_slack_m = 0.10;        // the robot may be this far on the wrong side of a quadrant [m]
+  double unseen_face_min_angle_deg = 75;  // a box's panel below its main plane facing a side
+                                     //   (a chest's side), unmatched, that the robot sees edge-on
+                                     //   (its normal more than this angle from the direction to
+                                     //   the robot, and less than 180 minus it, at the piece's
+                                     //   yaw) leaves the view, the other weights scaled up; only
+                                     //   for models none of whose vertices rises above the main
+                                     //   plane; in [0, 90], 90 = off [deg]
   double min_match_similarity = 0.05;// a scene component matches a vertex only above this similarity
   double upright_max_rise_m = 0.70;  // a vertical plane touching the main plane's edge (within
                                      //   touch_distance_m / 3) from below it up to at most this

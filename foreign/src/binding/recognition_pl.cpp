@@ -259,6 +259,7 @@ void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, t
   else if (name == "reach") p.reach_m = num();
   else if (name == "yaw_tolerance") p.yaw_tolerance_deg = num();
   else if (name == "view_slack") p.view_slack_m = num();
+  else if (name == "unseen_face_min_angle") p.unseen_face_min_angle_deg = num();
   else if (name == "min_match_similarity") p.min_match_similarity = num();
   else if (name == "upright_max_rise") p.upright_max_rise_m = num();
   else if (name == "strip_max_width") p.strip_max_width_m = num();

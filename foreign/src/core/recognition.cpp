@@ -142,9 +142,16 @@ struct Search {
   double best_yaw = 0;
   Vec2 long_axis = Vec2::Zero();  // the main plane's long side, when its front side is checked
   int front_rejections = 0;       // assignments dropped by the front-side check only
+  double unseen_cos = -2;         // cos(unseen_face_min_angle_deg); -2 = off
+  double bound_scale = 1;         // 1 / (1 - the weight of the view's vertices that may be unseen)
+  double best_unseen = 0;         // the weight left out of the best assignment's view
+
+  // A vertex that leaves the view when the robot sees its face edge-on or from behind: a panel
+  // below the main plane facing a side (a chest's side, front or back)
+  static bool unseen_vertex(const ModelVertex& v) { return is_side(v.faces) && v.relation == Relation::below; }
 
   void run(std::size_t k, double score, bool yaw_known, double yaw, std::vector<char>& used) {
-    if (score + rest[k] <= best + 1e-12) return;
+    if ((main_term + score + rest[k]) * bound_scale <= best + 1e-12) return;
     if (k == order.size()) {
       leaf(score, yaw_known, yaw);
       return;
@@ -210,7 +217,25 @@ struct Search {
       if (n.find("left") != std::string::npos && r.y() < -sl) return;
       if (n.find("right") != std::string::npos && r.y() > sl) return;
     }
-    best = score;
+    // A box's panels below its main plane that the robot sees edge-on (their normal more than
+    // unseen_face_min_angle_deg from the direction to it, either way, at this yaw) cannot be
+    // seen from where it stands: left unmatched, they leave the view and the others' weights
+    // are scaled up. Panels turned away from the robot still count (the full view keeps its
+    // back, so a quadrant view that leaves it out wins).
+    double unseen = 0;
+    if (yaw_known && rn > 0 && unseen_cos > -2) {
+      const Vec2 ru = robot / rn;
+      for (std::size_t k = 0; k < order.size(); ++k) {
+        if (assign[k] >= 0) continue;
+        const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(order[k])])];
+        if (unseen_vertex(v) && std::abs(rotate(direction(v.faces), yaw).dot(ru)) <= unseen_cos)
+          unseen += view.weights[static_cast<std::size_t>(order[k])];
+      }
+    }
+    const double total = (main_term + score) / std::max(1e-9, 1 - unseen);
+    if (total <= best + 1e-12) return;
+    best = total;
+    best_unseen = unseen;
     best_assign = assign;
     best_yaw_known = yaw_known;
     best_yaw = yaw;
@@ -392,6 +417,7 @@ void validate(const RecognitionParams& p) {
   check(p.reach_m >= 0 && std::isfinite(p.reach_m), "reach_m");
   check(p.yaw_tolerance_deg > 0 && p.yaw_tolerance_deg <= 180, "yaw_tolerance_deg");
   check(p.view_slack_m >= 0 && std::isfinite(p.view_slack_m), "view_slack_m");
+  check(p.unseen_face_min_angle_deg >= 0 && p.unseen_face_min_angle_deg <= 90, "unseen_face_min_angle_deg");
   check(p.min_match_similarity >= 0 && p.min_match_similarity <= 1, "min_match_similarity");
   check(p.shelf_margin_m >= 0 && std::isfinite(p.shelf_margin_m), "shelf_margin_m");
   check(p.upright_max_rise_m >= 0 && std::isfinite(p.upright_max_rise_m), "upright_max_rise_m");
@@ -588,6 +614,20 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   for (std::size_t k = n; k-- > 0;)
     s.rest[k] = s.rest[k + 1] + view.weights[static_cast<std::size_t>(s.order[k])];
 
+  // unseen_face_min_angle_deg: only for a box (a model none of whose vertices rises above its
+  // main plane: a chest of drawers), and only its panels below the main plane that face a side
+  bool box = true;
+  for (const ModelVertex& v : model.vertices)
+    if (v.relation == Relation::rising || v.relation == Relation::above || v.relation == Relation::across) box = false;
+  if (box && p.unseen_face_min_angle_deg < 90) {
+    s.unseen_cos = std::cos(p.unseen_face_min_angle_deg * kPi / 180);
+    double side = 0;
+    for (int pos : s.order) {
+      const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
+      if (s.unseen_vertex(v)) side += view.weights[static_cast<std::size_t>(pos)];
+    }
+    s.bound_scale = 1 / std::max(1e-9, 1 - side);
+  }
   std::vector<char> used(adjacent.size(), 0);
   s.run(0, 0.0, false, 0.0, used);
 
@@ -616,6 +656,16 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     VertexMatch& m = hyp.matches[static_cast<std::size_t>(s.order[k])];
     m.component = adjacent[static_cast<std::size_t>(a)];
     m.similarity = s.sim[k][static_cast<std::size_t>(a)];
+  }
+  if (s.best_unseen > 0) {  // the vertices the robot cannot see leave the view (Search::leaf)
+    const Vec2 ru = s.robot / s.robot.norm();
+    for (std::size_t k = 0; k < n; ++k) {
+      VertexMatch& m = hyp.matches[static_cast<std::size_t>(s.order[k])];
+      const ModelVertex& v = model.vertices[static_cast<std::size_t>(m.vertex)];
+      if (s.best_assign[k] < 0 && s.unseen_vertex(v) && std::abs(rotate(direction(v.faces), s.best_yaw).dot(ru)) <= s.unseen_cos)
+        m.weight = 0;
+    }
+    for (VertexMatch& m : hyp.matches) m.weight /= 1 - s.best_unseen;
   }
   std::vector<double> w, sims;
   for (const VertexMatch& m : hyp.matches) {
