@@ -55,6 +55,7 @@ rec_option(vertex_top_margin, float).
 rec_option(height_range, float).
 rec_option(yaw_from_normal, oneof([true, false])).
 rec_option(bulk_top, oneof([true, false])).
+rec_option(own_rising_planes, oneof([true, false])).
 rec_option(unseen_face_min_angle, float).
 rec_option(front_side_min_aspect, float).
 rec_option(front_side_min_fill, float).
@@ -107,7 +108,8 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       corner_leg_margin(+M) 0.12, vertex_top_margin(+M) 0.10,
 %       front_side_min_aspect(+F) 1.5, front_side_min_fill(+F) 0.5,
 %       unseen_face_min_angle(+Deg) 75,
-%       yaw_from_normal(+Bool) true, bulk_top(+Bool) true: see
+%       yaw_from_normal(+Bool) true, bulk_top(+Bool) true,
+%       own_rising_planes(+Bool) true: see
 %       docs/recognition.md
 %       (RecognitionParams).
 

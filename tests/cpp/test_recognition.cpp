@@ -780,6 +780,36 @@ TEST(Recognition, ABoxsSidesSeenEdgeOnLeaveTheView) {
   EXPECT_EQ(domus::recognise_main(cs, 0, ms, {}).label, "dining_table");
 }
 
+// own_rising_planes: a couch (2.0 m seat at 0.43 m, backrest, front, both arms' inner faces
+// rising to 0.65 m; the backrest and the front between them stop 0.2 m short of each) and, on its left arm, the arm's top (0.6 m x 0.25 m at 0.65 m) with the
+// arm's outer face below it, which alone look like a small chest's top and front. The couch's
+// view holds one arm; the other arm's face, unmatched, is still the couch's, so the arm top
+// that matched it is part of the couch, not a chest.
+TEST(Recognition, APiecesUnmatchedRisingPlaneIsStillItsOwn) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> cs = {
+      plane("h0", 3.0, 0.0, 0.6, 2.0, 0.43),         panel("v0", 3.3, -0.8, 3.3, 0.8, 0.43, 0.85),
+      panel("v1", 2.7, -0.8, 2.7, 0.8, 0.10, 0.40),  panel("v2", 2.7, 1.0, 3.3, 1.0, 0.43, 0.65),
+      panel("v3", 2.7, -1.0, 3.3, -1.0, 0.43, 0.65), plane("h1", 3.0, 1.125, 0.6, 0.25, 0.65),
+      panel("v4", 2.7, 1.25, 3.3, 1.25, 0.10, 0.65)};
+  auto labels = [&](const domus::RecognitionParams& p) {
+    std::map<std::string, std::pair<std::string, int>> out;  // main id -> label, part_of
+    const domus::Recognition r = domus::recognise(cs, models(), p);
+    for (const domus::Detection& d : r.detections)
+      out[cs[static_cast<std::size_t>(d.main_component)].id] = {d.label, d.part_of};
+    return out;
+  };
+  auto on = labels({});
+  EXPECT_EQ(on["h0"].first, "couch");
+  EXPECT_EQ(on["h1"].first, "unknown");
+  EXPECT_GE(on["h1"].second, 0);  // part of the couch
+  domus::RecognitionParams off;
+  off.own_rising_planes = false;
+  auto o = labels(off);
+  EXPECT_EQ(o["h0"].first, "couch");
+  EXPECT_EQ(o["h1"].first, "chest_of_drawers");
+}
+
 // vertex_top_margin_m for a vertex across the main plane: a couch's rear, from the floor to
 // the backrest's top (mean z 0.48 +- 0.08 m, deviation 0.22 +- 0.05 m: a top of at most
 // 0.56 + sqrt(3) * 0.27 = 1.03 m). Seen from behind, a 2.0 m x 0.6 m seat with a plane along

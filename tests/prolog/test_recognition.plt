@@ -212,6 +212,15 @@ test(bad_bulk_top, [throws(error(domain_error(bulk_top, 1), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [bulk_top(1)]).
 
+test(own_rising_planes_option) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, recognition(_, Fs), [own_rising_planes(false)]),
+    piece(Fs, h1, furniture(_, chair, _, _)).
+
+test(bad_own_rising_planes, [throws(error(domain_error(own_rising_planes, yes), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [own_rising_planes(yes)]).
+
 test(unseen_face_min_angle_option) :-
     table4_scene(Scene),
     domus_recognise(Scene, recognition(_, Fs), [unseen_face_min_angle(90)]),

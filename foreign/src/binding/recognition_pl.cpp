@@ -272,10 +272,10 @@ void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, t
   else if (name == "front_side_min_aspect") p.front_side_min_aspect = num();
   else if (name == "front_side_min_fill") p.front_side_min_fill = num();
   else if (name == "height_range") p.similarity.height_range_m = num();
-  else if (name == "yaw_from_normal" || name == "bulk_top") {
+  else if (name == "yaw_from_normal" || name == "bulk_top" || name == "own_rising_planes") {
     const std::string b = atom_text(v, pred, name.c_str());
     if (b != "true" && b != "false") throw_formal2("domain_error", "boolean", v, pred, (name + " is true or false").c_str());
-    (name == "bulk_top" ? p.bulk_top : p.yaw_from_normal) = b == "true";
+    (name == "bulk_top" ? p.bulk_top : name == "own_rising_planes" ? p.own_rising_planes : p.yaw_from_normal) = b == "true";
   }
   else if (name == "method") {
     const std::string m = atom_text(v, pred, "method");

@@ -790,6 +790,24 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
     for (const VertexMatch& m : h.matches)
       if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical)
         owner[static_cast<std::size_t>(m.component)] = static_cast<int>(k);
+    // and the planes rising above its main plane from its edge that its view left unmatched
+    // but a vertex of its model could be (a couch's far arm, outside a front-right view):
+    // another piece's part (the arm's top taken for a chest's) cannot take them
+    if (p.own_rising_planes) {
+      const Model& model = models[static_cast<std::size_t>(d.model)];
+      const Component& hm = comps[static_cast<std::size_t>(d.main_component)];
+      for (int a : d.adjacent) {
+        const Component& c = comps[static_cast<std::size_t>(a)];
+        if (owner[static_cast<std::size_t>(a)] >= 0 || c.type != ComponentType::vertical || !at_edge(c, hm, p)) continue;
+        const Relations rel = relations_of(c, H, p);
+        if (!rel.rises) continue;
+        for (std::size_t j = 0; j < model.vertices.size(); ++j)
+          if (static_cast<int>(j) != model.main && may_be(model.vertices[j], c, rel)) {
+            owner[static_cast<std::size_t>(a)] = static_cast<int>(k);
+            break;
+          }
+      }
+    }
   }
   r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
