@@ -429,7 +429,8 @@ domus_live_clouds(Count) :-
 %     - leg_merge_gap(+M): legs side by side (footprints this close [m], z
 %       extents overlapping by 80 %) whose union is a vertical plane become
 %       that plane, and so does a leg this close to a vertical plane that
-%       spans the same heights (80 % of the longer), in [0, 1]; 0 = off.
+%       spans the same heights (80 % of the longer, neither end more than
+%       5 cm beyond the plane's), in [0, 1]; 0 = off.
 %       Default 0.02.
 %     - leg_max_bottom(+M): a leg reaches down to at most this height [m],
 %       >= 0.  Default 0.35.

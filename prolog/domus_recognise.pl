@@ -107,7 +107,7 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       max_area_excess(+F) 0.2, shelf_margin(+M) 0.05,
 %       corner_leg_margin(+M) 0.12, vertex_top_margin(+M) 0.10,
 %       front_side_min_aspect(+F) 1.5, front_side_min_fill(+F) 0.5,
-%       unseen_face_min_angle(+Deg) 75,
+%       unseen_face_min_angle(+Deg) 75 (in [0, 90], 90 = off),
 %       yaw_from_normal(+Bool) true, bulk_top(+Bool) true,
 %       own_rising_planes(+Bool) true: see
 %       docs/recognition.md

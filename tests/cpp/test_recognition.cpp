@@ -575,19 +575,20 @@ TEST(Recognition, CouchArmMustRiseAboveTheSeat) {
   EXPECT_TRUE(matched_as(domus::recognise_main(scene(0.50, 0.68), 0, models(), p), "couch", 1, arms));
 }
 
-// bulk_top: a 1.94 m x 0.91 m mattress at 0.58 m (seed 5 scene_0081), its headboard at the
-// far end rising to 0.93 m, and its side along the near long edge extracted together with the
+// bulk_top: a 1.94 m x 0.91 m mattress at 0.58 m (seed 5 scene_0081), 0.6 m to the robot's left
+// of its line of sight (so that the near side faces the robot), its headboard at the far end
+// rising to 0.93 m, and its side along the near long edge extracted together with the
 // headboard's post at the corner: z from 0.10 up to 0.93 m, but with mean z 0.35 m and
 // deviation 0.166 m, the bulk of its points ends at 0.35 + sqrt(3) * 0.166 = 0.64 m, at the
 // mattress. By its bulk it is the bed's side; by z_max it crosses the mattress's level, a
 // couch's rear, and the bed loses it.
 TEST(Recognition, ASidesBulkEndsAtTheMattressEvenWithAPostOnIt) {
   REQUIRE_MODELS();
-  domus::Component side = panel("v1", 2.03, -0.455, 3.97, -0.455, 0.10, 0.93);
+  domus::Component side = panel("v1", 2.03, 0.145, 3.97, 0.145, 0.10, 0.93);
   side.height = 0.35;
   side.height_dev = 0.166;
-  const std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 1.94, 0.91, 0.58),
-                                            panel("v0", 3.97, -0.455, 3.97, 0.455, 0.56, 0.93), side};
+  const std::vector<domus::Component> cs = {plane("h0", 3.0, 0.6, 1.94, 0.91, 0.58),
+                                            panel("v0", 3.97, 0.145, 3.97, 1.055, 0.56, 0.93), side};
   const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
   EXPECT_EQ(d.label, "bed");
   EXPECT_TRUE(matched_as(d, "bed", 2, {"left_side", "right_side"}));
@@ -780,34 +781,39 @@ TEST(Recognition, ABoxsSidesSeenEdgeOnLeaveTheView) {
   EXPECT_EQ(domus::recognise_main(cs, 0, ms, {}).label, "dining_table");
 }
 
-// own_rising_planes: a couch (2.0 m seat at 0.43 m, backrest, front, both arms' inner faces
-// rising to 0.65 m; the backrest and the front between them stop 0.2 m short of each) and, on its left arm, the arm's top (0.6 m x 0.25 m at 0.65 m) with the
+// own_rising_planes: a couch (2.0 m seat at 0.43 m facing -x, 0.6 m to the robot's left of its
+// line of sight, so that its front-left view is the one seen; backrest, front, both arms' inner
+// faces rising to 0.65 m; the backrest and the front between them stop 0.2 m short of each)
+// and, on its right arm (the far one, +y), the arm's top (0.6 m x 0.25 m at 0.65 m) with the
 // arm's outer face below it, which alone look like a small chest's top and front. The couch's
-// view holds one arm; the other arm's face, unmatched, is still the couch's, so the arm top
-// that matched it is part of the couch, not a chest.
+// view holds its left arm; the right arm's face, unmatched, is still the couch's, so the arm
+// top that matched it is part of the couch, not a chest.
 TEST(Recognition, APiecesUnmatchedRisingPlaneIsStillItsOwn) {
   REQUIRE_MODELS();
   const std::vector<domus::Component> cs = {
-      plane("h0", 3.0, 0.0, 0.6, 2.0, 0.43),         panel("v0", 3.3, -0.8, 3.3, 0.8, 0.43, 0.85),
-      panel("v1", 2.7, -0.8, 2.7, 0.8, 0.10, 0.40),  panel("v2", 2.7, 1.0, 3.3, 1.0, 0.43, 0.65),
-      panel("v3", 2.7, -1.0, 3.3, -1.0, 0.43, 0.65), plane("h1", 3.0, 1.125, 0.6, 0.25, 0.65),
-      panel("v4", 2.7, 1.25, 3.3, 1.25, 0.10, 0.65)};
+      plane("h0", 3.0, 0.6, 0.6, 2.0, 0.43),         panel("v0", 3.3, -0.2, 3.3, 1.4, 0.43, 0.85),
+      panel("v1", 2.7, -0.2, 2.7, 1.4, 0.10, 0.40),  panel("v2", 2.7, 1.6, 3.3, 1.6, 0.43, 0.65),
+      panel("v3", 2.7, -0.4, 3.3, -0.4, 0.43, 0.65), plane("h1", 3.0, 1.725, 0.6, 0.25, 0.65),
+      panel("v4", 2.7, 1.85, 3.3, 1.85, 0.10, 0.65)};
+  struct Answer { std::string label; int part_of = -1, index = -1; };
   auto labels = [&](const domus::RecognitionParams& p) {
-    std::map<std::string, std::pair<std::string, int>> out;  // main id -> label, part_of
+    std::map<std::string, Answer> out;  // main id -> label, part_of, detection index
     const domus::Recognition r = domus::recognise(cs, models(), p);
-    for (const domus::Detection& d : r.detections)
-      out[cs[static_cast<std::size_t>(d.main_component)].id] = {d.label, d.part_of};
+    for (std::size_t i = 0; i < r.detections.size(); ++i) {
+      const domus::Detection& d = r.detections[i];
+      out[cs[static_cast<std::size_t>(d.main_component)].id] = {d.label, d.part_of, static_cast<int>(i)};
+    }
     return out;
   };
   auto on = labels({});
-  EXPECT_EQ(on["h0"].first, "couch");
-  EXPECT_EQ(on["h1"].first, "unknown");
-  EXPECT_GE(on["h1"].second, 0);  // part of the couch
+  EXPECT_EQ(on["h0"].label, "couch");
+  EXPECT_EQ(on["h1"].label, "unknown");
+  EXPECT_EQ(on["h1"].part_of, on["h0"].index);  // part of the couch
   domus::RecognitionParams off;
   off.own_rising_planes = false;
   auto o = labels(off);
-  EXPECT_EQ(o["h0"].first, "couch");
-  EXPECT_EQ(o["h1"].first, "chest_of_drawers");
+  EXPECT_EQ(o["h0"].label, "couch");
+  EXPECT_EQ(o["h1"].label, "chest_of_drawers");
 }
 
 // vertex_top_margin_m for a vertex across the main plane: a couch's rear, from the floor to

@@ -203,10 +203,29 @@ test(bad_boolean, [throws(error(domain_error(yaw_from_normal, maybe), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [yaw_from_normal(maybe)]).
 
+% A 1.94 m x 0.91 m mattress at 0.58 m, its headboard rising to 0.93 m, and its near side
+% joined to the headboard's post: z up to 0.93 m, but mean 0.35 m and deviation 0.166 m, so
+% the bulk of its points ends at the mattress (the C++ test
+% Recognition.ASidesBulkEndsAtTheMattressEvenWithAPostOnIt has the same scene).
+bed_post_scene(scene([], given, [H0, V0, V1], [])) :-
+    rect(3.0, 0.6, 1.94, 0.91, F0), rect(3.97, 0.6, 0.004, 0.91, FH), rect(3.0, 0.145, 1.94, 0.004, FS),
+    H0 = component(h0, horizontal, [height(0.58), height_dev(0.02), area(1.765),
+                   center(point(3.0, 0.6, 0.58)), z_min(0.55), z_max(0.61),
+                   pca_vectors([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]), footprint(F0)]),
+    V0 = component(v0, vertical, [height(0.745), height_dev(0.107), area(0.337),
+                   center(point(3.97, 0.6, 0.745)), z_min(0.56), z_max(0.93),
+                   normal_xy(-1.0-0.0), footprint(FH)]),
+    V1 = component(v1, vertical, [height(0.35), height_dev(0.166), area(1.61),
+                   center(point(3.0, 0.145, 0.35)), z_min(0.10), z_max(0.93),
+                   normal_xy(0.0-(-1.0)), footprint(FS)]).
+
 test(bulk_top_option) :-
-    table4_scene(Scene),
-    domus_recognise(Scene, recognition(_, Fs), [bulk_top(false)]),
-    piece(Fs, h1, furniture(_, chair, _, _)).
+    bed_post_scene(Scene),
+    domus_recognise(Scene, recognition(_, F1), []),
+    piece(F1, h0, furniture(_, bed, _, _)),
+    domus_recognise(Scene, recognition(_, F2), [bulk_top(false)]),
+    piece(F2, h0, furniture(_, Class, _, _)),
+    Class \== bed.
 
 test(bad_bulk_top, [throws(error(domain_error(bulk_top, 1), _))]) :-
     table4_scene(Scene),
@@ -221,10 +240,26 @@ test(bad_own_rising_planes, [throws(error(domain_error(own_rising_planes, yes), 
     table4_scene(Scene),
     domus_recognise(Scene, _, [own_rising_planes(yes)]).
 
+% A chest of drawers seen square from its front (0.9 m x 0.5 m top at 0.78 m, the front's right
+% third hidden): its sides, edge-on, leave the view and the chest wins; with the rule off
+% (unseen_face_min_angle(90)) its top alone is a dining table (the C++ test
+% Recognition.ABoxsSidesSeenEdgeOnLeaveTheView has the same scene).
+chest_front_scene(scene([], given, [H0, V0], [])) :-
+    pca_y_long(P),
+    rect(3.0, 0.0, 0.5, 0.9, F0), rect(2.75, -0.15, 0.004, 0.6, FV),
+    H0 = component(h0, horizontal, [height(0.78), height_dev(0.005), area(0.45),
+                   center(point(3.0, 0.0, 0.78)), z_min(0.76), z_max(0.80),
+                   pca_vectors(P), footprint(F0)]),
+    V0 = component(v0, vertical, [height(0.445), height_dev(0.199), area(0.414),
+                   center(point(2.75, -0.15, 0.445)), z_min(0.10), z_max(0.79),
+                   normal_xy(-1.0-0.0), footprint(FV)]).
+
 test(unseen_face_min_angle_option) :-
-    table4_scene(Scene),
-    domus_recognise(Scene, recognition(_, Fs), [unseen_face_min_angle(90)]),
-    piece(Fs, h1, furniture(_, chair, _, _)).
+    chest_front_scene(Scene),
+    domus_recognise(Scene, recognition(_, F1), []),
+    piece(F1, h0, furniture(_, chest_of_drawers, _, _)),
+    domus_recognise(Scene, recognition(_, F2), [unseen_face_min_angle(90)]),
+    piece(F2, h0, furniture(_, dining_table, _, _)).
 
 test(bad_unseen_face_min_angle, [throws(error(domain_error(_, _), _))]) :-
     table4_scene(Scene),

@@ -51,7 +51,8 @@ struct ExtractionParams {
                                       //   overlapping by 80 %) whose union is a vertical plane
                                       //   are that plane: the strips a sensor's depth steps cut
                                       //   a far panel into; and a leg in the line of a plane,
-                                      //   spanning the same heights, is part of it; 0 = off [m]
+                                      //   spanning the same heights (80 % of the longer, ends
+                                      //   within 5 cm), is part of it; 0 = off [m]
   double corner_split_m = 0.08;       // a line whose blob bends this far from its chord is split [m]
   double vertical_gap_m = 0.06;       // gap on the own plane (u, z) that separates two pieces [m]
   double max_plane_thickness_m = 0.06;// sqrt of the smallest PCA eigenvalue of a vertical plane [m]

@@ -28,9 +28,10 @@ struct RecognitionParams {
                                      //   piece's yaw within this [deg]
   bool own_rising_planes = true;     // a labelled detection owns, besides the vertical planes
                                      //   it matched, the planes rising above its main plane from
-                                     //   its edge that a vertex of its model could be (a couch's
-                                     //   far arm, outside its view): a smaller detection that
-                                     //   matched one of them is part of it (false: matched only)
+                                     //   its edge, at most upright_max_rise_m, that a vertex of
+                                     //   its model could be (a couch's far arm, outside its
+                                     //   view): a smaller detection that matched one of them is
+                                     //   part of it (false: matched only)
   bool bulk_top = true;              // a vertical plane's top, for its relation to H (below,
                                      //   across, above, rising), is that of the bulk of its
                                      //   points: min(z_max, mean z + sqrt(3) * z deviation), the

@@ -172,7 +172,7 @@ void compute_extent(PointSpan pts, const Moments& box, Component& c, const Extra
 // returned as one vertical plane, its moments combined exactly (extraction.cpp).
 std::vector<Component> merge_side_by_side_legs(std::vector<Component>& legs, const ExtractionParams& P);
 // Legs in the line of a vertical plane (footprints within P.leg_merge_gap_m, z extents
-// overlapping by 80 % of the longer), joined with it into one plane when the union passes the
+// overlapping by 80 % of the longer, neither end more than 5 cm beyond the plane's), joined with it into one plane when the union passes the
 // vertical-plane tests: they leave `legs` and `verticals`, and the union is appended to
 // `verticals` (extraction.cpp).
 void merge_legs_into_planes(std::vector<Component>& legs, std::vector<Component>& verticals, const ExtractionParams& P);

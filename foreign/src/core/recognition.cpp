@@ -69,6 +69,10 @@ struct Relations {
   bool upright = false;  // across, touching the plane's edge, rising at most upright_max_rise_m
 };
 
+// The top of points spread evenly in z with this mean and deviation [m]: from a to b, the mean
+// is (a + b) / 2 and the deviation (b - a) / sqrt(12), so b = mean + sqrt(3) * deviation.
+double even_top(double mean, double dev) { return mean + std::sqrt(3.0) * dev; }
+
 Relations relations_of(const Component& c, double H, const RecognitionParams& p) {
   Relations r;
   r.rises = c.z_max > H + p.level_tolerance_m;
@@ -79,10 +83,9 @@ Relations relations_of(const Component& c, double H, const RecognitionParams& p)
     r.above = c.z_max > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
   } else if (c.type == ComponentType::vertical) {
     r.vertical = true;
-    // the top of its bulk (bulk_top): points spread evenly from a to b have mean (a + b) / 2
-    // and deviation (b - a) / sqrt(12), so b = mean + sqrt(3) * deviation; a few points higher
-    // up (a bed's side joined to its headboard's post at the corner) do not lift it
-    const double top = p.bulk_top ? std::min(c.z_max, c.height + std::sqrt(3.0) * c.height_dev) : c.z_max;
+    // the top of its bulk (bulk_top, even_top); a few points higher up (a bed's side joined to
+    // its headboard's post at the corner) do not lift it
+    const double top = p.bulk_top ? std::min(c.z_max, even_top(c.height, c.height_dev)) : c.z_max;
     r.rises = top > H + p.level_tolerance_m;
     r.above = top > H + p.level_tolerance_m && c.z_min >= H - p.reach_m;
     r.below = top <= H + p.level_tolerance_m;
@@ -146,9 +149,17 @@ struct Search {
   double bound_scale = 1;         // 1 / (1 - the weight of the view's vertices that may be unseen)
   double best_unseen = 0;         // the weight left out of the best assignment's view
 
-  // A vertex that leaves the view when the robot sees its face edge-on or from behind: a panel
-  // below the main plane facing a side (a chest's side, front or back)
+  // A vertex that may leave the view when the robot sees its face edge-on: a panel below the
+  // main plane facing a side (a chest's side, front or back)
   static bool unseen_vertex(const ModelVertex& v) { return is_side(v.faces) && v.relation == Relation::below; }
+  // Whether the vertex at order index k is such a panel, seen edge-on at yaw (the rule on, the
+  // robot not at the main plane's centre)
+  bool unseen_at(std::size_t k, double yaw) const {
+    const double rn = robot.norm();
+    if (unseen_cos <= -2 || rn <= 0) return false;
+    const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(order[k])])];
+    return unseen_vertex(v) && std::abs(rotate(direction(v.faces), yaw).dot(robot / rn)) <= unseen_cos;
+  }
 
   void run(std::size_t k, double score, bool yaw_known, double yaw, std::vector<char>& used) {
     if ((main_term + score + rest[k]) * bound_scale <= best + 1e-12) return;
@@ -223,15 +234,9 @@ struct Search {
     // are scaled up. Panels turned away from the robot still count (the full view keeps its
     // back, so a quadrant view that leaves it out wins).
     double unseen = 0;
-    if (yaw_known && rn > 0 && unseen_cos > -2) {
-      const Vec2 ru = robot / rn;
-      for (std::size_t k = 0; k < order.size(); ++k) {
-        if (assign[k] >= 0) continue;
-        const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(order[k])])];
-        if (unseen_vertex(v) && std::abs(rotate(direction(v.faces), yaw).dot(ru)) <= unseen_cos)
-          unseen += view.weights[static_cast<std::size_t>(order[k])];
-      }
-    }
+    if (yaw_known)
+      for (std::size_t k = 0; k < order.size(); ++k)
+        if (assign[k] < 0 && unseen_at(k, yaw)) unseen += view.weights[static_cast<std::size_t>(order[k])];
     const double total = (main_term + score) / std::max(1e-9, 1 - unseen);
     if (total <= best + 1e-12) return;
     best = total;
@@ -312,7 +317,7 @@ Rect min_rect(const Poly& pf) {
 
 // Whether horizontal component `main` has its centre (the middle of the smallest rectangle
 // around its footprint) on a vertical plane (within touch_distance_m / 3 of its footprint) that
-// runs from more than level_tolerance_m below the plane's height up to it at least: no surface
+// runs from at least level_tolerance_m below the plane's height up to it at least: no surface
 // to sit on or put things on has, but the depth steps of a far wall do. A plane standing on
 // the surface from its level up (a book, a box's side on a chest's top) does not count.
 bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
@@ -561,10 +566,9 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
         break;
       }
     }
-    // The highest top a plane with this vertex's features can have: for points spread evenly
-    // from a to b, mean z = (a + b) / 2 and deviation = (b - a) / sqrt(12), so b = mean +
-    // sqrt(3) * deviation (both at their largest, value + epsilon).
-    const double top_max = v.height.value + v.height.eps + std::sqrt(3.0) * (v.height_dev.value + v.height_dev.eps);
+    // The highest top a plane with this vertex's features can have: even_top of its mean and
+    // deviation, both at their largest (value + epsilon).
+    const double top_max = even_top(v.height.value + v.height.eps, v.height_dev.value + v.height_dev.eps);
     for (std::size_t a = 0; a < adjacent.size(); ++a) {
       const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
       if (!may_be(v, c, rel[a])) continue;
@@ -658,14 +662,9 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     m.similarity = s.sim[k][static_cast<std::size_t>(a)];
   }
   if (s.best_unseen > 0) {  // the vertices the robot cannot see leave the view (Search::leaf)
-    const Vec2 ru = s.robot / s.robot.norm();
-    for (std::size_t k = 0; k < n; ++k) {
-      VertexMatch& m = hyp.matches[static_cast<std::size_t>(s.order[k])];
-      const ModelVertex& v = model.vertices[static_cast<std::size_t>(m.vertex)];
-      if (s.best_assign[k] < 0 && s.unseen_vertex(v) && std::abs(rotate(direction(v.faces), s.best_yaw).dot(ru)) <= s.unseen_cos)
-        m.weight = 0;
-    }
-    for (VertexMatch& m : hyp.matches) m.weight /= 1 - s.best_unseen;
+    for (std::size_t k = 0; k < n; ++k)
+      if (s.best_assign[k] < 0 && s.unseen_at(k, s.best_yaw)) hyp.matches[static_cast<std::size_t>(s.order[k])].weight = 0;
+    for (VertexMatch& m : hyp.matches) m.weight /= std::max(1e-9, 1 - s.best_unseen);
   }
   std::vector<double> w, sims;
   for (const VertexMatch& m : hyp.matches) {
@@ -800,7 +799,9 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
         const Component& c = comps[static_cast<std::size_t>(a)];
         if (owner[static_cast<std::size_t>(a)] >= 0 || c.type != ComponentType::vertical || !at_edge(c, hm, p)) continue;
         const Relations rel = relations_of(c, H, p);
-        if (!rel.rises) continue;
+        // rising, but no higher than a backrest or an arm can (upright_max_rise_m): a wall
+        // behind the piece is not its part
+        if (!rel.rises || c.z_max > H + p.upright_max_rise_m) continue;
         for (std::size_t j = 0; j < model.vertices.size(); ++j)
           if (static_cast<int>(j) != model.main && may_be(model.vertices[j], c, rel)) {
             owner[static_cast<std::size_t>(a)] = static_cast<int>(k);
