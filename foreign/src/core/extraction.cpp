@@ -288,10 +288,6 @@ int leg_split_row(int W, const std::vector<int>& width, int zmin, const Extracti
   return zmin + r;
 }
 
-}  // namespace
-
-namespace {
-
 // One component from `parts` (legs or vertical planes), its moments combined exactly (count,
 // mean, covariance: each part's own plus its mean's spread), its footprint the hull of theirs
 // and its area their sum. Whether it passes the vertical-plane tests.
@@ -345,6 +341,34 @@ struct UnionFind {
   void unite(int a, int b) { parent[static_cast<std::size_t>(find(a))] = find(b); }
 };
 
+// The groups of two or more parts that `uf` joined (part i is at(i), i < n) whose union passes
+// the vertical-plane tests (combine_into_plane): the unions, and gone[i] set for their parts.
+template <class At>
+std::vector<Component> join_groups(UnionFind& uf, std::size_t n, At at, const ExtractionParams& P, std::vector<char>& gone) {
+  std::vector<std::vector<std::size_t>> groups(n);
+  for (std::size_t i = 0; i < n; ++i) groups[static_cast<std::size_t>(uf.find(static_cast<int>(i)))].push_back(i);
+  gone.assign(n, 0);
+  std::vector<Component> planes;
+  for (const auto& g : groups) {
+    if (g.size() < 2) continue;
+    std::vector<const Component*> parts;
+    for (std::size_t i : g) parts.push_back(&at(i));
+    Component u;
+    if (!combine_into_plane(parts, P, u)) continue;
+    for (std::size_t i : g) gone[i] = 1;
+    planes.push_back(std::move(u));
+  }
+  return planes;
+}
+
+// The components of `v` whose gone flag (from offset on) is not set.
+std::vector<Component> kept(std::vector<Component>& v, const std::vector<char>& gone, std::size_t offset) {
+  std::vector<Component> out;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!gone[offset + i]) out.push_back(std::move(v[i]));
+  return out;
+}
+
 }  // namespace
 
 // "Legs" standing side by side, their footprints within leg_merge_gap_m of each other and
@@ -354,9 +378,8 @@ struct UnionFind {
 // the parts'; it is a vertical plane when that union passes the vertical-plane tests, and
 // the strips stay legs otherwise. Returns the new vertical planes; `legs` keeps the rest.
 std::vector<Component> detail::merge_side_by_side_legs(std::vector<Component>& legs, const ExtractionParams& P) {
-  std::vector<Component> planes;
   const std::size_t n = legs.size();
-  if (P.leg_merge_gap_m <= 0 || n < 2) return planes;
+  if (P.leg_merge_gap_m <= 0 || n < 2) return {};
   UnionFind uf(n);
   auto gap = [](const Component& a, const Component& b) {
     double best = std::numeric_limits<double>::infinity();
@@ -371,22 +394,9 @@ std::vector<Component> detail::merge_side_by_side_legs(std::vector<Component>& l
       if (gap(a, b) > P.leg_merge_gap_m) continue;
       uf.unite(static_cast<int>(i), static_cast<int>(j));
     }
-  std::vector<std::vector<std::size_t>> groups(n);
-  for (std::size_t i = 0; i < n; ++i) groups[static_cast<std::size_t>(uf.find(static_cast<int>(i)))].push_back(i);
-  std::vector<char> gone(n, 0);
-  for (const auto& g : groups) {
-    if (g.size() < 2) continue;
-    std::vector<const Component*> parts;
-    for (std::size_t i : g) parts.push_back(&legs[i]);
-    Component u;
-    if (!combine_into_plane(parts, P, u)) continue;
-    for (std::size_t i : g) gone[i] = 1;
-    planes.push_back(std::move(u));
-  }
-  std::vector<Component> kept;
-  for (std::size_t i = 0; i < n; ++i)
-    if (!gone[i]) kept.push_back(std::move(legs[i]));
-  legs = std::move(kept);
+  std::vector<char> gone;
+  std::vector<Component> planes = join_groups(uf, n, [&](std::size_t i) -> const Component& { return legs[i]; }, P, gone);
+  legs = kept(legs, gone, 0);
   return planes;
 }
 
@@ -418,28 +428,12 @@ void detail::merge_legs_into_planes(std::vector<Component>& legs, std::vector<Co
       if (detail::polygon_distance(a.footprint, b.footprint) > P.leg_merge_gap_m) continue;
       uf.unite(static_cast<int>(i), static_cast<int>(nl + j));
     }
-  std::vector<std::vector<std::size_t>> groups(nl + nv);
-  for (std::size_t i = 0; i < nl + nv; ++i) groups[static_cast<std::size_t>(uf.find(static_cast<int>(i)))].push_back(i);
-  std::vector<char> gone(nl + nv, 0);
-  std::vector<Component> planes;
-  for (const auto& g : groups) {
-    if (g.size() < 2) continue;  // a group holds a leg and a plane at least
-    std::vector<const Component*> parts;
-    for (std::size_t i : g) parts.push_back(&at(i));
-    Component u;
-    if (!combine_into_plane(parts, P, u)) continue;
-    for (std::size_t i : g) gone[i] = 1;
-    planes.push_back(std::move(u));
-  }
+  std::vector<char> gone;  // a group holds a leg and a plane at least
+  std::vector<Component> planes = join_groups(uf, nl + nv, at, P, gone);
   if (planes.empty()) return;
-  std::vector<Component> kl, kv;
-  for (std::size_t i = 0; i < nl; ++i)
-    if (!gone[i]) kl.push_back(std::move(legs[i]));
-  for (std::size_t j = 0; j < nv; ++j)
-    if (!gone[nl + j]) kv.push_back(std::move(verticals[j]));
-  for (Component& u : planes) kv.push_back(std::move(u));
-  legs = std::move(kl);
-  verticals = std::move(kv);
+  legs = kept(legs, gone, 0);
+  verticals = kept(verticals, gone, nl);
+  for (Component& u : planes) verticals.push_back(std::move(u));
 }
 
 void validate(const ExtractionParams& P) {

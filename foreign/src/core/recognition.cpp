@@ -73,6 +73,14 @@ struct Relations {
 // is (a + b) / 2 and the deviation (b - a) / sqrt(12), so b = mean + sqrt(3) * deviation.
 double even_top(double mean, double dev) { return mean + std::sqrt(3.0) * dev; }
 
+// Whether no vertex of the model rises above its main plane (relation rising, above or
+// across): a box, such as a chest of drawers (rule 22, unseen_face_min_angle_deg).
+bool is_box(const Model& model) {
+  for (const ModelVertex& v : model.vertices)
+    if (v.relation == Relation::rising || v.relation == Relation::above || v.relation == Relation::across) return false;
+  return true;
+}
+
 Relations relations_of(const Component& c, double H, const RecognitionParams& p) {
   Relations r;
   r.rises = c.z_max > H + p.level_tolerance_m;
@@ -618,12 +626,9 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   for (std::size_t k = n; k-- > 0;)
     s.rest[k] = s.rest[k + 1] + view.weights[static_cast<std::size_t>(s.order[k])];
 
-  // unseen_face_min_angle_deg: only for a box (a model none of whose vertices rises above its
-  // main plane: a chest of drawers), and only its panels below the main plane that face a side
-  bool box = true;
-  for (const ModelVertex& v : model.vertices)
-    if (v.relation == Relation::rising || v.relation == Relation::above || v.relation == Relation::across) box = false;
-  if (box && p.unseen_face_min_angle_deg < 90) {
+  // unseen_face_min_angle_deg: only for a box, and only its panels below the main plane that
+  // face a side
+  if (is_box(model) && p.unseen_face_min_angle_deg < 90) {
     s.unseen_cos = std::cos(p.unseen_face_min_angle_deg * kPi / 180);
     double side = 0;
     for (int pos : s.order) {
