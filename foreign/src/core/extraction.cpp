@@ -186,9 +186,8 @@ struct Segment {
 // 10 MB of arrays, and fresh pages from the kernel (a page fault and zeroing per 4 KB) cost
 // more than the passes that use them. Only capacity is kept; every call sets what it reads.
 struct Workspace {
-  std::vector<std::uint32_t> idx0, cell0, all_hist, fill, lstart, member_k, touched, hcell_id,
+  std::vector<std::uint32_t> all_hist, fill, lstart, member_k, touched, hcell_id,
       vcell_id, cstart, cpts, seg_ids, gidx, pgidx, pstart, psize;
-  std::vector<std::uint16_t> bin0;
   std::vector<std::uint8_t> flag, used;
   std::vector<float> czmin, czmax;
   std::vector<std::uint32_t> n_band, n_near, n_above, residual, left;
@@ -198,7 +197,7 @@ struct Workspace {
   std::vector<Segment> segs;
   detail::GridRuns runs;
   std::vector<std::pair<std::uint32_t, int>> border;
-  std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts, p0;
+  std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts;
   std::vector<Eigen::Vector2d> pos;
   detail::BitGrid mask;
   detail::Moments moments;
@@ -526,10 +525,11 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   // Without keep_indices the points' cloud indices are not carried through the stages at all.
   const bool keep = P.keep_indices;
   const int nbins = static_cast<int>(std::ceil((P.max_height_m - P.floor_cut_m) / P.height_bin_m));
-  // Pass 1: the floor cut; kept points get their height bin.
-  W.idx0.resize(cloud.size());
-  W.bin0.resize(cloud.size());
-  W.p0.resize(cloud.size());
+  // Two passes over the cloud, reading it only: the first counts the kept points per height
+  // bin and finds the floor-grid bounds; the second places every kept point straight into its
+  // height-sorted slot (a counting sort) with its floor cell, and records each cell's z extent.
+  // Keeping the kept points in no intermediate array saves writing and re-reading ~4 MB per
+  // 640x480 frame.
   std::vector<std::uint32_t>& all_hist = W.all_hist;
   all_hist.assign(static_cast<std::size_t>(nbins), 0);
   std::size_t valid = 0, n = 0;
@@ -538,29 +538,34 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   const float inv_bin = static_cast<float>(1.0 / P.height_bin_m);
   const float range = static_cast<float>(P.max_range_m);
   const Eigen::Vector3f* xyz = cloud.xyz.data();
-  // The range tests reject NaN and infinite coordinates too, so the hot loop needs no
+  // The range tests reject NaN and infinite coordinates too, so the hot loops need no
   // validity test; the count of valid points only matters when nothing was kept.
-  auto visit = [&](std::size_t i) __attribute__((always_inline)) {
-    const Eigen::Vector3f& p = xyz[i];
+  // bin_of(p) is the height bin of a kept point, -1 for a point that is cut.
+  auto bin_of = [&](const Eigen::Vector3f& p) __attribute__((always_inline)) {
     const float x = p.x(), y = p.y(), z = p.z();
-    if (!(z >= fcut && z < zmaxh && std::abs(x) <= range && std::abs(y) <= range)) return;
-    const int b = std::min(nbins - 1, static_cast<int>((z - fcut) * inv_bin));
-    if (keep) W.idx0[n] = static_cast<std::uint32_t>(i);
-    W.bin0[n] = static_cast<std::uint16_t>(b);
-    W.p0[n] = p;
+    if (!(z >= fcut && z < zmaxh && std::abs(x) <= range && std::abs(y) <= range)) return -1;
+    return std::min(nbins - 1, static_cast<int>((z - fcut) * inv_bin));
+  };
+  // Every pixel the extraction reads, in cloud order: with pixel_stride k > 1, pixels (k*i, k*j) only.
+  auto for_each_pixel = [&](auto&& f) __attribute__((always_inline)) {
+    if (cloud.organized() && P.pixel_stride > 1) {
+      const std::size_t k = static_cast<std::size_t>(P.pixel_stride), w = cloud.width;
+      for (std::size_t row = 0; row < cloud.height; row += k)
+        for (std::size_t col = 0; col < w; col += k) f(row * w + col);
+    } else {
+      for (std::size_t i = 0; i < cloud.xyz.size(); ++i) f(i);
+    }
+  };
+  // Pass 1: counts per height bin, and the bounds.
+  for_each_pixel([&](std::size_t i) __attribute__((always_inline)) {
+    const Eigen::Vector3f& p = xyz[i];
+    const int b = bin_of(p);
+    if (b < 0) return;
     ++n;
     ++all_hist[static_cast<std::size_t>(b)];
-    xmin = std::min(xmin, x); xmax = std::max(xmax, x);
-    ymin = std::min(ymin, y); ymax = std::max(ymax, y);
-  };
-  if (cloud.organized() && P.pixel_stride > 1) {
-    // Pixels (k*i, k*j) only.
-    const std::size_t k = static_cast<std::size_t>(P.pixel_stride), w = cloud.width;
-    for (std::size_t row = 0; row < cloud.height; row += k)
-      for (std::size_t col = 0; col < w; col += k) visit(row * w + col);
-  } else {
-    for (std::size_t i = 0; i < cloud.xyz.size(); ++i) visit(i);
-  }
+    xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
+    ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
+  });
   valid = n;
   if (n == 0)  // "no valid point" is about the whole cloud, not the sample
     valid = static_cast<std::size_t>(std::count_if(cloud.xyz.begin(), cloud.xyz.end(), [](const Eigen::Vector3f& p) { return Cloud::valid(p); }));
@@ -578,9 +583,10 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     G.nx = static_cast<int>((xmax - G.x0) / P.cell_m) + 3;
     G.ny = static_cast<int>((ymax - G.y0) / P.cell_m) + 3;
   }
-  // Pass 2: the floor cell of every kept point, and each cell's z extent (cells crossed by a
-  // vertical surface have a large one).
-  W.cell0.resize(N);
+  // Pass 2, the counting sort by height bin: the kept points' index, cell and coordinates in
+  // height order (stable, so cloud order within a bin). Later stages read memory sequentially,
+  // and a band of bins is the contiguous range [start[lo], start[hi + 1]). Each cell's z extent
+  // is gathered on the way (cells crossed by a vertical surface have a large one).
   const float gx0 = static_cast<float>(G.x0), gy0 = static_cast<float>(G.y0);
   const float inv_cell = static_cast<float>(1.0 / P.cell_m);
   const std::size_t ncell = N ? static_cast<std::size_t>(G.nx) * static_cast<std::size_t>(G.ny) : 0;
@@ -588,25 +594,6 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   std::vector<float>& czmax = W.czmax;
   czmin.assign(ncell, std::numeric_limits<float>::max());
   czmax.assign(ncell, -std::numeric_limits<float>::max());
-  for (std::size_t k = 0; k < N; ++k) {
-    const Eigen::Vector3f& p = W.p0[k];
-    const int ix = static_cast<int>((p.x() - gx0) * inv_cell);
-    const int iy = static_cast<int>((p.y() - gy0) * inv_cell);
-    const std::uint32_t c = static_cast<std::uint32_t>(iy) * static_cast<std::uint32_t>(G.nx) + static_cast<std::uint32_t>(ix);
-    W.cell0[k] = c;
-    czmin[c] = std::min(czmin[c], p.z());
-    czmax[c] = std::max(czmax[c], p.z());
-  }
-  // The height histogram counts the points of "thin" cells only, so that walls and other
-  // vertical surfaces do not raise a broad baseline under the peaks of horizontal surfaces.
-  const float thin = static_cast<float>(P.thin_cell_m);
-  std::vector<std::uint8_t>& thin_cell = W.flag;
-  thin_cell.resize(ncell);
-  for (std::size_t c = 0; c < ncell; ++c) thin_cell[c] = czmax[c] - czmin[c] <= thin;
-  // Pass 3, a counting sort by height bin: the kept points' index, cell and coordinates in
-  // height order. Later stages read memory sequentially, and a band of bins is the contiguous
-  // range [start[lo], start[hi + 1]).
-  X.height_histogram.assign(static_cast<std::size_t>(nbins), 0);
   Kept& K = W.kept;
   K.start.assign(static_cast<std::size_t>(nbins) + 1, 0);
   for (int b = 0; b < nbins; ++b)
@@ -614,18 +601,43 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   {
     std::vector<std::uint32_t>& fill = W.fill;
     fill.assign(K.start.begin(), K.start.end() - 1);
-    K.idx.resize(N);
+    K.idx.resize(keep ? N : 0);
     K.cell.resize(N);
     K.p.resize(N);
-    for (std::size_t k = 0; k < N; ++k) {
-      const std::uint16_t b = W.bin0[k];
-      const std::uint32_t r = fill[b]++;
-      const std::uint32_t c = W.cell0[k];
-      if (keep) K.idx[r] = W.idx0[k];
-      K.cell[r] = c;
-      K.p[r] = W.p0[k];
-      X.height_histogram[b] += thin_cell[c];
-    }
+    std::uint32_t* fp = fill.data();
+    std::uint32_t* kidx = K.idx.data();
+    std::uint32_t* kcell = K.cell.data();
+    Eigen::Vector3f* kp = K.p.data();
+    float* zlo = czmin.data();
+    float* zhi = czmax.data();
+    const std::uint32_t nx = static_cast<std::uint32_t>(G.nx);
+    for_each_pixel([&](std::size_t i) __attribute__((always_inline)) {
+      const Eigen::Vector3f& p = xyz[i];
+      const int b = bin_of(p);
+      if (b < 0) return;
+      const std::uint32_t r = fp[b]++;
+      const int ix = static_cast<int>((p.x() - gx0) * inv_cell);
+      const int iy = static_cast<int>((p.y() - gy0) * inv_cell);
+      const std::uint32_t c = static_cast<std::uint32_t>(iy) * nx + static_cast<std::uint32_t>(ix);
+      if (keep) kidx[r] = static_cast<std::uint32_t>(i);
+      kcell[r] = c;
+      kp[r] = p;
+      zlo[c] = std::min(zlo[c], p.z());
+      zhi[c] = std::max(zhi[c], p.z());
+    });
+  }
+  // The height histogram counts the points of "thin" cells only, so that walls and other
+  // vertical surfaces do not raise a broad baseline under the peaks of horizontal surfaces.
+  const float thin = static_cast<float>(P.thin_cell_m);
+  std::vector<std::uint8_t>& thin_cell = W.flag;
+  thin_cell.resize(ncell);
+  for (std::size_t c = 0; c < ncell; ++c) thin_cell[c] = czmax[c] - czmin[c] <= thin;
+  X.height_histogram.assign(static_cast<std::size_t>(nbins), 0);
+  for (int b = 0; b < nbins; ++b) {
+    std::uint32_t count = 0;
+    for (std::uint32_t r = K.start[static_cast<std::size_t>(b)]; r < K.start[static_cast<std::size_t>(b) + 1]; ++r)
+      count += thin_cell[K.cell[r]];
+    X.height_histogram[static_cast<std::size_t>(b)] = count;
   }
   stage("binning");
 
