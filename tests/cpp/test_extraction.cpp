@@ -249,6 +249,34 @@ INSTANTIATE_TEST_SUITE_P(Views, ChairScene,
 
 // Two 2.5 m walls meeting at 90 deg (one along x at y = 1.5, one along y at x = 3), seen from
 // inside the corner.
+// A box standing on a low table's top, its front face flush with the table's front edge and
+// with the front face of the leg under it: the leg, the top's edge and the box's face form
+// one narrow column on the floor-projection line. The leg must come out as a leg under the
+// top, and the box's face as a plane above it, not one plane from the floor to 0.6 m (which
+// recognition took for a couch's back panel rising through its seat).
+TEST(NarrowLegSplit, BoxOnATableOverItsLegIsNotPartOfTheLeg) {
+  Scene s;
+  s.add_table(2.5, 0.0, 0.5, 0.9, 0.40, 0.05, 0.03, 0.0);  // legs flush with the top's edges
+  // the near-left leg spans x 2.25-2.30, y -0.45 to -0.40; the box is 0.2 m wide (y), 0.2 m tall
+  s.add_box(box_from_z(2.325, -0.35, 0.15, 0.20, 0.40, 0.60));
+  const Camera cam = Camera::from_height_pitch_yaw(1.2, 25.0, 0.0);
+  const Rendered r = render_and_extract(s, cam);
+  SCOPED_TRACE(describe(r.x));
+  expect_sane(r.x, r.base, {});
+  const Component* leg = nearest(r.x, ComponentType::leg, Eigen::Vector2d(2.275, -0.425));
+  ASSERT_NE(leg, nullptr);
+  EXPECT_LT((leg->center.head<2>() - Eigen::Vector2d(2.275, -0.425)).norm(), 0.05);
+  EXPECT_LT(leg->z_min, 0.15);
+  EXPECT_LE(leg->z_max, 0.41);
+  const Component* face = nearest(r.x, ComponentType::vertical, Eigen::Vector2d(2.25, -0.35));
+  ASSERT_NE(face, nullptr);
+  EXPECT_NEAR(face->center.x(), 2.25, 0.03);
+  EXPECT_GE(face->z_min, 0.36);
+  EXPECT_NEAR(face->z_max, 0.60, 0.02);
+  for (const Component* v : of_type(r.x, ComponentType::vertical))
+    EXPECT_FALSE(v->z_min < 0.3 && v->z_max > 0.5) << v->id << " spans the leg and the box";
+}
+
 TEST(WallCorner, TwoPerpendicularVerticals) {
   Scene s;
   s.add_box(box_from_z(1.5, 1.5, 3.0, 0.1, 0.0, 2.5));

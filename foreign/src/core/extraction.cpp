@@ -275,8 +275,25 @@ void split_lines(const std::vector<Eigen::Vector2d>& pos, int* cells, std::size_
 int leg_split_row(int W, const std::vector<int>& width, int zmin, const ExtractionParams& P) {
   const int H = static_cast<int>(width.size());
   const int legw = std::max(1, static_cast<int>(std::ceil(P.leg_max_width_m / P.cell_m)));
-  if (W <= 3 * legw || H < 6) return INT_MIN;  // too narrow to be a plane on legs
+  if (H < 6) return INT_MIN;
   if (zmin * P.cell_m > P.leg_max_bottom_m) return INT_MIN;  // does not reach the floor
+  if (W <= 3 * legw) {
+    // Too narrow for a plane on two legs, but one leg may carry something wider that only
+    // touches it: a box standing on a table's top over the table's leg, joined to the leg
+    // across the top's edge. Split where the width jumps well above the leg's typical (median)
+    // width, by at least half of it and 3 cells, and stays so.
+    int r = 0;
+    while (r < H && width[static_cast<std::size_t>(r)] <= legw) ++r;
+    if (r == H || r * P.cell_m < P.leg_min_length_m) return INT_MIN;
+    std::vector<int> lower(width.begin(), width.begin() + r);
+    std::nth_element(lower.begin(), lower.begin() + r / 2, lower.end());
+    const int typical = lower[static_cast<std::size_t>(r / 2)];
+    const int jump = typical + std::max(3, typical / 2);
+    int wide = 0, n = 0;
+    for (int k = r; k < std::min(H, r + 5); ++k, ++n) wide += width[static_cast<std::size_t>(k)] >= jump ? 1 : 0;
+    if (n < 3 || 2 * wide <= n) return INT_MIN;
+    return zmin + r;
+  }
   int r = 0;
   while (r < H && width[static_cast<std::size_t>(r)] <= 2 * legw) ++r;  // rows of one or two legs
   if (r == H || r * P.cell_m < P.leg_min_length_m) return INT_MIN;
