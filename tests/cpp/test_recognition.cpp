@@ -744,6 +744,27 @@ TEST(Recognition, APlaneStandingOnATopsMiddleLeavesItACandidate) {
   EXPECT_TRUE(domus::recognise(crossed, models(), {}).detections.empty());
 }
 
+// A centre table (1.0 m x 0.5 m top at 0.38 m on four legs) with a cup standing on its top
+// right over one leg: the extraction joins leg and cup into one "leg" from 0.10 m to 0.50 m,
+// across the top's level. Rising less than reach_m above the top, it is no backrest's post
+// (an upright): the table stays a centre table. A post rising 0.32 m above a seat is one,
+// and rules the legged tables out.
+TEST(Recognition, ACupOverALegIsNoUpright) {
+  REQUIRE_MODELS();
+  std::vector<domus::Component> cs = {plane("h0", 2.5, 0.0, 1.0, 0.5, 0.38), leg("l0", 2.07, -0.2, 0.35),
+                                      leg("l1", 2.93, -0.2, 0.35), leg("l2", 2.07, 0.2, 0.35),
+                                      leg("l3", 2.93, 0.2, 0.50)};
+  const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
+  EXPECT_EQ(d.label, "centre_table");
+  EXPECT_GT(d.score, 0.9);
+  cs[4] = leg("l3", 2.93, 0.2, 0.70);
+  const domus::Detection post = domus::recognise_main(cs, 0, models(), {});
+  for (const domus::Hypothesis& h : post.hypotheses) {
+    const std::string& m = models()[static_cast<std::size_t>(h.model)].name;
+    if (m == "centre_table" || m == "dining_table") { EXPECT_FALSE(h.consistent) << m; }
+  }
+}
+
 // unseen_face_min_angle_deg: a chest of drawers (0.9 m x 0.5 m top at 0.78 m) seen straight
 // from its front, 3 m away, the front's right third hidden (so no closed panel over 80 % of the
 // top's length rules a table out): its sides face +-y, at 90 degrees from the direction to the

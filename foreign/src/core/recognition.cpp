@@ -510,11 +510,13 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     // A chair's rear legs often continue up into the backrest's uprights: the extraction then
     // gives one vertical plane from near the floor to the backrest's top, across the seat's
     // level. Touching the plane's edge and rising no more than a backrest (a wall or a tall
-    // cupboard rises higher) it counts as rising above the plane.
+    // cupboard rises higher) it counts as rising above the plane. A leg must rise more than
+    // reach_m to be such a post: one that rises less is more often a cup or a bottle standing
+    // on a table's top right over its leg, joined to it by the extraction.
     const bool crosses = c.type == ComponentType::vertical
                              ? rel[a].across
                              : c.type == ComponentType::leg && c.z_min < h.height - p.level_tolerance_m &&
-                                   c.z_max > h.height + p.level_tolerance_m;
+                                   c.z_max > h.height + p.reach_m;
     rel[a].upright = crosses && c.z_max <= h.height + p.upright_max_rise_m &&
                      polygon_distance(footprint_of(c), footprint_of(h)) <= p.touch_distance_m / 3;
     // Only a plane rising clearly above (more than reach_m: a backrest) counts; pillows on a
