@@ -186,7 +186,7 @@ struct Segment {
 // 10 MB of arrays, and fresh pages from the kernel (a page fault and zeroing per 4 KB) cost
 // more than the passes that use them. Only capacity is kept; every call sets what it reads.
 struct Workspace {
-  std::vector<std::uint32_t> all_hist, fill, lstart, member_k, touched, hcell_id,
+  std::vector<std::uint32_t> kept_px, all_hist, fill, lstart, member_k, touched, hcell_id,
       vcell_id, cstart, cpts, seg_ids, gidx, pgidx, pstart, psize;
   std::vector<std::uint8_t> flag, used;
   std::vector<float> czmin, czmax;
@@ -542,11 +542,11 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   // Without keep_indices the points' cloud indices are not carried through the stages at all.
   const bool keep = P.keep_indices;
   const int nbins = static_cast<int>(std::ceil((P.max_height_m - P.floor_cut_m) / P.height_bin_m));
-  // Two passes over the cloud, reading it only: the first counts the kept points per height
-  // bin and finds the floor-grid bounds; the second places every kept point straight into its
-  // height-sorted slot (a counting sort) with its floor cell, and records each cell's z extent.
-  // Keeping the kept points in no intermediate array saves writing and re-reading ~4 MB per
-  // 640x480 frame.
+  // Pass 1 reads the cloud: it counts the kept points per height bin, finds the floor-grid
+  // bounds and lists the kept pixels. Pass 2 reads the kept pixels only and places every one
+  // straight into its height-sorted slot (a counting sort) with its floor cell, recording each
+  // cell's z extent. Only the kept pixels' indices are written in between (4 bytes a point):
+  // no copy of the points themselves, and the floor is not read twice.
   std::vector<std::uint32_t>& all_hist = W.all_hist;
   all_hist.assign(static_cast<std::size_t>(nbins), 0);
   std::size_t valid = 0, n = 0;
@@ -573,12 +573,14 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       for (std::size_t i = 0; i < cloud.xyz.size(); ++i) f(i);
     }
   };
-  // Pass 1: counts per height bin, and the bounds.
+  // Pass 1: counts per height bin, the bounds, the kept pixels.
+  std::vector<std::uint32_t>& kept_px = W.kept_px;
+  kept_px.resize(cloud.size());
   for_each_pixel([&](std::size_t i) __attribute__((always_inline)) {
     const Eigen::Vector3f& p = xyz[i];
     const int b = bin_of(p);
     if (b < 0) return;
-    ++n;
+    kept_px[n++] = static_cast<std::uint32_t>(i);
     ++all_hist[static_cast<std::size_t>(b)];
     xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
     ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
@@ -628,20 +630,20 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     float* zlo = czmin.data();
     float* zhi = czmax.data();
     const std::uint32_t nx = static_cast<std::uint32_t>(G.nx);
-    for_each_pixel([&](std::size_t i) __attribute__((always_inline)) {
+    for (std::size_t k = 0; k < N; ++k) {
+      const std::uint32_t i = kept_px[k];
       const Eigen::Vector3f& p = xyz[i];
-      const int b = bin_of(p);
-      if (b < 0) return;
+      const int b = bin_of(p);  // >= 0: the same test as pass 1's
       const std::uint32_t r = fp[b]++;
       const int ix = static_cast<int>((p.x() - gx0) * inv_cell);
       const int iy = static_cast<int>((p.y() - gy0) * inv_cell);
       const std::uint32_t c = static_cast<std::uint32_t>(iy) * nx + static_cast<std::uint32_t>(ix);
-      if (keep) kidx[r] = static_cast<std::uint32_t>(i);
+      if (keep) kidx[r] = i;
       kcell[r] = c;
       kp[r] = p;
       zlo[c] = std::min(zlo[c], p.z());
       zhi[c] = std::max(zhi[c], p.z());
-    });
+    }
   }
   // The height histogram counts the points of "thin" cells only, so that walls and other
   // vertical surfaces do not raise a broad baseline under the peaks of horizontal surfaces.
