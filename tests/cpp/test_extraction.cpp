@@ -245,10 +245,8 @@ INSTANTIATE_TEST_SUITE_P(Views, ChairScene,
                                            ChairView{"oblique", 20.0, 1.2, 25.0, 3}),
                          [](const ::testing::TestParamInfo<ChairView>& i) { return std::string(i.param.name); });
 
-// ------------------------------------------------------------------ a wall corner
+// ------------------------------------------------------------------ a leg under a box
 
-// Two 2.5 m walls meeting at 90 deg (one along x at y = 1.5, one along y at x = 3), seen from
-// inside the corner.
 // A box standing on a low table's top, its front face flush with the table's front edge and
 // with the front face of the leg under it: the leg, the top's edge and the box's face form
 // one narrow column on the floor-projection line. The leg must come out as a leg under the
@@ -277,6 +275,30 @@ TEST(NarrowLegSplit, BoxOnATableOverItsLegIsNotPartOfTheLeg) {
     EXPECT_FALSE(v->z_min < 0.3 && v->z_max > 0.5) << v->id << " spans the leg and the box";
 }
 
+// leg_min_length_m 0 is a valid setting: a narrow panel from the floor (a 0.25 m wide,
+// 0.6 m tall box 2 m ahead) then has no leg rows below its first, wide one, and stays one
+// vertical plane (the split found no leg rows to cut off; it once read past them).
+TEST(NarrowLegSplit, NoLegRowsWithZeroLegLength) {
+  Scene s;
+  s.add_box(box_from_z(2.0, 0.0, 0.10, 0.25, 0.0, 0.60));
+  const Camera cam = Camera::from_height_pitch_yaw(1.0, 20.0, 0.0);
+  ExtractionParams P;
+  P.leg_min_length_m = 0;
+  const Rendered r = render_and_extract(s, cam, {}, P);
+  SCOPED_TRACE(describe(r.x));
+  expect_sane(r.x, r.base, {});
+  const Component* v = nearest(r.x, ComponentType::vertical, Eigen::Vector2d(1.95, 0.0));
+  ASSERT_NE(v, nullptr);
+  EXPECT_NEAR(v->center.x(), 1.95, 0.03);
+  EXPECT_LT(v->z_min, 0.15);
+  EXPECT_GT(v->z_max, 0.55);  // its top's points near 0.6 m go to the box's top plane
+  EXPECT_EQ(of_type(r.x, ComponentType::leg).size(), 0u);
+}
+
+// ------------------------------------------------------------------ a wall corner
+
+// Two 2.5 m walls meeting at 90 deg (one along x at y = 1.5, one along y at x = 3), seen from
+// inside the corner.
 TEST(WallCorner, TwoPerpendicularVerticals) {
   Scene s;
   s.add_box(box_from_z(1.5, 1.5, 3.0, 0.1, 0.0, 2.5));

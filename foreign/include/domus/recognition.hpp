@@ -23,7 +23,9 @@ struct RecognitionParams {
   double leg_margin_m = 0.10;        // a leg's centre within the main footprint grown by this [m]
   double level_tolerance_m = 0.10;   // "rises above" = z_max > H + this; "below" = z_max <= H + this [m]
   double reach_m = 0.25;             // an adjacent vertical reaches within this of H (z_min <= H + reach
-                                     //   and z_max >= H - reach); "above" starts no lower than H - reach [m]
+                                     //   and z_max >= H - reach); "above" starts no lower than H - reach;
+                                     //   a leg crossing H is a backrest's post (upright) only when it
+                                     //   rises more than this above H [m]
   double yaw_tolerance_deg = 45;     // vertical vertices placed front/back/left/right must agree on the
                                      //   piece's yaw within this [deg]
   bool own_rising_planes = true;     // a labelled detection owns, besides the vertical planes

@@ -182,8 +182,8 @@ struct Segment {
   Eigen::Vector2d a, b;    // chord end points [m]
 };
 
-// Scratch memory of extract(), kept per thread between calls: a 640x480 frame needs about
-// 10 MB of arrays, and fresh pages from the kernel (a page fault and zeroing per 4 KB) cost
+// Scratch memory of extract(), kept per thread between calls: a 640x480 frame needs a few MB
+// of arrays, and fresh pages from the kernel (a page fault and zeroing per 4 KB) cost
 // more than the passes that use them. Only capacity is kept; every call sets what it reads.
 struct Workspace {
   std::vector<std::uint32_t> kept_px, all_hist, fill, lstart, member_k, touched, hcell_id,
@@ -280,11 +280,12 @@ int leg_split_row(int W, const std::vector<int>& width, int zmin, const Extracti
   if (W <= 3 * legw) {
     // Too narrow for a plane on two legs, but one leg may carry something wider that only
     // touches it: a box standing on a table's top over the table's leg, joined to the leg
-    // across the top's edge. Split where the width jumps well above the leg's typical (median)
-    // width, by at least half of it and 3 cells, and stays so.
+    // across the top's edge. Split at the first row wider than a leg when, of the rows from
+    // there up (at least 3, at most 5), most are wider than the leg rows' median width by at
+    // least half of it and 3 cells.
     int r = 0;
     while (r < H && width[static_cast<std::size_t>(r)] <= legw) ++r;
-    if (r == H || r * P.cell_m < P.leg_min_length_m) return INT_MIN;
+    if (r == 0 || r == H || r * P.cell_m < P.leg_min_length_m) return INT_MIN;
     std::vector<int> lower(width.begin(), width.begin() + r);
     std::nth_element(lower.begin(), lower.begin() + r / 2, lower.end());
     const int typical = lower[static_cast<std::size_t>(r / 2)];
@@ -296,7 +297,7 @@ int leg_split_row(int W, const std::vector<int>& width, int zmin, const Extracti
   }
   int r = 0;
   while (r < H && width[static_cast<std::size_t>(r)] <= 2 * legw) ++r;  // rows of one or two legs
-  if (r == H || r * P.cell_m < P.leg_min_length_m) return INT_MIN;
+  if (r == 0 || r == H || r * P.cell_m < P.leg_min_length_m) return INT_MIN;
   // Above the jump the piece must stay wide (a plane), not just a noisy row.
   int wide = 0, n = 0;
   for (int k = r; k < std::min(H, r + 5); ++k, ++n) wide += width[static_cast<std::size_t>(k)] > 3 * legw ? 1 : 0;
