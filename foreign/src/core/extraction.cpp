@@ -277,32 +277,36 @@ int leg_split_row(int W, const std::vector<int>& width, int zmin, const Extracti
   const int legw = std::max(1, static_cast<int>(std::ceil(P.leg_max_width_m / P.cell_m)));
   if (H < 6) return INT_MIN;
   if (zmin * P.cell_m > P.leg_max_bottom_m) return INT_MIN;  // does not reach the floor
+  // The number of leg rows from the bottom (at most `leg_width` cells wide), or -1 when there
+  // are none, fewer than leg_min_length_m of them, or nothing above them.
+  auto leg_rows = [&](int leg_width) {
+    int r = 0;
+    while (r < H && width[static_cast<std::size_t>(r)] <= leg_width) ++r;
+    return r == 0 || r == H || r * P.cell_m < P.leg_min_length_m ? -1 : r;
+  };
+  // Whether, of the rows from r up (at most 5, at least min_rows), most are at least
+  // `min_width` cells wide: a plane above the jump, not just a noisy row.
+  auto stays_wide = [&](int r, int min_width, int min_rows) {
+    int wide = 0, n = 0;
+    for (int k = r; k < std::min(H, r + 5); ++k, ++n) wide += width[static_cast<std::size_t>(k)] >= min_width ? 1 : 0;
+    return n >= min_rows && 2 * wide > n;
+  };
   if (W <= 3 * legw) {
     // Too narrow for a plane on two legs, but one leg may carry something wider that only
     // touches it: a box standing on a table's top over the table's leg, joined to the leg
     // across the top's edge. Split at the first row wider than a leg when, of the rows from
-    // there up (at least 3, at most 5), most are wider than the leg rows' median width by at
-    // least half of it and 3 cells.
-    int r = 0;
-    while (r < H && width[static_cast<std::size_t>(r)] <= legw) ++r;
-    if (r == 0 || r == H || r * P.cell_m < P.leg_min_length_m) return INT_MIN;
+    // there up (at least 3), most are wider than the leg rows' median width by at least half
+    // of it and 3 cells.
+    const int r = leg_rows(legw);
+    if (r < 0) return INT_MIN;
     std::vector<int> lower(width.begin(), width.begin() + r);
     std::nth_element(lower.begin(), lower.begin() + r / 2, lower.end());
     const int typical = lower[static_cast<std::size_t>(r / 2)];
-    const int jump = typical + std::max(3, typical / 2);
-    int wide = 0, n = 0;
-    for (int k = r; k < std::min(H, r + 5); ++k, ++n) wide += width[static_cast<std::size_t>(k)] >= jump ? 1 : 0;
-    if (n < 3 || 2 * wide <= n) return INT_MIN;
-    return zmin + r;
+    return stays_wide(r, typical + std::max(3, typical / 2), 3) ? zmin + r : INT_MIN;
   }
-  int r = 0;
-  while (r < H && width[static_cast<std::size_t>(r)] <= 2 * legw) ++r;  // rows of one or two legs
-  if (r == 0 || r == H || r * P.cell_m < P.leg_min_length_m) return INT_MIN;
-  // Above the jump the piece must stay wide (a plane), not just a noisy row.
-  int wide = 0, n = 0;
-  for (int k = r; k < std::min(H, r + 5); ++k, ++n) wide += width[static_cast<std::size_t>(k)] > 3 * legw ? 1 : 0;
-  if (2 * wide <= n) return INT_MIN;
-  return zmin + r;
+  // Rows of one or two legs, then rows wider than three legs.
+  const int r = leg_rows(2 * legw);
+  return r >= 0 && stays_wide(r, 3 * legw + 1, 1) ? zmin + r : INT_MIN;
 }
 
 // One component from `parts` (legs or vertical planes), its moments combined exactly (count,
