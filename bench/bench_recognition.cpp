@@ -41,6 +41,7 @@ struct RecFrame {
   domus::Cloud base;
   domus::Extraction x;
   std::vector<domus::Model> models;
+  double sensor_height_m = 0;  // from the levelling, for rule 26
   std::string error;
 };
 
@@ -53,6 +54,7 @@ RecFrame& frame(const std::string& name) {
     const domus::Cloud sensor = domus::load_cloud(std::string(DOMUS_SOURCE_DIR) + "/data/pcl/" + name + ".pcd");
     const domus::Levelling lv = domus::estimate_levelling(sensor, {});
     f->base = domus::transform_cloud(sensor, lv.sensor_to_base);
+    f->sensor_height_m = lv.sensor_to_base(2, 3);
     f->x = domus::extract(f->base);
     const std::string json = export_models();
     if (json.empty()) throw std::runtime_error("swipl could not export the models");
@@ -70,7 +72,8 @@ void BM_recognise(benchmark::State& state, const std::string& name) {
     state.SkipWithError(f.error.c_str());
     return;
   }
-  const domus::RecognitionParams p;
+  domus::RecognitionParams p;
+  p.sensor_height_m = f.sensor_height_m;
   std::size_t detections = 0;
   for (auto _ : state) {
     const domus::Recognition r = domus::recognise(f.x.components, f.models, p);
@@ -88,7 +91,8 @@ void BM_extract_recognise(benchmark::State& state, const std::string& name) {
     state.SkipWithError(f.error.c_str());
     return;
   }
-  const domus::RecognitionParams p;
+  domus::RecognitionParams p;
+  p.sensor_height_m = f.sensor_height_m;
   domus::ExtractionParams xp;
   xp.keep_indices = false;
   for (auto _ : state) {

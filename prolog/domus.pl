@@ -320,6 +320,9 @@ domus_live_clouds(Count) :-
 %       counter-clockwise.
 %     - normal_xy(X-Y): vertical planes and legs only: the horizontal unit
 %       normal of the component's own plane.
+%     - top_cut(Bool): vertical planes and legs only: `true` when its top
+%       edge lies on the image's first or last valid row (organized clouds),
+%       so that z_max is where the view ends, not the surface's edge.
 %     - indices([I, ...]): only with option indices(true): the 0-based
 %       indices of the component's points in Cloud (integers).
 %
@@ -520,9 +523,10 @@ scene(Cloud, Options, PI, Scene) :-
 %   or one of the component's properties (points(N), height(H),
 %   height_dev(D), area(A), center(point(X,Y,Z)), z_min(Z0), z_max(Z1),
 %   pca_values(L), pca_vectors(L), footprint(L), normal_xy(X-Y),
-%   indices(L)).  With Property unbound it enumerates them all.  It fails
-%   for a known property the component does not have (normal_xy of a
-%   horizontal plane, indices without indices(true)).
+%   top_cut(Bool), indices(L)).  With Property unbound it enumerates them
+%   all.  It fails for a known property the component does not have
+%   (normal_xy or top_cut of a horizontal plane, indices without
+%   indices(true)).
 %
 %   @error type_error(domus_component, Component) if Component is not a
 %   component(Id, Type, Properties) term.
@@ -565,6 +569,7 @@ component_property_name(pca_values(_)).
 component_property_name(pca_vectors(_)).
 component_property_name(footprint(_)).
 component_property_name(normal_xy(_)).
+component_property_name(top_cut(_)).
 component_property_name(indices(_)).
 
 %!  domus_default_options(?Kind, -Options) is nondet.

@@ -51,6 +51,9 @@ rec_option(closed_panel_min_cover, float).
 rec_option(max_area_excess, float).
 rec_option(shelf_margin, float).
 rec_option(corner_leg_margin, float).
+rec_option(sensor_height, float).
+rec_option(unseen_top_min_similarity, float).
+rec_option(unseen_top_max_depression, float).
 rec_option(vertex_top_margin, float).
 rec_option(height_range, float).
 rec_option(yaw_from_normal, oneof([true, false])).
@@ -73,6 +76,10 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %     - view(View): full, front_left, front_right, back_left, back_right
 %       (`none` when no view of any candidate is consistent);
 %     - main(ComponentId);
+%     - main_seen(Bool): `false` for a box whose top was not seen (rule 26 of
+%       docs/recognition.md): main(ComponentId) is then the vertical plane
+%       (its front) it stands on, its top is unmatched, position/1 the middle of
+%       the top inferred behind that plane;
 %     - matches([match(Vertex, ComponentId, Similarity), ...]): the matched
 %       vertices of the best view, in the view's (the model file's) vertex order;
 %     - position(point(X, Y, Z)): the centre of the smallest rectangle around
@@ -109,7 +116,10 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       front_side_min_aspect(+F) 1.5, front_side_min_fill(+F) 0.5,
 %       unseen_face_min_angle(+Deg) 75 (in [0, 90], 90 = off),
 %       yaw_from_normal(+Bool) true, bulk_top(+Bool) true,
-%       own_rising_planes(+Bool) true: see
+%       own_rising_planes(+Bool) true,
+%       unseen_top_min_similarity(+S) 0.6 (> 1 = off),
+%       unseen_top_max_depression(+Deg) 9,
+%       sensor_height(+M) (default: from the scene's transform): see
 %       docs/recognition.md
 %       (RecognitionParams).
 
@@ -128,11 +138,25 @@ domus_recognise(Input, recognition(Scene, Furniture), Options) :-
     ->  domus_scene(Input, Scene, SceneOpts)
     ;   type_error(domus_cloud_or_scene, Input)
     ),
-    Scene = scene(_, _, Components, _),
+    Scene = scene(Transform, _, Components, _),
     must_be(list, Components),
+    with_sensor_height(RecPairs, Transform, RecPairs1),
     domus_models_json(Models, JSON),
-    domus:'$domus_rec_recognise'(Components, JSON, RecPairs, -1, Detections),
+    domus:'$domus_rec_recognise'(Components, JSON, RecPairs1, -1, Detections),
     numbered_furniture(Detections, Components, 0, Furniture).
+
+% The sensor's height (rule 26) from the scene's transform (row-major, sensor -> base: the
+% z of its translation), unless given as sensor_height(M).
+with_sensor_height(Pairs, _, Pairs) :-
+    memberchk(sensor_height-_, Pairs),
+    !.
+with_sensor_height(Pairs, Transform, [sensor_height-Z|Pairs]) :-
+    is_list(Transform),
+    length(Transform, 16),
+    nth0(11, Transform, Z),
+    number(Z),
+    !.
+with_sensor_height(Pairs, _, Pairs).
 
 split_options([], [], all, []).
 split_options([O|Os], Rec, Models, Scene) :-
@@ -166,7 +190,7 @@ numbered_furniture([D|Ds], Cs, I, [F|Fs]) :-
     I1 is I + 1,
     numbered_furniture(Ds, Cs, I1, Fs).
 
-detection_furniture(detection(Main, Label, Score, View, Pos, Yaw, Adj, Cands, Hyps, Best, PartOf),
+detection_furniture(detection(Main, Label, Score, View, Pos, Yaw, Adj, Cands, Hyps, Best, PartOf, MainSeen),
                     Components, I, furniture(Id, Label, Score, Props)) :-
     atom_concat(f, I, Id),
     findall(match(V, C, S), ( member(match(V, C, S, _), Best), C \== none ), Matches0),
@@ -176,7 +200,7 @@ detection_furniture(detection(Main, Label, Score, View, Pos, Yaw, Adj, Cands, Hy
                     member(Comp, Components), Comp = component(CId, _, _) ), MatchedComps),
     findall(candidate(Cl, GS), member(candidate(Cl, _, GS), Cands), CandTerms),
     findall(Cl-MS, member(candidate(Cl, MS, _), Cands), MainSims),
-    Props0 = [ view(View), main(Main), matches(Matches), position(Pos), yaw(Yaw),
+    Props0 = [ view(View), main(Main), main_seen(MainSeen), matches(Matches), position(Pos), yaw(Yaw),
                candidates(CandTerms), components(MatchedComps), main_similarities(MainSims),
                adjacent(Adj), explanation(Hyps) ],
     (   PartOf >= 0

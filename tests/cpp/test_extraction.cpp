@@ -870,5 +870,47 @@ TEST(Features, EmptyComponentIsAnError) {
   expect_error([&] { domus::compute_features(c, comp, {}); }, ErrorKind::domain);
 }
 
+// ------------------------------------------------------------------ tops cut by the image
+
+// A wall 4 m ahead, 3 m tall, seen by a camera 1.2 m high pitched 25 deg down: the image's top
+// row meets it at about 1.17 m, where the view, not the wall, ends: its top is cut. A box
+// (0.45 x 0.8 m, 0.9 m tall) 2.5 m ahead has the wall above it in the image: its front's top
+// is its own. With the first 12 rows invalid (a Kinect's registered depth), the first valid
+// row stands for the border.
+TEST(TopCut, AWallSeenUpToTheImageTopIsCutABoxFrontIsNot) {
+  Scene s;
+  s.add_box(box_from_z(4.0, 0.0, 0.05, 4.0, 0.0, 3.0));
+  s.add_box(box_from_z(2.5, 0.0, 0.45, 0.8, 0.0, 0.9));
+  const Camera cam = Camera::from_height_pitch_yaw(1.2, 25.0, 0.0);
+  Rendered r = render_and_extract(s, cam);
+  auto check = [](const Extraction& x, double wall_top_m) {
+    const Component* wall = nearest(x, ComponentType::vertical, {3.975, 0.0});
+    const Component* front = nearest(x, ComponentType::vertical, {2.275, 0.0});
+    ASSERT_NE(wall, nullptr);
+    ASSERT_NE(front, nullptr);
+    ASSERT_NE(wall, front) << describe(x);
+    EXPECT_NEAR(wall->center.x(), 3.975, 0.05) << describe(*wall);
+    EXPECT_NEAR(wall->z_max, wall_top_m, 0.03) << describe(*wall);
+    EXPECT_TRUE(wall->top_cut) << describe(*wall);
+    EXPECT_NEAR(front->center.x(), 2.275, 0.05) << describe(*front);
+    EXPECT_NEAR(front->z_max, 0.9, 0.03) << describe(*front);
+    EXPECT_FALSE(front->top_cut) << describe(*front);
+  };
+  {
+    SCOPED_TRACE("whole image");
+    check(r.x, 1.167);  // 1.2 - 3.975 tan(25 deg - atan(239.5 / 525)), the middle column
+  }
+  for (std::size_t i = 0; i < 12 * r.base.width; ++i) r.base.xyz[i] = Eigen::Vector3f(kNaN, kNaN, kNaN);
+  {
+    SCOPED_TRACE("first 12 rows invalid");
+    check(domus::extract(r.base), 1.091);  // row 12: 1.2 - 3.975 tan(25 deg - atan(227.5 / 525))
+  }
+  // an unorganized cloud has no image border: nothing is cut
+  Cloud flat = r.base;
+  flat.width = static_cast<std::uint32_t>(flat.size());
+  flat.height = 1;
+  for (const Component& c : domus::extract(flat).components) EXPECT_FALSE(c.top_cut) << describe(c);
+}
+
 }  // namespace
 

@@ -494,6 +494,8 @@ TEST(Recognition, ParamsValidated) {
       [](P& p) { p.shelf_margin_m = -0.01; },      [](P& p) { p.corner_leg_margin_m = -0.1; },
       [](P& p) { p.vertex_top_margin_m = -0.1; },  [](P& p) { p.front_side_min_aspect = -1; },
       [](P& p) { p.front_side_min_fill = 1.5; },    [](P& p) { p.unseen_face_min_angle_deg = 200; },
+      [](P& p) { p.unseen_top_min_similarity = -1; }, [](P& p) { p.unseen_top_max_depression_deg = 95; },
+      [](P& p) { p.sensor_height_m = std::numeric_limits<double>::infinity(); },
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE("bad parameter " + std::to_string(k));
@@ -852,4 +854,76 @@ TEST(Recognition, PlaneRisingAboveARearsTopIsNotTheRear) {
   domus::RecognitionParams off;
   off.vertex_top_margin_m = std::numeric_limits<double>::infinity();
   EXPECT_TRUE(matched_as(domus::recognise_main(scene(1.25), 0, models(), off), "couch", 1, {"rear"}));
+}
+
+// ------------------------------------------------------------------ rule 26: unseen tops
+
+// A chest of drawers 3.4 m away whose top (0.95 m) the sensor, 1.3 m high, sees at 84 deg from
+// its normal: no horizontal plane, only its front (0.8 m wide, from the floor cut up to the
+// top). The front stands for the chest: its top inferred behind it is matched to nothing and
+// counts 0, so the score is the front's weight in the view times its similarity.
+TEST(Recognition, AChestWhoseTopIsSeenEdgeOnStandsOnItsFront) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> cs = {panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 0.95)};
+  domus::RecognitionParams p;
+  p.sensor_height_m = 1.3;
+  const domus::Recognition r = domus::recognise(cs, models(), p);
+  ASSERT_EQ(r.detections.size(), 1u);
+  const domus::Detection& d = r.detections[0];
+  EXPECT_EQ(d.label, "chest_of_drawers");
+  EXPECT_FALSE(d.main_seen);
+  EXPECT_EQ(d.main_component, 0);
+  const domus::Hypothesis& h = d.hypotheses.at(static_cast<std::size_t>(d.best_hypothesis));
+  double front_weight = 0, front_similarity = 0;
+  for (const domus::VertexMatch& m : h.matches) {
+    const std::string& v = model_named("chest_of_drawers")->vertices[static_cast<std::size_t>(m.vertex)].name;
+    if (v == "top") { EXPECT_EQ(m.component, -1) << "the inferred top is matched to nothing"; }
+    if (m.component == 0) {
+      EXPECT_EQ(v, "front");
+      front_weight = m.weight;
+      front_similarity = m.similarity;
+    }
+  }
+  EXPECT_GT(front_similarity, 0.9);
+  EXPECT_NEAR(d.score, front_weight * front_similarity, 1e-9);
+  EXPECT_LT(d.score, 0.8);  // the top's weight is lost
+  // the piece's middle lies behind its front (away from the robot), at its top's height
+  EXPECT_GT(d.position.x(), 3.5);
+  EXPECT_NEAR(d.position.y(), 0.0, 0.01);
+  EXPECT_NEAR(d.position.z(), 0.95, 1e-9);
+}
+
+// What keeps rule 26 from taking a plane for a box's front: the sensor's height unknown, the
+// rule off, the top seen from above (the sensor 2.5 m high: a top would show), the plane's
+// top cut by the image's border, a horizontal plane at its top, a seat behind it (a couch's
+// arm seen from outside), a wall's lower part (a top higher than a chest's), a plane whose
+// bulk ends well below its z_max.
+TEST(Recognition, UnseenTopRuleNeedsAnEdgeOnViewOfAFreeStandingBoxFront) {
+  REQUIRE_MODELS();
+  const domus::Component front = panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 0.95);
+  auto chest = [&](const std::vector<domus::Component>& cs, const domus::RecognitionParams& p) {
+    const domus::Recognition r = domus::recognise(cs, models(), p);
+    for (const domus::Detection& d : r.detections)
+      if (!d.main_seen && d.label == "chest_of_drawers") return true;
+    return false;
+  };
+  domus::RecognitionParams p;
+  p.sensor_height_m = 1.3;
+  ASSERT_TRUE(chest({front}, p));
+  EXPECT_FALSE(chest({front}, {})) << "sensor height unknown";
+  domus::RecognitionParams off = p;
+  off.unseen_top_min_similarity = 1.5;
+  EXPECT_FALSE(chest({front}, off)) << "rule off";
+  domus::RecognitionParams high = p;
+  high.sensor_height_m = 2.5;
+  EXPECT_FALSE(chest({front}, high)) << "seen from above";
+  domus::Component cut = front;
+  cut.top_cut = true;
+  EXPECT_FALSE(chest({cut}, p)) << "top cut by the image";
+  EXPECT_FALSE(chest({front, plane("h0", 3.41, 0.0, 0.02, 0.6, 0.95)}, p)) << "a plane at its top";
+  EXPECT_FALSE(chest({front, plane("h0", 3.7, 0.0, 0.6, 0.8, 0.45)}, p)) << "a seat behind it";
+  EXPECT_FALSE(chest({panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 1.40)}, p)) << "too high for a chest";
+  domus::Component ragged = front;
+  ragged.z_max = 1.15;  // a few points up to 1.15 m, the bulk to 0.95 m
+  EXPECT_FALSE(chest({ragged}, p)) << "its top is no straight edge";
 }

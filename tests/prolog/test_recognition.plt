@@ -311,4 +311,44 @@ test(unknown_model, [throws(error(existence_error(domus_model, no_such), _))]) :
     table4_scene(Scene),
     domus_recognise(Scene, _, [models([no_such])]).
 
+% Rule 26: a chest's front (0.8 m wide, 0.10-0.95 m, 3.4 m ahead) and no top, the sensor 1.3 m
+% high (the transform's z): the front stands for the chest, its top unseen. The same C++ test:
+% Recognition.AChestWhoseTopIsSeenEdgeOnStandsOnItsFront.
+unseen_top_scene(TopCut, scene(T, given, [V0], [])) :-
+    T = [1.0, 0.0, 0.0, 0.0,  0.0, 1.0, 0.0, 0.0,  0.0, 0.0, 1.0, 1.3,  0.0, 0.0, 0.0, 1.0],
+    rect(3.4, 0.0, 0.004, 0.8, F),
+    V0 = component(v0, vertical, [height(0.525), height_dev(0.245), area(0.68),
+                   center(point(3.4, 0.0, 0.525)), z_min(0.10), z_max(0.95),
+                   pca_vectors([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]]),
+                   normal_xy(-1.0-0.0), top_cut(TopCut), footprint(F)]).
+
+test(unseen_top_from_the_transform) :-
+    unseen_top_scene(false, Scene),
+    domus_recognise(Scene, recognition(_, Fs), []),
+    piece(Fs, v0, furniture(_, chest_of_drawers, Score, P)),
+    memberchk(main_seen(false), P),
+    memberchk(matches(Ms), P),
+    assertion(\+ memberchk(match(top, _, _), Ms)),
+    assertion(memberchk(match(front, v0, _), Ms)),
+    assertion(Score < 0.8).
+
+test(unseen_top_needs_an_edge_on_view) :-
+    unseen_top_scene(false, Scene),
+    domus_recognise(Scene, recognition(_, Fs), [sensor_height(2.5)]),
+    assertion(Fs == []).
+
+test(unseen_top_not_when_cut_by_the_image) :-
+    unseen_top_scene(true, Scene),
+    domus_recognise(Scene, recognition(_, Fs), []),
+    assertion(Fs == []).
+
+test(bad_top_cut, [throws(error(type_error(bool, maybe), _))]) :-
+    unseen_top_scene(maybe, Scene),
+    domus_recognise(Scene, _, []).
+
+test(bad_sensor_height, [throws(error(type_error(float, high), _))]) :-
+    unseen_top_scene(false, Scene),
+    domus_recognise(Scene, _, [sensor_height(high)]).
+
+
 :- end_tests(domus_recognise).

@@ -24,6 +24,11 @@ struct Component {
   Eigen::Matrix3d pca_vectors = Eigen::Matrix3d::Identity();  // row i = unit eigenvector of value i
   std::vector<Eigen::Vector2d> footprint;  // convex polygon of the floor projection, CCW [m]
   Eigen::Vector2d normal_xy = Eigen::Vector2d::Zero();  // vertical/leg: horizontal normal of the own plane
+  bool top_cut = false;            // vertical/leg: its top edge lies on the border of the image
+                                   //   (organized clouds: 3 or more points of the first or last
+                                   //   valid row, per column, within 2 cells of its footprint
+                                   //   and of its z_max),
+                                   //   so z_max is where the view ends, not the surface's edge
   std::vector<std::uint32_t> indices;  // indices of the points in the input cloud
 };
 

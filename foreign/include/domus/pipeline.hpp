@@ -6,6 +6,7 @@
 #include "domus/cloud.hpp"
 #include "domus/extraction.hpp"
 #include "domus/levelling.hpp"
+#include "domus/recognition.hpp"
 
 namespace domus {
 
@@ -30,6 +31,10 @@ struct SceneResult {
 
 // Levels and extracts. Throws domus::Error.
 SceneResult process(const Cloud& sensor_cloud, const PipelineOptions& options);
+
+// recognise() on the scene's components, with params.sensor_height_m (when NaN) taken from
+// the transform used: the height of the sensor's origin in the base frame.
+Recognition recognise(const SceneResult& scene, const std::vector<Model>& models, RecognitionParams params);
 
 // The JSON object of `domus extract --json` (see README, "JSON output").
 std::string to_json(const SceneResult& result, int indent = -1);

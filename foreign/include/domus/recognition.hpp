@@ -2,6 +2,7 @@
 // explanation of every answer. See docs/recognition.md.
 #pragma once
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -89,6 +90,22 @@ struct RecognitionParams {
   double front_side_min_fill = 0.5;    // ... when its area fills at least this share of that
                                        //   rectangle (an L-shaped corner sofa's seat does not:
                                        //   its rectangle's long side is no side of it) [ratio]
+  double unseen_top_min_similarity = 0.6;  // a vertical plane no detection took, with no
+                                     //   horizontal plane at its top, its top not cut by the
+                                     //   image's border and seen edge-on (below), that a box
+                                     //   model's panel below its main plane (a chest's front)
+                                     //   matches with at least this similarity stands for that
+                                     //   box with its top unseen: the detection has main_seen
+                                     //   false, its top counts 0 in Eq. 9 (docs/recognition.md,
+                                     //   rule 26); > 1 = off
+  double unseen_top_max_depression_deg = 9;  // ... when the line of sight from the sensor to the
+                                     //   plane's top edge descends at most this much (a top at
+                                     //   least 90 minus this from its normal returns next to
+                                     //   nothing; a sensor below the top never sees it) [deg]
+  double sensor_height_m = std::numeric_limits<double>::quiet_NaN();  // the sensor's height above
+                                     //   the floor (z of its origin in the base frame), for rule
+                                     //   26; NaN = unknown: rule 26 is off. recognise(SceneResult)
+                                     //   and domus_recognise/3 take it from the transform [m]
   double corner_leg_margin_m = 0.12; // free legs under the main plane within this of three or
                                      //   four corners of its smallest rectangle show the plane
                                      //   whole (legs stand at a piece's corners): a candidate
@@ -139,6 +156,11 @@ struct Detection {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // centre of the smallest rectangle around the main
                                                        //   plane's footprint (z its height), base frame [m]
   double yaw = 0;                   // [rad]
+  bool main_seen = true;            // false: a box whose top was not seen (rule 26):
+                                    //   main_component is then the vertical plane it stands on
+                                    //   (its front, matched in the best hypothesis), the main
+                                    //   vertex is unmatched, and position is the middle of the
+                                    //   top inferred behind that plane
   int part_of = -1;                 // recognise(): index of the detection with a larger main plane
                                     //   that matched a vertical plane this one matched too, or
                                     //   one adjacent to this main plane and ending at its height

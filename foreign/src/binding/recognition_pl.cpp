@@ -160,6 +160,11 @@ domus::Component get_component(term_t t, term_t pred) {
       for (term_t q : list_items(v, pred, "footprint")) c.footprint.push_back(get_pair(q, pred));
     } else if (key == "normal_xy") {
       c.normal_xy = get_pair(v, pred);
+    } else if (key == "top_cut") {
+      char* b = nullptr;
+      if (!PL_get_atom_chars(v, &b) || (std::string(b) != "true" && std::string(b) != "false"))
+        throw_formal2("type_error", "bool", v, pred, "top_cut(true | false)");
+      c.top_cut = std::string(b) == "true";
     } else if (key == "pca_vectors") {
       const auto rows = list_items(v, pred, "pca_vectors");
       for (std::size_t i = 0; i < rows.size() && i < 3; ++i) {
@@ -245,7 +250,8 @@ term_t put_detection(const domus::Detection& d, const std::vector<domus::Model>&
   const term_t pos = make_compound("point", {make_float(d.position.x()), make_float(d.position.y()), make_float(d.position.z())});
   return make_compound("detection", {make_atom(comps[static_cast<std::size_t>(d.main_component)].id), make_atom(d.label),
                                      make_float(d.score), make_atom(view), pos, make_float(d.yaw), make_list(adj),
-                                     make_list(cands), make_list(hyps), best_matches, make_int(d.part_of)});
+                                     make_list(cands), make_list(hyps), best_matches, make_int(d.part_of),
+                                     make_atom(d.main_seen ? "true" : "false")});
 }
 
 void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, term_t pred) {
@@ -268,6 +274,9 @@ void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, t
   else if (name == "max_area_excess") p.max_area_excess = num();
   else if (name == "shelf_margin") p.shelf_margin_m = num();
   else if (name == "corner_leg_margin") p.corner_leg_margin_m = num();
+  else if (name == "sensor_height") p.sensor_height_m = num();
+  else if (name == "unseen_top_min_similarity") p.unseen_top_min_similarity = num();
+  else if (name == "unseen_top_max_depression") p.unseen_top_max_depression_deg = num();
   else if (name == "vertex_top_margin") p.vertex_top_margin_m = num();
   else if (name == "front_side_min_aspect") p.front_side_min_aspect = num();
   else if (name == "front_side_min_fill") p.front_side_min_fill = num();

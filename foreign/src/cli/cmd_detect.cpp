@@ -72,7 +72,7 @@ class DetectCommand : public Command {
       if (json_) guard = std::make_unique<StdoutToStderr>();
       const std::vector<Model> models = load_models(model_dirs_, !no_defaults_);
       const SceneResult r = run_pipeline(args_, p);
-      const Recognition rec = recognise(r.extraction.components, models, rp_);
+      const Recognition rec = recognise(r, models, rp_);
       if (!render_.empty()) render(r, rec);
       text = json_ ? to_json_text(r, rec, models) : to_text(r, rec, models);
     }
@@ -108,6 +108,7 @@ class DetectCommand : public Command {
       f["score"] = d.score;
       f["view"] = view_name(pc, ms);
       f["main"] = cs[static_cast<std::size_t>(d.main_component)].id;
+      f["main_seen"] = d.main_seen;
       nlohmann::json matches = nlohmann::json::array();
       if (pc.h) {
         const Model& m = ms[static_cast<std::size_t>(pc.h->model)];
@@ -146,7 +147,7 @@ class DetectCommand : public Command {
     for (const Piece& pc : pieces(rec)) {
       const Detection& d = *pc.d;
       os << "  " << pc.id << " " << d.label << " " << fmt("%.3f", d.score) << " view " << view_name(pc, ms)
-         << ", main " << cs[static_cast<std::size_t>(d.main_component)].id << " at (" << fmt("%.2f", d.position.x())
+         << (d.main_seen ? ", main " : ", top unseen, on ") << cs[static_cast<std::size_t>(d.main_component)].id << " at (" << fmt("%.2f", d.position.x())
          << ", " << fmt("%.2f", d.position.y()) << ", " << fmt("%.2f", d.position.z()) << ") m, yaw "
          << fmt("%.2f", d.yaw) << " rad" << (d.part_of >= 0 ? ", part of f" + std::to_string(d.part_of) : std::string())
          << "\n";

@@ -76,7 +76,7 @@ class EvalCommand : public Command {
           continue;
         }
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        const Recognition rec = recognise(r.extraction.components, models, rp);
+        const Recognition rec = recognise(r, models, rp);
         ev = sim::evaluate_recognition(cloud, truth, r, rec, models, effective_params(cloud, o.extraction));
         ev.process_ms = ms;
         evals.push_back(std::move(ev));

@@ -70,7 +70,7 @@ class RenderCommand : public Command {
     rp.draw_footprints = !no_footprints_;
     make_parent_dir(out_);
     if (furniture_) {
-      const Recognition rec = recognise(r.extraction.components, models, RecognitionParams{});
+      const Recognition rec = recognise(r, models, RecognitionParams{});
       const std::size_t n = render_pieces(r, rec, out_, rp);
       std::cout << "wrote " << out_ << " (" << 2 * view_px_ << " x " << view_px_ << "), " << n << " pieces:";
       for (std::size_t i = 0; i < rec.detections.size(); ++i)

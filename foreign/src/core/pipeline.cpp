@@ -117,6 +117,11 @@ SceneResult process(const Cloud& sensor_cloud, const PipelineOptions& options) {
   return r;
 }
 
+Recognition recognise(const SceneResult& scene, const std::vector<Model>& models, RecognitionParams params) {
+  if (std::isnan(params.sensor_height_m)) params.sensor_height_m = scene.levelling.sensor_to_base(2, 3);
+  return recognise(scene.extraction.components, models, params);
+}
+
 std::string to_json(const SceneResult& r, int indent) {
   using J = nlohmann::ordered_json;
   J j;
@@ -162,7 +167,8 @@ std::string to_json(const SceneResult& r, int indent) {
                       {"pca_values", J{num(c.pca_values(0), kVariance), num(c.pca_values(1), kVariance),
                                        num(c.pca_values(2), kVariance)}},
                       {"pca_vectors", pv},
-                      {"footprint", fp}});
+                      {"footprint", fp},
+                      {"top_cut", c.top_cut}});
   }
   j["components"] = comps;
   // Paths need not be UTF-8: replace what is not instead of throwing.

@@ -140,7 +140,10 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
       }
     const Det* best = nullptr;
     for (const Det& x : dets) {
-      if (x.label != m.part->label || x.share < 0.5) continue;
+      // a detection stands on the piece's main part, or (a box whose top was not seen, rule
+      // 26) on another part of the piece
+      const bool on_piece = x.d->main_seen ? x.label == m.part->label : label_instance(x.label) == instance;
+      if (!on_piece || x.share < 0.5) continue;
       const bool lab = x.d->label != "unknown", blab = best && best->d->label != "unknown";
       if (!best || (lab && !blab) || (lab == blab && x.d->score > best->d->score)) best = &x;
     }

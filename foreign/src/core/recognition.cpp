@@ -441,6 +441,9 @@ void validate(const RecognitionParams& p) {
   check(p.vertex_top_margin_m >= 0, "vertex_top_margin_m");  // +inf = off
   check(p.front_side_min_aspect >= 0 && std::isfinite(p.front_side_min_aspect), "front_side_min_aspect");
   check(p.front_side_min_fill >= 0 && p.front_side_min_fill <= 1, "front_side_min_fill");
+  check(std::isnan(p.sensor_height_m) || std::isfinite(p.sensor_height_m), "sensor_height_m");
+  check(p.unseen_top_max_depression_deg >= -90 && p.unseen_top_max_depression_deg <= 90, "unseen_top_max_depression_deg");
+  check(p.unseen_top_min_similarity >= 0 && !std::isnan(p.unseen_top_min_similarity), "unseen_top_min_similarity");
   check(p.corner_leg_margin_m >= 0 && std::isfinite(p.corner_leg_margin_m), "corner_leg_margin_m");
 }
 
@@ -747,6 +750,183 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
   return d;
 }
 
+// Rule 26: boxes whose top is not seen. Seen from about its own height, a chest's top is
+// edge-on: the sensor returns next to nothing from it and no horizontal plane is extracted,
+// while its front is a large vertical plane. A vertical plane that no detection took and that
+// has no horizontal plane at its top stands, for each box model (is_box), on the model's top
+// inferred behind it (its top not cut by the image's border: Component::top_cut, a wall seen up
+// to the image's top ends there too; and seen edge-on: unseen_top_max_depression_deg, with
+// sensor_height_m known): a horizontal rectangle at the plane's top (its z_max), as wide as the
+// plane and main area / width deep (at most as deep as wide: the front is on the long side),
+// on the side away from the robot. That top only places the scene graph (adjacency, yaw,
+// view): it is matched to nothing and counts 0 in Eq. 9, as an unmatched vertex does. The
+// plane must be matched in the best hypothesis with at least unseen_top_min_similarity.
+void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Model>& models,
+                     const RecognitionParams& p, const std::vector<int>& owner, Recognition& r) {
+  if (p.unseen_top_min_similarity > 1 || !std::isfinite(p.sensor_height_m)) return;
+  std::vector<int> boxes;
+  for (std::size_t m = 0; m < models.size(); ++m)
+    if (is_box(models[m]) && models[m].main_vertex().type == ComponentType::horizontal) boxes.push_back(static_cast<int>(m));
+  if (boxes.empty()) return;
+  // The planes taken: matched by a detection, owned by one, or with a horizontal plane at their
+  // top (that top was seen; the main-plane path decided about it).
+  std::vector<char> taken(comps.size(), 0);
+  for (const Detection& d : r.detections) {
+    if (d.best_hypothesis >= 0)
+      for (const VertexMatch& m : d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)].matches)
+        if (m.component >= 0) taken[static_cast<std::size_t>(m.component)] = 1;
+    if (d.model >= 0)  // a labelled piece's scene graph: its arms, its sides, its back
+      for (int a : d.adjacent) taken[static_cast<std::size_t>(a)] = 1;
+  }
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    if (owner[i] >= 0) taken[i] = 1;
+    if (comps[i].type != ComponentType::vertical || taken[i]) continue;
+    for (const Component& h : comps)
+      if (h.type == ComponentType::horizontal && std::abs(h.height - comps[i].z_max) <= p.reach_m &&
+          polygon_distance(footprint_of(comps[i]), footprint_of(h)) <= p.touch_distance_m)
+        taken[i] = 1;
+  }
+  // The scene with room for the inferred top (geometry only: no point indices copied).
+  std::vector<Component> scene(comps.size() + 1);
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    const Component& c = comps[i];
+    Component& g = scene[i];
+    g.id = c.id; g.type = c.type; g.points = c.points; g.height = c.height; g.height_dev = c.height_dev;
+    g.area = c.area; g.center = c.center; g.pca_values = c.pca_values; g.pca_vectors = c.pca_vectors;
+    g.z_min = c.z_min; g.z_max = c.z_max; g.footprint = c.footprint; g.normal_xy = c.normal_xy; g.top_cut = c.top_cut;
+  }
+  const int top = static_cast<int>(comps.size());
+  // Larger planes first: a box's front anchors it before its side could.
+  std::vector<int> order;
+  for (std::size_t i = 0; i < comps.size(); ++i)
+    if (comps[i].type == ComponentType::vertical && !taken[i] && !comps[i].top_cut && comps[i].normal_xy.norm() > 0.5 &&
+        comps[i].footprint.size() >= 2) {
+      // the top seen edge-on (or from below): the line of sight to it descends little
+      const double depression =
+          std::atan2(p.sensor_height_m - comps[i].z_max, comps[i].center.head<2>().norm()) * 180 / kPi;
+      if (depression <= p.unseen_top_max_depression_deg) order.push_back(static_cast<int>(i));
+    }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return comps[static_cast<std::size_t>(a)].area > comps[static_cast<std::size_t>(b)].area;
+  });
+  for (int i : order) {
+    if (taken[static_cast<std::size_t>(i)]) continue;
+    const Component& c = comps[static_cast<std::size_t>(i)];
+    // a panel's top edge is straight: the bulk of its points (even_top) reaches within
+    // level_tolerance_m of its z_max (a wall's piece behind furniture rises higher in part)
+    if (c.z_max - even_top(c.height, c.height_dev) > p.level_tolerance_m) continue;
+    Vec2 n = c.normal_xy.normalized();
+    if (n.dot(-c.center.head<2>()) < 0) n = -n;  // towards the robot
+    const Vec2 t(-n.y(), n.x());
+    double lo = std::numeric_limits<double>::max(), hi = -lo;
+    for (const Vec2& q : c.footprint) {
+      lo = std::min(lo, q.dot(t));
+      hi = std::max(hi, q.dot(t));
+    }
+    const double w = hi - lo;
+    if (w <= 0.05) continue;
+    const Vec2 base = t * ((lo + hi) / 2) + n * c.center.head<2>().dot(n);  // middle of the plane's line
+    Detection best;
+    int best_m = -1;
+    for (int m : boxes) {
+      const Model& model = models[static_cast<std::size_t>(m)];
+      const ModelVertex& mv = model.main_vertex();
+      const double depth = std::min(w, mv.area.value / w);
+      Component& g = scene[static_cast<std::size_t>(top)];
+      g = Component();
+      g.id = c.id;
+      g.type = ComponentType::horizontal;
+      g.height = c.z_max;
+      g.z_min = g.z_max = c.z_max;
+      g.area = w * depth;
+      const Vec2 mid = base - n * (depth / 2);
+      g.center = Eigen::Vector3d(mid.x(), mid.y(), c.z_max);
+      const Vec2 a = t * (w / 2), b = n * depth;
+      g.footprint = {base - a, base + a, base + a - b, base - a - b};
+      const bool wide = w >= depth;
+      g.pca_values = Eigen::Vector3d((wide ? w : depth) * (wide ? w : depth) / 12, (wide ? depth : w) * (wide ? depth : w) / 12, 0);
+      const Vec2 first = wide ? t : n, second = wide ? n : t;
+      g.pca_vectors << first.x(), first.y(), 0, second.x(), second.y(), 0, 0, 0, 1;
+      // the space behind the plane holds no seen surface up to the inferred top: no horizontal
+      // plane overlaps the top shrunk by touch_distance_m / 3 (behind a couch's arm, its seat)
+      {
+        const double in = p.touch_distance_m / 3;
+        const Vec2 ai = t * std::max(0.0, w / 2 - in), bi0 = n * std::min(in, depth / 2), bi1 = n * std::max(depth / 2, depth - in);
+        const Poly inner = {base - ai - bi0, base + ai - bi0, base + ai - bi1, base - ai - bi1};
+        bool occupied = false;
+        for (int h = 0; h < top && !occupied; ++h) {
+          const Component& o = scene[static_cast<std::size_t>(h)];
+          occupied = o.type == ComponentType::horizontal && o.height <= c.z_max + p.reach_m &&
+                     polygon_distance(footprint_of(o), inner) == 0;
+        }
+        if (occupied) continue;
+      }
+      // the inferred top must be a candidate for the main node as a seen one would, though it
+      // counts 0, at a height near the model's range (value +- (epsilon + reach_m))
+      if (std::abs(c.z_max - mv.height.value) > mv.height.eps + p.reach_m ||
+          component_similarity(mv, g, p.similarity).similarity < p.candidate_threshold)
+        continue;
+      // its scene graph: the planes adjacent to it that no other piece took
+      std::vector<int> adjacent;
+      for (int a : adjacent_components(scene, top, p))
+        if (a == i || !taken[static_cast<std::size_t>(a)]) adjacent.push_back(a);
+      if (std::find(adjacent.begin(), adjacent.end(), i) == adjacent.end()) continue;
+      Detection d;
+      d.main_component = i;
+      d.main_seen = false;
+      d.adjacent = adjacent;
+      d.position = g.center;
+      Candidate cand;
+      cand.model = m;
+      for (std::size_t v = 0; v < model.views.size(); ++v) {
+        Hypothesis hyp = match_view(scene, top, adjacent, models, m, static_cast<int>(v), p);
+        if (!hyp.consistent) continue;
+        // the top is unmatched; the plane must be matched well enough to stand for the box
+        double anchor = -1;
+        std::vector<double> wts, sims;
+        for (VertexMatch& vm : hyp.matches) {
+          if (vm.component == top) {
+            vm.component = -1;
+            vm.similarity = 0;
+          }
+          // occlusion only hides: a plane larger than the vertex's largest area by more than
+          // the extraction's error (max_area_excess) is not that vertex (a couch's back)
+          if (vm.component == i &&
+              c.area <= (1 + p.max_area_excess) * (model.vertices[static_cast<std::size_t>(vm.vertex)].area.value +
+                                                   model.vertices[static_cast<std::size_t>(vm.vertex)].area.eps))
+            anchor = vm.similarity;
+          wts.push_back(vm.weight);
+          sims.push_back(vm.similarity);
+        }
+        if (anchor < p.unseen_top_min_similarity) continue;
+        hyp.main_similarity = 0;
+        hyp.score = graph_similarity(wts, sims);
+        if (cand.best_hypothesis < 0 || hyp.score > cand.score) {
+          cand.score = hyp.score;
+          cand.best_hypothesis = static_cast<int>(d.hypotheses.size());
+        }
+        d.hypotheses.push_back(std::move(hyp));
+      }
+      if (cand.best_hypothesis < 0) continue;
+      d.candidates.push_back(cand);
+      d.best_hypothesis = cand.best_hypothesis;
+      d.score = cand.score;
+      d.yaw = d.hypotheses[static_cast<std::size_t>(cand.best_hypothesis)].yaw;
+      if (best_m < 0 || d.score > best.score) {
+        best = std::move(d);
+        best_m = m;
+      }
+    }
+    if (best_m < 0 || best.score < p.min_score) continue;
+    best.label = models[static_cast<std::size_t>(best_m)].name;
+    best.model = best_m;
+    taken[static_cast<std::size_t>(i)] = 1;
+    for (int a : best.adjacent)
+      if (a < top) taken[static_cast<std::size_t>(a)] = 1;
+    r.detections.push_back(std::move(best));
+  }
+}
+
 Recognition recognise(const std::vector<Component>& comps, const std::vector<Model>& models,
                       const RecognitionParams& p) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -817,6 +997,7 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
       }
     }
   }
+  add_unseen_tops(comps, models, p, owner, r);
   r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
