@@ -728,6 +728,21 @@ TEST(Recognition, CentredOnAVerticalPlaneMeansItsFootprintsMiddle) {
   EXPECT_TRUE(domus::recognise(step, models(), {}).detections.empty());
 }
 
+// Rule 27: a far wall cut by the image's top gives a band of "thin" cells at the cut (its top
+// rows, spread in depth by the noise), a horizontal plane (0.5 m x 2.0 m at 0.72 m) along the
+// wall; the band's points leave the wall's plane ending just below it (0.69 m). Within
+// level_tolerance_m below its level the plane still counts as crossing it: no candidate. A
+// plane ending 0.17 m lower leaves the horizontal one a candidate.
+TEST(Recognition, ABandAtAWallsCutTopIsNoMainPlane) {
+  REQUIRE_MODELS();
+  auto scene = [](double wall_top) {
+    return std::vector<domus::Component>{plane("h0", 5.0, 0.0, 0.5, 2.0, 0.72),
+                                         panel("v0", 5.0, -1.5, 5.0, 1.5, 0.10, wall_top)};
+  };
+  EXPECT_TRUE(domus::recognise(scene(0.69), models(), {}).detections.empty());
+  EXPECT_FALSE(domus::recognise(scene(0.55), models(), {}).detections.empty());
+}
+
 // A book standing in the middle of a chest's top (a 0.2 m wide plane from the top's level,
 // 0.89 m, up to 1.06 m; seed 4 scene_0023) lies on the top's centre, but it does not run from
 // below the top: the top is still a candidate, and the chest is found. A wall's depth step

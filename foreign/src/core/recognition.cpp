@@ -325,16 +325,18 @@ Rect min_rect(const Poly& pf) {
 
 // Whether horizontal component `main` has its centre (the middle of the smallest rectangle
 // around its footprint) on a vertical plane (within touch_distance_m / 3 of its footprint) that
-// runs from at least level_tolerance_m below the plane's height up to it at least: no surface
-// to sit on or put things on has, but the depth steps of a far wall do. A plane standing on
-// the surface from its level up (a book, a box's side on a chest's top) does not count.
+// runs from at least level_tolerance_m below the plane's height up to within level_tolerance_m
+// of it: no surface to sit on or put things on has, but the depth steps of a far wall do, and
+// the band of a wall cut by the image's top (rule 27: that band takes the wall's top rows, so
+// the wall's plane ends just below it). A plane standing on the surface from its level up (a
+// book, a box's side on a chest's top) does not count.
 bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
   const Component& h = comps[static_cast<std::size_t>(main)];
   // the middle of its footprint, not its points' centroid: a top seen from its front edge
   // has most of its points there, next to the front's plane
   const Vec2 mid = h.footprint.size() >= 3 ? min_rect(h.footprint).centre : Vec2(h.center.head<2>());
   for (const Component& v : comps)
-    if (v.type == ComponentType::vertical && v.z_min <= h.height - p.level_tolerance_m && v.z_max >= h.height &&
+    if (v.type == ComponentType::vertical && v.z_min <= h.height - p.level_tolerance_m && v.z_max >= h.height - p.level_tolerance_m &&
         point_polygon_distance(mid, footprint_of(v)) <= p.touch_distance_m / 3)
       return true;
   return false;
