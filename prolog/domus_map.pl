@@ -424,7 +424,9 @@ apply_detection(N, Matches, I-det(Class, Score, P, Yaw, Surfaces, _Src), Ups0, U
         retract(st_instance(Id, Class, _, _, First, _, _)),
         assertz(st_instance(Id, Class, Score, present, First, N, 0)),
         assertz(st_pose(Id, N, P, Yaw)),
-        store_surfaces(Id, Surfaces),
+        % A detection that saw none of the piece's surfaces (a box whose top was seen
+        % edge-on, docs/recognition.md rule 26) keeps the surfaces stored before.
+        (   Surfaces == [] -> true ; store_surfaces(Id, Surfaces) ),
         Ups = [updated(Id, D)|Ups0]
     ;   new_instance_id(Class, Id),
         touch(Id),

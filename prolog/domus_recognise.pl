@@ -70,7 +70,8 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %   extracted with domus_scene/3) or of a scene/4 term of domus_scene/3.
 %   Recognition is recognition(Scene, Furniture) (docs/recognition.md §5):
 %   Furniture a list of furniture(Id, Class, Score, Props), Id f0, f1, ...,
-%   one per horizontal component with at least one candidate model; Class a
+%   one per horizontal component with at least one candidate model, then one
+%   per box whose top was not seen (rule 26, main_seen(false)); Class a
 %   model name or `unknown`; Score the Eq. 9 similarity in [0, 1]; Props:
 %
 %     - view(View): full, front_left, front_right, back_left, back_right
@@ -119,7 +120,8 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       own_rising_planes(+Bool) true,
 %       unseen_top_min_similarity(+S) 0.6 (> 1 = off),
 %       unseen_top_max_depression(+Deg) 9,
-%       sensor_height(+M) (default: from the scene's transform): see
+%       sensor_height(+M) (default: from the scene's transform, none for a
+%       scene declared in the base frame; NaN turns rule 26 off): see
 %       docs/recognition.md
 %       (RecognitionParams).
 
@@ -138,25 +140,27 @@ domus_recognise(Input, recognition(Scene, Furniture), Options) :-
     ->  domus_scene(Input, Scene, SceneOpts)
     ;   type_error(domus_cloud_or_scene, Input)
     ),
-    Scene = scene(Transform, _, Components, _),
+    Scene = scene(Transform, Method, Components, _),
     must_be(list, Components),
-    with_sensor_height(RecPairs, Transform, RecPairs1),
+    with_sensor_height(RecPairs, Method, Transform, RecPairs1),
     domus_models_json(Models, JSON),
     domus:'$domus_rec_recognise'(Components, JSON, RecPairs1, -1, Detections),
     numbered_furniture(Detections, Components, 0, Furniture).
 
 % The sensor's height (rule 26) from the scene's transform (row-major, sensor -> base: the
-% z of its translation), unless given as sensor_height(M).
-with_sensor_height(Pairs, _, Pairs) :-
+% z of its translation), unless given as sensor_height(M). A scene declared in the base
+% frame (method identity) says nothing about the sensor: the rule stays off.
+with_sensor_height(Pairs, _, _, Pairs) :-
     memberchk(sensor_height-_, Pairs),
     !.
-with_sensor_height(Pairs, Transform, [sensor_height-Z|Pairs]) :-
+with_sensor_height(Pairs, Method, Transform, [sensor_height-Z|Pairs]) :-
+    Method \== identity,
     is_list(Transform),
     length(Transform, 16),
     nth0(11, Transform, Z),
     number(Z),
     !.
-with_sensor_height(Pairs, _, Pairs).
+with_sensor_height(Pairs, _, _, Pairs).
 
 split_options([], [], all, []).
 split_options([O|Os], Rec, Models, Scene) :-
@@ -272,8 +276,9 @@ domus_score_graph(Components, MainId, Model, Result, Options) :-
 %   The JSON form of a recognition's furniture (docs/recognition.md §5): a dict
 %   _{furniture: [...]} with per piece id, class, score, view, main,
 %   matches [{vertex, component, similarity}], position [x,y,z], yaw,
-%   candidates [{class, score}], and part_of (the id of the piece it is part
-%   of) when the piece is part of another.
+%   candidates [{class, score}], main_seen (false for a box whose top was not
+%   seen, rule 26: main is then its front), and part_of (the id of the piece it
+%   is part of) when the piece is part of another.
 
 domus_recognition_dict(recognition(_, Furniture), _{furniture: Ds}) :-
     maplist(furniture_dict, Furniture, Ds).
@@ -287,8 +292,9 @@ furniture_dict(furniture(Id, Class, Score, Props), D) :-
     memberchk(candidates(Cs), Props),
     maplist([match(V, C, S), _{vertex: V, component: C, similarity: S}]>>true, Ms, MDs),
     maplist([candidate(Cl, CS), _{class: Cl, score: CS}]>>true, Cs, CDs),
-    D0 = _{id: Id, class: Class, score: Score, view: View, main: Main, matches: MDs,
-           position: [X, Y, Z], yaw: Yaw, candidates: CDs},
+    (   memberchk(main_seen(Seen), Props) -> true ; Seen = true ),
+    D0 = _{id: Id, class: Class, score: Score, view: View, main: Main, main_seen: Seen,
+           matches: MDs, position: [X, Y, Z], yaw: Yaw, candidates: CDs},
     (   memberchk(part_of(Owner), Props)
     ->  D = D0.put(part_of, Owner)
     ;   D = D0

@@ -910,9 +910,9 @@ TEST(Recognition, AChestWhoseTopIsSeenEdgeOnStandsOnItsFront) {
 
 // What keeps rule 26 from taking a plane for a box's front: the sensor's height unknown, the
 // rule off, the top seen from above (the sensor 2.5 m high: a top would show), the plane's
-// top cut by the image's border, a horizontal plane at its top, a seat behind it (a couch's
-// arm seen from outside), a wall's lower part (a top higher than a chest's), a plane whose
-// bulk ends well below its z_max.
+// top cut by the image's border, a horizontal plane at its top, a surface behind it (behind a
+// couch's arm seen from outside, its seat), a top higher than a chest's, a plane whose bulk
+// ends well below its z_max. A front split in two is one chest.
 TEST(Recognition, UnseenTopRuleNeedsAnEdgeOnViewOfAFreeStandingBoxFront) {
   REQUIRE_MODELS();
   const domus::Component front = panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 0.95);
@@ -936,9 +936,26 @@ TEST(Recognition, UnseenTopRuleNeedsAnEdgeOnViewOfAFreeStandingBoxFront) {
   cut.top_cut = true;
   EXPECT_FALSE(chest({cut}, p)) << "top cut by the image";
   EXPECT_FALSE(chest({front, plane("h0", 3.41, 0.0, 0.02, 0.6, 0.95)}, p)) << "a plane at its top";
-  EXPECT_FALSE(chest({front, plane("h0", 3.7, 0.0, 0.6, 0.8, 0.45)}, p)) << "a seat behind it";
-  EXPECT_FALSE(chest({panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 1.40)}, p)) << "too high for a chest";
+  // a low platform behind it (2.5 m x 2.0 m at 0.15 m: larger than any model's main plane,
+  // a candidate for none, so the front stays free for rule 26)
+  const domus::Component low = plane("h0", 4.6, 0.0, 2.5, 2.0, 0.15);
+  ASSERT_TRUE(domus::recognise({low}, models(), p).detections.empty());
+  EXPECT_FALSE(chest({front, low}, p)) << "a surface behind it";
+  EXPECT_TRUE(chest({front, plane("h0", 5.9, 0.0, 2.5, 2.0, 0.15)}, p)) << "a surface farther behind";
+  // the height window alone (the similarity tests and min_score off): the chest's top 0.85 m
+  // +- (0.15 + reach_m 0.25) reaches 1.25 m
+  domus::RecognitionParams any = p;
+  any.unseen_top_min_similarity = 0;
+  any.candidate_threshold = 0;
+  any.min_score = 0;
+  EXPECT_TRUE(chest({panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 1.20)}, any)) << "1.20 m is within";
+  EXPECT_FALSE(chest({panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 1.30)}, any)) << "too high for a chest";
   domus::Component ragged = front;
   ragged.z_max = 1.15;  // a few points up to 1.15 m, the bulk to 0.95 m
   EXPECT_FALSE(chest({ragged}, p)) << "its top is no straight edge";
+  // a front split in two by an occluder (in line, 0.1 m apart) is one chest, not two
+  const domus::Recognition split = domus::recognise(
+      {panel("v0", 3.4, -0.4, 3.4, 0.05, 0.10, 0.95), panel("v1", 3.4, 0.15, 3.4, 0.4, 0.10, 0.95)}, models(), p);
+  ASSERT_EQ(split.detections.size(), 1u);
+  EXPECT_EQ(split.detections[0].label, "chest_of_drawers");
 }

@@ -105,6 +105,27 @@ test(not_expected_in_view_is_not_counted, [setup(fresh)]) :-
     perceive(E, identity, []),
     once(map_instance_property(table_1, unseen(U1))), assertion(U1 == 1).
 
+% A chest seen with its top, then from its front only (rule 26: main_seen(false), no
+% horizontal component): the second observation moves the pose and keeps the top's surface.
+test(a_front_only_observation_keeps_the_surfaces, [setup(fresh)]) :-
+    hand_recognition(chest_of_drawers, 3.0, 0.0, 0.9, R1),
+    perceive(R1, identity, []),
+    assertion(map_surface(chest_of_drawers_1, chest_of_drawers_1, _)),
+    T = [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,1.3, 0.0,0.0,0.0,1.0],
+    V = component(v0, vertical, [ points(5000), height(0.5), height_dev(0.23), area(0.7),
+                                  center(point(2.8, 0.0, 0.5)), z_min(0.1), z_max(0.9),
+                                  normal_xy(-1.0-0.0), footprint([2.8-(-0.4), 2.8-0.4]) ]),
+    F = furniture(f0, chest_of_drawers, 0.65,
+                  [ view(front_left), main(v0), main_seen(false), matches([match(front, v0, 0.95)]),
+                    position(point(3.05, 0.0, 0.9)), yaw(3.14159), candidates([]),
+                    components([V]) ]),
+    perceive(recognition(scene(T, given, [V], []), [F]), identity, []),
+    findall(I, map_instance(I, chest_of_drawers, present), [Id]),
+    assertion(Id == chest_of_drawers_1),
+    map_pose(Id, point(X, _, _), _),
+    assertion(abs(X - 3.05) < 1e-6),
+    assertion(map_surface(chest_of_drawers_1, chest_of_drawers_1, _)).
+
 test(same_class_only, [setup(fresh)]) :-
     hand_recognition(chair, 2.0, 0.0, 0.45, R1),
     perceive(R1, identity, [view(none)]),

@@ -178,8 +178,8 @@ test(json_dict, [nondet]) :-
     table4_scene(Scene),
     domus_recognise(Scene, R, []),
     domus_recognition_dict(R, _{furniture: [D|_]}),
-    _{id: f0, class: _, score: _, view: _, main: _, matches: [_|_], position: [_, _, _],
-      yaw: _, candidates: [_|_]} :< D.
+    _{id: f0, class: _, score: _, view: _, main: _, main_seen: true, matches: [_|_],
+      position: [_, _, _], yaw: _, candidates: [_|_]} :< D.
 
 test(instance_from_furniture) :-
     table4_scene(Scene),
@@ -330,7 +330,14 @@ test(unseen_top_from_the_transform) :-
     memberchk(matches(Ms), P),
     assertion(\+ memberchk(match(top, _, _), Ms)),
     assertion(memberchk(match(front, v0, _), Ms)),
-    assertion(Score < 0.8).
+    assertion(Score < 0.8),
+    domus_recognition_dict(recognition(Scene, Fs), _{furniture: [D]}),
+    assertion(D.main_seen == false).
+
+test(unseen_top_off_for_a_base_frame_scene) :-
+    unseen_top_scene(false, scene(T, _, Cs, Ti)),
+    domus_recognise(scene(T, identity, Cs, Ti), recognition(_, Fs), []),
+    assertion(Fs == []).
 
 test(unseen_top_needs_an_edge_on_view) :-
     unseen_top_scene(false, Scene),

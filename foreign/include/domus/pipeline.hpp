@@ -33,7 +33,8 @@ struct SceneResult {
 SceneResult process(const Cloud& sensor_cloud, const PipelineOptions& options);
 
 // recognise() on the scene's components, with params.sensor_height_m (when NaN) taken from
-// the transform used: the height of the sensor's origin in the base frame.
+// the transform used: the height of the sensor's origin in the base frame (left NaN for an
+// input declared in the base frame, levelling method "identity": the sensor is unknown).
 Recognition recognise(const SceneResult& scene, const std::vector<Model>& models, RecognitionParams params);
 
 // The JSON object of `domus extract --json` (see README, "JSON output").

@@ -171,7 +171,8 @@ struct Detection {
 };
 
 struct Recognition {
-  std::vector<Detection> detections;  // one per horizontal component with a candidate
+  std::vector<Detection> detections;  // one per horizontal component with a candidate, then
+                                      //   the boxes whose top was not seen (rule 26)
   double ms = 0;                       // time spent [ms]
 };
 

@@ -219,8 +219,9 @@ term_t put_matches(const domus::Hypothesis& h, const domus::Model& m, const std:
 
 // detection(MainId, Label, Score, View, point(X,Y,Z), Yaw, AdjacentIds,
 //           [candidate(Class, MainSim, Score)], [hypothesis(Class, View, MainSim, Score,
-//           Consistent, Reason, Matches, Yaw, YawFrom)], BestMatches, PartOf)
+//           Consistent, Reason, Matches, Yaw, YawFrom)], BestMatches, PartOf, MainSeen)
 // PartOf: the index of the detection this one is part of (docs/recognition.md §4.4), or -1.
+// MainSeen: false for a box whose top was not seen (rule 26, §4.6), else true.
 term_t put_detection(const domus::Detection& d, const std::vector<domus::Model>& models,
                      const std::vector<domus::Component>& comps) {
   std::vector<term_t> adj;

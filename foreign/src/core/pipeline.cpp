@@ -118,7 +118,9 @@ SceneResult process(const Cloud& sensor_cloud, const PipelineOptions& options) {
 }
 
 Recognition recognise(const SceneResult& scene, const std::vector<Model>& models, RecognitionParams params) {
-  if (std::isnan(params.sensor_height_m)) params.sensor_height_m = scene.levelling.sensor_to_base(2, 3);
+  // an input declared in the base frame (identity) says nothing about where the sensor is
+  if (std::isnan(params.sensor_height_m) && scene.levelling.method != "identity")
+    params.sensor_height_m = scene.levelling.sensor_to_base(2, 3);
   return recognise(scene.extraction.components, models, params);
 }
 

@@ -770,9 +770,34 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
   for (std::size_t m = 0; m < models.size(); ++m)
     if (is_box(models[m]) && models[m].main_vertex().type == ComponentType::horizontal) boxes.push_back(static_cast<int>(m));
   if (boxes.empty()) return;
-  // The planes taken: matched by a detection, owned by one, or with a horizontal plane at their
-  // top (that top was seen; the main-plane path decided about it).
+  // The planes that may stand for a box, cheap tests first: a vertical plane with a normal,
+  // its top not cut by the image's border, seen edge-on (or from below: the line of sight to
+  // its top descends little), with a straight top edge (the bulk of its points, even_top,
+  // reaches within level_tolerance_m of its z_max: a wall's piece behind furniture rises
+  // higher in part), at a height some box model's top may have.
+  std::vector<int> order;
+  for (std::size_t i = 0; i < comps.size(); ++i) {
+    const Component& c = comps[i];
+    if (c.type != ComponentType::vertical || owner[i] >= 0 || c.top_cut || c.normal_xy.norm() <= 0.5 ||
+        c.footprint.size() < 2)
+      continue;
+    const double depression = std::atan2(p.sensor_height_m - c.z_max, c.center.head<2>().norm()) * 180 / kPi;
+    if (depression > p.unseen_top_max_depression_deg || c.z_max - even_top(c.height, c.height_dev) > p.level_tolerance_m)
+      continue;
+    bool height_ok = false;
+    for (int m : boxes) {
+      const ModelVertex& mv = models[static_cast<std::size_t>(m)].main_vertex();
+      height_ok = height_ok || std::abs(c.z_max - mv.height.value) <= mv.height.eps + p.reach_m;
+    }
+    if (height_ok) order.push_back(static_cast<int>(i));
+  }
+  if (order.empty()) return;
+  // The planes taken: matched by a detection, in a labelled detection's scene graph, owned by
+  // one (above), or with a horizontal plane at their top (that top was seen; the main-plane
+  // path decided about it).
   std::vector<char> taken(comps.size(), 0);
+  for (std::size_t i = 0; i < comps.size(); ++i)
+    if (owner[i] >= 0) taken[i] = 1;
   for (const Detection& d : r.detections) {
     if (d.best_hypothesis >= 0)
       for (const VertexMatch& m : d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)].matches)
@@ -780,14 +805,23 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
     if (d.model >= 0)  // a labelled piece's scene graph: its arms, its sides, its back
       for (int a : d.adjacent) taken[static_cast<std::size_t>(a)] = 1;
   }
-  for (std::size_t i = 0; i < comps.size(); ++i) {
-    if (owner[i] >= 0) taken[i] = 1;
-    if (comps[i].type != ComponentType::vertical || taken[i]) continue;
+  for (int i : order) {
+    if (taken[static_cast<std::size_t>(i)]) continue;
+    const Component& c = comps[static_cast<std::size_t>(i)];
     for (const Component& h : comps)
-      if (h.type == ComponentType::horizontal && std::abs(h.height - comps[i].z_max) <= p.reach_m &&
-          polygon_distance(footprint_of(comps[i]), footprint_of(h)) <= p.touch_distance_m)
-        taken[i] = 1;
+      if (h.type == ComponentType::horizontal && std::abs(h.height - c.z_max) <= p.reach_m &&
+          polygon_distance(footprint_of(c), footprint_of(h)) <= p.touch_distance_m) {
+        taken[static_cast<std::size_t>(i)] = 1;
+        break;
+      }
   }
+  order.erase(std::remove_if(order.begin(), order.end(), [&](int i) { return taken[static_cast<std::size_t>(i)] != 0; }),
+              order.end());
+  if (order.empty()) return;
+  // Larger planes first: a box's front anchors it before its side could.
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return comps[static_cast<std::size_t>(a)].area > comps[static_cast<std::size_t>(b)].area;
+  });
   // The scene with room for the inferred top (geometry only: no point indices copied).
   std::vector<Component> scene(comps.size() + 1);
   for (std::size_t i = 0; i < comps.size(); ++i) {
@@ -798,25 +832,9 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
     g.z_min = c.z_min; g.z_max = c.z_max; g.footprint = c.footprint; g.normal_xy = c.normal_xy; g.top_cut = c.top_cut;
   }
   const int top = static_cast<int>(comps.size());
-  // Larger planes first: a box's front anchors it before its side could.
-  std::vector<int> order;
-  for (std::size_t i = 0; i < comps.size(); ++i)
-    if (comps[i].type == ComponentType::vertical && !taken[i] && !comps[i].top_cut && comps[i].normal_xy.norm() > 0.5 &&
-        comps[i].footprint.size() >= 2) {
-      // the top seen edge-on (or from below): the line of sight to it descends little
-      const double depression =
-          std::atan2(p.sensor_height_m - comps[i].z_max, comps[i].center.head<2>().norm()) * 180 / kPi;
-      if (depression <= p.unseen_top_max_depression_deg) order.push_back(static_cast<int>(i));
-    }
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return comps[static_cast<std::size_t>(a)].area > comps[static_cast<std::size_t>(b)].area;
-  });
   for (int i : order) {
     if (taken[static_cast<std::size_t>(i)]) continue;
     const Component& c = comps[static_cast<std::size_t>(i)];
-    // a panel's top edge is straight: the bulk of its points (even_top) reaches within
-    // level_tolerance_m of its z_max (a wall's piece behind furniture rises higher in part)
-    if (c.z_max - even_top(c.height, c.height_dev) > p.level_tolerance_m) continue;
     Vec2 n = c.normal_xy.normalized();
     if (n.dot(-c.center.head<2>()) < 0) n = -n;  // towards the robot
     const Vec2 t(-n.y(), n.x());
@@ -922,9 +940,11 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
     if (best_m < 0 || best.score < p.min_score) continue;
     best.label = models[static_cast<std::size_t>(best_m)].name;
     best.model = best_m;
+    // its whole scene graph, matched or not: its sides, and the other pieces of a front that
+    // an occluder or a drawer's gap split (in line with the front, beside it), must not anchor
+    // a second box. Two boxes side by side, closer than touch_distance_m, give one.
     taken[static_cast<std::size_t>(i)] = 1;
-    for (int a : best.adjacent)
-      if (a < top) taken[static_cast<std::size_t>(a)] = 1;
+    for (int a : best.adjacent) taken[static_cast<std::size_t>(a)] = 1;
     r.detections.push_back(std::move(best));
   }
 }
