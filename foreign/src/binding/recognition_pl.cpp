@@ -13,6 +13,7 @@
 // Every body runs inside guard(): domus::Error -> error(domain_error(...)) etc., never a C++
 // exception into Prolog.
 #include <cmath>
+#include <cstring>
 #include <cstdint>
 #include <exception>
 #include <new>
@@ -95,6 +96,16 @@ std::string atom_text(term_t t, term_t pred, const char* what) {
   return std::string(s, len);
 }
 
+// The atom true or false (anything else: type_error(bool, T), as must_be(boolean, T) gives).
+bool get_bool(term_t t, term_t pred, const char* what) {
+  char* s = nullptr;
+  if (PL_get_atom_chars(t, &s)) {
+    if (std::strcmp(s, "true") == 0) return true;
+    if (std::strcmp(s, "false") == 0) return false;
+  }
+  throw_formal2("type_error", "bool", t, pred, std::string(what) + " is true or false");
+}
+
 double get_number(term_t t, term_t pred, const char* what) {
   double d = 0;
   if (!PL_get_float(t, &d) || !std::isfinite(d))
@@ -161,10 +172,7 @@ domus::Component get_component(term_t t, term_t pred) {
     } else if (key == "normal_xy") {
       c.normal_xy = get_pair(v, pred);
     } else if (key == "top_cut") {
-      char* b = nullptr;
-      if (!PL_get_atom_chars(v, &b) || (std::string(b) != "true" && std::string(b) != "false"))
-        throw_formal2("type_error", "bool", v, pred, "top_cut(true | false)");
-      c.top_cut = std::string(b) == "true";
+      c.top_cut = get_bool(v, pred, "top_cut");
     } else if (key == "pca_vectors") {
       const auto rows = list_items(v, pred, "pca_vectors");
       for (std::size_t i = 0; i < rows.size() && i < 3; ++i) {
@@ -283,9 +291,8 @@ void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, t
   else if (name == "front_side_min_fill") p.front_side_min_fill = num();
   else if (name == "height_range") p.similarity.height_range_m = num();
   else if (name == "yaw_from_normal" || name == "bulk_top" || name == "own_rising_planes") {
-    const std::string b = atom_text(v, pred, name.c_str());
-    if (b != "true" && b != "false") throw_formal2("domain_error", "boolean", v, pred, (name + " is true or false").c_str());
-    (name == "bulk_top" ? p.bulk_top : name == "own_rising_planes" ? p.own_rising_planes : p.yaw_from_normal) = b == "true";
+    (name == "bulk_top" ? p.bulk_top : name == "own_rising_planes" ? p.own_rising_planes : p.yaw_from_normal) =
+        get_bool(v, pred, name.c_str());
   }
   else if (name == "method") {
     const std::string m = atom_text(v, pred, "method");

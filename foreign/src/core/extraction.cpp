@@ -197,7 +197,7 @@ struct Workspace {
   std::vector<Segment> segs;
   detail::GridRuns runs;
   std::vector<std::pair<std::uint32_t, int>> border;
-  std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts, edge;
+  std::vector<Eigen::Vector3f> member_p, cxyz, seg_pts;
   std::vector<Eigen::Vector2d> pos;
   detail::BitGrid mask;
   detail::Moments moments;
@@ -388,6 +388,50 @@ std::vector<Component> kept(std::vector<Component>& v, const std::vector<char>& 
   for (std::size_t i = 0; i < v.size(); ++i)
     if (!gone[offset + i]) out.push_back(std::move(v[i]));
   return out;
+}
+
+// Component::top_cut: a vertical plane or leg whose top edge runs along the first or last row
+// of an organized image (a wall seen up to the image's top) ends there because the view does:
+// its z_max is no edge of the surface. Its top is cut when at least 3 of those rows' points lie
+// within 2 cells of its footprint and of its z_max. A Kinect leaves the outermost rows of its
+// registered depth invalid (15-18 in region_growing_rgb_tutorial), so the first valid pixel of
+// each column within the first height / 16 rows stands for the border, and the same from the
+// bottom. (Only rows: the left and right columns cut a surface's side, not its top, for a
+// camera held upright.) At most 2 x width x height / 16 pixels are read.
+void mark_cut_tops(const Cloud& cloud, double cell_m, std::vector<Component>& comps) {
+  if (!cloud.organized() || cloud.width < 2 || comps.empty()) return;
+  const std::size_t w = cloud.width, h = cloud.height, rows = std::max<std::size_t>(1, h / 16);
+  std::vector<Eigen::Vector3f> edge;
+  edge.reserve(2 * w);
+  for (std::size_t col = 0; col < w; ++col) {
+    for (std::size_t row = 0; row < rows; ++row)
+      if (Cloud::valid(cloud.xyz[row * w + col])) {
+        edge.push_back(cloud.xyz[row * w + col]);
+        break;
+      }
+    for (std::size_t row = h; row-- > h - rows;)
+      if (Cloud::valid(cloud.xyz[row * w + col])) {
+        edge.push_back(cloud.xyz[row * w + col]);
+        break;
+      }
+  }
+  const float tol = static_cast<float>(2 * cell_m);
+  for (Component& c : comps) {
+    if (c.footprint.empty()) continue;
+    double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = x0, y1 = -x0;
+    for (const Eigen::Vector2d& q : c.footprint) {
+      x0 = std::min(x0, q.x()); x1 = std::max(x1, q.x());
+      y0 = std::min(y0, q.y()); y1 = std::max(y1, q.y());
+    }
+    const float zt = static_cast<float>(c.z_max);
+    int hits = 0;
+    for (const Eigen::Vector3f& p : edge) {
+      if (std::abs(p.z() - zt) > tol || p.x() < x0 - tol || p.x() > x1 + tol || p.y() < y0 - tol || p.y() > y1 + tol)
+        continue;
+      if (detail::point_polygon_distance(p.head<2>().cast<double>(), c.footprint) <= tol && ++hits >= 3) break;
+    }
+    c.top_cut = hits >= 3;
+  }
 }
 
 }  // namespace
@@ -1140,54 +1184,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   detail::merge_legs_into_planes(legs, verticals, P);
 
   // ---- tops cut by the image's border --------------------------------------------------------
-  // A vertical plane or leg whose top edge runs along the first or last row of an organized
-  // image (a wall seen up to the image's top) ends there because the view does: its z_max is
-  // no edge of the surface. Its top is cut when at least 3 of those rows' points lie within 2
-  // cells of its footprint and of its z_max. (Only rows: the left and right columns cut a
-  // surface's side, not its top, for a camera held upright.)
-  if (cloud.organized() && cloud.width >= 2 && cloud.height >= 2) {
-    std::vector<Eigen::Vector3f>& edge = W.edge;
-    edge.clear();
-    const std::size_t w = cloud.width, h = cloud.height;
-    auto take = [&](std::size_t i) {
-      const Eigen::Vector3f& p = xyz[i];
-      if (bin_of(p) >= 0) edge.push_back(p);
-    };
-    // The image's first valid row in each column: a Kinect leaves the outermost rows of its
-    // registered depth invalid (15-18 in region_growing_rgb_tutorial), so the first valid
-    // pixel within the first h / 16 rows stands for the border; the same from the bottom.
-    const std::size_t rows = std::max<std::size_t>(1, h / 16);
-    for (std::size_t col = 0; col < w; ++col) {
-      for (std::size_t row = 0; row < rows; ++row)
-        if (Cloud::valid(xyz[row * w + col])) {
-          take(row * w + col);
-          break;
-        }
-      for (std::size_t row = h; row-- > h - rows;)
-        if (Cloud::valid(xyz[row * w + col])) {
-          take(row * w + col);
-          break;
-        }
-    }
-    const float tol = static_cast<float>(2 * P.cell_m);
-    for (auto* group : {&verticals, &legs})
-      for (Component& c : *group) {
-        if (c.footprint.empty()) continue;
-        double x0 = std::numeric_limits<double>::max(), x1 = -x0, y0 = x0, y1 = -x0;
-        for (const Eigen::Vector2d& q : c.footprint) {
-          x0 = std::min(x0, q.x()); x1 = std::max(x1, q.x());
-          y0 = std::min(y0, q.y()); y1 = std::max(y1, q.y());
-        }
-        const float zt = static_cast<float>(c.z_max);
-        int hits = 0;
-        for (const Eigen::Vector3f& p : edge) {
-          if (std::abs(p.z() - zt) > tol || p.x() < x0 - tol || p.x() > x1 + tol || p.y() < y0 - tol || p.y() > y1 + tol)
-            continue;
-          if (detail::point_polygon_distance(p.head<2>().cast<double>(), c.footprint) <= tol && ++hits >= 3) break;
-        }
-        c.top_cut = hits >= 3;
-      }
-  }
+  mark_cut_tops(cloud, P.cell_m, verticals);
+  mark_cut_tops(cloud, P.cell_m, legs);
 
   // ---- naming and order ---------------------------------------------------------------------
   auto by_area = [](const Component& a, const Component& b) { return a.area > b.area; };

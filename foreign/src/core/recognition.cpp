@@ -770,6 +770,8 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
   for (std::size_t m = 0; m < models.size(); ++m)
     if (is_box(models[m]) && models[m].main_vertex().type == ComponentType::horizontal) boxes.push_back(static_cast<int>(m));
   if (boxes.empty()) return;
+  // a top at height z [m] is near the range of model main vertex mv: value +- (eps + reach_m)
+  auto top_height_fits = [&](const ModelVertex& mv, double z) { return std::abs(z - mv.height.value) <= mv.height.eps + p.reach_m; };
   // The planes that may stand for a box, cheap tests first: a vertical plane with a normal,
   // its top not cut by the image's border, seen edge-on (or from below: the line of sight to
   // its top descends little), with a straight top edge (the bulk of its points, even_top,
@@ -784,12 +786,10 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
     const double depression = std::atan2(p.sensor_height_m - c.z_max, c.center.head<2>().norm()) * 180 / kPi;
     if (depression > p.unseen_top_max_depression_deg || c.z_max - even_top(c.height, c.height_dev) > p.level_tolerance_m)
       continue;
-    bool height_ok = false;
-    for (int m : boxes) {
-      const ModelVertex& mv = models[static_cast<std::size_t>(m)].main_vertex();
-      height_ok = height_ok || std::abs(c.z_max - mv.height.value) <= mv.height.eps + p.reach_m;
-    }
-    if (height_ok) order.push_back(static_cast<int>(i));
+    if (std::any_of(boxes.begin(), boxes.end(), [&](int m) {
+          return top_height_fits(models[static_cast<std::size_t>(m)].main_vertex(), c.z_max);
+        }))
+      order.push_back(static_cast<int>(i));
   }
   if (order.empty()) return;
   // The planes taken: matched by a detection, in a labelled detection's scene graph, owned by
@@ -882,9 +882,8 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
         if (occupied) continue;
       }
       // the inferred top must be a candidate for the main node as a seen one would, though it
-      // counts 0, at a height near the model's range (value +- (epsilon + reach_m))
-      if (std::abs(c.z_max - mv.height.value) > mv.height.eps + p.reach_m ||
-          component_similarity(mv, g, p.similarity).similarity < p.candidate_threshold)
+      // counts 0, at a height near this model's range
+      if (!top_height_fits(mv, c.z_max) || component_similarity(mv, g, p.similarity).similarity < p.candidate_threshold)
         continue;
       // its scene graph: the planes adjacent to it that no other piece took
       std::vector<int> adjacent;
