@@ -168,6 +168,19 @@ class DetectCommand : public Command {
         if (c.best_hypothesis < 0) os << " no match";
       }
       os << "\n";
+      // The runner-ups' best hypotheses: why they lost.
+      for (const Candidate& c : d.candidates) {
+        if (c.best_hypothesis < 0 || c.best_hypothesis == d.best_hypothesis) continue;
+        const Hypothesis& h = d.hypotheses[static_cast<std::size_t>(c.best_hypothesis)];
+        const Model& m = ms[static_cast<std::size_t>(h.model)];
+        os << "     " << m.name << " " << m.views[static_cast<std::size_t>(h.view)].name << ":";
+        for (const VertexMatch& vm : h.matches) {
+          os << " " << m.vertices[static_cast<std::size_t>(vm.vertex)].name << "="
+             << (vm.component >= 0 ? cs[static_cast<std::size_t>(vm.component)].id : std::string("-"));
+          if (vm.component >= 0) os << " (" << fmt("%.2f", vm.similarity) << ")";
+        }
+        os << "\n";
+      }
     }
     std::string s = os.str();
     if (!s.empty() && s.back() == '\n') s.pop_back();
