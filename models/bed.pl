@@ -8,7 +8,9 @@
 %        1.8x2.0 m (3.6 m2), with pillows, duvet and occlusion: 1.0-3.8 m2; soft and
 %        uneven: deviation 0.010-0.050 m (SUN RGB-D 000001/000002 measure 0.02-0.04 m).
 %   headboard: from the floor cut to 0.9-1.2 m: mean z 0.45-0.65 m, deviation
-%        0.20-0.32 m, 0.9-1.8 m wide: 0.6-1.8 m2; stands at the back and faces the front.
+%        0.20-0.32 m, 0.9-1.8 m wide: 0.6-1.8 m2; stands at the back. A board: from the
+%        front its face shows above the mattress, from behind its back hides the mattress's
+%        head end, so it is seen from every side: faces(any) (docs/models.md §3).
 %        Its visible part may start at the mattress (above) or at the floor (across), and
 %        its top is above the mattress either way: relation(rising).
 %   sides and foot: the frame under the mattress, 0.10 m to 0.45-0.60 m: mean z
@@ -24,7 +26,7 @@ main(bed, mattress).
 
 %      model vertex      type        role      features                                                        placement
 vertex(bed,  mattress,   horizontal, mattress, [height(0.55, 0.10), height_dev(0.030, 0.020), area(2.4, 1.4)],  [faces(up), front(short_side)]).
-vertex(bed,  headboard,  vertical,   headboard,[height(0.55, 0.10), height_dev(0.26, 0.06), area(1.2, 0.6)],    [at(back), faces(front), relation(rising)]).
+vertex(bed,  headboard,  vertical,   headboard,[height(0.55, 0.10), height_dev(0.26, 0.06), area(1.2, 0.6)],    [at(back), faces(any), relation(rising)]).
 vertex(bed,  foot,       vertical,   front,    [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.6, 0.3)],    [at(front), faces(front), relation(below)]).
 vertex(bed,  left_side,  vertical,   side,     [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.8, 0.3)],    [at(left), faces(left), relation(below), opposites([right_side])]).
 vertex(bed,  right_side, vertical,   side,     [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.8, 0.3)],    [at(right), faces(right), relation(below), opposites([left_side])]).

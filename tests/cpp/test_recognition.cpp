@@ -273,6 +273,7 @@ TEST(Recognition, ClosedPanelRulesOutATableOnLegs) {
   EXPECT_EQ(d->label, "chest_of_drawers");
   domus::RecognitionParams off;
   off.closed_panel_min_cover = 1.5;
+  off.closed_panel_min_length_m = 10;
   off.unseen_face_min_angle_deg = 90;  // rule 22 (its sides, edge-on, leave the view) gives the chest too
   const domus::Recognition r0 = domus::recognise(x.components, models(), off);
   const domus::Detection* d0 = detection_at(r0, x, {2.5, 0.0});
@@ -496,6 +497,7 @@ TEST(Recognition, ParamsValidated) {
       [](P& p) { p.front_side_min_fill = 1.5; },    [](P& p) { p.unseen_face_min_angle_deg = 200; },
       [](P& p) { p.unseen_top_min_similarity = -1; }, [](P& p) { p.unseen_top_max_depression_deg = 95; },
       [](P& p) { p.sensor_height_m = std::numeric_limits<double>::infinity(); },
+      [](P& p) { p.closed_panel_min_length_m = -0.5; }, [](P& p) { p.main_height_margin_m = -0.1; },
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE("bad parameter " + std::to_string(k));
@@ -783,8 +785,9 @@ TEST(Recognition, ACupOverALegIsNoUpright) {
 }
 
 // unseen_face_min_angle_deg: a chest of drawers (0.9 m x 0.5 m top at 0.78 m) seen straight
-// from its front, 3 m away, the front's right third hidden (so no closed panel over 80 % of the
-// top's length rules a table out): its sides face +-y, at 90 degrees from the direction to the
+// from its front, 3 m away, the front's right third hidden (no closed panel over 80 % of the
+// top's length; the 0.6 m that are seen would be one by closed_panel_min_length_m, turned off
+// here so that only this rule tells the chest from a table): its sides face +-y, at 90 degrees from the direction to the
 // robot, so they cannot be seen and leave the front-left view; top and front alone score 1 and
 // the chest wins. Counted as unmatched (the angle at 90: off), the side costs the chest 0.22
 // and the top alone is a dining table (0.83 of its weight) that beats it.
@@ -792,7 +795,9 @@ TEST(Recognition, ABoxsSidesSeenEdgeOnLeaveTheView) {
   REQUIRE_MODELS();
   const std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 0.5, 0.9, 0.78),
                                             panel("v0", 2.75, -0.45, 2.75, 0.15, 0.10, 0.79)};
-  const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
+  domus::RecognitionParams on;
+  on.closed_panel_min_length_m = 10;
+  const domus::Detection d = domus::recognise_main(cs, 0, models(), on);
   ASSERT_EQ(d.label, "chest_of_drawers");
   EXPECT_GT(d.score, 0.99);
   const domus::Hypothesis& h = d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)];
@@ -804,7 +809,7 @@ TEST(Recognition, ABoxsSidesSeenEdgeOnLeaveTheView) {
     }
   }
   EXPECT_NEAR(sum, 1.0, 1e-9);
-  domus::RecognitionParams off;
+  domus::RecognitionParams off = on;
   off.unseen_face_min_angle_deg = 90;
   const domus::Detection o = domus::recognise_main(cs, 0, models(), off);
   EXPECT_EQ(o.label, "dining_table");
@@ -816,7 +821,75 @@ TEST(Recognition, ABoxsSidesSeenEdgeOnLeaveTheView) {
   up.relation = domus::Relation::rising;
   mirror.vertices.push_back(up);
   const std::vector<domus::Model> ms = {mirror, *model_named("dining_table")};
-  EXPECT_EQ(domus::recognise_main(cs, 0, ms, {}).label, "dining_table");
+  EXPECT_EQ(domus::recognise_main(cs, 0, ms, on).label, "dining_table");
+  // with closed_panel_min_length_m at its default the seen 0.6 m of front are a closed panel:
+  // no vertex of the table can be it, so the mirrored chest is the answer
+  EXPECT_EQ(domus::recognise_main(cs, 0, ms, {}).label, "chest_of_drawers");
+}
+
+// main_height_margin_m: occlusion does not move a plane's height. A 1.4 x 2.0 m plane 0.20 m
+// high (a strip at a wall's foot, a low platform) is 0.35 m from the bed's 0.55 m mattress,
+// 0.25 m beyond its epsilon (0.10): Eq. 8 still gives it 0.63 as a mattress, above the
+// candidate threshold, but it is no candidate; at 0.30 m (0.15 beyond) it is one, and with the
+// margin off (infinity) so is the 0.20 m plane.
+TEST(Recognition, APlaneFarFromTheModelsHeightIsNoCandidate) {
+  REQUIRE_MODELS();
+  auto has = [](const domus::Detection& d, const std::string& name) {
+    for (const domus::Candidate& c : d.candidates)
+      if (models()[static_cast<std::size_t>(c.model)].name == name) return true;
+    return false;
+  };
+  const std::vector<domus::Component> low = {plane("h0", 3.0, 0.0, 1.4, 2.0, 0.20)};
+  const domus::ModelVertex& mattress = model_named("bed")->main_vertex();
+  EXPECT_GT(domus::component_similarity(mattress, low[0], {}).similarity, 0.6);
+  EXPECT_FALSE(has(domus::recognise_main(low, 0, models(), {}), "bed"));
+  domus::RecognitionParams off;
+  off.main_height_margin_m = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(has(domus::recognise_main(low, 0, models(), off), "bed"));
+  const std::vector<domus::Component> platform = {plane("h0", 3.0, 0.0, 1.4, 2.0, 0.30)};
+  EXPECT_TRUE(has(domus::recognise_main(platform, 0, models(), {}), "bed"));
+}
+
+// closed_panel_min_length_m: a 0.9 x 1.6 m plane at a dining table's height (0.74 m) with a
+// panel from the floor cut up to 0.72 m along 0.8 m of its long edge (a bed's side, the rest
+// hidden: half the side, under closed_panel_min_cover) is no table on legs: every view of the
+// dining table is inconsistent. Along 0.4 m it is no closed panel (a desk's pedestal), nor
+// along 0.8 m inside the plane's footprint, 0.25 m from its edge (a pedestal's inner side).
+TEST(Recognition, APartlyHiddenPanelAtThePlanesEdgeIsClosed) {
+  REQUIRE_MODELS();
+  auto table_consistent = [](const std::vector<domus::Component>& cs) {
+    const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
+    bool any = false;
+    for (const domus::Hypothesis& h : d.hypotheses)
+      if (models()[static_cast<std::size_t>(h.model)].name == "dining_table") any = any || h.consistent;
+    return any;
+  };
+  const domus::Component top = plane("h0", 3.0, 0.0, 0.9, 1.6, 0.74);
+  EXPECT_TRUE(table_consistent({top}));
+  EXPECT_FALSE(table_consistent({top, panel("v0", 2.55, -0.8, 2.55, 0.0, 0.10, 0.72)}));
+  EXPECT_TRUE(table_consistent({top, panel("v0", 2.55, -0.8, 2.55, -0.4, 0.10, 0.72)}));
+  EXPECT_TRUE(table_consistent({top, panel("v0", 2.8, -0.8, 2.8, 0.0, 0.10, 0.72)}));
+}
+
+// A bed seen from behind (models/bed.pl: the headboard faces(any)): a 0.9 x 2.0 m mattress at
+// 0.50 m, its head towards the robot, and the headboard's back between them, from the floor cut
+// up to 1.1 m. The back views hold the headboard, so it is matched and scores (0.78); with the
+// headboard facing the front only, the back views left it out and the best was the mattress
+// and its unseen sides (0.70), the largest part of what the robot sees unexplained.
+TEST(Recognition, AHeadboardSeenFromBehindIsTheBeds) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 2.0, 0.9, 0.50),
+                                            panel("v0", 1.98, -0.45, 1.98, 0.45, 0.10, 1.10)};
+  const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
+  ASSERT_EQ(d.label, "bed");
+  EXPECT_GT(d.score, 0.75);
+  const domus::Hypothesis& h = d.hypotheses[static_cast<std::size_t>(d.best_hypothesis)];
+  const domus::Model& bed = *model_named("bed");
+  bool headboard = false;
+  for (const domus::VertexMatch& m : h.matches)
+    if (bed.vertices[static_cast<std::size_t>(m.vertex)].name == "headboard") headboard = m.component == 1;
+  EXPECT_TRUE(headboard);
+  EXPECT_EQ(bed.views[static_cast<std::size_t>(h.view)].name.rfind("back", 0), 0u) << "a back view";
 }
 
 // own_rising_planes: a couch (2.0 m seat at 0.43 m facing -x, 0.6 m to the robot's left of its

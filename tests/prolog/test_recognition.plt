@@ -243,7 +243,8 @@ test(bad_own_rising_planes, [throws(error(domain_error(own_rising_planes, yes), 
 % A chest of drawers seen square from its front (0.9 m x 0.5 m top at 0.78 m, the front's right
 % third hidden): its sides, edge-on, leave the view and the chest wins; with the rule off
 % (unseen_face_min_angle(90)) its top alone is a dining table (the C++ test
-% Recognition.ABoxsSidesSeenEdgeOnLeaveTheView has the same scene).
+% Recognition.ABoxsSidesSeenEdgeOnLeaveTheView has the same scene). The 0.6 m of front that are
+% seen would rule the table out as a closed panel; closed_panel_min_length(10) leaves that out.
 chest_front_scene(scene([], given, [H0, V0], [])) :-
     pca_y_long(P),
     rect(3.0, 0.0, 0.5, 0.9, F0), rect(2.75, -0.15, 0.004, 0.6, FV),
@@ -256,14 +257,28 @@ chest_front_scene(scene([], given, [H0, V0], [])) :-
 
 test(unseen_face_min_angle_option) :-
     chest_front_scene(Scene),
-    domus_recognise(Scene, recognition(_, F1), []),
+    domus_recognise(Scene, recognition(_, F1), [closed_panel_min_length(10)]),
     piece(F1, h0, furniture(_, chest_of_drawers, _, _)),
-    domus_recognise(Scene, recognition(_, F2), [unseen_face_min_angle(90)]),
-    piece(F2, h0, furniture(_, dining_table, _, _)).
+    domus_recognise(Scene, recognition(_, F2), [unseen_face_min_angle(90), closed_panel_min_length(10)]),
+    piece(F2, h0, furniture(_, dining_table, _, _)),
+    domus_recognise(Scene, recognition(_, F3), [unseen_face_min_angle(90)]),
+    piece(F3, h0, furniture(_, chest_of_drawers, _, _)).
 
 test(bad_unseen_face_min_angle, [throws(error(domain_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [unseen_face_min_angle(120)]).
+
+test(bad_closed_panel_min_length, [throws(error(domain_error(_, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [closed_panel_min_length(-0.5)]).
+
+test(bad_main_height_margin, [throws(error(domain_error(_, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [main_height_margin(-0.1)]).
+
+test(bad_main_height_margin_type, [throws(error(type_error(_, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [main_height_margin(wide)]).
 
 % A couch (seat h0, backrest v0, front v1) and a plane h1 on its backrest's top edge that a
 % chest of drawers would take with the backrest as its front: h1 is part of the couch.

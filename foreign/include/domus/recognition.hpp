@@ -69,6 +69,11 @@ struct RecognitionParams {
                                         //   edge, deeper than reach_m and along at least this
                                         //   share of its extent is a closed panel (a chest's
                                         //   front): it rules out views with no vertex for it
+  double closed_panel_min_length_m = 0.5;  // ... or, at the main plane's edge, along at least
+                                           //   this much of one of its sides (a bed's side) [m]
+  double main_height_margin_m = 0.20;  // a horizontal plane farther from a model's main height
+                                       //   than its epsilon plus this is no candidate of that
+                                       //   model (infinity: off) [m]
   double shelf_margin_m = 0.05;      // a horizontal plane whose footprint lies within this of a
                                      //   plane more than level_tolerance_m above it (all of it)
                                      //   is a shelf under a top, no candidate main plane [m]

@@ -345,17 +345,30 @@ bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, co
 // The share of horizontal plane `h`'s length that vertical plane `c` covers, when c runs along
 // h's long side (within 30 deg); 0 otherwise. A chest's front or back runs along its top's long
 // side; a desk pedestal's side runs along the desk's depth, its front covers a part.
-double panel_cover(const Component& c, const Component& h) {
-  if (c.footprint.size() < 2 || h.footprint.size() < 3) return 0;
+// How a vertical plane `c` runs along a side of horizontal plane `h`: its extent along its own
+// axis (the long axis of the smallest rectangle around its footprint) [m], and that extent as a
+// share of h's extent along the same axis. Zero unless c's axis is within 30 degrees of one of
+// the axes of h's smallest rectangle: a panel under a side, long or short, of the plane.
+struct PanelRun {
+  double length_m = 0;
+  double cover = 0;
+};
+PanelRun panel_run(const Component& c, const Component& h) {
+  if (c.footprint.size() < 2 || h.footprint.size() < 3) return {};
   const Vec2 u = min_rect(c.footprint).axis, w = min_rect(h.footprint).axis;
-  if (u.norm() < 0.5 || w.norm() < 0.5 || std::abs(u.dot(w)) < std::cos(30.0 * kPi / 180.0)) return 0;
+  if (u.norm() < 0.5 || w.norm() < 0.5) return {};
+  const double along = std::abs(u.dot(w));
+  if (along < std::cos(30.0 * kPi / 180.0) && along > std::sin(30.0 * kPi / 180.0)) return {};
   auto extent = [&](const Poly& poly) {
     double lo = 1e18, hi = -1e18;
     for (const Vec2& q : poly) lo = std::min(lo, q.dot(u)), hi = std::max(hi, q.dot(u));
     return hi - lo;
   };
   const double eh = extent(h.footprint);
-  return eh > 0 ? extent(c.footprint) / eh : 0;
+  PanelRun r;
+  r.length_m = extent(c.footprint);
+  r.cover = eh > 0 ? r.length_m / eh : 0;
+  return r;
 }
 
 // Whether horizontal component `h` is a narrow strip (narrower than strip_max_width_m and
@@ -439,6 +452,8 @@ void validate(const RecognitionParams& p) {
   check(p.strip_max_width_m >= 0 && std::isfinite(p.strip_max_width_m), "strip_max_width_m");
   check(p.strip_min_aspect >= 1 && std::isfinite(p.strip_min_aspect), "strip_min_aspect");
   check(p.closed_panel_min_cover >= 0 && std::isfinite(p.closed_panel_min_cover), "closed_panel_min_cover");
+  check(p.closed_panel_min_length_m >= 0 && std::isfinite(p.closed_panel_min_length_m), "closed_panel_min_length_m");
+  check(p.main_height_margin_m >= 0 && !std::isnan(p.main_height_margin_m), "main_height_margin_m");
   check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
   check(p.vertex_top_margin_m >= 0, "vertex_top_margin_m");  // +inf = off
   check(p.front_side_min_aspect >= 0 && std::isfinite(p.front_side_min_aspect), "front_side_min_aspect");
@@ -535,23 +550,31 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     // stands inside the plane (clutter) must rise more than reach_m.
     const double margin = at_edge(c, h, p) ? p.level_tolerance_m : p.reach_m;
     const bool rising = rel[a].above && c.z_max > h.height + margin;
-    // A closed panel under the plane: a vertical plane below it, touching its edge, from its
-    // underside down more than reach_m (deeper than a table's apron), along its long side and
-    // over at least closed_panel_min_cover of its length — a chest's front or back, a couch's
-    // front. A table on legs has none; a desk's drawer pedestal covers a part of its length.
-    const bool closed_panel = c.type == ComponentType::vertical && rel[a].below &&
-                              c.z_max >= h.height - p.reach_m && c.z_min <= h.height - p.reach_m &&
-                              polygon_distance(footprint_of(c), footprint_of(h)) <= p.touch_distance_m / 3 &&
-                              panel_cover(c, h) >= p.closed_panel_min_cover;
+    // A closed panel under the plane: a vertical plane below it, at its edge (outside it or
+    // within touch_distance_m / 3 of its border), from its underside down more than reach_m
+    // (deeper than a table's apron), along one of its sides, and over at least
+    // closed_panel_min_cover of that side's length — a chest's front or back, a couch's front —
+    // or at least closed_panel_min_length_m of it — a bed's side or foot, partly hidden. A table
+    // on legs has none; a desk's drawer pedestal stands inside its footprint or covers a part of
+    // its length, narrower than that.
+    bool closed_panel = c.type == ComponentType::vertical && rel[a].below &&
+                        c.z_max >= h.height - p.reach_m && c.z_min <= h.height - p.reach_m &&
+                        polygon_distance(footprint_of(c), footprint_of(h)) <= p.touch_distance_m / 3;
+    if (closed_panel) {
+      const PanelRun run = panel_run(c, h);
+      closed_panel = at_edge(c, h, p) &&
+                     (run.cover >= p.closed_panel_min_cover || run.length_m >= p.closed_panel_min_length_m);
+    }
     if (!free_leg && !rising && !rel[a].upright && !closed_panel) continue;
     bool fits = false;
     for (int pos : s.order) {
       const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
       if (may_be(v, c, rel[a])) fits = true;
     }
-    // an upright only rules out a model none of whose vertices it could be: seen from behind,
-    // a headboard shows its back, which the back views leave out but which is still the bed's
-    // (an edge-on upright may be a post of any vertical vertex: a headboard's, a footboard's)
+    // an upright only rules out a model none of whose vertices it could be: a view leaves out
+    // the parts whose faces the robot does not see, yet a board seen from its other side is
+    // still the piece's (an edge-on upright may be a post of any vertical vertex: a
+    // headboard's, a footboard's)
     if (!free_leg && !rising && !closed_panel)
       for (std::size_t j = 0; j < model.vertices.size(); ++j)
         if (static_cast<int>(j) != model.main &&
@@ -717,7 +740,11 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
     // more than the extraction's area error is not that model (a double bed's mattress is no
     // couch seat)
     const bool too_large = h.area > (1.0 + p.max_area_excess) * (mv.area.value + mv.area.eps);
-    if (apply_threshold && (ms < p.candidate_threshold || !large || too_large)) continue;
+    // a plane's height does not change with occlusion: one farther from the model's height than
+    // its epsilon plus main_height_margin_m is not that model's main plane, however lenient
+    // Eq. 8 is (a strip at a wall's foot, 0.14 m high, scores 0.63 as a 0.55 m mattress)
+    const bool off_height = std::abs(h.height - mv.height.value) - mv.height.eps > p.main_height_margin_m;
+    if (apply_threshold && (ms < p.candidate_threshold || !large || too_large || off_height)) continue;
     Candidate c;
     c.model = static_cast<int>(m);
     c.main_similarity = ms;
