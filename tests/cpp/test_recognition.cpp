@@ -498,6 +498,7 @@ TEST(Recognition, ParamsValidated) {
       [](P& p) { p.unseen_top_min_similarity = -1; }, [](P& p) { p.unseen_top_max_depression_deg = 95; },
       [](P& p) { p.sensor_height_m = std::numeric_limits<double>::infinity(); },
       [](P& p) { p.closed_panel_min_length_m = -0.5; }, [](P& p) { p.main_height_margin_m = -0.1; },
+      [](P& p) { p.box_clutter_max_width_m = std::numeric_limits<double>::quiet_NaN(); },
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE("bad parameter " + std::to_string(k));
@@ -890,6 +891,28 @@ TEST(Recognition, AHeadboardSeenFromBehindIsTheBeds) {
     if (bed.vertices[static_cast<std::size_t>(m.vertex)].name == "headboard") headboard = m.component == 1;
   EXPECT_TRUE(headboard);
   EXPECT_EQ(bed.views[static_cast<std::size_t>(h.view)].name.rfind("back", 0), 0u) << "a back view";
+}
+
+// box_clutter_max_width_m (rule 31): a chest of drawers (0.45 x 0.9 m top at 0.77 m) seen from
+// its front, a box 0.2 m tall standing on the top at the front edge. The extraction joins the
+// box's face to the front panel below it: one plane 0.2 m wide from the floor cut up to
+// 0.97 m, across the top's level. On a box of panels that is clutter, so the chest is the
+// answer; with the rule off the plane is an upright that no vertex of the chest can be, and
+// so it is when the plane rises 0.3 m (more than reach_m), or is 0.4 m wide.
+TEST(Recognition, ClutterOnABoxsTopEdgeIsNoPartOfIt) {
+  REQUIRE_MODELS();
+  auto chest = [](double top, double y1) {
+    const std::vector<domus::Component> cs = {plane("h0", 2.5, 0.0, 0.45, 0.9, 0.77),
+                                              panel("v0", 2.275, -0.45, 2.275, 0.05, 0.10, 0.76),
+                                              panel("v1", 2.275, 0.05, 2.275, y1, 0.10, top)};
+    return cs;
+  };
+  EXPECT_EQ(domus::recognise_main(chest(0.97, 0.25), 0, models(), {}).label, "chest_of_drawers");
+  domus::RecognitionParams off;
+  off.box_clutter_max_width_m = 0;
+  EXPECT_NE(domus::recognise_main(chest(0.97, 0.25), 0, models(), off).label, "chest_of_drawers");
+  EXPECT_NE(domus::recognise_main(chest(1.07, 0.25), 0, models(), {}).label, "chest_of_drawers");
+  EXPECT_NE(domus::recognise_main(chest(0.97, 0.45), 0, models(), {}).label, "chest_of_drawers");
 }
 
 // own_rising_planes: a couch (2.0 m seat at 0.43 m facing -x, 0.6 m to the robot's left of its

@@ -71,6 +71,10 @@ struct RecognitionParams {
                                         //   front): it rules out views with no vertex for it
   double closed_panel_min_length_m = 0.5;  // ... or, at the main plane's edge, along at least
                                            //   this much of one of its sides (a bed's side) [m]
+  double box_clutter_max_width_m = 0.30;  // on a box model (vertical panels, no vertex above
+                                          //   its top) a vertical plane at most this wide and
+                                          //   rising at most reach_m above the top is clutter
+                                          //   on it: it demands no vertex; 0 = off [m]
   double main_height_margin_m = 0.20;  // a horizontal plane farther from a model's main height
                                        //   than its epsilon plus this is no candidate of that
                                        //   model (infinity: off) [m]

@@ -4,6 +4,7 @@
 // The models are Prolog files (models/*.pl) checked by library(domus_models) in the embedded
 // Prolog of this process (models_support.hpp); recognition runs in the C++ core, so the answer
 // is the same as domus_recognise/3's. A new model file is picked up at the next run, no rebuild.
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -168,9 +169,19 @@ class DetectCommand : public Command {
         if (c.best_hypothesis < 0) os << " no match";
       }
       os << "\n";
-      // The runner-ups' best hypotheses: why they lost.
+      // The runner-ups' best hypotheses, or why none of their views was consistent: why they lost.
       for (const Candidate& c : d.candidates) {
-        if (c.best_hypothesis < 0 || c.best_hypothesis == d.best_hypothesis) continue;
+        if (c.best_hypothesis < 0) {
+          std::vector<std::string> reasons;
+          for (const Hypothesis& h : d.hypotheses)
+            if (h.model == c.model && std::find(reasons.begin(), reasons.end(), h.reason) == reasons.end())
+              reasons.push_back(h.reason);
+          os << "     " << ms[static_cast<std::size_t>(c.model)].name << " no match:";
+          for (std::size_t k = 0; k < reasons.size(); ++k) os << (k ? "; " : " ") << reasons[k];
+          os << "\n";
+          continue;
+        }
+        if (c.best_hypothesis == d.best_hypothesis) continue;
         const Hypothesis& h = d.hypotheses[static_cast<std::size_t>(c.best_hypothesis)];
         const Model& m = ms[static_cast<std::size_t>(h.model)];
         os << "     " << m.name << " " << m.views[static_cast<std::size_t>(h.view)].name << ":";

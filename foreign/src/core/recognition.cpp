@@ -454,6 +454,7 @@ void validate(const RecognitionParams& p) {
   check(p.closed_panel_min_cover >= 0 && std::isfinite(p.closed_panel_min_cover), "closed_panel_min_cover");
   check(p.closed_panel_min_length_m >= 0 && std::isfinite(p.closed_panel_min_length_m), "closed_panel_min_length_m");
   check(p.main_height_margin_m >= 0 && !std::isnan(p.main_height_margin_m), "main_height_margin_m");
+  check(p.box_clutter_max_width_m >= 0 && std::isfinite(p.box_clutter_max_width_m), "box_clutter_max_width_m");
   check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
   check(p.vertex_top_margin_m >= 0, "vertex_top_margin_m");  // +inf = off
   check(p.front_side_min_aspect >= 0 && std::isfinite(p.front_side_min_aspect), "front_side_min_aspect");
@@ -524,6 +525,10 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   // The paper's "No match": a leg under the plane, or a plane rising above it, that no vertex
   // of the view could be.
   std::vector<Relations> rel(adjacent.size());
+  // a box of panels (a chest of drawers): clutter on its top may join a panel below (§3.3)
+  bool box = is_box(model) && std::any_of(model.vertices.begin(), model.vertices.end(), [](const ModelVertex& v) {
+               return v.type == ComponentType::vertical;
+             });
   for (std::size_t a = 0; a < adjacent.size(); ++a) {
     const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
     rel[a] = relations_of(c, h.height, p);
@@ -549,7 +554,15 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     // or edge-on board counts from level_tolerance_m above: a backrest, partly hidden; what
     // stands inside the plane (clutter) must rise more than reach_m.
     const double margin = at_edge(c, h, p) ? p.level_tolerance_m : p.reach_m;
-    const bool rising = rel[a].above && c.z_max > h.height + margin;
+    // On a box of panels (rule 31), a vertical plane no wider than box_clutter_max_width_m that
+    // rises no more than reach_m above the top is clutter standing on the top at its edge (a
+    // box, a pile of books), its face joined by the extraction to the panel below: it neither
+    // rises above the box nor is an upright. (A chair's backrest or a couch's arm, so narrow
+    // when seen edge-on, still counts for the models that have one.)
+    const bool clutter = box && p.box_clutter_max_width_m > 0 && c.type == ComponentType::vertical &&
+                         c.z_max <= h.height + p.reach_m &&
+                         c.footprint.size() >= 2 && min_rect(c.footprint).length <= p.box_clutter_max_width_m;
+    const bool rising = rel[a].above && c.z_max > h.height + margin && !clutter;
     // A closed panel under the plane: a vertical plane below it, at its edge (outside it or
     // within touch_distance_m / 3 of its border), from its underside down more than reach_m
     // (deeper than a table's apron), along one of its sides, and over at least
@@ -565,7 +578,7 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
       closed_panel = at_edge(c, h, p) &&
                      (run.cover >= p.closed_panel_min_cover || run.length_m >= p.closed_panel_min_length_m);
     }
-    if (!free_leg && !rising && !rel[a].upright && !closed_panel) continue;
+    if (!free_leg && !rising && !(rel[a].upright && !clutter) && !closed_panel) continue;
     bool fits = false;
     for (int pos : s.order) {
       const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
