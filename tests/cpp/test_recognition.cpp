@@ -746,6 +746,27 @@ TEST(Recognition, ABandAtAWallsCutTopIsNoMainPlane) {
   EXPECT_FALSE(domus::recognise(scene(0.55), models(), {}).detections.empty());
 }
 
+// Rule 32: a couch's seat (2.0 x 0.9 m at 0.45 m) whose front, from the floor cut to 0.46 m,
+// carries a few stray points from under the backrest, so that its footprint is a triangle
+// 0.5 m deep over the seat's middle (seed 3 scene_0092). That hull is no straight plane: the
+// seat stays a main plane and the couch is found. A straight plane through the middle (a
+// wall's depth step) still leaves no main plane.
+TEST(Recognition, AFatHullIsNoPlaneTheSeatLiesOn) {
+  REQUIRE_MODELS();
+  std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 0.9, 2.0, 0.45),
+                                      panel("v0", 2.55, -1.0, 2.55, 1.0, 0.10, 0.46),
+                                      panel("v1", 3.45, -1.0, 3.45, 1.0, 0.45, 0.85)};
+  cs[1].footprint = {{2.55, -1.0}, {2.55, 1.0}, {3.05, 0.1}};
+  const domus::Recognition r = domus::recognise(cs, models(), {});
+  ASSERT_EQ(r.detections.size(), 1u);
+  EXPECT_EQ(r.detections[0].label, "couch");
+  cs[1].footprint = {{2.55, -1.0}, {2.55, 1.0}, {3.0, 0.05}, {3.0, -0.05}};  // 0.45 m: still fat
+  EXPECT_EQ(domus::recognise(cs, models(), {}).detections.size(), 1u);
+  std::vector<domus::Component> step = cs;
+  step[1] = panel("v0", 3.0, -1.5, 3.0, 1.5, 0.10, 0.46);
+  EXPECT_TRUE(domus::recognise(step, models(), {}).detections.empty());
+}
+
 // A book standing in the middle of a chest's top (a 0.2 m wide plane from the top's level,
 // 0.89 m, up to 1.06 m; seed 4 scene_0023) lies on the top's centre, but it does not run from
 // below the top: the top is still a candidate, and the chest is found. A wall's depth step

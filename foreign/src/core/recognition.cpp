@@ -335,16 +335,17 @@ bool centred_on_vertical_plane(const std::vector<Component>& comps, int main, co
   // the middle of its footprint, not its points' centroid: a top seen from its front edge
   // has most of its points there, next to the front's plane
   const Vec2 mid = h.footprint.size() >= 3 ? min_rect(h.footprint).centre : Vec2(h.center.head<2>());
+  // (rule 32) only a plane that is one: a footprint wider than 2 touch_distance_m across is
+  // no straight plane but a hull over stray points (a couch's front with a few points from
+  // under its backrest spans the seat), and the seat's middle inside it says nothing
   for (const Component& v : comps)
     if (v.type == ComponentType::vertical && v.z_min <= h.height - p.level_tolerance_m && v.z_max >= h.height - p.level_tolerance_m &&
-        point_polygon_distance(mid, footprint_of(v)) <= p.touch_distance_m / 3)
+        point_polygon_distance(mid, footprint_of(v)) <= p.touch_distance_m / 3 &&
+        (v.footprint.size() < 3 || min_rect(v.footprint).width <= 2 * p.touch_distance_m))
       return true;
   return false;
 }
 
-// The share of horizontal plane `h`'s length that vertical plane `c` covers, when c runs along
-// h's long side (within 30 deg); 0 otherwise. A chest's front or back runs along its top's long
-// side; a desk pedestal's side runs along the desk's depth, its front covers a part.
 // How a vertical plane `c` runs along a side of horizontal plane `h`: its extent along its own
 // axis (the long axis of the smallest rectangle around its footprint) [m], and that extent as a
 // share of h's extent along the same axis. Zero unless c's axis is within 30 degrees of one of
