@@ -237,7 +237,8 @@ TEST(Recognition, BackrestOnItsRearLegsIsAnUpright) {
 }
 
 // The top of a thick board 0.22 x 1.8 m at 0.78 m (a couch's backrest, at a dining table's
-// height) is a strip, no candidate main plane; with the strip rule off it is taken for a piece.
+// height) is a strip, no candidate main plane; with the strip rule off (and rule 33, the board
+// being 8.2 times longer than wide) it is taken for a piece.
 TEST(Recognition, NarrowStripIsNoMainPlane) {
   REQUIRE_MODELS();
   Scene s;
@@ -249,6 +250,7 @@ TEST(Recognition, NarrowStripIsNoMainPlane) {
   EXPECT_EQ(detection_at(r, x, {2.5, 0.0}), nullptr);
   domus::RecognitionParams off;
   off.strip_max_width_m = 0;
+  off.band_min_aspect = std::numeric_limits<double>::infinity();
   const domus::Recognition r0 = domus::recognise(x.components, models(), off);
   const domus::Detection* d0 = detection_at(r0, x, {2.5, 0.0});
   ASSERT_NE(d0, nullptr);
@@ -498,7 +500,7 @@ TEST(Recognition, ParamsValidated) {
       [](P& p) { p.unseen_top_min_similarity = -1; }, [](P& p) { p.unseen_top_max_depression_deg = 95; },
       [](P& p) { p.sensor_height_m = std::numeric_limits<double>::infinity(); },
       [](P& p) { p.closed_panel_min_length_m = -0.5; }, [](P& p) { p.main_height_margin_m = -0.1; },
-      [](P& p) { p.box_clutter_max_width_m = std::numeric_limits<double>::quiet_NaN(); },
+      [](P& p) { p.box_clutter_max_width_m = std::numeric_limits<double>::quiet_NaN(); }, [](P& p) { p.band_min_aspect = 0.5; },
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE("bad parameter " + std::to_string(k));
@@ -765,6 +767,23 @@ TEST(Recognition, AFatHullIsNoPlaneTheSeatLiesOn) {
   std::vector<domus::Component> step = cs;
   step[1] = panel("v0", 3.0, -1.5, 3.0, 1.5, 0.10, 0.46);
   EXPECT_TRUE(domus::recognise(step, models(), {}).detections.empty());
+}
+
+// Rule 33 (band_min_aspect): a band 5.6 m long and 0.47 m deep at 0.52 m (the noisy foot of a
+// far wall cut by the image's top, seed 4 scene_0137) with a plane under one end is no main
+// plane, though it is too wide for a strip; a couch's seat 2.2 m long and 0.5 m deep is one.
+TEST(Recognition, ABandAlongAWallIsNoMainPlane) {
+  REQUIRE_MODELS();
+  auto scene = [](double length) {
+    return std::vector<domus::Component>{plane("h0", 5.2, 0.0, 0.47, length, 0.52),
+                                         panel("v0", 4.96, -length / 2, 5.3, -length / 2, 0.10, 0.50)};
+  };
+  EXPECT_TRUE(domus::recognise(scene(5.6), models(), {}).detections.empty());
+  domus::RecognitionParams off;
+  off.band_min_aspect = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(domus::recognise(scene(5.6), models(), off).detections.empty());
+  const std::vector<domus::Component> seat = {plane("h0", 3.0, 0.0, 0.5, 2.2, 0.45)};
+  EXPECT_FALSE(domus::recognise(seat, models(), {}).detections.empty());
 }
 
 // A book standing in the middle of a chest's top (a 0.2 m wide plane from the top's level,

@@ -280,6 +280,10 @@ test(bad_box_clutter_max_width, [throws(error(domain_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [box_clutter_max_width(-0.3)]).
 
+test(bad_band_min_aspect, [throws(error(domain_error(_, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [band_min_aspect(0.5)]).
+
 test(bad_main_height_margin_type, [throws(error(type_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [main_height_margin(wide)]).

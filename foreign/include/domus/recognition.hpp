@@ -65,6 +65,9 @@ struct RecognitionParams {
   double strip_min_aspect = 3.0;     //   around its footprint) and longer than strip_min_aspect
                                      //   times its width is a strip (the top of a backrest or an
                                      //   arm, a wall's step), no candidate main plane [m]
+  double band_min_aspect = 8.0;      // a horizontal plane longer than this times its width,
+                                     //   however wide, is a band along a wall, no candidate
+                                     //   main plane (infinity: off)
   double closed_panel_min_cover = 0.8;  // a vertical plane under the main plane, touching its
                                         //   edge, deeper than reach_m and along at least this
                                         //   share of its extent is a closed panel (a chest's

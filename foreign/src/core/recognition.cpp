@@ -378,7 +378,11 @@ PanelRun panel_run(const Component& c, const Component& h) {
 bool narrow_strip(const Component& h, const RecognitionParams& p) {
   if (h.footprint.size() < 3) return false;
   const Rect r = min_rect(h.footprint);
-  return r.width < p.strip_max_width_m && r.length > p.strip_min_aspect * r.width;
+  // (rule 33) however wide, a plane more than band_min_aspect times longer than wide is a band
+  // along a wall (a far wall's noisy foot cut by the image's top: 5.6 x 0.47 m), no furniture's
+  // top (a 2.4 m couch seat, half hidden, is 5 times longer than deep)
+  return (r.width < p.strip_max_width_m && r.length > p.strip_min_aspect * r.width) ||
+         r.length > p.band_min_aspect * r.width;
 }
 
 // Whether free legs under horizontal plane `main` (legs of its scene graph below its level,
@@ -456,6 +460,7 @@ void validate(const RecognitionParams& p) {
   check(p.closed_panel_min_length_m >= 0 && std::isfinite(p.closed_panel_min_length_m), "closed_panel_min_length_m");
   check(p.main_height_margin_m >= 0 && !std::isnan(p.main_height_margin_m), "main_height_margin_m");
   check(p.box_clutter_max_width_m >= 0 && std::isfinite(p.box_clutter_max_width_m), "box_clutter_max_width_m");
+  check(p.band_min_aspect >= 1 && !std::isnan(p.band_min_aspect), "band_min_aspect");
   check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
   check(p.vertex_top_margin_m >= 0, "vertex_top_margin_m");  // +inf = off
   check(p.front_side_min_aspect >= 0 && std::isfinite(p.front_side_min_aspect), "front_side_min_aspect");
