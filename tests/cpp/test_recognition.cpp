@@ -1086,6 +1086,13 @@ TEST(Recognition, UnseenTopRuleNeedsAnEdgeOnViewOfAFreeStandingBoxFront) {
   any.min_score = 0;
   EXPECT_TRUE(chest({panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 1.20)}, any)) << "1.20 m is within";
   EXPECT_FALSE(chest({panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 1.30)}, any)) << "too high for a chest";
+  // rule 34: a sliver 0.2 m wide from 0.6 m up (0.07 m2, less than half the smallest side's
+  // 0.15 m2) does not stand for a box, however well it matches; with max_occlusion 1 it may
+  const domus::Component sliver = panel("v0", 3.4, -0.1, 3.4, 0.1, 0.60, 0.95);
+  EXPECT_FALSE(chest({sliver}, any)) << "too small to stand for a box";
+  domus::RecognitionParams hidden = any;
+  hidden.max_occlusion = 1;
+  EXPECT_TRUE(chest({sliver}, hidden)) << "the area gate off";
   domus::Component ragged = front;
   ragged.z_max = 1.15;  // a few points up to 1.15 m, the bulk to 0.95 m
   EXPECT_FALSE(chest({ragged}, p)) << "its top is no straight edge";

@@ -955,10 +955,13 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
             vm.similarity = 0;
           }
           // occlusion only hides: a plane larger than the vertex's largest area by more than
-          // the extraction's error (max_area_excess) is not that vertex (a couch's back)
-          if (vm.component == i &&
-              c.area <= (1 + p.max_area_excess) * (model.vertices[static_cast<std::size_t>(vm.vertex)].area.value +
-                                                   model.vertices[static_cast<std::size_t>(vm.vertex)].area.eps))
+          // the extraction's error (max_area_excess) is not that vertex (a couch's back); and
+          // (rule 34), standing for the box as its main plane would, it shows at least as much
+          // of the vertex's smallest area as a main plane must (1 - max_occlusion): a sliver
+          // of a couch's arm or of a wall (0.06-0.08 m2) is no chest's side or front
+          const ModelVertex& av = model.vertices[static_cast<std::size_t>(vm.vertex)];
+          if (vm.component == i && c.area <= (1 + p.max_area_excess) * (av.area.value + av.area.eps) &&
+              c.area >= (1 - p.max_occlusion) * (av.area.value - av.area.eps))
             anchor = vm.similarity;
           wts.push_back(vm.weight);
           sims.push_back(vm.similarity);
