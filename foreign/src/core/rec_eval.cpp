@@ -66,6 +66,27 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
       }
   }
 
+  // The label a component's points mostly carry, and its share. Clutter lying on a top (books,
+  // boxes, cups) is part of the surface the robot sees but no piece: its points do not vote,
+  // and the share is of the other points, unless clutter makes up more than 2/3 of the
+  // component (then it is the clutter's, share of all points).
+  auto owner = [&](const Component& c) {
+    std::map<std::uint32_t, std::size_t> votes;
+    std::size_t clutter = 0;
+    for (auto i : c.indices) {
+      const std::uint32_t l = cloud.label[i];
+      ++votes[l];
+      if (label_kind(l) == PartKind::clutter) ++clutter;
+    }
+    const bool mostly_clutter = 3 * clutter > 2 * c.indices.size();
+    std::pair<std::uint32_t, std::size_t> best{0, 0};
+    for (const auto& v : votes)
+      if ((mostly_clutter || label_kind(v.first) != PartKind::clutter) && v.second > best.second) best = v;
+    const std::size_t of = mostly_clutter ? c.indices.size() : c.indices.size() - clutter;
+    return std::make_pair(best.first, of == 0 ? 0.0 : double(best.second) / double(of));
+  };
+  auto majority = owner;
+
   // each detection: the label its main component's points mostly carry
   struct Det {
     const Detection* d;
@@ -77,26 +98,10 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
     const Component& c = comps.at(static_cast<std::size_t>(d.main_component));
     if (c.indices.empty())
       throw Error(ErrorKind::domain, "evaluate_recognition needs the components' point indices (keep_indices)");
-    std::map<std::uint32_t, std::size_t> votes;
-    for (auto i : c.indices) ++votes[cloud.label[i]];
-    Det x{&d, 0, 0};
-    for (const auto& [l, n] : votes)
-      if (double(n) > x.share) {
-        x.label = l;
-        x.share = double(n);
-      }
-    x.share /= double(c.indices.size());
-    dets.push_back(x);
+    const auto [label, share] = owner(c);
+    dets.push_back(Det{&d, label, share});
   }
 
-  auto majority = [&](const Component& c) {
-    std::map<std::uint32_t, std::size_t> votes;
-    for (auto i : c.indices) ++votes[cloud.label[i]];
-    std::pair<std::uint32_t, std::size_t> best{0, 0};
-    for (const auto& v : votes)
-      if (v.second > best.second) best = v;
-    return std::make_pair(best.first, c.indices.empty() ? 0.0 : double(best.second) / double(c.indices.size()));
-  };
   auto part_name = [&](std::uint32_t label) {
     const PartTruth* p = truth.find(label);
     return "#" + std::to_string(label_instance(label)) + "." + (p ? p->name : std::string(to_string(label_kind(label))));
