@@ -15,7 +15,8 @@
 %        its top is above the mattress either way: relation(rising).
 %   sides and foot: the frame under the mattress, 0.10 m to 0.45-0.60 m: mean z
 %        0.24-0.36 m, deviation 0.08-0.16 m; sides 2.0 m long (0.5-1.1 m2), the foot
-%        0.9-1.8 m wide (0.3-0.9 m2). The two sides are opposite.
+%        0.9-1.8 m wide (0.3-0.9 m2). The two sides are opposite. The foot end may be a
+%        footboard rising a little above the mattress: relation(touching), below or not.
 %   legs / posts: many beds stand on legs or corner posts that show under or beside the
 %        frame: from the floor cut up to 0.25-0.70 m: mean z 0.15-0.45 m, deviation
 %        0.02-0.18 m, own-plane area 0.005-0.065 m2. Seen from everywhere.
@@ -27,7 +28,7 @@ main(bed, mattress).
 %      model vertex      type        role      features                                                        placement
 vertex(bed,  mattress,   horizontal, mattress, [height(0.55, 0.10), height_dev(0.030, 0.020), area(2.4, 1.4)],  [faces(up), front(short_side)]).
 vertex(bed,  headboard,  vertical,   headboard,[height(0.55, 0.10), height_dev(0.26, 0.06), area(1.2, 0.6)],    [at(back), faces(any), relation(rising)]).
-vertex(bed,  foot,       vertical,   front,    [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.6, 0.3)],    [at(front), faces(front), relation(below)]).
+vertex(bed,  foot,       vertical,   front,    [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.6, 0.3)],    [at(front), faces(front), relation(touching)]).
 vertex(bed,  left_side,  vertical,   side,     [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.8, 0.3)],    [at(left), faces(left), relation(below), opposites([right_side])]).
 vertex(bed,  right_side, vertical,   side,     [height(0.30, 0.06), height_dev(0.12, 0.04), area(0.8, 0.3)],    [at(right), faces(right), relation(below), opposites([left_side])]).
 

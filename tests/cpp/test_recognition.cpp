@@ -955,6 +955,32 @@ TEST(Recognition, ClutterOnABoxsTopEdgeIsNoPartOfIt) {
   EXPECT_NE(domus::recognise_main(chest(0.97, 0.45), 0, models(), {}).label, "chest_of_drawers");
 }
 
+// Rule 35: a 1.0 x 2.0 m plane at 0.50 m with, across its near short end, a plane from the
+// floor cut up to 0.65 m (a couch's arm, 0.15 m above its seat). The bed's headboard can top
+// out no lower than even_top(0.45, 0.20) = 0.80 m, so that plane is no headboard (0.65 <
+// 0.80 - vertex_top_margin_m); up to 1.0 m it is one, and so it is up to 0.65 m when the
+// image cuts its top.
+TEST(Recognition, APlaneTooLowForAHeadboardIsNone) {
+  REQUIRE_MODELS();
+  auto headboard_matched = [](double top, bool cut) {
+    std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 2.0, 1.0, 0.50),
+                                        panel("v0", 1.98, -0.5, 1.98, 0.5, 0.10, top)};
+    cs[1].top_cut = cut;
+    const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
+    const domus::Model& bed = *model_named("bed");
+    const int hb = vertex_index(bed, "headboard");
+    for (const domus::Hypothesis& h : d.hypotheses) {
+      if (models()[static_cast<std::size_t>(h.model)].name != "bed") continue;
+      for (const domus::VertexMatch& m : h.matches)
+        if (m.vertex == hb && m.component == 1) return true;
+    }
+    return false;
+  };
+  EXPECT_FALSE(headboard_matched(0.65, false));
+  EXPECT_TRUE(headboard_matched(1.00, false));
+  EXPECT_TRUE(headboard_matched(0.65, true));
+}
+
 // own_rising_planes: a couch (2.0 m seat at 0.43 m facing -x, 0.6 m to the robot's left of its
 // line of sight, so that its front-left view is the one seen; backrest, front, both arms' inner
 // faces rising to 0.65 m; the backrest and the front between them stop 0.2 m short of each)

@@ -623,9 +623,10 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
         break;
       }
     }
-    // The highest top a plane with this vertex's features can have: even_top of its mean and
-    // deviation, both at their largest (value + epsilon).
+    // The highest and the lowest top a plane with this vertex's features can have: even_top of
+    // its mean and deviation, both at their largest (value + epsilon) or smallest.
     const double top_max = even_top(v.height.value + v.height.eps, v.height_dev.value + v.height_dev.eps);
+    const double top_min = even_top(v.height.value - v.height.eps, std::max(0.0, v.height_dev.value - v.height_dev.eps));
     for (std::size_t a = 0; a < adjacent.size(); ++a) {
       const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
       if (!may_be(v, c, rel[a])) continue;
@@ -636,6 +637,16 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
       // the top at its upper end, and a couch's arm plane may run on into what stands by it.
       if (v.type == ComponentType::vertical && (v.relation == Relation::above || v.relation == Relation::across) &&
           c.z_max > top_max + p.vertex_top_margin_m)
+        continue;
+      // (rule 35) A part's top is a free edge that a nearer thing rarely hides (it would have
+      // to stand taller), so neither is a plane whose top stays more than vertex_top_margin_m
+      // below the lowest top such a part can have (even_top of its mean and deviation at their
+      // smallest), unless the image cuts it: a couch's arm, 0.15 m above the seat, is no
+      // headboard (0.80 m at least). The price: a headboard whose top something hides is left
+      // unmatched.
+      if (v.type == ComponentType::vertical && c.type == ComponentType::vertical && !c.top_cut &&
+          (v.relation == Relation::above || v.relation == Relation::across || v.relation == Relation::rising) &&
+          c.z_max < top_min - p.vertex_top_margin_m)
         continue;
       const Vec2 d = c.center.head<2>() - h.center.head<2>();
       if (v.has_center) {
