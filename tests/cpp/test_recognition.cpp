@@ -981,6 +981,24 @@ TEST(Recognition, APlaneTooLowForAHeadboardIsNone) {
   EXPECT_TRUE(headboard_matched(0.65, true));
 }
 
+// Rule 37: two chests of drawers side by side, 0.96 m and 1.05 m high, their fronts in one
+// plane (seed 7 scene_0074). The extraction gives the lower chest's front and the first part
+// of its neighbour's as one component, up to the taller top (its foot hidden: from 0.25 m),
+// and the rest of the taller front as another. The lower chest, with the larger top, takes the first as its front; the
+// taller one's top lies at that plane's top edge, but a front is a part below its chest, so
+// the edge is not the first chest's: both are found.
+TEST(Recognition, TwoChestsSideBySideShareAFrontAndStayTwo) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> cs = {plane("h0", 2.4, -0.4, 0.45, 0.7, 0.96),
+                                            plane("h1", 2.4, 0.3, 0.45, 0.6, 1.05),
+                                            panel("v0", 2.175, -0.75, 2.175, 0.2, 0.25, 1.05),
+                                            panel("v1", 2.175, 0.2, 2.175, 0.6, 0.10, 1.05)};
+  const domus::Recognition r = domus::recognise(cs, models(), {});
+  int chests = 0;
+  for (const domus::Detection& d : r.detections) chests += d.label == "chest_of_drawers";
+  EXPECT_EQ(chests, 2);
+}
+
 // own_rising_planes: a couch (2.0 m seat at 0.43 m facing -x, 0.6 m to the robot's left of its
 // line of sight, so that its front-left view is the one seen; backrest, front, both arms' inner
 // faces rising to 0.65 m; the backrest and the front between them stop 0.2 m short of each)

@@ -1034,6 +1034,11 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
            comps[static_cast<std::size_t>(r.detections[b].main_component)].area;
   });
   std::vector<int> owner(comps.size(), -1);
+  // whether the owner took the plane as a part that may rise above its main plane (a
+  // backrest, an arm, a headboard, a rear, a couch's front joined to its arm): only such a
+  // plane's top edge is the owner's. A part below it (a chest's front) may run on into a
+  // neighbour's: two chests side by side give one front plane, up to the taller top (rule 37)
+  std::vector<char> owner_rises(comps.size(), 0);
   for (std::size_t k : order) {
     Detection& d = r.detections[k];
     if (d.model < 0 || d.best_hypothesis < 0) continue;
@@ -1046,7 +1051,7 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
       }
     const double H = comps[static_cast<std::size_t>(d.main_component)].height;
     for (int a : d.adjacent)
-      if (d.part_of < 0 && owner[static_cast<std::size_t>(a)] >= 0 &&
+      if (d.part_of < 0 && owner[static_cast<std::size_t>(a)] >= 0 && owner_rises[static_cast<std::size_t>(a)] &&
           std::abs(comps[static_cast<std::size_t>(a)].z_max - H) <= p.level_tolerance_m)
         d.part_of = owner[static_cast<std::size_t>(a)];
     if (d.part_of >= 0) {
@@ -1054,9 +1059,13 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
       d.model = -1;
       continue;
     }
+    const Model& owner_model = models[static_cast<std::size_t>(d.model)];
     for (const VertexMatch& m : h.matches)
-      if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical)
+      if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical) {
         owner[static_cast<std::size_t>(m.component)] = static_cast<int>(k);
+        const Relation rv = owner_model.vertices[static_cast<std::size_t>(m.vertex)].relation;
+        owner_rises[static_cast<std::size_t>(m.component)] = rv != Relation::below;
+      }
     // and the planes rising above its main plane from its edge that its view left unmatched
     // but a vertex of its model could be (a couch's far arm, outside a front-right view):
     // another piece's part (the arm's top taken for a chest's) cannot take them
@@ -1073,6 +1082,7 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
         for (std::size_t j = 0; j < model.vertices.size(); ++j)
           if (static_cast<int>(j) != model.main && may_be(model.vertices[j], c, rel)) {
             owner[static_cast<std::size_t>(a)] = static_cast<int>(k);
+            owner_rises[static_cast<std::size_t>(a)] = 1;
             break;
           }
       }
