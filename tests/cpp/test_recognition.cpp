@@ -48,6 +48,13 @@ const std::vector<domus::Model>& models() {
   return ms;
 }
 
+// Whether the model called `name` is among detection d's candidates.
+bool has_candidate(const domus::Detection& d, const std::string& name) {
+  for (const domus::Candidate& c : d.candidates)
+    if (models()[static_cast<std::size_t>(c.model)].name == name) return true;
+  return false;
+}
+
 #define REQUIRE_MODELS()                                                     \
   do {                                                                       \
     ASSERT_FALSE(models().empty()) << "swipl could not export the models"; \
@@ -459,34 +466,29 @@ TEST(Recognition, LegsAtTheCornersShowThePlaneWhole) {
     for (int k = 0; k < legs; ++k) cs.push_back(leg("l" + std::to_string(k), 2.0 + c[k][0], 0.3 + c[k][1], 0.44));
     return cs;
   };
-  auto has = [](const domus::Detection& d, const std::string& name) {
-    for (const domus::Candidate& c : d.candidates)
-      if (models()[static_cast<std::size_t>(c.model)].name == name) return true;
-    return false;
-  };
   const std::vector<domus::Component> four = scene(4);
   const domus::Detection d4 = domus::recognise_main(four, 0, models(), {});
-  EXPECT_FALSE(has(d4, "centre_table"));
-  EXPECT_FALSE(has(d4, "dining_table"));
+  EXPECT_FALSE(has_candidate(d4, "centre_table"));
+  EXPECT_FALSE(has_candidate(d4, "dining_table"));
   EXPECT_EQ(d4.label, "chair");
   // three corners fix the rectangle too
   const std::vector<domus::Component> three = scene(3);
-  EXPECT_FALSE(has(domus::recognise_main(three, 0, models(), {}), "centre_table"));
+  EXPECT_FALSE(has_candidate(domus::recognise_main(three, 0, models(), {}), "centre_table"));
   // two legs along one edge: the plane may be what is left in view of a larger top
   const std::vector<domus::Component> two = scene(2);
   const domus::Detection d2 = domus::recognise_main(two, 0, models(), {});
-  EXPECT_TRUE(has(d2, "centre_table"));
+  EXPECT_TRUE(has_candidate(d2, "centre_table"));
   domus::RecognitionParams off;
   off.corner_leg_margin_m = 0;
   const domus::Detection d0 = domus::recognise_main(four, 0, models(), off);
-  EXPECT_TRUE(has(d0, "centre_table"));
+  EXPECT_TRUE(has_candidate(d0, "centre_table"));
   EXPECT_EQ(d0.label, "centre_table");
   // legs 0.21 m in from the corners of a 0.5 m x 0.5 m plane (0.25 m2, under the middle of
   // what is seen of a larger top) are no corner legs
   std::vector<domus::Component> inner = {plane("h0", 2.0, 0.3, 0.5, 0.5, 0.46)};
   for (double dx : {-0.1, 0.1})
     for (double dy : {-0.1, 0.1}) inner.push_back(leg("l", 2.0 + dx, 0.3 + dy, 0.44));
-  EXPECT_TRUE(has(domus::recognise_main(inner, 0, models(), {}), "centre_table"));
+  EXPECT_TRUE(has_candidate(domus::recognise_main(inner, 0, models(), {}), "centre_table"));
 }
 
 TEST(Recognition, ParamsValidated) {
@@ -875,20 +877,15 @@ TEST(Recognition, ABoxsSidesSeenEdgeOnLeaveTheView) {
 // margin off (infinity) so is the 0.20 m plane.
 TEST(Recognition, APlaneFarFromTheModelsHeightIsNoCandidate) {
   REQUIRE_MODELS();
-  auto has = [](const domus::Detection& d, const std::string& name) {
-    for (const domus::Candidate& c : d.candidates)
-      if (models()[static_cast<std::size_t>(c.model)].name == name) return true;
-    return false;
-  };
   const std::vector<domus::Component> low = {plane("h0", 3.0, 0.0, 1.4, 2.0, 0.20)};
   const domus::ModelVertex& mattress = model_named("bed")->main_vertex();
   EXPECT_GT(domus::component_similarity(mattress, low[0], {}).similarity, 0.6);
-  EXPECT_FALSE(has(domus::recognise_main(low, 0, models(), {}), "bed"));
+  EXPECT_FALSE(has_candidate(domus::recognise_main(low, 0, models(), {}), "bed"));
   domus::RecognitionParams off;
   off.main_height_margin_m = std::numeric_limits<double>::infinity();
-  EXPECT_TRUE(has(domus::recognise_main(low, 0, models(), off), "bed"));
+  EXPECT_TRUE(has_candidate(domus::recognise_main(low, 0, models(), off), "bed"));
   const std::vector<domus::Component> platform = {plane("h0", 3.0, 0.0, 1.4, 2.0, 0.30)};
-  EXPECT_TRUE(has(domus::recognise_main(platform, 0, models(), {}), "bed"));
+  EXPECT_TRUE(has_candidate(domus::recognise_main(platform, 0, models(), {}), "bed"));
 }
 
 // closed_panel_min_length_m: a 0.9 x 1.6 m plane at a dining table's height (0.74 m) with a

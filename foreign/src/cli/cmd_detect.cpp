@@ -145,6 +145,17 @@ class DetectCommand : public Command {
     print_summary(os, r);
     const auto& cs = r.extraction.components;
     os << "furniture (" << rec.detections.size() << ", recognised in " << fmt("%.2f", rec.ms) << " ms):\n";
+    // " vertex=component (similarity)" for each vertex of a hypothesis's view, "-" if unmatched
+    auto matches = [&](const Hypothesis& h) {
+      const Model& m = ms[static_cast<std::size_t>(h.model)];
+      std::string out;
+      for (const VertexMatch& vm : h.matches) {
+        out += " " + m.vertices[static_cast<std::size_t>(vm.vertex)].name + "=" +
+               (vm.component >= 0 ? cs[static_cast<std::size_t>(vm.component)].id : std::string("-"));
+        if (vm.component >= 0) out += " (" + fmt("%.2f", vm.similarity) + ")";
+      }
+      return out;
+    };
     for (const Piece& pc : pieces(rec)) {
       const Detection& d = *pc.d;
       os << "  " << pc.id << " " << d.label << " " << fmt("%.3f", d.score) << " view " << view_name(pc, ms)
@@ -152,16 +163,7 @@ class DetectCommand : public Command {
          << ", " << fmt("%.2f", d.position.y()) << ", " << fmt("%.2f", d.position.z()) << ") m, yaw "
          << fmt("%.2f", d.yaw) << " rad" << (d.part_of >= 0 ? ", part of f" + std::to_string(d.part_of) : std::string())
          << "\n";
-      if (pc.h) {
-        const Model& m = ms[static_cast<std::size_t>(pc.h->model)];
-        os << "     matches:";
-        for (const VertexMatch& vm : pc.h->matches) {
-          os << " " << m.vertices[static_cast<std::size_t>(vm.vertex)].name << "="
-             << (vm.component >= 0 ? cs[static_cast<std::size_t>(vm.component)].id : std::string("-"));
-          if (vm.component >= 0) os << " (" << fmt("%.2f", vm.similarity) << ")";
-        }
-        os << "\n";
-      }
+      if (pc.h) os << "     matches:" << matches(*pc.h) << "\n";
       os << "     candidates:";
       for (const Candidate& c : d.candidates) {
         os << " " << ms[static_cast<std::size_t>(c.model)].name << " " << fmt("%.3f", c.score) << " (node "
@@ -184,13 +186,7 @@ class DetectCommand : public Command {
         if (c.best_hypothesis == d.best_hypothesis) continue;
         const Hypothesis& h = d.hypotheses[static_cast<std::size_t>(c.best_hypothesis)];
         const Model& m = ms[static_cast<std::size_t>(h.model)];
-        os << "     " << m.name << " " << m.views[static_cast<std::size_t>(h.view)].name << ":";
-        for (const VertexMatch& vm : h.matches) {
-          os << " " << m.vertices[static_cast<std::size_t>(vm.vertex)].name << "="
-             << (vm.component >= 0 ? cs[static_cast<std::size_t>(vm.component)].id : std::string("-"));
-          if (vm.component >= 0) os << " (" << fmt("%.2f", vm.similarity) << ")";
-        }
-        os << "\n";
+        os << "     " << m.name << " " << m.views[static_cast<std::size_t>(h.view)].name << ":" << matches(h) << "\n";
       }
     }
     std::string s = os.str();

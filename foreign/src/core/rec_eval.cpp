@@ -85,7 +85,6 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
     const std::size_t of = mostly_clutter ? c.indices.size() : c.indices.size() - clutter;
     return std::make_pair(best.first, of == 0 ? 0.0 : double(best.second) / double(of));
   };
-  auto majority = owner;
 
   // each detection: the label its main component's points mostly carry
   struct Det {
@@ -110,15 +109,15 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
     std::string s = comps[static_cast<std::size_t>(d.main_component)].id + " " + d.label + ", adjacent:";
     for (int a : d.adjacent) {
       const Component& c = comps[static_cast<std::size_t>(a)];
-      s += " " + c.id + "=" + part_name(majority(c).first);
+      s += " " + c.id + "=" + part_name(owner(c).first);
     }
     // components of the same piece that are not adjacent
-    const auto main_label = majority(comps[static_cast<std::size_t>(d.main_component)]).first;
+    const auto main_label = owner(comps[static_cast<std::size_t>(d.main_component)]).first;
     std::string others;
     for (std::size_t i = 0; i < comps.size(); ++i) {
       if (int(i) == d.main_component || std::find(d.adjacent.begin(), d.adjacent.end(), int(i)) != d.adjacent.end())
         continue;
-      const auto mj = majority(comps[i]);
+      const auto mj = owner(comps[i]);
       if (label_instance(mj.first) == label_instance(main_label))
         others += " " + comps[i].id + "=" + part_name(mj.first);
     }
@@ -140,7 +139,7 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
     po.evaluable = n >= ep.min_horizontal_points && m.part->visible_area_m2 >= ep.min_horizontal_area_m2;
     for (const Component& c : comps)
       if (c.type == ComponentType::horizontal) {
-        const auto mj = majority(c);
+        const auto mj = owner(c);
         if (mj.first == m.part->label && mj.second >= 0.5) po.extracted = true;
       }
     const Det* best = nullptr;

@@ -532,7 +532,7 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   // of the view could be.
   std::vector<Relations> rel(adjacent.size());
   // a box of panels (a chest of drawers): clutter on its top may join a panel below (§3.3)
-  bool box = is_box(model) && std::any_of(model.vertices.begin(), model.vertices.end(), [](const ModelVertex& v) {
+  const bool box = is_box(model) && std::any_of(model.vertices.begin(), model.vertices.end(), [](const ModelVertex& v) {
                return v.type == ComponentType::vertical;
              });
   for (std::size_t a = 0; a < adjacent.size(); ++a) {
@@ -1059,18 +1059,17 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
       d.model = -1;
       continue;
     }
-    const Model& owner_model = models[static_cast<std::size_t>(d.model)];
+    const Model& model = models[static_cast<std::size_t>(d.model)];
     for (const VertexMatch& m : h.matches)
       if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical) {
         owner[static_cast<std::size_t>(m.component)] = static_cast<int>(k);
-        const Relation rv = owner_model.vertices[static_cast<std::size_t>(m.vertex)].relation;
+        const Relation rv = model.vertices[static_cast<std::size_t>(m.vertex)].relation;
         owner_rises[static_cast<std::size_t>(m.component)] = rv != Relation::below;
       }
     // and the planes rising above its main plane from its edge that its view left unmatched
     // but a vertex of its model could be (a couch's far arm, outside a front-right view):
     // another piece's part (the arm's top taken for a chest's) cannot take them
     if (p.own_rising_planes) {
-      const Model& model = models[static_cast<std::size_t>(d.model)];
       const Component& hm = comps[static_cast<std::size_t>(d.main_component)];
       for (int a : d.adjacent) {
         const Component& c = comps[static_cast<std::size_t>(a)];
