@@ -9,7 +9,9 @@
 %        under the front or the arms: up to ~0.25 m, mean z 0.12-0.22 m, deviation 0-0.05 m,
 %        own-plane area 0.002-0.03 m2. Their small area gives them little weight.
 %   seat: cushion top 0.38-0.48 m; 2-seat 1.4x0.55 m (0.77 m2) to 3-seat 2.2x0.6 m
-%        (1.3 m2), partly occluded: 0.4-1.6 m2; soft: deviation 0.005-0.035 m.
+%        (1.3 m2), partly occluded: 0.4-1.6 m2; soft: deviation 0.005-0.035 m. The seat is
+%        0.50-0.85 m deep (a deep lounge sofa ~0.9 m), so its plane is at most 1.0 m wide
+%        (max_width, noise included); a bed's mattress, 0.8-1.8 m wide, is wider.
 %   backrest: from the seat to 0.75-0.95 m: mean z 0.56-0.72 m, deviation 0.07-0.15 m,
 %        1.4-2.2 m x 0.35-0.45 m: 0.4-1.2 m2. It stands at the back and faces the front.
 %   front: the seat's base, 0.10 m (floor cut) to ~0.40 m (relation touching, not below:
@@ -29,7 +31,7 @@ model(couch, [kind(category),
 main(couch, seat).
 
 %      model  vertex     type        role      features                                                        placement
-vertex(couch, seat,      horizontal, seat,     [height(0.43, 0.05), height_dev(0.020, 0.015), area(1.0, 0.6)],  [faces(up), front(long_side)]).
+vertex(couch, seat,      horizontal, seat,     [height(0.43, 0.05), height_dev(0.020, 0.015), area(1.0, 0.6), max_width(1.0)],  [faces(up), front(long_side)]).
 vertex(couch, backrest,  vertical,   backrest, [height(0.64, 0.08), height_dev(0.11, 0.04), area(0.8, 0.4)],    [at(back), faces(front), relation(above), opposites([rear])]).
 vertex(couch, front,     vertical,   front,    [height(0.26, 0.06), height_dev(0.09, 0.03), area(0.65, 0.4)],   [at(front), faces(front), relation(touching), opposites([rear])]).
 vertex(couch, rear,      vertical,   back,     [height(0.48, 0.08), height_dev(0.22, 0.05), area(1.3, 0.7)],    [at(back), faces(back), relation(across), opposites([backrest, front])]).

@@ -133,7 +133,8 @@ domus_load_models(Dir) :-
 %       is not an atom or properties that are not a list;
 %     - missing_main, several_mains(Vs), main_not_vertex(V),
 %       main_not_horizontal(V), main_faces_side(V, Side) (every view shows
-%       the main node: it faces up or any);
+%       the main node: it faces up or any), max_width_not_main(V) (only the
+%       main node may bound its width);
 %     - bad_vertex_name(V), duplicate_vertex(V), unknown_type(V, Type),
 %       bad_role(V, Role);
 %     - missing_feature(V, Name), bad_feature(V, Term) (a value that is not a
@@ -225,6 +226,9 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
         )
     ;   fault(File, Name, main_not_vertex(Main), PI)
     ),
+    forall(( member(vertex(V, _, _, F, _), Vertices), V \== Main,
+             memberchk(max_width(_), F) ),
+           fault(File, Name, max_width_not_main(V), PI)),
     check_edges(File, Name, Vertices, Edges, PI),
     check_connected(File, Name, Main, Vertices, Edges, PI),
     check_opposites(File, Name, Vertices, PI),
@@ -296,6 +300,8 @@ check_feature(File, Name, V, F, PI) :-
     ->  true
     ;   F = center(X, Y, Z, Eps),
         finite(X), finite(Y), finite(Z), finite(Eps), Eps >= 0
+    ->  true
+    ;   F = max_width(W), finite(W), W > 0
     ->  true
     ;   fault(File, Name, bad_feature(V, F), PI)
     ).
@@ -466,7 +472,8 @@ domus_model_property(Name, Property) :-
 %
 %   A vertex of a loaded model as written in its file: Type horizontal,
 %   vertical or leg; Features a list height(V, Eps), height_dev(V, Eps),
-%   area(V, Eps) [m, m, m^2] and optionally center(DX, DY, DZ, Eps) [m];
+%   area(V, Eps) [m, m, m^2] and optionally center(DX, DY, DZ, Eps) [m] and,
+%   on the main node, max_width(W) [m];
 %   Placement a list of faces(Side), at(Side), relation(R), front(Side) (main
 %   node), opposites(Vs).
 
@@ -553,8 +560,12 @@ vertex_dict(vertex(V, Type, Role, F, P), D) :-
     D0 = _{name: V, type: Type, role: Role, height: [H, HE], height_dev: [S, SE],
            area: [A, AE], faces: Fa, at: At, relation: R, front: Fr},
     (   memberchk(center(X, Y, Z, CE), F)
-    ->  D = D0.put(center, [X, Y, Z, CE])
-    ;   D = D0
+    ->  D1 = D0.put(center, [X, Y, Z, CE])
+    ;   D1 = D0
+    ),
+    (   memberchk(max_width(W), F)
+    ->  D = D1.put(max_width, W)
+    ;   D = D1
     ).
 
 default_relation(horizontal, touching).
@@ -687,6 +698,7 @@ fault_text(other_model(F), T) :- format(string(T), "~q is about another model", 
 fault_text(missing_main, "no main(Model, Vertex) fact: the main node is missing").
 fault_text(several_mains(Vs), T) :- format(string(T), "several main nodes ~w", [Vs]).
 fault_text(main_not_vertex(V), T) :- format(string(T), "the main node ~q is not a vertex", [V]).
+fault_text(max_width_not_main(V), T) :- format(string(T), "vertex ~q has max_width(_), which only the main node may have", [V]).
 fault_text(main_not_horizontal(V), T) :- format(string(T), "the main node ~q is not a horizontal plane", [V]).
 fault_text(main_faces_side(V, S), T) :- format(string(T), "the main node ~q faces ~q; every view shows it, so it faces up or any", [V, S]).
 fault_text(duplicate_vertex(V), T) :- format(string(T), "vertex ~q is defined twice", [V]).
@@ -694,7 +706,7 @@ fault_text(bad_vertex_name(V), T) :- format(string(T), "vertex name ~q is not an
 fault_text(unknown_type(V, Ty), T) :- format(string(T), "vertex ~q has unknown component type ~q (horizontal, vertical or leg)", [V, Ty]).
 fault_text(bad_role(V, R), T) :- format(string(T), "vertex ~q has role ~q, not an atom", [V, R]).
 fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks feature ~w(Value, Epsilon)", [V, F]).
-fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers, epsilon >= 0, height_dev and area >= 0)", [V, F]).
+fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers, epsilon >= 0, height_dev and area >= 0, max_width > 0)", [V, F]).
 fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), front(long_side|short_side|any), opposites(List))", [V, P]).
 fault_text(unknown_opposite(V, O), T) :- format(string(T), "vertex ~q lists opposite ~q, which is not a vertex", [V, O]).
 fault_text(asymmetric_opposites(V, O), T) :- format(string(T), "vertex ~q lists ~q as opposite but ~q does not list ~q", [V, O, O, V]).

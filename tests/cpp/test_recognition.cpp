@@ -302,15 +302,17 @@ TEST(Recognition, ClosedPanelRulesOutATableOnLegs) {
 
 // Occlusion only hides: a low platform 1.6 x 2.0 m at 0.45 m (a double mattress) is larger
 // than any couch seat the model allows (1.0 + 0.6 m2, +20 %), so the couch is no candidate;
-// with the rule off (max_area_excess very large) it is one.
+// with the rule off (max_area_excess very large, and the seat's max_width, rule 38, lifted:
+// the platform is too wide as well) it is one.
 TEST(Recognition, PlaneLargerThanTheModelAllowsIsNoCandidate) {
   REQUIRE_MODELS();
   Scene s;
   s.add_box(box_from_z(3.0, 0.0, 2.0, 1.6, 0.0, 0.45));
   const Camera cam = Camera::from_height_pitch_yaw(1.3, 25.0, 0.0);
   const domus::Extraction x = render_extract(s, cam);
+  std::vector<domus::Model> ms = models();
   auto candidate = [&](const domus::RecognitionParams& p, const std::string& cls) {
-    const domus::Recognition r = domus::recognise(x.components, models(), p);
+    const domus::Recognition r = domus::recognise(x.components, ms, p);
     const domus::Detection* d = detection_at(r, x, {3.0, 0.0}, 0.5);
     if (!d) return false;
     for (const auto& c : d->candidates)
@@ -319,6 +321,8 @@ TEST(Recognition, PlaneLargerThanTheModelAllowsIsNoCandidate) {
   };
   EXPECT_FALSE(candidate({}, "couch"));
   EXPECT_TRUE(candidate({}, "bed"));
+  for (domus::Model& m : ms) m.vertices[static_cast<std::size_t>(m.main)].max_width_m = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(candidate({}, "couch"));  // the area alone rules it out
   domus::RecognitionParams off;
   off.max_area_excess = 100;
   EXPECT_TRUE(candidate(off, "couch"));
@@ -886,6 +890,29 @@ TEST(Recognition, APlaneFarFromTheModelsHeightIsNoCandidate) {
   EXPECT_TRUE(has_candidate(domus::recognise_main(low, 0, models(), off), "bed"));
   const std::vector<domus::Component> platform = {plane("h0", 3.0, 0.0, 1.4, 2.0, 0.30)};
   EXPECT_TRUE(has_candidate(domus::recognise_main(platform, 0, models(), {}), "bed"));
+}
+
+// Rule 38 (models/couch.pl: the seat's max_width(1.0)): a 1.05 x 1.5 m plane at 0.45 m, a
+// bed's mattress partly hidden at its foot, is no couch seat, however well its height and area
+// (1.58 m2, inside the seat's 1.0 +- 0.6) fit; a 0.8 m deep one is. Without the bound the wide
+// one is a couch candidate too. An L-shaped seat (a corner sofa, filling less than
+// front_side_min_fill of its 1.6 x 1.6 m rectangle) is not held to it.
+TEST(Recognition, APlaneWiderThanTheModelsMaxWidthIsNoCandidate) {
+  REQUIRE_MODELS();
+  const domus::Model* couch = model_named("couch");
+  ASSERT_NE(couch, nullptr);
+  EXPECT_DOUBLE_EQ(couch->main_vertex().max_width_m, 1.0);
+  const std::vector<domus::Component> wide = {plane("h0", 3.0, 0.0, 1.05, 1.5, 0.45)};
+  const std::vector<domus::Component> deep = {plane("h0", 3.0, 0.0, 0.8, 1.5, 0.45)};
+  EXPECT_FALSE(has_candidate(domus::recognise_main(wide, 0, models(), {}), "couch"));
+  EXPECT_TRUE(has_candidate(domus::recognise_main(deep, 0, models(), {}), "couch"));
+  std::vector<domus::Model> unbounded = {*couch};
+  unbounded[0].vertices[static_cast<std::size_t>(unbounded[0].main)].max_width_m =
+      std::numeric_limits<double>::infinity();
+  EXPECT_EQ(domus::recognise_main(wide, 0, unbounded, {}).candidates.size(), 1u);
+  domus::Component ell = plane("h0", 3.0, 0.0, 1.6, 1.6, 0.45);
+  ell.area = 1.2;  // two 0.6 m deep arms of 1.6 m, meeting at the corner
+  EXPECT_TRUE(has_candidate(domus::recognise_main({ell}, 0, models(), {}), "couch"));
 }
 
 // closed_panel_min_length_m: a 0.9 x 1.6 m plane at a dining table's height (0.74 m) with a

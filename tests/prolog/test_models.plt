@@ -93,6 +93,15 @@ test(front_side, [nondet]) :-
     domus_model_vertex(bed, mattress, horizontal, _, _, P1), memberchk(front(short_side), P1),
     domus_model_vertex(couch, seat, horizontal, _, _, P2), memberchk(front(long_side), P2),
     domus_models_json(all, J), sub_string(J, _, _, _, "\"front\":\"short_side\"").
+test(max_width, [nondet]) :-
+    domus_model_vertex(couch, seat, horizontal, _, F, _), memberchk(max_width(1.0), F),
+    domus_models_json(all, J), sub_string(J, _, _, _, "\"max_width\":1.0").
+test(bad_max_width) :-
+    good_text(T), replace(T, "area(0.1, 0.05)]", "area(0.1, 0.05), max_width(0)]", B),
+    fault_of(B, bad_feature(top, max_width(0))).
+test(max_width_not_on_main) :-
+    good_text(T), replace(T, "area(0.02, 0.01)]", "area(0.02, 0.01), max_width(0.1)]", B),
+    fault_of(B, max_width_not_main(leg1)).
 test(bad_front_side) :-
     good_text(T), replace(T, "[faces(up)]", "[faces(up), front(wide)]", B),
     fault_of(B, bad_placement(top, front(wide))).

@@ -5,6 +5,7 @@
 // the JSON of domus_models_json/2 (docs/models.md, "JSON form").
 #pragma once
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -48,6 +49,10 @@ struct ModelVertex {
   Placement at = Placement::centre;
   Relation relation = Relation::touching;
   FrontSide front = FrontSide::any;  // main node only: the side of the main plane the front is on
+  // main node only: the widest the piece's main plane can be [m], the short side of the
+  // smallest rectangle around its footprint (occlusion only narrows a plane, so a wider one
+  // is not this model's; +inf = no bound)
+  double max_width_m = std::numeric_limits<double>::infinity();
 };
 
 struct ModelView {

@@ -142,6 +142,10 @@ std::vector<Model> models_from_json(const std::string& text) {
       v.at = enum_of(str(jv, "at", mn), places, mn, "placement");
       v.relation = enum_of(str(jv, "relation", mn), relations, mn, "relation");
       if (jv.contains("front")) v.front = enum_of(str(jv, "front", mn), fronts, mn, "front side");
+      if (jv.contains("max_width")) {
+        v.max_width_m = num(jv["max_width"], mn, "max_width");
+        if (!(v.max_width_m > 0)) bad(mn, "vertex " + v.name + ": max_width is not a positive number");
+      }
       if (jv.contains("center")) {
         const json& c = jv["center"];
         if (!c.is_array() || c.size() != 4) bad(mn, "\"center\" is not [dx, dy, dz, epsilon]");
@@ -162,6 +166,9 @@ std::vector<Model> models_from_json(const std::string& text) {
     m.main = vertex_index(field(jm, "main", mn));
     if (m.main_vertex().type != ComponentType::horizontal) bad(mn, "the main node is not horizontal");
     m.vertices[static_cast<std::size_t>(m.main)].relation = Relation::main;
+    for (std::size_t i = 0; i < m.vertices.size(); ++i)
+      if (static_cast<int>(i) != m.main && std::isfinite(m.vertices[i].max_width_m))
+        bad(mn, "vertex " + m.vertices[i].name + ": max_width is for the main node only");
     if (jm.contains("edges")) {
       for (const json& e : jm["edges"]) {
         if (!e.is_array() || e.size() != 2) bad(mn, "an edge is not [a, b]");

@@ -774,7 +774,16 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
     // its epsilon plus main_height_margin_m is not that model's main plane, however lenient
     // Eq. 8 is (a strip at a wall's foot, 0.14 m high, scores 0.63 as a 0.55 m mattress)
     const bool off_height = std::abs(h.height - mv.height.value) - mv.height.eps > p.main_height_margin_m;
-    if (apply_threshold && (ms < p.candidate_threshold || !large || too_large || off_height)) continue;
+    // rule 38: nor does occlusion widen one: a main plane wider than the model's max_width (the
+    // short side of its smallest rectangle) is not that model's (a bed's mattress, 1.1 m wide
+    // with its side seen, is no couch seat, at most 0.85 m deep). Only for planes that fill
+    // front_side_min_fill of their rectangle: an L-shaped corner sofa's seat is wide as a whole.
+    bool too_wide = false;
+    if (std::isfinite(mv.max_width_m) && h.footprint.size() >= 3) {
+      const Rect r = min_rect(h.footprint);
+      too_wide = r.width > mv.max_width_m && h.area >= p.front_side_min_fill * r.width * r.length;
+    }
+    if (apply_threshold && (ms < p.candidate_threshold || !large || too_large || off_height || too_wide)) continue;
     Candidate c;
     c.model = static_cast<int>(m);
     c.main_similarity = ms;
