@@ -1170,3 +1170,31 @@ TEST(Recognition, UnseenTopRuleNeedsAnEdgeOnViewOfAFreeStandingBoxFront) {
   ASSERT_EQ(split.detections.size(), 1u);
   EXPECT_EQ(split.detections[0].label, "chest_of_drawers");
 }
+
+// Rule 39 (seed 1 scene_0014): a couch facing the robot (-x), its seat split in two planes —
+// h0 (1.3 m) with the backrest v0 and the front v1 under it, h1 (0.65 m) with the backrest and
+// its own front v2 — and at its near end the arm's top h2 (0.6 x 0.3 m at 0.70 m) with the
+// arm's outer face v3 below it. h1 is part of the couch (the backrest is the couch's); the arm's
+// top with v3 as a front and v2 as a side looks like a chest (0.96). v2, matched by the part h1,
+// is the couch's too, so the "chest" is part of the couch, not an extra piece.
+TEST(Recognition, APlaneAPartMatchedBelongsToItsPiece) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> cs = {
+      plane("h0", 3.0, 2.15, 0.6, 1.3, 0.43),       plane("h1", 3.0, 0.975, 0.6, 0.65, 0.43),
+      panel("v0", 3.3, 0.8, 3.3, 2.8, 0.43, 0.85),  panel("v1", 2.7, 1.5, 2.7, 2.8, 0.10, 0.43),
+      panel("v2", 2.7, 0.3, 2.7, 1.3, 0.10, 0.45),  plane("h2", 3.0, 0.45, 0.6, 0.30, 0.70),
+      panel("v3", 2.7, 0.3, 3.3, 0.3, 0.10, 0.70)};
+  const domus::Recognition r = domus::recognise(cs, models(), {});
+  std::map<std::string, const domus::Detection*> by_main;
+  for (const domus::Detection& d : r.detections) by_main[cs[static_cast<std::size_t>(d.main_component)].id] = &d;
+  ASSERT_EQ(by_main.size(), 3u);
+  EXPECT_EQ(by_main["h0"]->label, "couch");
+  const int couch = static_cast<int>(by_main["h0"] - r.detections.data());
+  EXPECT_EQ(by_main["h1"]->part_of, couch);
+  // the arm's top would be a chest by its own scene graph
+  ASSERT_FALSE(by_main["h2"]->candidates.empty());
+  EXPECT_EQ(models()[static_cast<std::size_t>(by_main["h2"]->candidates[0].model)].name, "chest_of_drawers");
+  EXPECT_GT(by_main["h2"]->candidates[0].score, 0.9);
+  EXPECT_EQ(by_main["h2"]->label, "unknown");
+  EXPECT_EQ(by_main["h2"]->part_of, couch);
+}

@@ -1064,6 +1064,18 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
           std::abs(comps[static_cast<std::size_t>(a)].z_max - H) <= p.level_tolerance_m)
         d.part_of = owner[static_cast<std::size_t>(a)];
     if (d.part_of >= 0) {
+      // (rule 39) a piece of another piece: the planes it matched that nobody owns yet are that
+      // piece's too (a couch's seat split in two: the front under its smaller half is the
+      // couch's, so a chest made of the arm's top and that front is part of the couch as well)
+      {
+        const Model& pm = models[static_cast<std::size_t>(d.model)];
+        for (const VertexMatch& m : h.matches)
+          if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical &&
+              owner[static_cast<std::size_t>(m.component)] < 0) {
+            owner[static_cast<std::size_t>(m.component)] = d.part_of;
+            owner_rises[static_cast<std::size_t>(m.component)] = pm.vertices[static_cast<std::size_t>(m.vertex)].relation != Relation::below;
+          }
+      }
       d.label = "unknown";
       d.model = -1;
       continue;
