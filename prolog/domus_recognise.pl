@@ -52,6 +52,9 @@ rec_option(closed_panel_min_length, float).
 rec_option(main_height_margin, float).
 rec_option(box_clutter_max_width, float).
 rec_option(band_min_aspect, float).
+rec_option(clutter_min_rise, float).
+rec_option(clutter_max_rise, float).
+rec_option(clutter_min_area_ratio, float).
 rec_option(max_area_excess, float).
 rec_option(shelf_margin, float).
 rec_option(corner_leg_margin, float).
@@ -118,6 +121,8 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       strip_min_aspect(+F) 3.0, closed_panel_min_cover(+F) 0.8,
 %       closed_panel_min_length(+M) 0.5, main_height_margin(+M) 0.20,
 %       box_clutter_max_width(+M) 0.30, band_min_aspect(+F) 8.0,
+%       clutter_min_rise(+M) 0.03, clutter_max_rise(+M) 0.25 (0 = off),
+%       clutter_min_area_ratio(+F) 2.0,
 %       max_area_excess(+F) 0.2, shelf_margin(+M) 0.05,
 %       corner_leg_margin(+M) 0.12, vertex_top_margin(+M) 0.10,
 %       front_side_min_aspect(+F) 1.5, front_side_min_fill(+F) 0.5,

@@ -507,6 +507,8 @@ TEST(Recognition, ParamsValidated) {
       [](P& p) { p.sensor_height_m = std::numeric_limits<double>::infinity(); },
       [](P& p) { p.closed_panel_min_length_m = -0.5; }, [](P& p) { p.main_height_margin_m = -0.1; },
       [](P& p) { p.box_clutter_max_width_m = std::numeric_limits<double>::quiet_NaN(); }, [](P& p) { p.band_min_aspect = 0.5; },
+      [](P& p) { p.clutter_min_rise_m = -0.01; }, [](P& p) { p.clutter_max_rise_m = std::numeric_limits<double>::infinity(); },
+      [](P& p) { p.clutter_min_area_ratio = 0.5; },
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE("bad parameter " + std::to_string(k));
@@ -1169,6 +1171,30 @@ TEST(Recognition, UnseenTopRuleNeedsAnEdgeOnViewOfAFreeStandingBoxFront) {
       {panel("v0", 3.4, -0.4, 3.4, 0.05, 0.10, 0.95), panel("v1", 3.4, 0.15, 3.4, 0.4, 0.10, 0.95)}, models(), p);
   ASSERT_EQ(split.detections.size(), 1u);
   EXPECT_EQ(split.detections[0].label, "chest_of_drawers");
+}
+
+// Rule 40 (seed 9 scene_0015): a box 0.30 x 0.25 x 0.17 m standing on a centre table's top
+// (1.0 x 0.6 m at 0.43 m) near its back edge: the box's top, 0.17 m higher and an eighth the
+// size, with the box's faces below it, made a chest of drawers. Lying over the larger plane,
+// that close above it, it is clutter on it, no main plane; with the rule off it is a
+// candidate. A top 0.30 m above the table (out of the rise window) still is one.
+TEST(Recognition, APlaneStandingOnALargerOneIsNoMainPlane) {
+  REQUIRE_MODELS();
+  auto scene = [](double box_top) {
+    return std::vector<domus::Component>{plane("h0", 3.0, 0.0, 0.6, 1.0, 0.43), plane("h1", 3.1, 0.2, 0.25, 0.30, box_top),
+                                         panel("v0", 2.975, 0.05, 2.975, 0.35, 0.43, box_top),
+                                         panel("v1", 2.975, 0.05, 3.225, 0.05, 0.43, box_top)};
+  };
+  auto main_plane = [](const std::vector<domus::Component>& cs, const domus::RecognitionParams& p) {
+    for (const domus::Detection& d : domus::recognise(cs, models(), p).detections)
+      if (cs[static_cast<std::size_t>(d.main_component)].id == "h1") return true;
+    return false;
+  };
+  EXPECT_FALSE(main_plane(scene(0.60), {}));
+  domus::RecognitionParams off;
+  off.clutter_max_rise_m = 0;
+  EXPECT_TRUE(main_plane(scene(0.60), off));
+  EXPECT_TRUE(main_plane(scene(0.73), {}));
 }
 
 // Rule 39 (seed 1 scene_0014): a couch facing the robot (-x), its seat split in two planes —

@@ -280,6 +280,14 @@ test(bad_box_clutter_max_width, [throws(error(domain_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [box_clutter_max_width(-0.3)]).
 
+test(bad_clutter_min_area_ratio, [throws(error(domain_error(_, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [clutter_min_area_ratio(0.5)]).
+
+test(bad_clutter_max_rise_type, [throws(error(type_error(_, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [clutter_max_rise(high)]).
+
 test(bad_band_min_aspect, [throws(error(domain_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [band_min_aspect(0.5)]).

@@ -84,6 +84,11 @@ struct RecognitionParams {
   double shelf_margin_m = 0.05;      // a horizontal plane whose footprint lies within this of a
                                      //   plane more than level_tolerance_m above it (all of it)
                                      //   is a shelf under a top, no candidate main plane [m]
+  double clutter_min_rise_m = 0.03;  // (rule 40) a horizontal plane whose footprint lies within
+  double clutter_max_rise_m = 0.25;  //   shelf_margin_m of a plane lower by this much (min to max,
+  double clutter_min_area_ratio = 2; //   clutter_max_rise_m 0 = off) and at least this many times
+                                     //   larger stands on it: a box or a book on a table, no
+                                     //   candidate main plane [m, m, ratio]
   double max_area_excess = 0.2;      // a main plane larger than (1 + this) * the model's largest
                                      //   main area (value + epsilon) is no candidate for it
   double vertex_top_margin_m = 0.10; // a vertical plane whose top (z_max) rises more than this

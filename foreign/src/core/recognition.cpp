@@ -434,6 +434,32 @@ bool under_a_plane(const std::vector<Component>& comps, int main, const Recognit
   return false;
 }
 
+// Rule 40: whether horizontal component `main` stands on a larger plane below it: its
+// footprint lies (all of it, within shelf_margin_m) over a horizontal plane clutter_min_rise_m to
+// clutter_max_rise_m lower and at least clutter_min_area_ratio times larger. A box, a pile of
+// books or a cup on a table or a chest has such a top, which looked like a small chest's top with
+// the box's face below it as its side; no piece's main plane rests on a larger one that close.
+// The mirror of under_a_plane's shelf.
+bool on_a_plane(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
+  const Component& h = comps[static_cast<std::size_t>(main)];
+  if (p.clutter_max_rise_m <= 0 || h.footprint.size() < 3) return false;
+  for (std::size_t j = 0; j < comps.size(); ++j) {
+    const Component& t = comps[j];
+    if (static_cast<int>(j) == main || t.type != ComponentType::horizontal || t.footprint.size() < 3 ||
+        t.height > h.height - p.clutter_min_rise_m || t.height < h.height - p.clutter_max_rise_m ||
+        t.area < p.clutter_min_area_ratio * h.area)
+      continue;
+    bool all = true;
+    for (const Vec2& q : h.footprint)
+      if (point_polygon_distance(q, t.footprint) > p.shelf_margin_m) {
+        all = false;
+        break;
+      }
+    if (all) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void validate(const RecognitionParams& p) {
@@ -461,6 +487,9 @@ void validate(const RecognitionParams& p) {
   check(p.main_height_margin_m >= 0 && !std::isnan(p.main_height_margin_m), "main_height_margin_m");
   check(p.box_clutter_max_width_m >= 0 && std::isfinite(p.box_clutter_max_width_m), "box_clutter_max_width_m");
   check(p.band_min_aspect >= 1 && !std::isnan(p.band_min_aspect), "band_min_aspect");
+  check(p.clutter_min_rise_m >= 0 && std::isfinite(p.clutter_min_rise_m), "clutter_min_rise_m");
+  check(p.clutter_max_rise_m >= 0 && std::isfinite(p.clutter_max_rise_m), "clutter_max_rise_m");
+  check(p.clutter_min_area_ratio >= 1 && std::isfinite(p.clutter_min_area_ratio), "clutter_min_area_ratio");
   check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
   check(p.vertex_top_margin_m >= 0, "vertex_top_margin_m");  // +inf = off
   check(p.front_side_min_aspect >= 0 && std::isfinite(p.front_side_min_aspect), "front_side_min_aspect");
@@ -1027,6 +1056,7 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
     if (centred_on_vertical_plane(comps, static_cast<int>(i), p)) continue;
     if (narrow_strip(comps[i], p)) continue;
     if (under_a_plane(comps, static_cast<int>(i), p)) continue;
+    if (on_a_plane(comps, static_cast<int>(i), p)) continue;
     Detection d = recognise_main(comps, static_cast<int>(i), models, p, true);
     if (d.candidates.empty()) continue;
     r.detections.push_back(std::move(d));
