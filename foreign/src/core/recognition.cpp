@@ -411,6 +411,11 @@ bool seen_whole(const std::vector<Component>& comps, const std::vector<int>& adj
   return corner[0] + corner[1] + corner[2] + corner[3] >= 3;
 }
 
+// Whether every vertex of footprint a lies within margin [m] of footprint b.
+bool footprint_within(const Poly& a, const Poly& b, double margin) {
+  return std::all_of(a.begin(), a.end(), [&](const Vec2& q) { return point_polygon_distance(q, b) <= margin; });
+}
+
 // Whether horizontal component `h` lies wholly under a higher horizontal plane (more than
 // level_tolerance_m above it; every vertex of h's footprint within shelf_margin_m of that
 // plane's footprint): a shelf under a table's top or in a cupboard, no surface of a piece of
@@ -423,13 +428,7 @@ bool under_a_plane(const std::vector<Component>& comps, int main, const Recognit
     if (static_cast<int>(j) == main || t.type != ComponentType::horizontal || t.footprint.size() < 3 ||
         t.height <= h.height + p.level_tolerance_m)
       continue;
-    bool all = true;
-    for (const Vec2& q : h.footprint)
-      if (point_polygon_distance(q, t.footprint) > p.shelf_margin_m) {
-        all = false;
-        break;
-      }
-    if (all) return true;
+    if (footprint_within(h.footprint, t.footprint, p.shelf_margin_m)) return true;
   }
   return false;
 }
@@ -449,13 +448,7 @@ bool on_a_plane(const std::vector<Component>& comps, int main, const Recognition
         t.height > h.height - p.clutter_min_rise_m || t.height < h.height - p.clutter_max_rise_m ||
         t.area < p.clutter_min_area_ratio * h.area)
       continue;
-    bool all = true;
-    for (const Vec2& q : h.footprint)
-      if (point_polygon_distance(q, t.footprint) > p.shelf_margin_m) {
-        all = false;
-        break;
-      }
-    if (all) return true;
+    if (footprint_within(h.footprint, t.footprint, p.shelf_margin_m)) return true;
   }
   return false;
 }
