@@ -777,7 +777,9 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
   // part; the main planes of the six are rectangles, and the rectangle spans the visible
   // extent: median error on seed-1 beds 9.5 -> 4 cm).
   d.position = h.center;
-  if (h.footprint.size() >= 3) d.position.head<2>() = min_rect(h.footprint).centre;
+  const bool has_rect = h.footprint.size() >= 3;
+  const Rect hr = has_rect ? min_rect(h.footprint) : Rect();
+  if (has_rect) d.position.head<2>() = hr.centre;
   d.adjacent = adjacent_components(comps, main, p);
   // Legs at three or four corners of the plane show it whole: then it may be no larger piece
   // partly hidden, only the extraction's area error is allowed (a chair's seat on its four
@@ -800,11 +802,7 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
     // short side of its smallest rectangle) is not that model's (a bed's mattress, 1.1 m wide
     // with its side seen, is no couch seat, at most 0.85 m deep). Only for planes that fill
     // front_side_min_fill of their rectangle: an L-shaped corner sofa's seat is wide as a whole.
-    bool too_wide = false;
-    if (std::isfinite(mv.max_width_m) && h.footprint.size() >= 3) {
-      const Rect r = min_rect(h.footprint);
-      too_wide = r.width > mv.max_width_m && h.area >= p.front_side_min_fill * r.width * r.length;
-    }
+    const bool too_wide = has_rect && hr.width > mv.max_width_m && h.area >= p.front_side_min_fill * hr.width * hr.length;
     if (apply_threshold && (ms < p.candidate_threshold || !large || too_large || off_height || too_wide)) continue;
     Candidate c;
     c.model = static_cast<int>(m);
@@ -1086,30 +1084,28 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
       if (d.part_of < 0 && owner[static_cast<std::size_t>(a)] >= 0 && owner_rises[static_cast<std::size_t>(a)] &&
           std::abs(comps[static_cast<std::size_t>(a)].z_max - H) <= p.level_tolerance_m)
         d.part_of = owner[static_cast<std::size_t>(a)];
+    const Model& model = models[static_cast<std::size_t>(d.model)];
+    // the vertical planes its best hypothesis matched that nobody claimed yet go to piece `who`
+    // (a labelled detection's matched planes are all unclaimed here: else it would be part_of)
+    auto claim_matches = [&](int who) {
+      for (const VertexMatch& m : h.matches)
+        if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical &&
+            owner[static_cast<std::size_t>(m.component)] < 0) {
+          owner[static_cast<std::size_t>(m.component)] = who;
+          owner_rises[static_cast<std::size_t>(m.component)] =
+              model.vertices[static_cast<std::size_t>(m.vertex)].relation != Relation::below;
+        }
+    };
     if (d.part_of >= 0) {
       // (rule 39) a piece of another piece: the planes it matched that nobody owns yet are that
       // piece's too (a couch's seat split in two: the front under its smaller half is the
       // couch's, so a chest made of the arm's top and that front is part of the couch as well)
-      {
-        const Model& pm = models[static_cast<std::size_t>(d.model)];
-        for (const VertexMatch& m : h.matches)
-          if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical &&
-              owner[static_cast<std::size_t>(m.component)] < 0) {
-            owner[static_cast<std::size_t>(m.component)] = d.part_of;
-            owner_rises[static_cast<std::size_t>(m.component)] = pm.vertices[static_cast<std::size_t>(m.vertex)].relation != Relation::below;
-          }
-      }
+      claim_matches(d.part_of);
       d.label = "unknown";
       d.model = -1;
       continue;
     }
-    const Model& model = models[static_cast<std::size_t>(d.model)];
-    for (const VertexMatch& m : h.matches)
-      if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical) {
-        owner[static_cast<std::size_t>(m.component)] = static_cast<int>(k);
-        const Relation rv = model.vertices[static_cast<std::size_t>(m.vertex)].relation;
-        owner_rises[static_cast<std::size_t>(m.component)] = rv != Relation::below;
-      }
+    claim_matches(static_cast<int>(k));
     // and the planes rising above its main plane from its edge that its view left unmatched
     // but a vertex of its model could be (a couch's far arm, outside a front-right view):
     // another piece's part (the arm's top taken for a chest's) cannot take them
