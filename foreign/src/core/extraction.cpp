@@ -164,7 +164,7 @@ bool continues_a_plane(const Component& c, const std::vector<Component>& taken, 
 // Points kept after the floor cut, in height order (counting sort by height bin).
 struct Kept {
   std::vector<std::uint32_t> idx;   // index in the cloud
-  std::vector<std::uint32_t> cell;  // floor-grid cell (gy * nx + gx)
+  std::vector<std::uint32_t> cell;  // floor-grid cell (gy * nx + gx, see FloorGrid)
   std::vector<Eigen::Vector3f> p;   // the point itself [m]
   std::vector<std::uint32_t> start; // [start[b], start[b+1]) is height bin b
 };
@@ -209,9 +209,13 @@ Workspace& workspace() {
   return w;
 }
 
+// The floor grid is stored with base y along its rows (columns gx) and base x down them (rows
+// gy): a camera looks along x, so consecutive pixels of an image row sweep across y at about
+// the same range and fall in neighbouring cells of memory, not one row of cells apart.
 struct FloorGrid {
-  double x0 = 0, y0 = 0, cell = 0.02;
-  int nx = 0, ny = 0;
+  double x0 = 0, y0 = 0, cell = 0.02;  // base-frame corner of cell (0, 0) [m], cell size [m]
+  int nx = 0, ny = 0;                   // columns (along base y), rows (along base x)
+  Eigen::Vector2d centre(int gx, int gy) const { return {x0 + (gy + 0.5) * cell, y0 + (gx + 0.5) * cell}; }
   int gx(std::uint32_t c) const { return static_cast<int>(c % static_cast<std::uint32_t>(nx)); }
   int gy(std::uint32_t c) const { return static_cast<int>(c / static_cast<std::uint32_t>(nx)); }
 };
@@ -648,8 +652,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   if (N > 0) {
     G.x0 = std::floor(xmin / P.cell_m) * P.cell_m - 2 * P.cell_m;
     G.y0 = std::floor(ymin / P.cell_m) * P.cell_m - 2 * P.cell_m;
-    G.nx = static_cast<int>((xmax - G.x0) / P.cell_m) + 3;
-    G.ny = static_cast<int>((ymax - G.y0) / P.cell_m) + 3;
+    G.nx = static_cast<int>((ymax - G.y0) / P.cell_m) + 3;
+    G.ny = static_cast<int>((xmax - G.x0) / P.cell_m) + 3;
   }
   // Pass 2, the counting sort by height bin: the kept points' index, cell and coordinates in
   // height order (stable, so cloud order within a bin). Later stages read memory sequentially,
@@ -684,9 +688,9 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       const Eigen::Vector3f& p = xyz[i];
       const int b = bin_of(p);  // >= 0: the same test as pass 1's
       const std::uint32_t r = fp[b]++;
-      const int ix = static_cast<int>((p.x() - gx0) * inv_cell);
-      const int iy = static_cast<int>((p.y() - gy0) * inv_cell);
-      const std::uint32_t c = static_cast<std::uint32_t>(iy) * nx + static_cast<std::uint32_t>(ix);
+      const int col = static_cast<int>((p.y() - gy0) * inv_cell);
+      const int row = static_cast<int>((p.x() - gx0) * inv_cell);
+      const std::uint32_t c = static_cast<std::uint32_t>(row) * nx + static_cast<std::uint32_t>(col);
       if (keep) kidx[r] = i;
       kcell[r] = c;
       kp[r] = p;
@@ -906,7 +910,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     std::vector<Eigen::Vector2d>& pos = W.pos;
     pos.resize(vcells.size());
     for (std::size_t i = 0; i < vcells.size(); ++i)
-      pos[i] = Eigen::Vector2d(G.x0 + (vcells[i].first + 0.5) * G.cell, G.y0 + (vcells[i].second + 0.5) * G.cell);
+      pos[i] = G.centre(vcells[i].first, vcells[i].second);
     // The cells of each blob (in row-major order), then its line segments (cells only). Blobs
     // and segments too small for a leg are dropped before any point is touched.
     std::vector<std::uint32_t>& bstart = W.lstart;
@@ -1188,7 +1192,12 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   mark_cut_tops(cloud, P.cell_m, legs);
 
   // ---- naming and order ---------------------------------------------------------------------
-  auto by_area = [](const Component& a, const Component& b) { return a.area > b.area; };
+  // Largest first; equal areas (counted in whole cells, so ties are common among small
+  // components) by position, so that ids do not depend on the order the stages met them in.
+  auto by_area = [](const Component& a, const Component& b) {
+    if (a.area != b.area) return a.area > b.area;
+    return a.center.x() != b.center.x() ? a.center.x() < b.center.x() : a.center.y() < b.center.y();
+  };
   std::sort(horizontals.begin(), horizontals.end(), by_area);
   std::sort(verticals.begin(), verticals.end(), by_area);
   std::sort(legs.begin(), legs.end(), [](const Component& a, const Component& b) {
