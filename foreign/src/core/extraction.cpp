@@ -1132,14 +1132,28 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       ul.resize(ns);
       std::vector<std::uint32_t>& psize = W.psize;
       psize.clear();
-      for (std::size_t j = 0; j < ns; ++j) {
-        int& l = run_label[static_cast<std::size_t>(root_of[static_cast<std::size_t>(at[gidx[j]])])];
-        if (l < 0) {
-          l = static_cast<int>(psize.size());
-          psize.push_back(0);
+      {
+        // Consecutive points mostly lie in one piece: its label and count stay in registers
+        // until the piece changes (as in the segment placement above).
+        int cur_root = -1, l = -1;
+        std::uint32_t nl = 0;
+        for (std::size_t j = 0; j < ns; ++j) {
+          const int root = root_of[static_cast<std::size_t>(at[gidx[j]])];
+          if (root != cur_root) {
+            if (l >= 0) psize[static_cast<std::size_t>(l)] += nl;
+            int& rl = run_label[static_cast<std::size_t>(root)];
+            if (rl < 0) {
+              rl = static_cast<int>(psize.size());
+              psize.push_back(0);
+            }
+            cur_root = root;
+            l = rl;
+            nl = 0;
+          }
+          ++nl;
+          ul[j] = l;
         }
-        ++psize[static_cast<std::size_t>(l)];
-        ul[j] = l;
+        if (l >= 0) psize[static_cast<std::size_t>(l)] += nl;
       }
       const int nq = static_cast<int>(psize.size());
       for (std::size_t r = 0; r < runs.runs.size(); ++r) run_label[r] = run_label[static_cast<std::size_t>(root_of[r])];
@@ -1161,13 +1175,22 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       {
         std::vector<std::uint32_t>& pf = W.fill;
         pf.assign(pstart.begin(), pstart.end() - 1);
+        int cur = -1;
+        bool big = false;
+        std::uint32_t d = 0;  // the fill position of piece cur, in a register
         for (std::size_t j = 0; j < ns; ++j) {
-          const std::size_t q = static_cast<std::size_t>(ul[j]);
-          if (psize[q] < P.min_leg_points) continue;
-          const std::uint32_t d = pf[q]++;
+          const int q = ul[j];
+          if (q != cur) {
+            if (cur >= 0 && big) pf[static_cast<std::size_t>(cur)] = d;
+            cur = q;
+            big = psize[static_cast<std::size_t>(q)] >= P.min_leg_points;
+            d = pf[static_cast<std::size_t>(q)];
+          }
+          if (!big) continue;
           if (keep) pids[d] = ids[j];
           ppts[d] = pts[j];
           pg[d] = gidx[j];
+          ++d;
         }
       }
       for (int q = 0; q < nq; ++q) {
