@@ -394,6 +394,29 @@ std::vector<Component> kept(std::vector<Component>& v, const std::vector<char>& 
   return out;
 }
 
+// The border pixels mark_cut_tops compares with: per column, the first valid pixel of the first
+// height / 16 rows and the last valid one of the last height / 16. Read row by row (each row's
+// pixels are contiguous; a column's are one cache line apart each).
+std::vector<Eigen::Vector3f> border_points(const Cloud& cloud) {
+  std::vector<Eigen::Vector3f> edge;
+  if (!cloud.organized() || cloud.width < 2) return edge;
+  const std::size_t w = cloud.width, h = cloud.height, rows = std::max<std::size_t>(1, h / 16);
+  edge.reserve(2 * w);
+  std::vector<std::uint8_t> found(w);
+  auto scan = [&](std::size_t row) {
+    const Eigen::Vector3f* line = cloud.xyz.data() + row * w;
+    for (std::size_t col = 0; col < w; ++col)
+      if (!found[col] && Cloud::valid(line[col])) {
+        edge.push_back(line[col]);
+        found[col] = 1;
+      }
+  };
+  for (std::size_t row = 0; row < rows; ++row) scan(row);
+  std::fill(found.begin(), found.end(), 0);
+  for (std::size_t row = h; row-- > h - rows;) scan(row);
+  return edge;
+}
+
 // Component::top_cut: a vertical plane or leg whose top edge runs along the first or last row
 // of an organized image (a wall seen up to the image's top) ends there because the view does:
 // its z_max is no edge of the surface. Its top is cut when at least 3 of those rows' points lie
@@ -401,24 +424,10 @@ std::vector<Component> kept(std::vector<Component>& v, const std::vector<char>& 
 // registered depth invalid (15-18 in region_growing_rgb_tutorial), so the first valid pixel of
 // each column within the first height / 16 rows stands for the border, and the same from the
 // bottom. (Only rows: the left and right columns cut a surface's side, not its top, for a
-// camera held upright.) At most 2 x width x height / 16 pixels are read.
-void mark_cut_tops(const Cloud& cloud, double cell_m, std::vector<Component>& comps) {
-  if (!cloud.organized() || cloud.width < 2 || comps.empty()) return;
-  const std::size_t w = cloud.width, h = cloud.height, rows = std::max<std::size_t>(1, h / 16);
-  std::vector<Eigen::Vector3f> edge;
-  edge.reserve(2 * w);
-  for (std::size_t col = 0; col < w; ++col) {
-    for (std::size_t row = 0; row < rows; ++row)
-      if (Cloud::valid(cloud.xyz[row * w + col])) {
-        edge.push_back(cloud.xyz[row * w + col]);
-        break;
-      }
-    for (std::size_t row = h; row-- > h - rows;)
-      if (Cloud::valid(cloud.xyz[row * w + col])) {
-        edge.push_back(cloud.xyz[row * w + col]);
-        break;
-      }
-  }
+// camera held upright.) At most 2 x width x height / 16 pixels are read (border_points), once
+// for all the components.
+void mark_cut_tops(const std::vector<Eigen::Vector3f>& edge, double cell_m, std::vector<Component>& comps) {
+  if (edge.empty()) return;
   const float tol = static_cast<float>(2 * cell_m);
   for (Component& c : comps) {
     if (c.footprint.empty()) continue;
@@ -1211,8 +1220,11 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   detail::merge_legs_into_planes(legs, verticals, P);
 
   // ---- tops cut by the image's border --------------------------------------------------------
-  mark_cut_tops(cloud, P.cell_m, verticals);
-  mark_cut_tops(cloud, P.cell_m, legs);
+  {
+    const std::vector<Eigen::Vector3f> edge = border_points(cloud);
+    mark_cut_tops(edge, P.cell_m, verticals);
+    mark_cut_tops(edge, P.cell_m, legs);
+  }
 
   // ---- naming and order ---------------------------------------------------------------------
   // Largest first; equal areas (counted in whole cells, so ties are common among small
