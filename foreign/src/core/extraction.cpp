@@ -1229,15 +1229,13 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   // ---- naming and order ---------------------------------------------------------------------
   // Largest first; equal areas (counted in whole cells, so ties are common among small
   // components) by position, so that ids do not depend on the order the stages met them in.
-  auto by_area = [](const Component& a, const Component& b) {
-    if (a.area != b.area) return a.area > b.area;
+  auto by_position = [](const Component& a, const Component& b) {
     return a.center.x() != b.center.x() ? a.center.x() < b.center.x() : a.center.y() < b.center.y();
   };
+  auto by_area = [&](const Component& a, const Component& b) { return a.area != b.area ? a.area > b.area : by_position(a, b); };
   std::sort(horizontals.begin(), horizontals.end(), by_area);
   std::sort(verticals.begin(), verticals.end(), by_area);
-  std::sort(legs.begin(), legs.end(), [](const Component& a, const Component& b) {
-    return a.center.x() != b.center.x() ? a.center.x() < b.center.x() : a.center.y() < b.center.y();
-  });
+  std::sort(legs.begin(), legs.end(), by_position);
   int k = 0;
   for (auto& c : horizontals) c.id = "h" + std::to_string(k++);
   k = 0;
