@@ -350,6 +350,29 @@ TEST(TwoTables, SameHeightHalfAMetreApart) {
   EXPECT_EQ(of_type(r.x, ComponentType::leg).size(), 8u);
 }
 
+// The numbering docs/extraction.md §4 promises: two equal tops seen symmetrically have the
+// same area, and their ids then follow their position (centre x, then y); legs go by position.
+// (Here the stages happen to meet the tops in that order too, so this guards the contract, not
+// the tie-break alone.)
+TEST(TwoTables, EqualAreasAreNumberedByPosition) {
+  Scene s;
+  s.add_table(2.5, 0.65, 0.6, 0.8, 0.75);
+  s.add_table(2.5, -0.65, 0.6, 0.8, 0.75);
+  const Rendered r = render_and_extract(s, Camera::from_height_pitch_yaw(1.4, 28.0, 0.0));
+  SCOPED_TRACE(describe(r.x));
+  const auto hs = of_type(r.x, ComponentType::horizontal);
+  ASSERT_EQ(hs.size(), 2u);
+  ASSERT_EQ(hs[0]->area, hs[1]->area);  // the scene is symmetric about the camera's axis
+  EXPECT_EQ(hs[0]->id, "h0");
+  EXPECT_EQ(hs[1]->id, "h1");
+  const double dx = hs[0]->center.x() - hs[1]->center.x();
+  EXPECT_TRUE(dx < 0 || (dx == 0 && hs[0]->center.y() < hs[1]->center.y()))
+      << "h0 at " << hs[0]->center.transpose() << ", h1 at " << hs[1]->center.transpose();
+  // The legs are numbered by position too.
+  const auto ls = of_type(r.x, ComponentType::leg);
+  for (std::size_t i = 1; i < ls.size(); ++i) EXPECT_LE(ls[i - 1]->center.x(), ls[i]->center.x());
+}
+
 // ------------------------------------------------------------------ area independent of range
 
 // Area of the single component of `type` in a rendered scene (fails when not exactly one).
