@@ -401,6 +401,11 @@ domus_live_clouds(Count) :-
 %     - on_top_max_rise(+M): a plane of that second search, smaller than a
 %       plane already taken, centred over it and at most M higher, lies on it
 %       (pillows on a mattress) and is dropped [m], >= 0.  Default 0.25.
+%     - steep_min_share(+F): a band's cluster at least F of whose cells,
+%       with their neighbours along the line of sight, hold more of the
+%       window's points than band points is a steep or vertical surface (a
+%       far wall seen through the sensor's depth steps) and is dropped
+%       [share of cells], in [0, 1] (0: off).  Default 0.9.
 %
 %   *Clustering on the floor projection*:
 %

@@ -16,6 +16,7 @@
 #include "domus/error.hpp"
 #include "domus/extraction.hpp"
 #include "domus/levelling.hpp"
+#include "domus/simulate.hpp"
 #include "support/component_checks.hpp"
 #include "support/synthetic_scene.hpp"
 
@@ -373,6 +374,47 @@ TEST(TwoTables, EqualAreasAreNumberedByPosition) {
   for (std::size_t i = 1; i < ls.size(); ++i) EXPECT_LE(ls[i - 1]->center.x(), ls[i]->center.x());
 }
 
+// ------------------------------------------------------------------ steep surfaces
+
+// A bare wall 4.6 m away, seen by the simulated Kinect (depth steps of about 6 cm there): each
+// step moves the wall's points along their rays, so some floor cells hold a few centimetres of
+// the wall's height and nothing just above or below, and a band of the height histogram takes
+// them for a "horizontal plane" along the wall: 13 of them above 0.2 m without the test. With
+// steep_min_share such clusters, whose cells and their neighbours along the line of sight hold
+// the wall's other heights, are no planes. (The strip at the floor cut, the wall's foot, has no
+// points below it and stays: docs/extraction.md §2.)
+TEST(SteepSurfaces, AFarWallSeenThroughDepthStepsGivesNoHorizontalPlane) {
+  domus::sim::SceneDescription s;
+  s.walls.push_back({{4.6, 3.0}, {4.6, -3.0}, 2.5, 0.1});
+  s.camera.height_m = 1.05;
+  s.camera.pitch_deg = 25.0;
+  s.seed = 3;
+  const domus::sim::SimResult r = domus::sim::simulate(s);
+  const Cloud base = domus::transform_cloud(r.cloud, r.sensor_to_base);
+  auto on_wall = [](const Extraction& x) {
+    std::size_t n = 0;
+    for (const Component* h : of_type(x, ComponentType::horizontal)) n += h->center.x() > 4.3 && h->height > 0.2;
+    return n;
+  };
+  ExtractionParams off;
+  off.steep_min_share = 0;
+  const Extraction without = domus::extract(base, off);
+  SCOPED_TRACE("without the test: " + describe(without));
+  ASSERT_GE(on_wall(without), 10u);  // the artefact this guards against
+  const Extraction x = domus::extract(base);
+  SCOPED_TRACE("with it: " + describe(x));
+  EXPECT_EQ(on_wall(x), 0u);
+  // the wall is still there, as vertical planes
+  std::size_t wall_points = 0;
+  for (const Component* v : of_type(x, ComponentType::vertical))
+    if (v->center.x() > 4.3) wall_points += v->points;
+  std::size_t wall_points_off = 0;
+  for (const Component* v : of_type(without, ComponentType::vertical))
+    if (v->center.x() > 4.3) wall_points_off += v->points;
+  EXPECT_GE(wall_points, wall_points_off);
+  EXPECT_GT(wall_points, 60000u);  // their points went to the wall (48,838 without the test)
+}
+
 // ------------------------------------------------------------------ area independent of range
 
 // Area of the single component of `type` in a rendered scene (fails when not exactly one).
@@ -577,6 +619,8 @@ TEST(Params, BadValuesAreDomainErrors) {
       {"residual_max_bands", [](ExtractionParams& p) { p.residual_max_bands = -1; }},
       {"residual_max_bands", [](ExtractionParams& p) { p.residual_max_bands = 17; }},
       {"on_top_max_rise_m", [](ExtractionParams& p) { p.on_top_max_rise_m = -0.1; }},
+      {"steep_min_share", [](ExtractionParams& p) { p.steep_min_share = 1.5; }},
+      {"steep_min_share", [](ExtractionParams& p) { p.steep_min_share = -0.1; }},
       {"cluster_gap_cells", [](ExtractionParams& p) { p.cluster_gap_cells = 0; }},
       {"closing_cells", [](ExtractionParams& p) { p.closing_cells = -1; }},
       {"min_horizontal_area_m2", [](ExtractionParams& p) { p.min_horizontal_area_m2 = -0.1; }},

@@ -863,6 +863,10 @@ test(error_message_is_string,
     office_cloud(C),
     catch(domus_scene(C, _, [floor_cut(-1)]), error(_, context(PI, Msg)), true).
 
+test(steep_share_range, throws(error(domain_error(steep_min_share, 1.5), context(domus_extract/3, _)))) :-
+    office_cloud(C),
+    domus_extract(C, _, [steep_min_share(1.5)]).
+
 test(count_negative, throws(error(domain_error(min_leg_points, -3), context(domus_extract/3, _)))) :-
     office_cloud(C),
     domus_extract(C, _, [min_leg_points(-3)]).

@@ -34,6 +34,16 @@ struct ExtractionParams {
                                     //   taken, centred over it and at most this higher, lies on
                                     //   it (pillows on a mattress, a cushion on a seat): dropped,
                                     //   its points left to the vertical stage [m]
+  double steep_min_share = 0.9;     // a band's cluster is a steep or vertical surface, not a
+                                    //   plane, when at least this share of its cells hold fewer
+                                    //   band points than the window's points (outside the band)
+                                    //   in them and in the cells before and behind them along the
+                                    //   line of sight from the base frame's origin: a far wall,
+                                    //   whose depth steps leave a few heights in each cell, or a
+                                    //   cushion's rounded front. Points of thin cells within
+                                    //   peak_half_width_m of the band do not count (the same
+                                    //   surface split between two bands). Its points are left
+                                    //   to the vertical stage. 0 = off [share of cells]
   // --- clustering on the floor projection ---
   double cell_m = 0.02;             // floor-grid and own-plane occupancy cell [m]
   int cluster_gap_cells = 3;        // cells of gap bridged when clustering (8-neighbour) [cells]

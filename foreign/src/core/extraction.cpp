@@ -190,7 +190,9 @@ struct Workspace {
       vcell_id, cstart, cpts, seg_ids, gidx, pgidx, pstart, psize;
   std::vector<std::uint8_t> flag, used;
   std::vector<float> czmin, czmax;
-  std::vector<std::uint32_t> n_band, n_near, n_above, residual, left;
+  std::vector<std::uint32_t> n_band, n_near, n_above, residual, left, n_sight, sight_touched, ncells, nsteep;
+  std::vector<std::uint8_t> is_steep;
+  bool sight_dirty = false;  // n_sight may hold marks (a call threw mid-way)
   std::vector<std::int32_t> cell_label;
   std::vector<detail::Cell> hcells, vcells;
   std::vector<int> labels, vlabels, ul, bcells, at, run_label, width, root_of;
@@ -536,6 +538,7 @@ void validate(const ExtractionParams& P) {
   need(fin(P.horizontal_dominance) && P.horizontal_dominance >= 0, "horizontal_dominance", "must be >= 0");
   need(fin(P.cell_m) && P.cell_m >= 0.005 && P.cell_m <= 0.5, "cell_m", "must be in [0.005, 0.5] m");
   need(fin(P.on_top_max_rise_m) && P.on_top_max_rise_m >= 0, "on_top_max_rise_m", "must be >= 0 m");
+  need(fin(P.steep_min_share) && P.steep_min_share >= 0 && P.steep_min_share <= 1, "steep_min_share", "must be in [0, 1]");
   need(P.residual_max_bands >= 0 && P.residual_max_bands <= static_cast<int>(kMaxBands), "residual_max_bands", "must be in [0, 16]");
   need(P.cluster_gap_cells >= 1 && P.cluster_gap_cells <= 10, "cluster_gap_cells", "must be in [1, 10]");
   need(P.closing_cells >= 0 && P.closing_cells <= 10, "closing_cells", "must be in [0, 10]");
@@ -740,6 +743,30 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   cell_label.assign(ncell, -1);
   std::vector<std::uint32_t>& touched = W.touched;
   const int win = static_cast<int>(std::lround(P.vertical_window_m / P.height_bin_m));
+  const int half = std::max(1, static_cast<int>(std::lround(P.peak_half_width_m / P.height_bin_m)));
+  // steep_min_share: per cell 1 + its window points, 0 where not counted. All zero between
+  // bands (each band clears the cells it set), so only growth needs zeroing.
+  std::vector<std::uint32_t>& n_sight = W.n_sight;
+  std::vector<std::uint32_t>& sight_touched = W.sight_touched;
+  // (A call that threw on the way may have left some set: then all are cleared.)
+  if (W.sight_dirty) std::fill(n_sight.begin(), n_sight.end(), 0);
+  if (P.steep_min_share > 0 && n_sight.size() < ncell) n_sight.resize(ncell, 0);
+  W.sight_dirty = true;
+  // The cells one step before and behind cell (col, row) along the line of sight from the base
+  // frame's origin (rows run along base x, columns along base y), those inside the grid.
+  // (A unit step's component rounds to +-1 when it is at least 1/2: 3 a^2 >= b^2.)
+  auto sight_neighbours = [&](int col, int row, int* out) __attribute__((always_inline)) {
+    const double qx = G.x0 + (row + 0.5) * G.cell, qy = G.y0 + (col + 0.5) * G.cell;
+    const double x2 = qx * qx, y2 = qy * qy;
+    int n = 0;
+    if (x2 + y2 <= 0.25 * G.cell * G.cell) return n;
+    const int drow = 3 * x2 >= y2 ? (qx > 0 ? 1 : -1) : 0, dcol = 3 * y2 >= x2 ? (qy > 0 ? 1 : -1) : 0;
+    for (int sgn : {-1, 1}) {
+      const int rr = row + sgn * drow, cc = col + sgn * dcol;
+      if (rr >= 0 && cc >= 0 && rr < G.ny && cc < G.nx) out[n++] = rr * G.nx + cc;
+    }
+    return n;
+  };
   // residual_max_bands: the histogram less the points of the planes taken (see add_residual_bands)
   std::vector<std::uint32_t>& residual = W.residual;
   std::vector<std::uint32_t>& left = W.left;  // every kept point not in a plane, per bin
@@ -762,9 +789,32 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       if (second && used[r]) continue;  // a second look only offers the points left
       if (n_band[c]++ == 0) touched.push_back(c);
     }
+    // With the steep test, the window's points are also counted (n_sight, plus one: 0 marks a
+    // cell not counted) in the band's cells and their neighbours along the line of sight, but
+    // for those of thin cells within peak_half_width of the band: another part of the same
+    // surface.
+    const bool steep = P.steep_min_share > 0;
+    sight_touched.clear();
+    if (steep) {
+      auto mark = [&](std::uint32_t c) {
+        if (n_sight[c] == 0) {
+          n_sight[c] = 1;
+          sight_touched.push_back(c);
+        }
+      };
+      for (std::uint32_t c : touched) {
+        mark(c);
+        const int col = G.gx(c), row = G.gy(c);
+        int nb[2];
+        for (int k = 0, n = sight_neighbours(col, row, nb); k < n; ++k) mark(static_cast<std::uint32_t>(nb[k]));
+      }
+    }
+    const std::uint32_t rs0 = K.start[static_cast<std::size_t>(std::max(wlo, band.lo - half))];
+    const std::uint32_t rs1 = K.start[static_cast<std::size_t>(std::min(whi, band.hi + half)) + 1];
     for (std::uint32_t r = K.start[static_cast<std::size_t>(wlo)]; r < rb0; ++r) {
       const std::uint32_t c = K.cell[r];
       if (n_band[c] != 0) ++n_near[c];
+      if (steep && n_sight[c] != 0 && !(r >= rs0 && thin_cell[c])) ++n_sight[c];
     }
     for (std::uint32_t r = rb1; r < K.start[static_cast<std::size_t>(whi) + 1]; ++r) {
       const std::uint32_t c = K.cell[r];
@@ -772,6 +822,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         ++n_near[c];
         ++n_above[c];
       }
+      if (steep && n_sight[c] != 0 && !(r < rs1 && thin_cell[c])) ++n_sight[c];
     }
     std::vector<detail::Cell>& hcells = W.hcells;
     std::vector<std::uint32_t>& hcell_id = W.hcell_id;
@@ -785,6 +836,31 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     std::vector<int>& labels = W.labels;
     const int nl = detail::label_cells(hcells, P.cluster_gap_cells, labels);
     for (std::size_t i = 0; i < hcell_id.size(); ++i) cell_label[hcell_id[i]] = labels[i];
+    // steep_min_share: a cluster most of whose cells, counted with their neighbours before and
+    // behind them along the line of sight, hold more window points than band points is a
+    // steep surface. (A wall seen through a sensor's depth steps: each step moves its points
+    // along their rays, so the wall's other heights lie in the cells in front and behind.)
+    std::vector<std::uint8_t>& is_steep = W.is_steep;
+    is_steep.assign(static_cast<std::size_t>(nl), 0);
+    if (steep && nl > 0) {
+      std::vector<std::uint32_t>& ncells = W.ncells;
+      std::vector<std::uint32_t>& nsteep = W.nsteep;
+      ncells.assign(static_cast<std::size_t>(nl), 0);
+      nsteep.assign(static_cast<std::size_t>(nl), 0);
+      for (std::size_t i = 0; i < hcell_id.size(); ++i) {
+        const std::uint32_t c = hcell_id[i];
+        double window = n_sight[c] - 1.0;
+        int nb[2];
+        for (int k = 0, n = sight_neighbours(hcells[i].first, hcells[i].second, nb); k < n; ++k)
+          window += n_sight[static_cast<std::size_t>(nb[k])] - 1.0;
+        const std::size_t l = static_cast<std::size_t>(labels[i]);
+        ++ncells[l];
+        if (!(static_cast<double>(n_band[c]) > P.horizontal_dominance * window)) ++nsteep[l];
+      }
+      for (std::size_t l = 0; l < static_cast<std::size_t>(nl); ++l)
+        is_steep[l] = static_cast<double>(nsteep[l]) >= P.steep_min_share * ncells[l];
+    }
+    for (std::uint32_t c : sight_touched) n_sight[c] = 0;
     // The surface's own border: band points in a rejected cell next to a surface cell belong to
     // that surface when what outnumbers them lies below (a table's apron or front face), not
     // above (a backrest rising from a seat's edge, a wall).
@@ -829,7 +905,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     }
     for (int l = 0; l < nl; ++l) {
       const std::uint32_t a = lstart[static_cast<std::size_t>(l)], e = lstart[static_cast<std::size_t>(l) + 1];
-      if (e - a < P.min_horizontal_points) continue;
+      if (e - a < P.min_horizontal_points || is_steep[static_cast<std::size_t>(l)]) continue;
       Component c;
       c.type = ComponentType::horizontal;
       const detail::PointSpan pts(mp.data() + a, e - a);
@@ -856,6 +932,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     for (std::uint32_t c : touched) { n_band[c] = 0; n_near[c] = 0; n_above[c] = 0; cell_label[c] = -1; }
     if (bi + 1 == first_round && P.residual_max_bands > 0) add_residual_bands(residual, left, P, bands);
   }
+  W.sight_dirty = false;
   stage("horizontal");
 
   // ---- vertical planes and legs: the floor projection as a grey image ---------------------

@@ -50,6 +50,7 @@ std::vector<ParamInfo> make_table() {
       DOMUS_EX(horizontal_dominance, "", "a cell is horizontal if its band points outnumber this times the window's"),
       DOMUS_EX(residual_max_bands, "bands", "bands taken from a second search of the histogram of the points the first bands' planes left"),
       DOMUS_EX(on_top_max_rise_m, "m", "a second-search plane centred over a larger plane taken, at most this higher, lies on it: dropped"),
+      DOMUS_EX(steep_min_share, "", "a cluster most of whose cells the window's points outnumber, with their neighbours along the line of sight, is a steep surface: dropped (0 = off)"),
       // clustering on the floor projection
       DOMUS_EX(cell_m, "m", "floor-grid and own-plane occupancy cell"),
       DOMUS_EX(cluster_gap_cells, "cells", "gap bridged when clustering (8-neighbour)"),
