@@ -65,6 +65,11 @@ struct Band {
 // the residual one, see add_residual_bands).
 constexpr std::size_t kMaxBands = 16;
 
+// peak_half_width_m in height bins (at least one).
+int half_width_bins(const ExtractionParams& P) {
+  return std::max(1, static_cast<int>(std::lround(P.peak_half_width_m / P.height_bin_m)));
+}
+
 // Peaks of the simplified curve, ranked by prominence, turned into disjoint bin bands.
 std::vector<Band> find_peaks(const std::vector<std::uint32_t>& hist, const ExtractionParams& P) {
   std::vector<Band> bands;
@@ -93,7 +98,7 @@ std::vector<Band> find_peaks(const std::vector<std::uint32_t>& hist, const Extra
     for (int b = std::max(0, s - 2); b <= std::min<int>(static_cast<int>(hist.size()) - 1, s + 2); ++b)
       if (hist[static_cast<std::size_t>(b)] > hist[static_cast<std::size_t>(s)]) s = b;
     const double thr = base + 0.3 * (hist[static_cast<std::size_t>(s)] - base);
-    const int half = std::max(1, static_cast<int>(std::lround(P.peak_half_width_m / P.height_bin_m)));
+    const int half = half_width_bins(P);
     // The band always holds the summit's neighbours: a perfectly flat surface lying on a bin
     // boundary splits its points between two bins.
     int lo = std::max(0, s - 1), hi = std::min<int>(static_cast<int>(hist.size()) - 1, s + 1);
@@ -743,7 +748,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   cell_label.assign(ncell, -1);
   std::vector<std::uint32_t>& touched = W.touched;
   const int win = static_cast<int>(std::lround(P.vertical_window_m / P.height_bin_m));
-  const int half = std::max(1, static_cast<int>(std::lround(P.peak_half_width_m / P.height_bin_m)));
+  const int half = half_width_bins(P);
   // steep_min_share: per cell 1 + its window points, 0 where not counted. All zero between
   // bands (each band clears the cells it set), so only growth needs zeroing.
   std::vector<std::uint32_t>& n_sight = W.n_sight;
@@ -756,8 +761,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   // frame's origin (rows run along base x, columns along base y), those inside the grid.
   // (A unit step's component rounds to +-1 when it is at least 1/2: 3 a^2 >= b^2.)
   auto sight_neighbours = [&](int col, int row, int* out) __attribute__((always_inline)) {
-    const double qx = G.x0 + (row + 0.5) * G.cell, qy = G.y0 + (col + 0.5) * G.cell;
-    const double x2 = qx * qx, y2 = qy * qy;
+    const Eigen::Vector2d q = G.centre(col, row);
+    const double qx = q.x(), qy = q.y(), x2 = qx * qx, y2 = qy * qy;
     int n = 0;
     if (x2 + y2 <= 0.25 * G.cell * G.cell) return n;
     const int drow = 3 * x2 >= y2 ? (qx > 0 ? 1 : -1) : 0, dcol = 3 * y2 >= x2 ? (qy > 0 ? 1 : -1) : 0;

@@ -1085,12 +1085,13 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
           std::abs(comps[static_cast<std::size_t>(a)].z_max - H) <= p.level_tolerance_m)
         d.part_of = owner[static_cast<std::size_t>(a)];
     const Model& model = models[static_cast<std::size_t>(d.model)];
-    // the vertical planes its best hypothesis matched that nobody claimed yet go to piece `who`
-    // (a labelled detection's matched planes are all unclaimed here: else it would be part_of)
-    auto claim_matches = [&](int who) {
+    // the vertical planes its best hypothesis matched go to piece `who`: all of them for a
+    // labelled detection (the last one to match a plane owns it), those nobody claimed yet for
+    // a part of another piece
+    auto claim_matches = [&](int who, bool take_claimed) {
       for (const VertexMatch& m : h.matches)
         if (m.component >= 0 && comps[static_cast<std::size_t>(m.component)].type == ComponentType::vertical &&
-            owner[static_cast<std::size_t>(m.component)] < 0) {
+            (take_claimed || owner[static_cast<std::size_t>(m.component)] < 0)) {
           owner[static_cast<std::size_t>(m.component)] = who;
           owner_rises[static_cast<std::size_t>(m.component)] =
               model.vertices[static_cast<std::size_t>(m.vertex)].relation != Relation::below;
@@ -1100,12 +1101,12 @@ Recognition recognise(const std::vector<Component>& comps, const std::vector<Mod
       // (rule 39) a piece of another piece: the planes it matched that nobody owns yet are that
       // piece's too (a couch's seat split in two: the front under its smaller half is the
       // couch's, so a chest made of the arm's top and that front is part of the couch as well)
-      claim_matches(d.part_of);
+      claim_matches(d.part_of, false);
       d.label = "unknown";
       d.model = -1;
       continue;
     }
-    claim_matches(static_cast<int>(k));
+    claim_matches(static_cast<int>(k), true);
     // and the planes rising above its main plane from its edge that its view left unmatched
     // but a vertex of its model could be (a couch's far arm, outside a front-right view):
     // another piece's part (the arm's top taken for a chest's) cannot take them
