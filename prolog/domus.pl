@@ -473,6 +473,11 @@ domus_live_clouds(Count) :-
 %       and min_cell_points by N.  Components hold the sampled points.
 %       Faster, but small legs are lost first; 1 reads every pixel.
 %       Default 1.
+%     - checkerboard(+Bool): of the pixels read, only every other one of
+%       each row, offset by one from row to row: half of them, every row
+%       kept.  The point-count thresholds are halved and min_cell_points
+%       divided by sqrt(2).  About 1.6 times faster; far small parts are
+%       lost first.  Default `false`.
 %
 %   *Output*:
 %

@@ -558,6 +558,87 @@ TEST(InvalidPoints, SprinkledNaNKeepComponents) {
   expect_same_components(a, b, 0.01, 0.10, 0.03, 0.30);
 }
 
+// The pixels a sampled extraction reads: the kept ones among those (row, col) that `take` allows.
+std::size_t kept_pixels(const Cloud& c, const ExtractionParams& P, const std::function<bool(std::size_t, std::size_t)>& take) {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const Eigen::Vector3f& p = c.xyz[i];
+    if (take(i / c.width, i % c.width) && p.z() >= P.floor_cut_m && p.z() < P.max_height_m &&
+        std::abs(p.x()) <= P.max_range_m && std::abs(p.y()) <= P.max_range_m)
+      ++n;
+  }
+  return n;
+}
+
+// A checkerboard of an organized frame: exactly the pixels with row + col even are read, about
+// half; the table and its legs come out the same, within the tolerances of a frame with 5 % of
+// its pixels missing (areas are from occupancy, so they do not halve); points about halve.
+TEST(Sampling, CheckerboardReadsHalfThePixelsAndKeepsTheComponents) {
+  const Camera cam = Camera::from_height_pitch_yaw(1.2, 25.0, 0.0);
+  const Cloud base = domus::transform_cloud(table_scene().render(cam), cam.sensor_to_world);
+  ASSERT_TRUE(base.organized());
+  ExtractionParams cb;
+  cb.checkerboard = true;
+  const Extraction a = domus::extract(base), b = domus::extract(base, cb);
+  expect_sane(b, base, {});
+  const std::size_t all = kept_pixels(base, cb, [](std::size_t, std::size_t) { return true; });
+  const std::size_t even = kept_pixels(base, cb, [](std::size_t r, std::size_t c) { return (r + c) % 2 == 0; });
+  EXPECT_EQ(a.points_above_floor, all);
+  EXPECT_EQ(b.points_above_floor, even);
+  EXPECT_NEAR(static_cast<double>(even), 0.5 * static_cast<double>(all), 0.01 * static_cast<double>(all));
+  for (const Component& c : b.components)
+    for (std::uint32_t i : c.indices) ASSERT_EQ((i / base.width + i % base.width) % 2, 0u) << c.id << " holds pixel " << i;
+  // The same components: as many, each one's nearest of its type in the checkerboard's
+  // within the tolerances (the two back legs are mirror images: their ids may
+  // swap, so they are paired by position, not by id).
+  ASSERT_GE(a.components.size(), 5u) << describe(a);
+  ASSERT_EQ(a.components.size(), b.components.size()) << describe(a) << describe(b);
+  for (const Component& p : a.components) {
+    const Component* q = nullptr;  // the nearest of its type in 3D (the wall is in two pieces, one above the other)
+    for (const Component& c : b.components)
+      if (c.type == p.type && (!q || (c.center - p.center).norm() < (q->center - p.center).norm())) q = &c;
+    ASSERT_NE(q, nullptr) << describe(p);
+    SCOPED_TRACE(describe(p) + "  vs  " + describe(*q));
+    EXPECT_NEAR((p.center - q->center).norm(), 0.0, 0.03);
+    EXPECT_NEAR(p.height, q->height, 0.01);
+    EXPECT_NEAR(p.area, q->area, (p.type == ComponentType::leg ? 0.30 : 0.10) * p.area);
+    EXPECT_NEAR(static_cast<double>(q->points), 0.5 * static_cast<double>(p.points), 0.05 * static_cast<double>(p.points));
+  }
+  // with pixel_stride 2: a checkerboard of pixels (2i, 2j), i + j even
+  ExtractionParams both = cb;
+  both.pixel_stride = 2;
+  const Extraction s2 = domus::extract(base, both);
+  EXPECT_EQ(s2.points_above_floor, kept_pixels(base, both, [](std::size_t r, std::size_t c) {
+              return r % 2 == 0 && c % 2 == 0 && (r / 2 + c / 2) % 2 == 0;
+            }));
+}
+
+// The thresholds follow the pixels read (half of them: point counts halved, min_cell_points
+// divided by sqrt 2); an unorganized cloud is never thinned.
+TEST(Sampling, CheckerboardScalesThresholdsOnlyForOrganizedClouds) {
+  ExtractionParams cb;
+  cb.checkerboard = true;
+  Cloud organized;
+  organized.xyz.assign(640 * 480, Eigen::Vector3f(1, 0, 0.5));
+  organized.width = 640;
+  organized.height = 480;
+  const ExtractionParams d{}, Q = domus::effective_params(organized, cb);
+  EXPECT_EQ(Q.min_horizontal_points, (d.min_horizontal_points + 1) / 2);
+  EXPECT_EQ(Q.min_vertical_points, (d.min_vertical_points + 1) / 2);
+  EXPECT_EQ(Q.min_leg_points, (d.min_leg_points + 1) / 2);
+  EXPECT_EQ(Q.min_cell_points, std::max(1, static_cast<int>(std::lround(d.min_cell_points / std::sqrt(2.0)))));
+  const Camera cam = Camera::from_height_pitch_yaw(1.2, 25.0, 0.0);
+  const Cloud base = domus::transform_cloud(table_scene().render(cam), cam.sensor_to_world);
+  Cloud plain;
+  for (const auto& p : base.xyz)
+    if (Cloud::valid(p)) plain.xyz.push_back(p);
+  plain.width = static_cast<std::uint32_t>(plain.xyz.size());
+  EXPECT_FALSE(domus::effective_params(plain, cb).checkerboard);
+  const Extraction a = domus::extract(plain), b = domus::extract(plain, cb);
+  EXPECT_EQ(a.points_above_floor, b.points_above_floor);
+  expect_same_components(a, b, 1e-9, 1e-9, 1e-9, 1e-9);
+}
+
 TEST(InvalidPoints, EmptyAndAllInvalidClouds) {
   expect_error([] { domus::extract(Cloud{}); }, ErrorKind::empty);
   Cloud nan_cloud;

@@ -879,6 +879,23 @@ test(table_option_bool_type, throws(error(type_error(bool, 1), _))) :-
     office_cloud(C),
     domus_extract(C, _, [adapt_density(1)]).
 
+test(checkerboard_type, throws(error(type_error(bool, half), _))) :-
+    office_cloud(C),
+    domus_extract(C, _, [checkerboard(half)]).
+
+% checkerboard(true) reads only the pixels with row + column even: every index is one of them,
+% and the desk top (the largest horizontal) keeps about half its points.
+test(checkerboard_pixels) :-
+    office_cloud(C),
+    domus_extract(C, [component(_, horizontal, All)|_], []),
+    domus_extract(C, Cs, [checkerboard(true), indices(true)]),
+    Cs = [component(_, horizontal, Half)|_],
+    memberchk(points(N), All),
+    memberchk(points(M), Half),
+    assertion(abs(M - N / 2) =< 0.05 * N),
+    forall(( member(component(_, _, Ps), Cs), memberchk(indices(Is), Ps), member(I, Is) ),
+           assertion((I // 640 + I mod 640) mod 2 =:= 0)).
+
 test(table_option_float_type, throws(error(type_error(float, near), _))) :-
     office_cloud(C),
     domus_extract(C, _, [leg_max_bottom(near)]).

@@ -78,6 +78,13 @@ struct ExtractionParams {
   // and thin far planes are lost first (docs/extraction.md). 1 = every pixel (default).
   // Unorganized clouds are never strided.
   int pixel_stride = 1;                     // [pixels]
+  // Organized clouds: of the pixels read (all, or those of pixel_stride), only every other one
+  // of each row, offset by one from row to row (a checkerboard): half of them, every row kept,
+  // so a surface seen at a grazing angle keeps its row spacing. The point-count thresholds are
+  // halved and min_cell_points divided by sqrt(2). About 1.6 times faster on office1, at a small
+  // cost in recognition (docs/benchmarks.md, docs/evaluation.md, "2026-12-21, later").
+  // Unorganized clouds are never thinned.
+  bool checkerboard = false;
   // Sparse (unorganized, subsampled) clouds: the point-count thresholds above are meant for a
   // full 640x480 frame. When adapt_density is on and an unorganized cloud has fewer valid
   // points than reference_points, they are scaled by s = valid / reference_points and cell_m

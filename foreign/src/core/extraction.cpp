@@ -572,17 +572,21 @@ ExtractionParams effective_params(const Cloud& cloud, const ExtractionParams& pa
   validate(params);
   ExtractionParams P = params;
   if (cloud.organized()) {
-    if (P.pixel_stride > 1) {
-      const std::size_t k2 = static_cast<std::size_t>(P.pixel_stride) * static_cast<std::size_t>(P.pixel_stride);
+    if (P.pixel_stride > 1 || P.checkerboard) {
+      // one pixel read of every k2 (points per area), k per side (per cell)
+      const std::size_t k2 = static_cast<std::size_t>(P.pixel_stride) * static_cast<std::size_t>(P.pixel_stride) *
+                             (P.checkerboard ? 2 : 1);
+      const double k = P.pixel_stride * (P.checkerboard ? std::sqrt(2.0) : 1.0);
       auto scale = [k2](std::size_t n) { return std::max<std::size_t>(1, (n + k2 / 2) / k2); };
       P.min_horizontal_points = scale(P.min_horizontal_points);
       P.min_vertical_points = scale(P.min_vertical_points);
       P.min_leg_points = scale(P.min_leg_points);
-      P.min_cell_points = std::max(1, static_cast<int>(std::lround(static_cast<double>(P.min_cell_points) / P.pixel_stride)));
+      P.min_cell_points = std::max(1, static_cast<int>(std::lround(static_cast<double>(P.min_cell_points) / k)));
     }
     return P;
   }
   P.pixel_stride = 1;
+  P.checkerboard = false;
   if (!P.adapt_density) return P;
   const double valid = static_cast<double>(cloud.count_valid());
   if (valid <= 0 || valid >= P.reference_points) return P;
@@ -633,12 +637,14 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     if (!(z >= fcut && z < zmaxh && std::abs(x) <= range && std::abs(y) <= range)) return -1;
     return std::min(nbins - 1, static_cast<int>((z - fcut) * inv_bin));
   };
-  // Every pixel the extraction reads, in cloud order: with pixel_stride k > 1, pixels (k*i, k*j) only.
+  // Every pixel the extraction reads, in cloud order: with pixel_stride k > 1, pixels (k*i, k*j)
+  // only; with checkerboard, those with i + j even.
   auto for_each_pixel = [&](auto&& f) __attribute__((always_inline)) {
-    if (cloud.organized() && P.pixel_stride > 1) {
+    if (cloud.organized() && (P.pixel_stride > 1 || P.checkerboard)) {
       const std::size_t k = static_cast<std::size_t>(P.pixel_stride), w = cloud.width;
-      for (std::size_t row = 0; row < cloud.height; row += k)
-        for (std::size_t col = 0; col < w; col += k) f(row * w + col);
+      const std::size_t step = P.checkerboard ? 2 * k : k;
+      for (std::size_t row = 0, i = 0; row < cloud.height; row += k, ++i)
+        for (std::size_t col = P.checkerboard ? (i & 1) * k : 0; col < w; col += step) f(row * w + col);
     } else {
       for (std::size_t i = 0; i < cloud.xyz.size(); ++i) f(i);
     }

@@ -74,6 +74,7 @@ std::vector<ParamInfo> make_table() {
       DOMUS_EX(leg_max_bottom_m, "m", "a leg reaches down to at most this height"),
       DOMUS_EX(keep_indices, "", "fill the point indices of every component"),
       DOMUS_EX(pixel_stride, "pixels", "organized clouds: read every n-th pixel of every n-th row (thresholds scaled)"),
+      DOMUS_EX(checkerboard, "", "organized clouds: read every other pixel of each row, offset by one from row to row (thresholds scaled)"),
       DOMUS_EX(adapt_density, "", "scale the point thresholds and cell of sparse unorganized clouds"),
       DOMUS_EX(reference_points, "points", "valid points of a full frame, the reference of adapt_density"),
       DOMUS_EX(max_adapted_cell_m, "m", "the cell adapt_density may grow to"),
