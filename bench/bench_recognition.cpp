@@ -4,7 +4,9 @@
 // robot knows its sensor pose; see docs/recognition.md "Speed").
 //
 //   domus_recognise/<frame>          recognise() on the components extracted once
-//   domus_extract_recognise/<frame>  extract() + recognise() on the levelled cloud
+//   domus_extract_recognise/<frame>  extract() + mark_hidden_tops() + recognise() on the
+//                                    levelled cloud (what process() and recognise() do)
+//   domus_hidden_tops/<frame>        mark_hidden_tops() alone (docs/extraction.md §4)
 //
 // The models are exported from models/*.pl by library(domus_models) with swipl once, before
 // timing (the JSON is parsed once too). Runs inside domus_bench (its main is in
@@ -41,6 +43,7 @@ struct RecFrame {
   domus::Cloud base;
   domus::Extraction x;
   std::vector<domus::Model> models;
+  Eigen::Matrix4d sensor_to_base = Eigen::Matrix4d::Identity();  // from the levelling
   double sensor_height_m = 0;  // from the levelling, for rule 26
   std::string error;
 };
@@ -54,8 +57,10 @@ RecFrame& frame(const std::string& name) {
     const domus::Cloud sensor = domus::load_cloud(std::string(DOMUS_SOURCE_DIR) + "/data/pcl/" + name + ".pcd");
     const domus::Levelling lv = domus::estimate_levelling(sensor, {});
     f->base = domus::transform_cloud(sensor, lv.sensor_to_base);
+    f->sensor_to_base = lv.sensor_to_base;
     f->sensor_height_m = lv.sensor_to_base(2, 3);
     f->x = domus::extract(f->base);
+    domus::mark_hidden_tops(f->base, f->sensor_to_base, f->x.components);
     const std::string json = export_models();
     if (json.empty()) throw std::runtime_error("swipl could not export the models");
     f->models = domus::models_from_json(json);
@@ -96,10 +101,27 @@ void BM_extract_recognise(benchmark::State& state, const std::string& name) {
   domus::ExtractionParams xp;
   xp.keep_indices = false;
   for (auto _ : state) {
-    const domus::Extraction x = domus::extract(f.base, xp);
+    domus::Extraction x = domus::extract(f.base, xp);
+    domus::mark_hidden_tops(f.base, f.sensor_to_base, x.components);
     const domus::Recognition r = domus::recognise(x.components, f.models, p);
     benchmark::DoNotOptimize(r.detections.data());
   }
+}
+
+void BM_hidden_tops(benchmark::State& state, const std::string& name) {
+  RecFrame& f = frame(name);
+  if (!f.error.empty()) {
+    state.SkipWithError(f.error.c_str());
+    return;
+  }
+  std::vector<domus::Component> cs = f.x.components;
+  for (auto _ : state) {
+    domus::mark_hidden_tops(f.base, f.sensor_to_base, cs);
+    benchmark::DoNotOptimize(cs.data());
+  }
+  int hidden = 0;
+  for (const domus::Component& c : cs) hidden += c.top_hidden;
+  state.counters["hidden"] = hidden;
 }
 
 const bool registered = [] {
@@ -107,6 +129,8 @@ const bool registered = [] {
     benchmark::RegisterBenchmark(("domus_recognise/" + name).c_str(), BM_recognise, name)
         ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->MinTime(0.5);
     benchmark::RegisterBenchmark(("domus_extract_recognise/" + name).c_str(), BM_extract_recognise, name)
+        ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->MinTime(0.5);
+    benchmark::RegisterBenchmark(("domus_hidden_tops/" + name).c_str(), BM_hidden_tops, name)
         ->Unit(benchmark::kMillisecond)->Repetitions(5)->ReportAggregatesOnly(true)->MinTime(0.5);
   }
   return true;

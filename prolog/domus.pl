@@ -323,6 +323,11 @@ domus_live_clouds(Count) :-
 %     - top_cut(Bool): vertical planes and legs only: `true` when its top
 %       edge lies on the image's first or last valid row (organized clouds),
 %       so that z_max is where the view ends, not the surface's edge.
+%     - top_hidden(Bool): vertical planes and legs only: `true` when its top
+%       is cut (top_cut) or, for a vertical plane of an organized cloud,
+%       when right above its top edge the image shows a nearer surface along
+%       at least half of it (a far wall seen under a table's top), so that
+%       z_max is where something in front hides it.
 %     - indices([I, ...]): only with option indices(true): the 0-based
 %       indices of the component's points in Cloud (integers).
 %
@@ -533,10 +538,10 @@ scene(Cloud, Options, PI, Scene) :-
 %   or one of the component's properties (points(N), height(H),
 %   height_dev(D), area(A), center(point(X,Y,Z)), z_min(Z0), z_max(Z1),
 %   pca_values(L), pca_vectors(L), footprint(L), normal_xy(X-Y),
-%   top_cut(Bool), indices(L)).  With Property unbound it enumerates them
-%   all.  It fails for a known property the component does not have
-%   (normal_xy or top_cut of a horizontal plane, indices without
-%   indices(true)).
+%   top_cut(Bool), top_hidden(Bool), indices(L)).  With Property unbound it
+%   enumerates them all.  It fails for a known property the component does
+%   not have (normal_xy, top_cut or top_hidden of a horizontal plane,
+%   indices without indices(true)).
 %
 %   @error type_error(domus_component, Component) if Component is not a
 %   component(Id, Type, Properties) term.
@@ -580,6 +585,7 @@ component_property_name(pca_vectors(_)).
 component_property_name(footprint(_)).
 component_property_name(normal_xy(_)).
 component_property_name(top_cut(_)).
+component_property_name(top_hidden(_)).
 component_property_name(indices(_)).
 
 %!  domus_default_options(?Kind, -Options) is nondet.

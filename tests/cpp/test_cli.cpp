@@ -140,11 +140,16 @@ TEST_F(Cli, JsonOfTheTableHasEveryKeyAndOneHorizontalAtTableHeight) {
   ASSERT_TRUE(j.at("components").is_array());
   for (const auto& c : j["components"]) {
     for (const char* k : {"id", "type", "points", "height", "height_dev", "area", "center", "z_min", "z_max",
-                          "pca_values", "pca_vectors", "footprint", "top_cut"})
+                          "pca_values", "pca_vectors", "footprint", "top_cut", "top_hidden"})
       EXPECT_TRUE(c.contains(k)) << k;
-    EXPECT_EQ(c.size(), 13u);
+    EXPECT_EQ(c.size(), 14u);
     EXPECT_TRUE(c.at("top_cut").is_boolean());
-    if (c.at("type") == "horizontal") { EXPECT_FALSE(c.at("top_cut").get<bool>()); }
+    EXPECT_TRUE(c.at("top_hidden").is_boolean());
+    if (c.at("type") == "horizontal") {
+      EXPECT_FALSE(c.at("top_cut").get<bool>());
+      EXPECT_FALSE(c.at("top_hidden").get<bool>());
+    }
+    if (c.at("top_cut").get<bool>()) { EXPECT_TRUE(c.at("top_hidden").get<bool>()); }
     const std::string type = c.at("type");
     const std::string id = c.at("id");
     EXPECT_EQ(id[0], type == "horizontal" ? 'h' : type == "vertical" ? 'v' : 'l') << id;

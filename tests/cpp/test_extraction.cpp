@@ -1060,5 +1060,59 @@ TEST(TopCut, AWallSeenUpToTheImageTopIsCutABoxFrontIsNot) {
   for (const Component& c : domus::extract(flat).components) EXPECT_FALSE(c.top_cut) << describe(c);
 }
 
+// ------------------------------------------------------------------ tops hidden by a nearer surface
+
+// A wall 0.8 m wide, 4 m ahead, seen by a camera 1.2 m high pitched 25 deg down under a slab
+// (a table's top, 0.95-1.00 m high, 1.6-2.4 m ahead, 1.2 m wide): above the slab's near lower
+// edge the image shows the slab, so the wall's piece ends where the slab hides it (1.2 - 3.975 x
+// 0.25 / 1.6 = 0.58 m), not at its own top: hidden, though not cut by the image's border. A
+// box's front (0.4 x 0.9 m) 2.275 m ahead off to the side has the floor's far end or nothing
+// above it: its top is its own.
+TEST(TopHidden, AWallSeenUnderASlabIsHiddenABoxFrontIsNot) {
+  Scene s;
+  s.add_box(box_from_z(4.0, 0.0, 0.05, 0.8, 0.0, 3.0));
+  s.add_box(box_from_z(2.0, 0.0, 0.8, 1.2, 0.95, 1.0));
+  s.add_box(box_from_z(2.5, 1.15, 0.45, 0.4, 0.0, 0.9));
+  const Camera cam = Camera::from_height_pitch_yaw(1.2, 25.0, 0.0);
+  Rendered r = render_and_extract(s, cam);
+  domus::mark_hidden_tops(r.base, cam.sensor_to_world, r.x.components);
+  const Component* wall = nearest(r.x, ComponentType::vertical, {3.975, 0.0});
+  const Component* front = nearest(r.x, ComponentType::vertical, {2.275, 1.15});
+  ASSERT_NE(wall, nullptr);
+  ASSERT_NE(front, nullptr);
+  ASSERT_NE(wall, front) << describe(r.x);
+  EXPECT_NEAR(wall->center.x(), 3.975, 0.05) << describe(*wall);
+  EXPECT_NEAR(wall->z_max, 1.2 - 3.975 * 0.25 / 1.6, 0.03) << describe(*wall);
+  EXPECT_FALSE(wall->top_cut) << describe(*wall);
+  EXPECT_TRUE(wall->top_hidden) << describe(*wall);
+  EXPECT_NEAR(front->center.x(), 2.275, 0.05) << describe(*front);
+  EXPECT_NEAR(front->z_max, 0.9, 0.03) << describe(*front);
+  EXPECT_FALSE(front->top_hidden) << describe(*front);
+  // Without the slab the wall is seen up to the image's top row: cut by the border, so hidden.
+  Scene open;
+  open.add_box(box_from_z(4.0, 0.0, 0.05, 0.8, 0.0, 3.0));
+  Rendered o = render_and_extract(open, cam);
+  domus::mark_hidden_tops(o.base, cam.sensor_to_world, o.x.components);
+  const Component* bare = nearest(o.x, ComponentType::vertical, {3.975, 0.0});
+  ASSERT_NE(bare, nullptr);
+  EXPECT_NEAR(bare->z_max, 1.167, 0.03) << describe(*bare);
+  EXPECT_TRUE(bare->top_cut) << describe(*bare);
+  EXPECT_TRUE(bare->top_hidden) << describe(*bare);
+  // An unorganized cloud has no image to look in, and a transform that is not the cloud's own
+  // fits no camera: no top is hidden but those the border cuts.
+  Cloud flat = r.base;
+  flat.width = static_cast<std::uint32_t>(flat.size());
+  flat.height = 1;
+  Extraction fx = domus::extract(flat);
+  domus::mark_hidden_tops(flat, cam.sensor_to_world, fx.components);
+  for (const Component& c : fx.components) EXPECT_FALSE(c.top_hidden) << describe(c);
+  Extraction wrong = r.x;
+  domus::mark_hidden_tops(r.base, Eigen::Matrix4d::Identity(), wrong.components);
+  const Component* lost = nearest(wrong, ComponentType::vertical, {3.975, 0.0});
+  ASSERT_NE(lost, nullptr);
+  EXPECT_FALSE(lost->top_hidden) << describe(*lost);
+  for (const Component& c : wrong.components) EXPECT_EQ(c.top_hidden, c.top_cut) << describe(c);
+}
+
 }  // namespace
 

@@ -1141,6 +1141,9 @@ TEST(Recognition, UnseenTopRuleNeedsAnEdgeOnViewOfAFreeStandingBoxFront) {
   domus::Component cut = front;
   cut.top_cut = true;
   EXPECT_FALSE(chest({cut}, p)) << "top cut by the image";
+  domus::Component hidden_top = front;
+  hidden_top.top_hidden = true;
+  EXPECT_FALSE(chest({hidden_top}, p)) << "top hidden by a nearer surface";
   EXPECT_FALSE(chest({front, plane("h0", 3.41, 0.0, 0.02, 0.6, 0.95)}, p)) << "a plane at its top";
   // a low platform behind it (2.5 m x 2.0 m at 0.15 m: larger than any model's main plane,
   // a candidate for none, so the front stays free for rule 26)

@@ -409,7 +409,7 @@ type_letter(leg, l).
 expected_names(horizontal, [points, height, height_dev, area, center, z_min, z_max,
                             pca_values, pca_vectors, footprint]).
 expected_names(Type, [points, height, height_dev, area, center, z_min, z_max,
-                      pca_values, pca_vectors, footprint, normal_xy, top_cut]) :-
+                      pca_values, pca_vectors, footprint, normal_xy, top_cut, top_hidden]) :-
     Type \== horizontal.
 
 type_rank(horizontal, 0).

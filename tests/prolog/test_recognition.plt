@@ -345,13 +345,17 @@ test(unknown_model, [throws(error(existence_error(domus_model, no_such), _))]) :
 % Rule 26: a chest's front (0.8 m wide, 0.10-0.95 m, 3.4 m ahead) and no top, the sensor 1.3 m
 % high (the transform's z): the front stands for the chest, its top unseen. The same C++ test:
 % Recognition.AChestWhoseTopIsSeenEdgeOnStandsOnItsFront.
-unseen_top_scene(TopCut, scene(T, given, [V0], [])) :-
+unseen_top_scene(TopCut, Scene) :-
+    unseen_top_scene(TopCut, false, Scene).
+
+unseen_top_scene(TopCut, TopHidden, scene(T, given, [V0], [])) :-
     T = [1.0, 0.0, 0.0, 0.0,  0.0, 1.0, 0.0, 0.0,  0.0, 0.0, 1.0, 1.3,  0.0, 0.0, 0.0, 1.0],
     rect(3.4, 0.0, 0.004, 0.8, F),
     V0 = component(v0, vertical, [height(0.525), height_dev(0.245), area(0.68),
                    center(point(3.4, 0.0, 0.525)), z_min(0.10), z_max(0.95),
                    pca_vectors([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0]]),
-                   normal_xy(-1.0-0.0), top_cut(TopCut), footprint(F)]).
+                   normal_xy(-1.0-0.0), top_cut(TopCut), top_hidden(TopHidden),
+                   footprint(F)]).
 
 test(unseen_top_from_the_transform) :-
     unseen_top_scene(false, Scene),
@@ -380,8 +384,17 @@ test(unseen_top_not_when_cut_by_the_image) :-
     domus_recognise(Scene, recognition(_, Fs), []),
     assertion(Fs == []).
 
+test(unseen_top_not_when_hidden_by_a_nearer_surface) :-
+    unseen_top_scene(false, true, Scene),
+    domus_recognise(Scene, recognition(_, Fs), []),
+    assertion(Fs == []).
+
 test(bad_top_cut, [throws(error(type_error(bool, maybe), _))]) :-
     unseen_top_scene(maybe, Scene),
+    domus_recognise(Scene, _, []).
+
+test(bad_top_hidden, [throws(error(type_error(bool, perhaps), _))]) :-
+    unseen_top_scene(false, perhaps, Scene),
     domus_recognise(Scene, _, []).
 
 test(bad_sensor_height, [throws(error(type_error(float, high), _))]) :-

@@ -29,6 +29,9 @@ struct Component {
                                    //   valid row, per column, within 2 cells of its footprint
                                    //   and of its z_max),
                                    //   so z_max is where the view ends, not the surface's edge
+  bool top_hidden = false;       // vertical: right above its top edge, the image shows a nearer
+                                   //   surface (organized clouds: mark_hidden_tops), so z_max
+                                   //   is where something in front hides it, not its edge
   std::vector<std::uint32_t> indices;  // indices of the points in the input cloud
 };
 

@@ -117,6 +117,10 @@ struct Extraction {
 // domus::Error(domain) for parameters outside their domain.
 Extraction extract(const Cloud& base_cloud, const ExtractionParams& params = {});
 
+// Sets Component::top_hidden of the vertical planes of an organized cloud in the base frame
+// (sensor_to_base: the transform it was levelled with): see docs/extraction.md.
+void mark_hidden_tops(const Cloud& base_cloud, const Eigen::Matrix4d& sensor_to_base, std::vector<Component>& comps);
+
 // Checks every parameter; throws domus::Error(domain) naming the first bad one.
 void validate(const ExtractionParams& params);
 

@@ -542,6 +542,8 @@ void put_component(term_t t, const domus::Component& c, bool with_indices) {
     push("indices");
   }
   if (c.type != domus::ComponentType::horizontal) {
+    check(PL_put_atom_chars(arg, c.top_hidden ? "true" : "false"));
+    push("top_hidden");
     check(PL_put_atom_chars(arg, c.top_cut ? "true" : "false"));
     push("top_cut");
     put_pair(arg, c.normal_xy.x(), c.normal_xy.y());

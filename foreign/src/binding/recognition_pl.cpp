@@ -173,6 +173,8 @@ domus::Component get_component(term_t t, term_t pred) {
       c.normal_xy = get_pair(v, pred);
     } else if (key == "top_cut") {
       c.top_cut = get_bool(v, pred, "top_cut");
+    } else if (key == "top_hidden") {
+      c.top_hidden = get_bool(v, pred, "top_hidden");
     } else if (key == "pca_vectors") {
       const auto rows = list_items(v, pred, "pca_vectors");
       for (std::size_t i = 0; i < rows.size() && i < 3; ++i) {

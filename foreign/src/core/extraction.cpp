@@ -1337,4 +1337,141 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   return X;
 }
 
+// ---- tops hidden by a nearer surface ----------------------------------------------------------
+
+namespace {
+
+// A pinhole camera fitted to an organized cloud: pixel (col, row) of a point p in the sensor
+// frame is (fx p.x / p.z + cx, fy p.y / p.z + cy). Fitted by least squares on the valid pixels
+// of every 16th row and column; `ok` only when the fit is exact to within half a pixel RMS (an
+// optical-frame image).
+struct Pinhole {
+  bool ok = false;
+  double fx = 0, cx = 0, fy = 0, cy = 0;
+};
+
+Pinhole fit_pinhole(const Cloud& base, const Eigen::Matrix3d& Rt, const Eigen::Vector3d& t) {
+  Pinhole cam;
+  if (!base.organized() || base.width < 16 || base.height < 16) return cam;
+  const std::size_t step = 16;
+  // pixel (row, col) of the grid: its normalized coordinates a = x / z, b = y / z in the sensor
+  // frame; false for an invalid pixel
+  auto normalized = [&](std::size_t row, std::size_t col, double& a, double& b) {
+    const Eigen::Vector3f& q = base.xyz[row * base.width + col];
+    if (!Cloud::valid(q)) return false;
+    const Eigen::Vector3d s = Rt * (q.cast<double>() - t);
+    if (!(s.z() > 1e-3)) return false;
+    a = s.x() / s.z();
+    b = s.y() / s.z();
+    return true;
+  };
+  // sums for col = fx a + cx and row = fy b + cy
+  double n = 0, sa = 0, saa = 0, sc = 0, sac = 0, sb = 0, sbb = 0, sr = 0, sbr = 0, a, b;
+  for (std::size_t row = step / 2; row < base.height; row += step)
+    for (std::size_t col = step / 2; col < base.width; col += step) {
+      if (!normalized(row, col, a, b)) continue;
+      const double c = static_cast<double>(col), r = static_cast<double>(row);
+      n += 1; sa += a; saa += a * a; sc += c; sac += a * c; sb += b; sbb += b * b; sr += r; sbr += b * r;
+    }
+  if (n < 16) return cam;
+  const double da = n * saa - sa * sa, db = n * sbb - sb * sb;
+  if (!(std::abs(da) > 1e-12 && std::abs(db) > 1e-12)) return cam;
+  cam.fx = (n * sac - sa * sc) / da;
+  cam.cx = (sc - cam.fx * sa) / n;
+  cam.fy = (n * sbr - sb * sr) / db;
+  cam.cy = (sr - cam.fy * sb) / n;
+  double se = 0;
+  for (std::size_t row = step / 2; row < base.height; row += step)
+    for (std::size_t col = step / 2; col < base.width; col += step) {
+      if (!normalized(row, col, a, b)) continue;
+      const double eu = cam.fx * a + cam.cx - static_cast<double>(col), ev = cam.fy * b + cam.cy - static_cast<double>(row);
+      se += eu * eu + ev * ev;
+    }
+  cam.ok = std::sqrt(se / n) <= 0.5;
+  return cam;
+}
+
+}  // namespace
+
+// A vertical plane's top edge is its own only where the image shows, right above it, the
+// surface behind it (a chest's top, the wall) or nothing. Where it shows a nearer surface (a
+// far wall seen under a table's top) or ends (the border), z_max is where the view stops. At
+// 16 points along the middle 80 % of the top edge (its footprint's extent along the plane, at
+// z_max), the pixel is found with a pinhole camera fitted to the cloud (no fit, no flag) and
+// the image is walked up (the direction in which z rises) for up to 12 pixels, past invalid
+// pixels and pixels still on the plane (within 0.05 m + 2 % of the range of it, no higher than
+// z_max + 0.02 m). The first other pixel decides: nearer than the plane by more than 0.25 m +
+// 3 % of the range, or the image's top or bottom row passed, hides that point. The top is
+// hidden when at least 3 points, and at least half of those decided, are. A side border ends
+// the walk undecided (it cuts a side, not the top). Each plane costs at most 16 x 13 pixels.
+void mark_hidden_tops(const Cloud& base, const Eigen::Matrix4d& sensor_to_base, std::vector<Component>& comps) {
+  const Eigen::Matrix3d Rt = sensor_to_base.topLeftCorner<3, 3>().transpose();
+  const Eigen::Vector3d t = sensor_to_base.topRightCorner<3, 1>();
+  bool fitted = false;
+  Pinhole cam;
+  const int w = static_cast<int>(base.width), h = static_cast<int>(base.height);
+  // the pixel of base-frame point q (perhaps off the image), false when q is behind the sensor
+  auto pixel = [&](const Eigen::Vector3d& q, double& u, double& v) {
+    const Eigen::Vector3d s = Rt * (q - t);
+    if (!(s.z() > 1e-3)) return false;
+    u = cam.fx * s.x() / s.z() + cam.cx;
+    v = cam.fy * s.y() / s.z() + cam.cy;
+    return true;
+  };
+  const Eigen::Vector2d S = t.head<2>();
+  constexpr int kSamples = 16, kSteps = 12;
+  for (Component& c : comps) {
+    c.top_hidden = c.top_cut;
+    if (c.type != ComponentType::vertical || c.top_cut || c.footprint.size() < 2 || c.normal_xy.norm() <= 0.5) continue;
+    if (!fitted) {
+      cam = fit_pinhole(base, Rt, t);
+      fitted = true;
+    }
+    if (!cam.ok) continue;
+    Eigen::Vector2d n = c.normal_xy.normalized();
+    if (n.dot(S - c.center.head<2>()) < 0) n = -n;  // towards the sensor
+    const Eigen::Vector2d tg(-n.y(), n.x());
+    double lo = std::numeric_limits<double>::max(), hi = -lo;
+    for (const Eigen::Vector2d& q : c.footprint) {
+      lo = std::min(lo, q.dot(tg));
+      hi = std::max(hi, q.dot(tg));
+    }
+    const double off = c.center.head<2>().dot(n);
+    int hits = 0, decided = 0;
+    for (int i = 0; i < kSamples; ++i) {
+      const double s = lo + (hi - lo) * (0.1 + 0.8 * (i + 0.5) / kSamples);
+      const Eigen::Vector2d xy = n * off + tg * s;
+      const Eigen::Vector3d q(xy.x(), xy.y(), c.z_max);
+      double u0, v0, u1, v1;
+      // the direction of "up" in the image, from the pixel 0.1 m below (the top is near the
+      // image's border more often than its foot)
+      if (!pixel(q, u0, v0) || !pixel(q - Eigen::Vector3d(0, 0, 0.1), u1, v1)) continue;
+      if (!(u1 >= 0 && v1 >= 0 && u1 < w && v1 < h)) continue;  // its foot off the image: no say
+      double du = u0 - u1, dv = v0 - v1;
+      const double len = std::hypot(du, dv);
+      if (!(len > 1e-6)) continue;
+      du /= len; dv /= len;  // one pixel up the image's picture of the vertical
+      const double range = (q.head<2>() - S).norm();
+      const double on_tol = 0.05 + 0.02 * range, front = 0.25 + 0.03 * range;
+      for (int k = 0; k <= kSteps; ++k) {
+        const int pu = static_cast<int>(std::lround(u0 + k * du)), pv = static_cast<int>(std::lround(v0 + k * dv));
+        if (pu < 0 || pu >= w) break;  // a side of the image: no say
+        if (pv < 0 || pv >= h) {  // the image ends right above: hidden too
+          ++decided;
+          ++hits;
+          break;
+        }
+        const Eigen::Vector3f& p = base.xyz[static_cast<std::size_t>(pv) * base.width + static_cast<std::size_t>(pu)];
+        if (!Cloud::valid(p)) continue;
+        const double d = (p.head<2>().cast<double>() - xy).dot(n);
+        if (std::abs(d) <= on_tol && p.z() <= c.z_max + 0.02) continue;  // still on the plane
+        ++decided;
+        if (d > front) ++hits;  // a nearer surface right above: it hides the top
+        break;
+      }
+    }
+    c.top_hidden = hits >= 3 && 2 * hits >= decided;
+  }
+}
+
 }  // namespace domus

@@ -114,6 +114,11 @@ SceneResult process(const Cloud& sensor_cloud, const PipelineOptions& options) {
   r.levelling_ms = ms_since(t0);
 
   r.extraction = extract(r.base, options.extraction);
+  const auto t1 = Clock::now();
+  mark_hidden_tops(r.base, lev.sensor_to_base, r.extraction.components);
+  const double hidden_ms = ms_since(t1);
+  r.extraction.timing.push_back({"hidden_tops", hidden_ms});
+  r.extraction.total_ms += hidden_ms;
   return r;
 }
 
@@ -170,7 +175,8 @@ std::string to_json(const SceneResult& r, int indent) {
                                        num(c.pca_values(2), kVariance)}},
                       {"pca_vectors", pv},
                       {"footprint", fp},
-                      {"top_cut", c.top_cut}});
+                      {"top_cut", c.top_cut},
+                      {"top_hidden", c.top_hidden}});
   }
   j["components"] = comps;
   // Paths need not be UTF-8: replace what is not instead of throwing.

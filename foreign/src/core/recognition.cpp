@@ -842,8 +842,9 @@ Detection recognise_main(const std::vector<Component>& comps, int main, const st
 // edge-on: the sensor returns next to nothing from it and no horizontal plane is extracted,
 // while its front is a large vertical plane. A vertical plane that no detection took and that
 // has no horizontal plane at its top stands, for each box model (is_box), on the model's top
-// inferred behind it (its top not cut by the image's border: Component::top_cut, a wall seen up
-// to the image's top ends there too; and seen edge-on: unseen_top_max_depression_deg, with
+// inferred behind it (its top not cut by the image's border, Component::top_cut: a wall seen up
+// to the image's top ends there too; nor hidden, Component::top_hidden: a far wall seen under a
+// table's top ends where that top hides it; and seen edge-on: unseen_top_max_depression_deg, with
 // sensor_height_m known): a horizontal rectangle at the plane's top (its z_max), as wide as the
 // plane and main area / width deep (at most as deep as wide: the front is on the long side),
 // on the side away from the robot. That top only places the scene graph (adjacency, yaw,
@@ -859,14 +860,14 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
   // a top at height z [m] is near the range of model main vertex mv: value +- (eps + reach_m)
   auto top_height_fits = [&](const ModelVertex& mv, double z) { return std::abs(z - mv.height.value) <= mv.height.eps + p.reach_m; };
   // The planes that may stand for a box, cheap tests first: a vertical plane with a normal,
-  // its top not cut by the image's border, seen edge-on (or from below: the line of sight to
+  // its top neither cut by the image's border nor hidden by a nearer surface, seen edge-on (or from below: the line of sight to
   // its top descends little), with a straight top edge (the bulk of its points, even_top,
   // reaches within level_tolerance_m of its z_max: a wall's piece behind furniture rises
   // higher in part), at a height some box model's top may have.
   std::vector<int> order;
   for (std::size_t i = 0; i < comps.size(); ++i) {
     const Component& c = comps[i];
-    if (c.type != ComponentType::vertical || owner[i] >= 0 || c.top_cut || c.normal_xy.norm() <= 0.5 ||
+    if (c.type != ComponentType::vertical || owner[i] >= 0 || c.top_cut || c.top_hidden || c.normal_xy.norm() <= 0.5 ||
         c.footprint.size() < 2)
       continue;
     const double depression = std::atan2(p.sensor_height_m - c.z_max, c.center.head<2>().norm()) * 180 / kPi;
@@ -916,6 +917,7 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
     g.id = c.id; g.type = c.type; g.points = c.points; g.height = c.height; g.height_dev = c.height_dev;
     g.area = c.area; g.center = c.center; g.pca_values = c.pca_values; g.pca_vectors = c.pca_vectors;
     g.z_min = c.z_min; g.z_max = c.z_max; g.footprint = c.footprint; g.normal_xy = c.normal_xy; g.top_cut = c.top_cut;
+    g.top_hidden = c.top_hidden;
   }
   const int top = static_cast<int>(comps.size());
   for (int i : order) {
