@@ -508,7 +508,7 @@ TEST(Recognition, ParamsValidated) {
       [](P& p) { p.closed_panel_min_length_m = -0.5; }, [](P& p) { p.main_height_margin_m = -0.1; },
       [](P& p) { p.box_clutter_max_width_m = std::numeric_limits<double>::quiet_NaN(); }, [](P& p) { p.band_min_aspect = 0.5; },
       [](P& p) { p.clutter_min_rise_m = -0.01; }, [](P& p) { p.clutter_max_rise_m = std::numeric_limits<double>::infinity(); },
-      [](P& p) { p.clutter_min_area_ratio = 0.5; },
+      [](P& p) { p.clutter_min_area_ratio = 0.5; }, [](P& p) { p.rising_side_min_length_m = -0.1; },
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE("bad parameter " + std::to_string(k));
@@ -628,10 +628,19 @@ TEST(Recognition, YawFromThePlaneNormal) {
   EXPECT_TRUE(matched_as(d, "couch", 1, {"backrest"}));
   // yaw: the direction the couch's front faces, here -x (pi)
   EXPECT_LT(std::abs(std::remainder(d.yaw - kPi, 2 * kPi)), 3 * kPi / 180) << d.yaw;
+  // From the centres, the backrest implies a yaw 67 degrees off the front's, so the couch
+  // leaves it unmatched (its front fixes the yaw). Without rule 42 a bed then won, with the
+  // backrest as its headboard and a yaw more than 30 degrees off; rule 42 rules that out (the
+  // plane lies along the seat's long side).
   domus::RecognitionParams centres;
   centres.yaw_from_normal = false;
   const domus::Detection c = domus::recognise_main(cs, 0, models(), centres);
-  EXPECT_GT(std::abs(std::remainder(c.yaw - kPi, 2 * kPi)), 30 * kPi / 180) << c.yaw;
+  EXPECT_EQ(c.label, "couch");
+  EXPECT_FALSE(matched_as(c, "couch", 1, {"backrest"}));
+  centres.rising_side_min_length_m = 0;
+  const domus::Detection c0 = domus::recognise_main(cs, 0, models(), centres);
+  EXPECT_EQ(c0.label, "bed");
+  EXPECT_GT(std::abs(std::remainder(c0.yaw - kPi, 2 * kPi)), 30 * kPi / 180) << c0.yaw;
   // A chair's backrest faces any side (a panel seen from both): its normal lies along its
   // placement's axis. A 0.45 m seat facing -x, its backrest seen from y = 0.0 to 0.22 m only.
   const std::vector<domus::Component> chair = {plane("h0", 2.0, 0.0, 0.45, 0.45, 0.46),
@@ -1005,6 +1014,40 @@ TEST(Recognition, APlaneTooLowForAHeadboardIsNone) {
   EXPECT_FALSE(headboard_matched(0.65, false));
   EXPECT_TRUE(headboard_matched(1.00, false));
   EXPECT_TRUE(headboard_matched(0.65, true));
+}
+
+// Rule 42: a couch seen from its front-right (seed 6 scene_0030): its seat (2.0 x 0.9 m at 0.46 m)
+// with the backrest's face along the far long side (2.0 m, 0.46-0.86 m) and the front panel
+// along the near one (0.10-0.44 m). A bed's mattress could be the seat, its side the front;
+// its headboard stands at a short side (the bed's front is its foot end), so a plane along a
+// long side that rises above the mattress is no part of a bed: every bed view is
+// inconsistent, and the couch is the answer. With the rule off the bed stays consistent; a
+// 0.4 m piece of that plane (a strip: shorter than rising_side_min_length_m) says nothing.
+TEST(Recognition, APlaneRisingAlongALongSideIsNoBedsHeadboard) {
+  REQUIRE_MODELS();
+  auto scene = [](double back_len) {
+    const std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 0.9, 2.0, 0.46),
+                                              panel("v0", 3.45, -back_len / 2, 3.45, back_len / 2, 0.46, 0.86),
+                                              panel("v1", 2.55, -1.0, 2.55, 1.0, 0.10, 0.44)};
+    return cs;
+  };
+  auto bed_consistent = [](const domus::Detection& d) {
+    for (const domus::Hypothesis& h : d.hypotheses)
+      if (models()[static_cast<std::size_t>(h.model)].name == "bed" && h.consistent) return true;
+    return false;
+  };
+  const domus::Detection on = domus::recognise_main(scene(2.0), 0, models(), {});
+  EXPECT_EQ(on.label, "couch");
+  EXPECT_FALSE(bed_consistent(on));
+  bool named = false;
+  for (const domus::Hypothesis& h : on.hypotheses)
+    if (models()[static_cast<std::size_t>(h.model)].name == "bed")
+      named = named || h.reason.find("component v0") != std::string::npos;
+  EXPECT_TRUE(named) << "the reason names the plane";
+  domus::RecognitionParams off;
+  off.rising_side_min_length_m = 0;
+  EXPECT_TRUE(bed_consistent(domus::recognise_main(scene(2.0), 0, models(), off)));
+  EXPECT_TRUE(bed_consistent(domus::recognise_main(scene(0.4), 0, models(), {})));
 }
 
 // Rule 37: two chests of drawers side by side, 0.96 m and 1.05 m high, their fronts in one

@@ -284,6 +284,10 @@ test(bad_clutter_min_area_ratio, [throws(error(domain_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [clutter_min_area_ratio(0.5)]).
 
+test(bad_rising_side_min_length, [throws(error(domain_error(_, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [rising_side_min_length(-0.5)]).
+
 test(bad_clutter_max_rise_type, [throws(error(type_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [clutter_max_rise(high)]).

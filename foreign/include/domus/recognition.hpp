@@ -89,6 +89,12 @@ struct RecognitionParams {
   double clutter_min_area_ratio = 2; //   clutter_max_rise_m 0 = off) and at least this many times
                                      //   larger stands on it: a box or a book on a table, no
                                      //   candidate main plane [m, m, ratio]
+  double rising_side_min_length_m = 0.5;  // (rule 42) a plane rising above the main plane, with
+                                     //   a free top (not cut, not hidden, at most
+                                     //   upright_max_rise_m above it) and at least this long, is
+                                     //   only a vertex placed on its kind of side (long or short)
+                                     //   of the main plane, when the model's front side fixes
+                                     //   which is which; 0 = off [m]
   double max_area_excess = 0.2;      // a main plane larger than (1 + this) * the model's largest
                                      //   main area (value + epsilon) is no candidate for it
   double vertex_top_margin_m = 0.10; // a vertical plane whose top (z_max) rises more than this

@@ -483,6 +483,7 @@ void validate(const RecognitionParams& p) {
   check(p.clutter_min_rise_m >= 0 && std::isfinite(p.clutter_min_rise_m), "clutter_min_rise_m");
   check(p.clutter_max_rise_m >= 0 && std::isfinite(p.clutter_max_rise_m), "clutter_max_rise_m");
   check(p.clutter_min_area_ratio >= 1 && std::isfinite(p.clutter_min_area_ratio), "clutter_min_area_ratio");
+  check(p.rising_side_min_length_m >= 0 && std::isfinite(p.rising_side_min_length_m), "rising_side_min_length_m");
   check(p.max_area_excess >= 0 && std::isfinite(p.max_area_excess), "max_area_excess");
   check(p.vertex_top_margin_m >= 0, "vertex_top_margin_m");  // +inf = off
   check(p.front_side_min_aspect >= 0 && std::isfinite(p.front_side_min_aspect), "front_side_min_aspect");
@@ -607,10 +608,31 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
                      (run.cover >= p.closed_panel_min_cover || run.length_m >= p.closed_panel_min_length_m);
     }
     if (!free_leg && !rising && !(rel[a].upright && !clutter) && !closed_panel) continue;
+    // (rule 42) A rising plane with a free top edge (its top neither cut nor hidden, no higher
+    // than upright_max_rise_m above the plane: no wall) and at least rising_side_min_length_m
+    // long (a strip's normal says little) lies along a long side of the main plane (parallel
+    // to its long axis, within 45 degrees) or a short one, when the model's front side makes
+    // the long axis known. Only a vertex placed on that kind of side may be it: at the front
+    // or the back, the side the main node's front is on; at the left or the right, the other.
+    // A couch's backrest along the long side of a seat is no bed's headboard.
+    int side_kind = -1;  // -1 unknown, 0 a long side, 1 a short side
+    if (p.rising_side_min_length_m > 0 && rising && c.type == ComponentType::vertical && s.long_axis.norm() > 0.5 &&
+        c.normal_xy.norm() > 0.5 && !c.top_cut && !c.top_hidden && c.z_max <= h.height + p.upright_max_rise_m &&
+        c.footprint.size() >= 2 && min_rect(c.footprint).length >= p.rising_side_min_length_m) {
+      const Vec2 n = c.normal_xy.normalized();
+      const Vec2 t(-n.y(), n.x());
+      side_kind = std::abs(t.dot(s.long_axis)) >= std::sqrt(0.5) ? 0 : 1;
+    }
+    const int front_kind = model.main_vertex().front == FrontSide::long_side ? 0 : 1;
     bool fits = false;
     for (int pos : s.order) {
       const ModelVertex& v = model.vertices[static_cast<std::size_t>(view.vertices[static_cast<std::size_t>(pos)])];
-      if (may_be(v, c, rel[a])) fits = true;
+      if (!may_be(v, c, rel[a])) continue;
+      if (side_kind >= 0 && is_side(v.at)) {
+        const bool fb = v.at == Placement::front || v.at == Placement::back;
+        if ((fb ? front_kind : 1 - front_kind) != side_kind) continue;
+      }
+      fits = true;
     }
     // an upright only rules out a model none of whose vertices it could be: a view leaves out
     // the parts whose faces the robot does not see, yet a board seen from its other side is
