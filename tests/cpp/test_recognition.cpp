@@ -391,6 +391,13 @@ TEST(Recognition, ShelfUnderATopIsNoMainPlane) {
   const domus::Detection* d = on(r2, 1);
   ASSERT_NE(d, nullptr);
   EXPECT_NE(d->label, "unknown");
+  // A shelf 0.075 m out beyond the top's edge (a shelf's front seen from above while the top's
+  // extracted edge stops short: seed 6 scene_0169) is still one; the former margin, 0.05 m,
+  // let it be a piece (there, a couch on a centre table's shelf).
+  EXPECT_EQ(on(domus::recognise(scene(0.3), models(), {}), 1), nullptr);
+  domus::RecognitionParams tight;
+  tight.shelf_margin_m = 0.05;
+  EXPECT_NE(on(domus::recognise(scene(0.3), models(), tight), 1), nullptr);
   // a margin of 0.5 m takes in the moved plane too
   domus::RecognitionParams wide;
   wide.shelf_margin_m = 0.5;

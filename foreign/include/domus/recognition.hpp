@@ -81,7 +81,7 @@ struct RecognitionParams {
   double main_height_margin_m = 0.20;  // a horizontal plane farther from a model's main height
                                        //   than its epsilon plus this is no candidate of that
                                        //   model (infinity: off) [m]
-  double shelf_margin_m = 0.05;      // a horizontal plane whose footprint lies within this of a
+  double shelf_margin_m = 0.10;      // a horizontal plane whose footprint lies within this of a
                                      //   plane more than level_tolerance_m above it (all of it)
                                      //   is a shelf under a top, no candidate main plane [m]
   double clutter_min_rise_m = 0.03;  // (rule 40) a horizontal plane whose footprint lies within
