@@ -1169,6 +1169,27 @@ TEST(Recognition, AChestWhoseTopIsSeenEdgeOnStandsOnItsFront) {
 // top cut by the image's border, a horizontal plane at its top, a surface behind it (behind a
 // couch's arm seen from outside, its seat), a top higher than a chest's, a plane whose bulk
 // ends well below its z_max. A front split in two is one chest.
+// A chest's front (0.8 m, 3.4 m ahead, to the robot's left) and its near side (0.4 m long,
+// 0.22 m beyond the front's end: the front's corner part was lost), both without a seen top
+// (seed 12 scene_0180). The front anchors a box first; the top the side would stand on
+// overlaps that box's inferred top, so the side gives no second chest. Moved 0.6 m further
+// off, it is a box of its own.
+TEST(Recognition, TwoUnseenTopsDoNotOverlap) {
+  REQUIRE_MODELS();
+  domus::RecognitionParams p;
+  p.sensor_height_m = 1.3;
+  auto chests = [&](double side_y) {
+    const std::vector<domus::Component> cs = {panel("v0", 3.4, 0.6, 3.4, 1.4, 0.10, 0.95),
+                                              panel("v1", 3.45, side_y, 3.85, side_y, 0.10, 0.95)};
+    int n = 0;
+    for (const domus::Detection& d : domus::recognise(cs, models(), p).detections)
+      n += !d.main_seen && d.label == "chest_of_drawers";
+    return n;
+  };
+  EXPECT_EQ(chests(0.38), 1);
+  EXPECT_EQ(chests(-0.22), 2);
+}
+
 TEST(Recognition, UnseenTopRuleNeedsAnEdgeOnViewOfAFreeStandingBoxFront) {
   REQUIRE_MODELS();
   const domus::Component front = panel("v0", 3.4, -0.4, 3.4, 0.4, 0.10, 0.95);

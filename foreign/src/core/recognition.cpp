@@ -942,6 +942,7 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
     g.top_hidden = c.top_hidden;
   }
   const int top = static_cast<int>(comps.size());
+  std::vector<Poly> inferred;  // the tops inferred for the boxes found so far
   for (int i : order) {
     if (taken[static_cast<std::size_t>(i)]) continue;
     const Component& c = comps[static_cast<std::size_t>(i)];
@@ -958,6 +959,7 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
     const Vec2 base = t * ((lo + hi) / 2) + n * c.center.head<2>().dot(n);  // middle of the plane's line
     Detection best;
     int best_m = -1;
+    Poly best_top;
     for (int m : boxes) {
       const Model& model = models[static_cast<std::size_t>(m)];
       const ModelVertex& mv = model.main_vertex();
@@ -989,6 +991,10 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
           occupied = o.type == ComponentType::horizontal && o.height <= c.z_max + p.reach_m &&
                      polygon_distance(footprint_of(o), inner) == 0;
         }
+        // nor a top inferred for a box found before (a larger front): the side of that box,
+        // standing apart from its front, is no box of its own
+        for (std::size_t k = 0; k < inferred.size() && !occupied; ++k)
+          occupied = polygon_distance(inferred[k], inner) == 0;
         if (occupied) continue;
       }
       // the inferred top must be a candidate for the main node as a seen one would, though it
@@ -1047,6 +1053,7 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
       if (best_m < 0 || d.score > best.score) {
         best = std::move(d);
         best_m = m;
+        best_top = g.footprint;
       }
     }
     if (best_m < 0 || best.score < p.min_score) continue;
@@ -1057,6 +1064,7 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
     // a second box. Two boxes side by side, closer than touch_distance_m, give one.
     taken[static_cast<std::size_t>(i)] = 1;
     for (int a : best.adjacent) taken[static_cast<std::size_t>(a)] = 1;
+    inferred.push_back(best_top);
     r.detections.push_back(std::move(best));
   }
 }
