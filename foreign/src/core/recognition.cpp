@@ -882,10 +882,10 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
   // a top at height z [m] is near the range of model main vertex mv: value +- (eps + reach_m)
   auto top_height_fits = [&](const ModelVertex& mv, double z) { return std::abs(z - mv.height.value) <= mv.height.eps + p.reach_m; };
   // The planes that may stand for a box, cheap tests first: a vertical plane with a normal,
-  // its top neither cut by the image's border nor hidden by a nearer surface, seen edge-on (or from below: the line of sight to
-  // its top descends little), with a straight top edge (the bulk of its points, even_top,
-  // reaches within level_tolerance_m of its z_max: a wall's piece behind furniture rises
-  // higher in part), at a height some box model's top may have.
+  // its top neither cut by the image's border nor hidden by a nearer surface, seen edge-on (or
+  // from below: the line of sight to its top descends little), with a straight top edge (the
+  // bulk of its points, even_top, reaches within level_tolerance_m of its z_max: a wall's piece
+  // behind furniture rises higher in part), at a height some box model's top may have.
   std::vector<int> order;
   for (std::size_t i = 0; i < comps.size(); ++i) {
     const Component& c = comps[i];
