@@ -1431,11 +1431,8 @@ void mark_hidden_tops(const Cloud& base, const Eigen::Matrix4d& sensor_to_base, 
     Eigen::Vector2d n = c.normal_xy.normalized();
     if (n.dot(S - c.center.head<2>()) < 0) n = -n;  // towards the sensor
     const Eigen::Vector2d tg(-n.y(), n.x());
-    double lo = std::numeric_limits<double>::max(), hi = -lo;
-    for (const Eigen::Vector2d& q : c.footprint) {
-      lo = std::min(lo, q.dot(tg));
-      hi = std::max(hi, q.dot(tg));
-    }
+    const detail::Interval along = detail::extent_along(c.footprint, tg);
+    const double lo = along.lo, hi = along.hi;
     const double off = c.center.head<2>().dot(n);
     int hits = 0, decided = 0;
     for (int i = 0; i < kSamples; ++i) {

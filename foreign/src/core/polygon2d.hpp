@@ -70,4 +70,19 @@ inline double polygon_distance(const Poly& a, const Poly& b) {
   return d;
 }
 
+// The interval [lo, hi] a polygon's vertices cover along direction u (u.dot(vertex)) [m];
+// empty: lo > hi.
+struct Interval {
+  double lo = std::numeric_limits<double>::max(), hi = -std::numeric_limits<double>::max();
+  double length() const { return hi - lo; }
+};
+inline Interval extent_along(const Poly& poly, const Vec2& u) {
+  Interval r;
+  for (const Vec2& q : poly) {
+    r.lo = std::min(r.lo, q.dot(u));
+    r.hi = std::max(r.hi, q.dot(u));
+  }
+  return r;
+}
+
 }  // namespace domus::detail

@@ -16,6 +16,8 @@ constexpr double kPi = 3.14159265358979323846;
 
 using detail::Poly;
 using detail::Vec2;
+using detail::extent_along;
+using detail::Interval;
 
 using detail::inside_polygon;
 using detail::point_polygon_distance;
@@ -360,14 +362,9 @@ PanelRun panel_run(const Component& c, const Component& h) {
   if (u.norm() < 0.5 || w.norm() < 0.5) return {};
   const double along = std::abs(u.dot(w));
   if (along < std::cos(30.0 * kPi / 180.0) && along > std::sin(30.0 * kPi / 180.0)) return {};
-  auto extent = [&](const Poly& poly) {
-    double lo = 1e18, hi = -1e18;
-    for (const Vec2& q : poly) lo = std::min(lo, q.dot(u)), hi = std::max(hi, q.dot(u));
-    return hi - lo;
-  };
-  const double eh = extent(h.footprint);
+  const double eh = extent_along(h.footprint, u).length();
   PanelRun r;
-  r.length_m = extent(c.footprint);
+  r.length_m = extent_along(c.footprint, u).length();
   r.cover = eh > 0 ? r.length_m / eh : 0;
   return r;
 }
@@ -949,14 +946,10 @@ void add_unseen_tops(const std::vector<Component>& comps, const std::vector<Mode
     Vec2 n = c.normal_xy.normalized();
     if (n.dot(-c.center.head<2>()) < 0) n = -n;  // towards the robot
     const Vec2 t(-n.y(), n.x());
-    double lo = std::numeric_limits<double>::max(), hi = -lo;
-    for (const Vec2& q : c.footprint) {
-      lo = std::min(lo, q.dot(t));
-      hi = std::max(hi, q.dot(t));
-    }
-    const double w = hi - lo;
+    const Interval along = extent_along(c.footprint, t);
+    const double w = along.length();
     if (w <= 0.05) continue;
-    const Vec2 base = t * ((lo + hi) / 2) + n * c.center.head<2>().dot(n);  // middle of the plane's line
+    const Vec2 base = t * ((along.lo + along.hi) / 2) + n * c.center.head<2>().dot(n);  // middle of the plane's line
     Detection best;
     int best_m = -1;
     Poly best_top;
