@@ -56,6 +56,7 @@ rec_option(clutter_min_rise, float).
 rec_option(clutter_max_rise, float).
 rec_option(clutter_min_area_ratio, float).
 rec_option(rising_side_min_length, float).
+rec_option(raised_top_min_width, float).
 rec_option(max_area_excess, float).
 rec_option(shelf_margin, float).
 rec_option(corner_leg_margin, float).
@@ -124,6 +125,7 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       box_clutter_max_width(+M) 0.30, band_min_aspect(+F) 8.0,
 %       clutter_min_rise(+M) 0.03, clutter_max_rise(+M) 0.25 (0 = off),
 %       clutter_min_area_ratio(+F) 2.0, rising_side_min_length(+M) 0.5 (0 = off),
+%       raised_top_min_width(+M) 0.07 (0 = off),
 %       max_area_excess(+F) 0.2, shelf_margin(+M) 0.10,
 %       corner_leg_margin(+M) 0.12, vertex_top_margin(+M) 0.10,
 %       front_side_min_aspect(+F) 1.5, front_side_min_fill(+F) 0.5,

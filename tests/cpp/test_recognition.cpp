@@ -516,6 +516,7 @@ TEST(Recognition, ParamsValidated) {
       [](P& p) { p.box_clutter_max_width_m = std::numeric_limits<double>::quiet_NaN(); }, [](P& p) { p.band_min_aspect = 0.5; },
       [](P& p) { p.clutter_min_rise_m = -0.01; }, [](P& p) { p.clutter_max_rise_m = std::numeric_limits<double>::infinity(); },
       [](P& p) { p.clutter_min_area_ratio = 0.5; }, [](P& p) { p.rising_side_min_length_m = -0.1; },
+      [](P& p) { p.raised_top_min_width_m = -0.07; },
   };
   for (std::size_t k = 0; k < bad.size(); ++k) {
     SCOPED_TRACE("bad parameter " + std::to_string(k));
@@ -1055,6 +1056,44 @@ TEST(Recognition, APlaneRisingAlongALongSideIsNoBedsHeadboard) {
   off.rising_side_min_length_m = 0;
   EXPECT_TRUE(bed_consistent(domus::recognise_main(scene(2.0), 0, models(), off)));
   EXPECT_TRUE(bed_consistent(domus::recognise_main(scene(0.4), 0, models(), {})));
+}
+
+// Rule 43: a couch seen from close and high, its backrest above the image (seed 9 scene_0085):
+// its seat, cut by the image at 0.56 m deep (1.3 x 0.56 m at 0.44 m), the front panel below it
+// (0.10-0.44 m) and, beside the seat's end, the arm: its top (0.60 x 0.22 m at 0.58 m) on its
+// front face from the floor cut up. Seat and front read as a mattress and a bed's side; but no
+// part of a bed tops out 0.14 m above its mattress (the headboard no lower than 0.80 m), so
+// every bed view is inconsistent and the couch is the answer. With the rule off the bed wins.
+// A footboard's top (4 cm wide) or a box on the seat's edge (its face not from the floor) says
+// nothing.
+TEST(Recognition, ARaisedTopBesideTheSeatIsNoBedsPart) {
+  REQUIRE_MODELS();
+  auto scene = [](double top_width, double face_from) {
+    const std::vector<domus::Component> cs = {plane("h0", 1.35, 0.2, 0.56, 1.3, 0.44),
+                                              panel("v0", 1.07, -0.45, 1.07, 0.85, 0.10, 0.44),
+                                              plane("h1", 1.25, -0.45 - top_width / 2 - 0.02, 0.6, top_width, 0.58),
+                                              panel("v1", 0.95, -0.47 - top_width, 0.95, -0.47, face_from, 0.58)};
+    return cs;
+  };
+  auto bed_consistent = [](const domus::Detection& d) {
+    for (const domus::Hypothesis& h : d.hypotheses)
+      if (models()[static_cast<std::size_t>(h.model)].name == "bed" && h.consistent) return true;
+    return false;
+  };
+  const domus::Detection on = domus::recognise_main(scene(0.22, 0.10), 0, models(), {});
+  EXPECT_EQ(on.label, "couch");
+  EXPECT_FALSE(bed_consistent(on));
+  bool named = false;
+  for (const domus::Hypothesis& h : on.hypotheses)
+    if (models()[static_cast<std::size_t>(h.model)].name == "bed")
+      named = named || h.reason.find("component h1") != std::string::npos;
+  EXPECT_TRUE(named) << "the reason names the raised top";
+  domus::RecognitionParams off;
+  off.raised_top_min_width_m = 0;
+  const domus::Detection without = domus::recognise_main(scene(0.22, 0.10), 0, models(), off);
+  EXPECT_EQ(without.label, "bed");
+  EXPECT_TRUE(bed_consistent(domus::recognise_main(scene(0.04, 0.10), 0, models(), {})));
+  EXPECT_TRUE(bed_consistent(domus::recognise_main(scene(0.22, 0.44), 0, models(), {})));
 }
 
 // Rule 37: two chests of drawers side by side, 0.96 m and 1.05 m high, their fronts in one

@@ -288,6 +288,10 @@ test(bad_rising_side_min_length, [throws(error(domain_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [rising_side_min_length(-0.5)]).
 
+test(bad_raised_top_min_width, [throws(error(domain_error(_, _), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [raised_top_min_width(-0.07)]).
+
 test(bad_clutter_max_rise_type, [throws(error(type_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [clutter_max_rise(high)]).

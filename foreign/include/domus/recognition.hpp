@@ -95,6 +95,15 @@ struct RecognitionParams {
                                      //   only a vertex placed on its kind of side (long or short)
                                      //   of the main plane, when the model's front side fixes
                                      //   which is which; 0 = off [m]
+  double raised_top_min_width_m = 0.07;  // (rule 43) a horizontal plane beside the main plane
+                                     //   (centre outside it, within touch_distance_m / 3), more
+                                     //   than level_tolerance_m and at most reach_m above it, as
+                                     //   wide as this at least and at most strip_max_width_m, on
+                                     //   a vertical plane from below the main plane up to it, is
+                                     //   a raised part's top (a couch's arm): only a model with a
+                                     //   part above or rising from the main plane whose top can
+                                     //   be at that height may take the main plane (a footboard's
+                                     //   top, a board's edge, is narrower); 0 = off [m]
   double max_area_excess = 0.2;      // a main plane larger than (1 + this) * the model's largest
                                      //   main area (value + epsilon) is no candidate for it
   double vertex_top_margin_m = 0.10; // a vertical plane whose top (z_max) rises more than this

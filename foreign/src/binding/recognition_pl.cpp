@@ -290,6 +290,7 @@ void set_param(domus::RecognitionParams& p, const std::string& name, term_t v, t
   else if (name == "clutter_max_rise") p.clutter_max_rise_m = num();
   else if (name == "clutter_min_area_ratio") p.clutter_min_area_ratio = num();
   else if (name == "rising_side_min_length") p.rising_side_min_length_m = num();
+  else if (name == "raised_top_min_width") p.raised_top_min_width_m = num();
   else if (name == "max_area_excess") p.max_area_excess = num();
   else if (name == "shelf_margin") p.shelf_margin_m = num();
   else if (name == "corner_leg_margin") p.corner_leg_margin_m = num();

@@ -450,6 +450,53 @@ bool on_a_plane(const std::vector<Component>& comps, int main, const Recognition
   return false;
 }
 
+// Rule 43: the first horizontal plane (index into comps, or -1) that is a raised part's top
+// beside `main`: reach_m at most and more than level_tolerance_m above it, no wider than
+// strip_max_width_m but at least raised_top_min_width_m wide (smallest rectangle around its
+// footprint), its centre outside main's footprint and its footprint within touch_distance_m / 3
+// of it, and carried by a vertical plane from lower than reach_m under main up to its level
+// (within level_tolerance_m): a part standing on the floor beside the main plane and rising a
+// little above it, a couch's arm. A box or a book on a table's edge stands on the table, not on
+// the floor; a footboard's top is a board's edge, narrower.
+int raised_top_beside(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
+  const Component& h = comps[static_cast<std::size_t>(main)];
+  if (p.raised_top_min_width_m <= 0 || h.footprint.size() < 3) return -1;
+  const Poly mf = footprint_of(h);
+  for (std::size_t j = 0; j < comps.size(); ++j) {
+    const Component& t = comps[j];
+    if (static_cast<int>(j) == main || t.type != ComponentType::horizontal || t.footprint.size() < 3) continue;
+    const double rise = t.height - h.height;
+    if (rise <= p.level_tolerance_m || rise > p.reach_m) continue;
+    if (inside_polygon(t.center.head<2>(), mf)) continue;
+    const Poly tf = footprint_of(t);
+    if (polygon_distance(tf, mf) > p.touch_distance_m / 3) continue;
+    const Rect r = min_rect(t.footprint);
+    if (r.width > p.strip_max_width_m || r.width < p.raised_top_min_width_m) continue;
+    const bool carried = std::any_of(comps.begin(), comps.end(), [&](const Component& v) {
+      return v.type == ComponentType::vertical && v.z_min < h.height - p.reach_m &&
+             std::abs(v.z_max - t.height) <= p.level_tolerance_m && polygon_distance(footprint_of(v), tf) <= p.touch_distance_m / 3;
+    });
+    if (carried) return static_cast<int>(j);
+  }
+  return -1;
+}
+
+// Whether a vertex of `model` other than its main node, a vertical part above, across or
+// rising from the main plane, can have its top at height z [m]: within vertex_top_margin_m of
+// the range of even_top over its features (rule 35's bounds).
+bool a_part_tops_at(const Model& model, double z, const RecognitionParams& p) {
+  for (std::size_t k = 0; k < model.vertices.size(); ++k) {
+    const ModelVertex& v = model.vertices[k];
+    if (static_cast<int>(k) == model.main || v.type != ComponentType::vertical ||
+        (v.relation != Relation::above && v.relation != Relation::across && v.relation != Relation::rising))
+      continue;
+    const double top_max = even_top(v.height.value + v.height.eps, v.height_dev.value + v.height_dev.eps);
+    const double top_min = even_top(v.height.value - v.height.eps, std::max(0.0, v.height_dev.value - v.height_dev.eps));
+    if (z >= top_min - p.vertex_top_margin_m && z <= top_max + p.vertex_top_margin_m) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 void validate(const RecognitionParams& p) {
@@ -487,6 +534,7 @@ void validate(const RecognitionParams& p) {
   check(p.front_side_min_fill >= 0 && p.front_side_min_fill <= 1, "front_side_min_fill");
   check(std::isnan(p.sensor_height_m) || std::isfinite(p.sensor_height_m), "sensor_height_m");
   check(p.unseen_top_max_depression_deg >= -90 && p.unseen_top_max_depression_deg <= 90, "unseen_top_max_depression_deg");
+  check(p.raised_top_min_width_m >= 0 && std::isfinite(p.raised_top_min_width_m), "raised_top_min_width_m");
   check(p.unseen_top_min_similarity >= 0 && !std::isnan(p.unseen_top_min_similarity), "unseen_top_min_similarity");
   check(p.corner_leg_margin_m >= 0 && std::isfinite(p.corner_leg_margin_m), "corner_leg_margin_m");
 }
@@ -647,6 +695,16 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
                    " matches no vertex of the view";
       break;
     }
+  }
+  // (rule 43) A raised part's top beside the main plane (a couch's arm) must be the top of a
+  // part of the model: no bed's headboard ends 0.15 m above its mattress. A couch seen from
+  // close and high, its backrest above the image, showed only its seat and front, a mattress
+  // and a bed's side; its arm tells it apart.
+  if (hyp.reason.empty()) {
+    const int t = raised_top_beside(comps, main, p);
+    if (t >= 0 && !a_part_tops_at(model, comps[static_cast<std::size_t>(t)].height, p))
+      hyp.reason = "component " + comps[static_cast<std::size_t>(t)].id +
+                   " (a raised part's top beside it) is the top of no part of the model";
   }
 
   const std::size_t n = s.order.size();
