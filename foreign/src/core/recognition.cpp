@@ -450,17 +450,18 @@ bool on_a_plane(const std::vector<Component>& comps, int main, const Recognition
   return false;
 }
 
-// Rule 43: the first horizontal plane (index into comps, or -1) that is a raised part's top
-// beside `main`: reach_m at most and more than level_tolerance_m above it, no wider than
+// Rule 43: the horizontal planes (indices into comps) that are a raised part's top beside
+// `main`: reach_m at most and more than level_tolerance_m above it, no wider than
 // strip_max_width_m but at least raised_top_min_width_m wide (smallest rectangle around its
 // footprint), its centre outside main's footprint and its footprint within touch_distance_m / 3
 // of it, and carried by a vertical plane from lower than reach_m under main up to its level
 // (within level_tolerance_m): a part standing on the floor beside the main plane and rising a
 // little above it, a couch's arm. A box or a book on a table's edge stands on the table, not on
 // the floor; a footboard's top is a board's edge, narrower.
-int raised_top_beside(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
+std::vector<int> raised_tops_beside(const std::vector<Component>& comps, int main, const RecognitionParams& p) {
+  std::vector<int> tops;
   const Component& h = comps[static_cast<std::size_t>(main)];
-  if (p.raised_top_min_width_m <= 0 || h.footprint.size() < 3) return -1;
+  if (p.raised_top_min_width_m <= 0 || h.footprint.size() < 3) return tops;
   const Poly mf = footprint_of(h);
   for (std::size_t j = 0; j < comps.size(); ++j) {
     const Component& t = comps[j];
@@ -476,14 +477,15 @@ int raised_top_beside(const std::vector<Component>& comps, int main, const Recog
       return v.type == ComponentType::vertical && v.z_min < h.height - p.reach_m &&
              std::abs(v.z_max - t.height) <= p.level_tolerance_m && polygon_distance(footprint_of(v), tf) <= p.touch_distance_m / 3;
     });
-    if (carried) return static_cast<int>(j);
+    if (carried) tops.push_back(static_cast<int>(j));
   }
-  return -1;
+  return tops;
 }
 
 // Whether a vertex of `model` other than its main node, a vertical part above, across or
 // rising from the main plane, can have its top at height z [m]: within vertex_top_margin_m of
-// the range of even_top over its features (rule 35's bounds).
+// the range of even_top over its features (rule 35's bounds). A part `touching` the plane (a
+// bed's foot) does not count: raised, it is a board, whose top edge rule 43 does not consider.
 bool a_part_tops_at(const Model& model, double z, const RecognitionParams& p) {
   for (std::size_t k = 0; k < model.vertices.size(); ++k) {
     const ModelVertex& v = model.vertices[k];
@@ -700,12 +702,13 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   // part of the model: no bed's headboard ends 0.15 m above its mattress. A couch seen from
   // close and high, its backrest above the image, showed only its seat and front, a mattress
   // and a bed's side; its arm tells it apart.
-  if (hyp.reason.empty()) {
-    const int t = raised_top_beside(comps, main, p);
-    if (t >= 0 && !a_part_tops_at(model, comps[static_cast<std::size_t>(t)].height, p))
-      hyp.reason = "component " + comps[static_cast<std::size_t>(t)].id +
-                   " (a raised part's top beside it) is the top of no part of the model";
-  }
+  if (hyp.reason.empty())
+    for (int t : raised_tops_beside(comps, main, p))
+      if (!a_part_tops_at(model, comps[static_cast<std::size_t>(t)].height, p)) {
+        hyp.reason = "component " + comps[static_cast<std::size_t>(t)].id +
+                     " (a raised part's top beside it) is the top of no part of the model";
+        break;
+      }
 
   const std::size_t n = s.order.size();
   s.sim.assign(n, std::vector<double>(adjacent.size(), -1));
