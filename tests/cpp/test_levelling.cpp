@@ -318,6 +318,19 @@ TEST(EstimateLevelling, EmptyAndBadParams) {
   }
 }
 
+// A cone far narrower than the search's finest step (1e-20 degrees, which the search once
+// scanned in 1e11 rings) is searched in one ring: the prior itself, right for a camera looking
+// level.
+TEST(EstimateLevelling, TinyPriorConeKeepsThePrior) {
+  const Cloud cloud = room().render(Camera::from_height_pitch_yaw(1.2, 0.0, 0.0));
+  LevellingParams P;
+  P.prior_cone_deg = 1e-20;
+  const Levelling L = domus::estimate_levelling(cloud, P);
+  EXPECT_EQ(L.method, "estimated_optical");
+  EXPECT_NEAR(L.camera_height_m, 1.2, 0.02);
+  EXPECT_NEAR(L.sensor_to_base(2, 1), -1.0, 1e-4);  // base z = -y of the optical frame (the floor fit refines it)
+}
+
 TEST(InputFrameNames, ParseAndPrint) {
   for (InputFrame f : {InputFrame::automatic, InputFrame::optical, InputFrame::zup, InputFrame::base})
     EXPECT_EQ(domus::parse_input_frame(domus::to_string(f)), f);

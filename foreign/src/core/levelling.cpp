@@ -152,7 +152,11 @@ Eigen::Vector3f best_up(const std::vector<Eigen::Vector3f>& pts, const Eigen::Ve
     const std::vector<Eigen::Vector3f>& sample = step > 1.0 * deg ? coarse : pts;
     double best_s = concentration(sample, best, bin, hist);
     if (step > radius) step = radius;
-    for (double th = step; th <= radius + 1e-9; th += step) {
+    // rings at step, 2 step, ... up to the radius, counted (a tolerance added to th would give
+    // 1e-9 / step rings for a cone of 1e-20 degrees)
+    const int rings = std::max(1, static_cast<int>(std::floor(radius / step + 1e-6)));
+    for (int ring = 1; ring <= rings; ++ring) {
+      const double th = ring * step;
       const int nphi = std::max(6, static_cast<int>(std::ceil(2 * kPi * std::sin(th) / step)));
       for (int k = 0; k < nphi; ++k) {
         const Eigen::Vector3f u = around(centre, th, 2 * kPi * k / nphi);
