@@ -657,6 +657,21 @@ TEST(InvalidPoints, EmptyAndAllInvalidClouds) {
   expect_error([&] { domus::extract(inf_cloud); }, ErrorKind::empty);
 }
 
+// Two points 28 m apart with 5 mm cells would need a floor grid of 5,600 x 5,600 cells (31 M,
+// some 2 GB of per-cell arrays): a domain error naming cell_m, before anything is allocated;
+// with 2 cm cells (1,400 x 1,400) the same cloud extracts.
+TEST(InvalidPoints, AFloorGridTooLargeIsAnError) {
+  Cloud c;
+  c.width = 2;
+  c.xyz = {Eigen::Vector3f(-14, -14, 0.5), Eigen::Vector3f(14, 14, 0.5)};
+  ExtractionParams P;
+  P.adapt_density = false;
+  P.cell_m = 0.005;
+  expect_error([&] { domus::extract(c, P); }, ErrorKind::domain, "cell_m");
+  P.cell_m = 0.02;
+  EXPECT_EQ(domus::extract(c, P).points_above_floor, 2u);
+}
+
 // Valid points, but none above the floor cut (or all above max_height_m): no component, no error.
 TEST(InvalidPoints, NothingAboveTheFloor) {
   Cloud c;

@@ -19,6 +19,9 @@ namespace domus {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// The largest floor grid extract() allocates (cells): 4000 x 4000, i.e. +-40 m at 2 cm.
+constexpr double kMaxFloorCells = 16e6;
+
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
@@ -675,8 +678,17 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   if (N > 0) {
     G.x0 = std::floor(xmin / P.cell_m) * P.cell_m - 2 * P.cell_m;
     G.y0 = std::floor(ymin / P.cell_m) * P.cell_m - 2 * P.cell_m;
-    G.nx = static_cast<int>((ymax - G.y0) / P.cell_m) + 3;
-    G.ny = static_cast<int>((xmax - G.x0) / P.cell_m) + 3;
+    // The per-cell arrays take some 60 bytes a cell: bound the grid before allocating it.
+    const double nx = (ymax - G.y0) / P.cell_m + 3, ny = (xmax - G.x0) / P.cell_m + 3;
+    if (nx * ny > kMaxFloorCells)
+      throw Error(ErrorKind::domain,
+                  "the floor grid would have " + std::to_string(static_cast<long long>(nx)) + " x " +
+                      std::to_string(static_cast<long long>(ny)) + " cells of cell_m = " + std::to_string(P.cell_m) +
+                      " m (at most " + std::to_string(static_cast<long long>(kMaxFloorCells)) +
+                      "): raise cell_m or lower max_range_m",
+                  "cell_m");
+    G.nx = static_cast<int>(nx);
+    G.ny = static_cast<int>(ny);
   }
   // Pass 2, the counting sort by height bin: the kept points' index, cell and coordinates in
   // height order (stable, so cloud order within a bin). Later stages read memory sequentially,
