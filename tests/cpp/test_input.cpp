@@ -506,6 +506,8 @@ TEST(PlyErrors, CorruptFilesAreFormatErrors) {
       "property float z\nend_header\n1 2 3\n4 five 6\n",  // not a number
       "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
       "property float z\nend_header\n1 2 3\n4 5\n",  // short line
+      "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+      "property float z\nproperty list uchar int idx\nend_header\n1 2 3 0\n1 2 4 1 5\n",  // per-vertex list (PCL aborts)
   };
   for (std::size_t i = 0; i < bad.size(); ++i) {
     SCOPED_TRACE("bad PLY case " + std::to_string(i));

@@ -533,6 +533,12 @@ PlyHeader check_ply_header(const std::string& path, std::uintmax_t file_size) {
   auto vit = std::find_if(elements.begin(), elements.end(),
                           [](const PlyElement& e) { return e.name == "vertex"; });
   if (vit == elements.end()) bad_format(path, "PLY file has no vertex element");
+  // PCL's PLY reader aborts the process on a per-vertex list whose lengths vary, and a point
+  // cloud has no use for one: refuse them all.
+  for (const auto& prop : vit->props)
+    if (prop.second == "list")
+      bad_format(path, "PLY vertex element has a list property ('" + excerpt(prop.first) +
+                           "'): per-vertex lists are not supported in point clouds");
   for (const char* axis : {"x", "y", "z"}) {
     auto pit = std::find_if(vit->props.begin(), vit->props.end(),
                             [&](const auto& p) { return p.first == axis; });
