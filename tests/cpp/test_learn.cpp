@@ -412,6 +412,31 @@ TEST(LearnCli, BadInput) {
   r = run("learn t --mesh " + (dir / "nope.ply").string() + " -o " + (dir / "t.pl").string());
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r.err;
+  // broken meshes are errors, not crashes: a face index past the vertices (assimp's validation),
+  // a NaN vertex (Embree asserts on it), a file cut short (assimp's triangulation asserts on it)
+  auto mesh_file = [&](const std::string& name, const std::string& text) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << text;
+    return path;
+  };
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                           "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::vector<std::pair<std::string, std::string>> broken = {
+      {mesh_file("oob.ply", head + "0 0 0\n1 0 0\n0 1 0.5\n3 0 1 99999999\n"), "out of range"},
+      {mesh_file("nan.ply", head + "0 0 0\n1 0 nan\n0 1 0.5\n3 0 1 2\n"), "not a finite point"},
+  };
+  {  // the shipped mesh cut after 20,000 bytes (assimp's triangulation asserted on it)
+    std::ifstream in(std::string(DOMUS_SOURCE_DIR) + "/data/meshes/coffee_table.ply", std::ios::binary);
+    std::string bytes(20000, '\0');
+    in.read(&bytes[0], static_cast<std::streamsize>(bytes.size()));
+    broken.emplace_back(mesh_file("cut.ply", bytes), "domus: error: mesh");
+  }
+  for (const auto& [path, message] : broken) {
+    SCOPED_TRACE(path);
+    r = run("learn t --mesh " + path + " --mesh-views 2 -o " + (dir / "t.pl").string());
+    EXPECT_EQ(r.code, 1) << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+  }
 }
 
 }  // namespace

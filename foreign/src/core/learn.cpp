@@ -660,7 +660,10 @@ std::vector<LearnView> simulate_mesh_views(const MeshViewParams& mp, const Learn
   if (!std::filesystem::exists(mp.mesh_path))
     throw Error(ErrorKind::existence, "mesh file '" + mp.mesh_path + "' does not exist", mp.mesh_path);
   // the mesh's extent, as the simulator will place it (scaled, z up)
-  const aiScene* sc = aiImportFile(mp.mesh_path.c_str(), aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  // Only the vertices are read here. ValidateDataStructure runs first: it rejects out-of-range
+  // face indices, which the other steps would read past the vertex array with; no
+  // aiProcess_Triangulate, whose assertion aborts on a truncated file's faces
+  const aiScene* sc = aiImportFile(mp.mesh_path.c_str(), aiProcess_ValidateDataStructure | aiProcess_PreTransformVertices);
   if (!sc || !sc->mNumMeshes) {
     if (sc) aiReleaseImport(sc);
     throw Error(ErrorKind::format, "cannot read mesh '" + mp.mesh_path + "': " + aiGetErrorString(), mp.mesh_path);
@@ -671,6 +674,10 @@ std::vector<LearnView> simulate_mesh_views(const MeshViewParams& mp, const Learn
       const aiVector3D& q = sc->mMeshes[mi]->mVertices[i];
       Eigen::Vector3d v(q.x, q.y, q.z);
       if (!mp.z_up) v = Eigen::Vector3d(v.x(), -v.z(), v.y());
+      if (!(v * mp.scale).allFinite()) {
+        aiReleaseImport(sc);
+        throw Error(ErrorKind::format, "mesh '" + mp.mesh_path + "' has a vertex that is not a finite point", mp.mesh_path);
+      }
       bb.extend(v * mp.scale);
     }
   aiReleaseImport(sc);

@@ -412,7 +412,8 @@ void build_mesh(Builder& b, const FurnitureSpec& s) {
   aiPropertyStore* props = aiCreatePropertyStore();
   aiSetImportPropertyInteger(props, AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, 1);
   const aiScene* sc = aiImportFileExWithProperties(
-      s.mesh_path.c_str(), aiProcess_Triangulate | aiProcess_PreTransformVertices | aiProcess_JoinIdenticalVertices,
+      s.mesh_path.c_str(),
+      aiProcess_ValidateDataStructure | aiProcess_PreTransformVertices | aiProcess_JoinIdenticalVertices,
       nullptr, props);
   aiReleasePropertyStore(props);
   if (!sc || !sc->mNumMeshes) {
@@ -429,12 +430,26 @@ void build_mesh(Builder& b, const FurnitureSpec& s) {
       if (!s.mesh_z_up) p = Vec3(p.x(), -p.z(), p.y());
       v.push_back(p * s.mesh_scale);
     }
-    for (unsigned f = 0; f < m->mNumFaces; ++f)
-      if (m->mFaces[f].mNumIndices == 3)
-        tri.push_back({off + m->mFaces[f].mIndices[0], off + m->mFaces[f].mIndices[1], off + m->mFaces[f].mIndices[2]});
+    // polygons as fans (assimp's aiProcess_Triangulate aborts on a truncated file's faces);
+    // points and lines have no surface
+    for (unsigned f = 0; f < m->mNumFaces; ++f) {
+      const aiFace& fc = m->mFaces[f];
+      for (unsigned k = 2; k < fc.mNumIndices; ++k)
+        tri.push_back({off + fc.mIndices[0], off + fc.mIndices[k - 1], off + fc.mIndices[k]});
+    }
   }
   aiReleaseImport(sc);
   if (tri.empty()) throw Error(ErrorKind::format, "mesh '" + s.mesh_path + "' has no triangle", s.mesh_path);
+  // Embree asserts on a ray through a non-finite vertex, and an index past the vertices reads
+  // past the array: refuse both here, whatever the importer let through
+  for (const auto& p : v)
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > 1e4)
+      throw Error(ErrorKind::format,
+                  "mesh '" + s.mesh_path + "' has a vertex that is not a finite point within 10 km (after scaling)",
+                  s.mesh_path);
+  for (const auto& t : tri)
+    if (t.maxCoeff() >= v.size())
+      throw Error(ErrorKind::format, "mesh '" + s.mesh_path + "' has a face index past its vertices", s.mesh_path);
   Eigen::AlignedBox3d bb;
   for (const auto& p : v) bb.extend(p);
   const Vec3 anchor(bb.center().x(), bb.center().y(), bb.min().z());
