@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -127,6 +128,21 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
   domus::test::write_bytes(dir_.file("range.json"), R"({"furniture": [{"class": "chair", "dims": {"seat_height": 2}}]})");
   domus::test::write_bytes(dir_.file("key.json"), R"({"camera": {"hieght_m": 1.2}})");
   domus::test::write_bytes(dir_.file("shape.json"), R"({"clutter": [{"shape": 3}]})");
+  // values Embree would assert on (a ray from 1e20 m, through a 1e-20 px focal length, a scaled
+  // pose): errors before any ray is cast
+  domus::test::write_bytes(dir_.file("far.json"), R"({"camera": {"height_m": 1e20}})");
+  domus::test::write_bytes(dir_.file("fx.json"), R"({"camera": {"fx": 1e-20}})");
+  domus::test::write_bytes(dir_.file("pose.json"),
+                           R"({"camera": {"pose": [1e10,0,0,0, 0,1e10,0,0, 0,0,1e10,1, 0,0,0,1]}})");
+  domus::test::write_bytes(dir_.file("huge.json"), R"({"clutter": [{"shape": "box", "size_m": [1e39, 1, 1]}]})");
+  // ground truth whose part centres have one number instead of three (read past the array once)
+  ASSERT_EQ(run_domus(dir_, "simulate --random 1 --seed 6 --out " + q(dir_.file("short")) + " -q").code, 0);
+  for (const auto& e : std::filesystem::directory_iterator(dir_.file("short")))
+    if (e.path().extension() == ".json" && e.path().stem().extension() != ".scene") {
+      const std::string text = domus::test::read_bytes(e.path().string());
+      domus::test::write_bytes(e.path().string(),
+                               std::regex_replace(text, std::regex(R"("center_m":\s*\[[^\]]*\])"), R"("center_m": [1])"));
+    }
   std::filesystem::create_directories(dir_.file("empty"));
   std::filesystem::create_directories(dir_.file("badtruth"));
   domus::test::write_bytes(dir_.file("badtruth/s.json"), "{\"format\": \"something else\"}");
@@ -144,6 +160,12 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
       {"simulate " + q(dir_.file("range.json")) + o, "range.json: chair seat_height"},
       {"simulate " + q(dir_.file("key.json")) + o, "hieght_m"},
       {"simulate " + q(dir_.file("shape.json")) + o, "shape"},
+      {"simulate " + q(dir_.file("far.json")) + o, "'height_m' must be a finite number within +-1e6"},
+      {"simulate " + q(dir_.file("fx.json")) + o, "fx and fy must be at least 1 pixel"},
+      {"simulate " + q(dir_.file("pose.json")) + o, "must be a rigid transform"},
+      {"simulate " + q(dir_.file("huge.json")) + o, "'size_m' must hold finite numbers"},
+      {"eval-extract " + q(dir_.file("short")), "bad ground-truth JSON"},
+      {"eval " + q(dir_.file("short")), "bad ground-truth JSON"},
       {"eval-extract " + q(dir_.file("nodir")), "nodir"},
       {"eval-extract " + q(dir_.file("empty")), "empty"},
       {"eval-extract " + q(dir_.file("badtruth")), "s.json"},

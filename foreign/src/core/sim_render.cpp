@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -26,10 +28,31 @@ using detail::Rng;
 
 namespace {
 
+// The simulated world's bound [m]: scene coordinates and ray origins beyond it are errors.
+constexpr float kWorld_m = 1e5f;
+
+bool within_world(const Eigen::Vector3f& q) { return q.allFinite() && q.cwiseAbs().maxCoeff() <= kWorld_m; }
+
+void check_ray(const Eigen::Vector3f& o, const Eigen::Vector3f& d) {
+  if (!within_world(o) || !d.allFinite() || !(d.cwiseAbs().maxCoeff() <= 1e6f))
+    throw Error(ErrorKind::domain,
+                "simulator: a ray from the camera is not finite or starts farther than " + std::to_string(int(kWorld_m)) +
+                    " m (check the camera's pose, intrinsics and the sensor's noise)");
+}
+
 // One Embree scene: one triangle geometry per labelled part.
 class RayScene {
  public:
   explicit RayScene(const std::vector<ModelInstance>& model) {
+    // Embree asserts (aborting the process) on geometry or rays that are not finite or beyond
+    // ~1.8e18: a scene within the simulator's world bound (kWorld_m) is checked here, each ray
+    // in cast() and occluded()
+    for (const auto& inst : model)
+      for (const auto& part : inst.parts)
+        for (const auto& q : part.mesh.vertices)
+          if (!within_world(q))
+            throw Error(ErrorKind::domain, "simulator: part '" + part.name + "' has a vertex that is not finite or lies " +
+                                               "farther than " + std::to_string(int(kWorld_m)) + " m (check the scene's sizes)");
     // one build thread: the BVH (and so the order of equal-distance hits) does not depend on
     // the machine's load
     dev_ = rtcNewDevice("threads=1");
@@ -64,6 +87,7 @@ class RayScene {
 
   // First hit along o + t d (t > 0): t, the label and |cos| of the incidence angle.
   bool cast(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float& t, std::uint32_t& label, float& cos_inc) const {
+    check_ray(o, d);
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh;
@@ -86,6 +110,7 @@ class RayScene {
   }
   // Is anything between o and o + d (t in (0, tfar))?
   bool occluded(const Eigen::Vector3f& o, const Eigen::Vector3f& d, float tfar) const {
+    check_ray(o, d);
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRay r;
@@ -110,11 +135,22 @@ template <class F>
 void parallel_rows(int rows, F&& f) {
   const int nt = std::max(1, std::min(4, int(std::thread::hardware_concurrency())));
   std::vector<std::thread> th;
+  // the first exception of any thread is rethrown here, after all have stopped (an exception
+  // leaving a thread would terminate the process)
+  std::vector<std::exception_ptr> err(static_cast<std::size_t>(nt));
+  std::atomic<bool> failed{false};
   for (int k = 0; k < nt; ++k)
     th.emplace_back([&, k] {
-      for (int r = k; r < rows; r += nt) f(r);
+      try {
+        for (int r = k; r < rows && !failed.load(std::memory_order_relaxed); r += nt) f(r);
+      } catch (...) {
+        err[static_cast<std::size_t>(k)] = std::current_exception();
+        failed = true;
+      }
     });
   for (auto& t : th) t.join();
+  for (const auto& e : err)
+    if (e) std::rethrow_exception(e);
 }
 
 double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -378,12 +414,15 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
     g.pitch_deg = j.at("pitch_deg").get<double>();
     const auto& T = j.at("sensor_to_base");
     if (!T.is_array() || T.size() != 16) throw Error(ErrorKind::format, src + ": sensor_to_base needs 16 numbers", src);
-    for (int i = 0; i < 16; ++i) g.sensor_to_base(i / 4, i % 4) = T[i].get<double>();
+    for (int i = 0; i < 16; ++i) g.sensor_to_base(i / 4, i % 4) = T.at(static_cast<std::size_t>(i)).get<double>();
+    if (g.width < 1 || g.width > 8192 || g.height < 1 || g.height > 8192)
+      throw Error(ErrorKind::format, src + ": width and height must be 1-8192 pixels", src);
     for (const auto& ji : j.at("instances")) {
       InstanceTruth in;
       in.instance = ji.at("instance").get<std::uint32_t>();
       in.cls = ji.at("class").get<std::string>();
-      in.position_m = {ji.at("position_m")[0].get<double>(), ji.at("position_m")[1].get<double>()};
+      // at(): an array shorter than expected is a json::out_of_range, not a read past its end
+      in.position_m = {ji.at("position_m").at(0).get<double>(), ji.at("position_m").at(1).get<double>()};
       in.yaw_deg = ji.at("yaw_deg").get<double>();
       for (auto it = ji.at("dims").begin(); it != ji.at("dims").end(); ++it) in.dims[it.key()] = it->get<double>();
       for (const auto& jp : ji.at("parts")) {
@@ -403,7 +442,7 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
         p.points = jp.at("points").get<std::size_t>();
         p.distance_m = jp.at("distance_m").get<double>();
         const auto& c = jp.at("center_m");
-        p.center_m = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
+        p.center_m = {c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>()};
         in.parts.push_back(p);
       }
       g.instances.push_back(std::move(in));

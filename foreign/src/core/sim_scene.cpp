@@ -47,7 +47,9 @@ double num(const json& j, const char* key, double def, const std::string& src) {
   if (!j.contains(key)) return def;
   if (!j.at(key).is_number()) bad(src, std::string("'") + key + "' must be a number");
   const double v = j.at(key).get<double>();
-  if (!std::isfinite(v)) bad(src, std::string("'") + key + "' must be finite");
+  // metres, degrees and pixels alike: nothing in a room is larger (and Embree asserts on rays
+  // and geometry beyond ~1e18)
+  if (!std::isfinite(v) || std::abs(v) > 1e6) bad(src, std::string("'") + key + "' must be a finite number within +-1e6");
   return v;
 }
 
@@ -67,6 +69,7 @@ Eigen::Matrix<double, N, 1> vec(const json& j, const char* key, const Eigen::Mat
   for (int i = 0; i < N; ++i) {
     if (!a[i].is_number()) bad(src, std::string("'") + key + "' must hold numbers");
     v[i] = a[i].get<double>();
+    if (!std::isfinite(v[i]) || std::abs(v[i]) > 1e6) bad(src, std::string("'") + key + "' must hold finite numbers within +-1e6");
   }
   return v;
 }
@@ -184,12 +187,21 @@ SceneDescription parse_scene_checked(const std::string& text, const std::string&
         if (!a[i].is_number()) bad(src, "camera 'pose' must hold numbers");
         T(i / 4, i % 4) = a[i].get<double>();
       }
+      // a rigid transform: a rotation (orthonormal, det +1) and a last row 0 0 0 1
+      const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+      if (!T.allFinite() || (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 ||
+          R.determinant() < 0 || (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9 ||
+          T.block<3, 1>(0, 3).cwiseAbs().maxCoeff() > 1e6)
+        bad(src, "camera 'pose' must be a rigid transform (a rotation, a translation within 1e6 m, last row 0 0 0 1)");
       k.pose = T;
     }
     if (k.width < 8 || k.width > 8192 || k.height < 8 || k.height > 8192)
       throw Error(ErrorKind::domain, "camera width/height must be in [8, 8192] pixels", "width");
     positive(k.fx, "fx");
     positive(k.fy, "fy");
+    if (k.fx < 1 || k.fy < 1) throw Error(ErrorKind::domain, "camera fx and fy must be at least 1 pixel", "fx");
+    if (!k.pose && !(k.height_m > 0))
+      throw Error(ErrorKind::domain, "camera height_m must be > 0 (above the floor)", "height_m");
   }
   if (j.contains("sensor")) {
     const json& c = j["sensor"];
