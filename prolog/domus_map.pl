@@ -119,10 +119,21 @@ empties it.  Without map_attach/1 the map lives in memory only.
 %       occupancy settings occupancy_cell, clutter_min, clutter_max.
 %     - stamp(+T): the time of the observation (default: now) [s].
 %
+%   MapFromBase, and the sensor -> base transform of the Scene, must be
+%   rigid motions (see the errors below), checked before the map changes.
+%
 %   @error type_error(recognition, Recognition) if it is not a
 %   recognition/2 term.
-%   @error domain_error(map_from_base, T) for a transform that is not 16
-%   numbers or does not keep z up.
+%   @error instantiation_error if MapFromBase or one of its numbers is
+%   unbound.
+%   @error type_error(list, T) if MapFromBase is neither `identity` nor a
+%   list; type_error(number, X) for an element X that is not a number.
+%   @error domain_error(map_from_base, T) for a transform that is another
+%   atom than `identity`, not 16 numbers, or does not keep z up.
+%   @error domain_error(rigid_transform, T) for a transform (MapFromBase or
+%   the scene's) with a non-finite number or that is not a rigid motion: its
+%   3x3 part not a rotation (orthonormal within 1e-3, determinant +1), its
+%   last row not 0 0 0 1 (within 1e-6) or a translation beyond 1e6 m.
 %   @error domain_error(perceive_option, O) for an unknown option.
 
 perceive(Recognition, MapFromBase) :-
@@ -131,8 +142,9 @@ perceive(Recognition, MapFromBase) :-
 perceive(Recognition, MapFromBase, Options) :-
     check_perceive_options(Options),
     check_recognition(Recognition),
-    map_from_base_matrix(MapFromBase, M),
+    map_from_base_matrix(MapFromBase, perceive/3, M),
     Recognition = recognition(scene(T, Method, _Comps, _Timing), Furniture),
+    check_pose(scene_transform, T, perceive/3),
     matrix_list(MB, T),
     mat_mul(M, MB, MS),                               % map <- sensor
     matrix_list(MS, MSList),
@@ -236,9 +248,11 @@ check_cloud_arg(C) :-
 %   furniture (scene_recognition/3) and perceives it with the cloud
 %   (perceive/3).  Options: scene(+SceneOptions) for domus_scene/3 (e.g.
 %   [camera_height(1.2), pitch(30)]), recognise(+RecOptions) for
-%   recognition, and the options of perceive/3.
+%   recognition, and the options of perceive/3.  MapFromBase is checked
+%   before anything is extracted, with the errors of perceive/3.
 
 perceive_cloud(Cloud, MapFromBase, Options) :-
+    map_from_base_matrix(MapFromBase, perceive_cloud/3, _),
     must_be(list, Options),
     (   select(scene(SO), Options, O1) -> true ; SO = [], O1 = Options ),
     (   select(recognise(RO), O1, O2) -> true ; RO = [], O2 = O1 ),
@@ -878,6 +892,7 @@ domus_embed:load_map(File) :-
 :- multifile domus_serve:perceive/2.
 :- dynamic domus_serve:perceive/2.
 domus_serve:perceive(File, MapFromBase) :-
+    map_from_base_matrix(MapFromBase, perceive_cloud/3, _),    % before reading the cloud
     domus_load_cloud(File, Cloud),
     perceive_cloud(Cloud, MapFromBase, []).
 
@@ -885,20 +900,98 @@ domus_serve:perceive(File, MapFromBase) :-
                  *           GEOMETRY           *
                  *******************************/
 
-map_from_base_matrix(identity, M) :- !,
-    identity(M).
-map_from_base_matrix(L, M) :-
-    (   is_list(L), length(L, 16), maplist(number, L)
-    ->  matrix_list(M, L),
+% map_from_base_matrix(+MapFromBase, +PI, -Rows): the robot's pose map <- base, checked
+% (check_pose/3, and it keeps z up), as a 4x4 list of rows.
+map_from_base_matrix(T, PI, M) :-
+    check_pose(map_from_base, T, PI),
+    (   T == identity
+    ->  identity(M)
+    ;   matrix_list(M, T),
         column(M, 3, [_, _, Zz]),
         (   Zz > 0.999
         ->  true
-        ;   throw(error(domain_error(map_from_base, L),
-                        context(perceive/3, "the map <- base transform must keep z up")))
+        ;   throw(error(domain_error(map_from_base, T),
+                        context(PI, "the map <- base transform must keep z up")))
         )
-    ;   throw(error(domain_error(map_from_base, L),
-                    context(perceive/3, "MapFromBase is identity or 16 numbers, row-major")))
     ).
+
+% check_pose(+What, +T, +PI): T is a pose the map may use: a rigid motion given as 16
+% numbers, row-major (or `identity`, for What = map_from_base).  What is map_from_base
+% (perceive/3's MapFromBase) or scene_transform (the sensor -> base transform of the scene of
+% a recognition).  The one check of every transform the map accepts: a transform that scales
+% or shears would give wrong positions, areas and distances to every later query, and a
+% non-finite or huge number would fail in arithmetic after the event is in the journal.
+check_pose(What, T, PI) :-
+    pose_text(What, Text),
+    (   var(T)
+    ->  instantiation_error(T)
+    ;   T == identity, What == map_from_base
+    ->  true
+    ;   atom(T), What == map_from_base
+    ->  format(string(Msg), "~w is identity or 16 numbers, row-major", [Text]),
+        throw(error(domain_error(map_from_base, T), context(PI, Msg)))
+    ;   is_list(T)
+    ->  true
+    ;   '$skip_list'(_, T, Tail), var(Tail)
+    ->  instantiation_error(T)
+    ;   format(string(Msg), "~w is 16 numbers, row-major", [Text]),
+        throw(error(type_error(list, T), context(PI, Msg)))
+    ),
+    (   T == identity
+    ->  true
+    ;   member(X, T), var(X)
+    ->  instantiation_error(X)
+    ;   member(X, T), \+ number(X)
+    ->  format(string(Msg), "~w is 16 numbers, row-major", [Text]),
+        throw(error(type_error(number, X), context(PI, Msg)))
+    ;   \+ length(T, 16)
+    ->  format(string(Msg), "~w is 16 numbers (a 4x4 matrix, row-major)", [Text]),
+        (   What == map_from_base -> Domain = map_from_base ; Domain = rigid_transform ),
+        throw(error(domain_error(Domain, T), context(PI, Msg)))
+    ;   rigid_fault(T, Fault)
+    ->  format(string(Msg), "~w must be a rigid motion: ~w", [Text, Fault]),
+        throw(error(domain_error(rigid_transform, T), context(PI, Msg)))
+    ;   true
+    ).
+
+pose_text(map_from_base, "the map <- base transform (MapFromBase)").
+pose_text(scene_transform, "the scene's sensor -> base transform").
+
+% rigid_fault(+L16, -Fault): L16 (16 numbers) is not a rigid motion, Fault says why.  The
+% tolerances are those of the C++ core's check of a given sensor -> base transform
+% (foreign/src/core/pipeline.cpp, check_rigid): orthonormal within 1e-3, last row within 1e-6.
+% Every test is made on bounded numbers, so none of them can overflow.
+rigid_fault(L, Fault) :-
+    L = [R11,R12,R13,T1, R21,R22,R23,T2, R31,R32,R33,T3, L1,L2,L3,L4],
+    (   member(X, L), \+ finite_number(X)
+    ->  Fault = "a number is not finite"
+    ;   \+ ( abs(L1) =< 1.0e-6, abs(L2) =< 1.0e-6, abs(L3) =< 1.0e-6, abs(L4 - 1) =< 1.0e-6 )
+    ->  Fault = "its last row is not 0 0 0 1"
+    ;   member(X, [R11,R12,R13,R21,R22,R23,R31,R32,R33]), abs(X) > 1.01
+    ->  Fault = "its 3x3 part is not a rotation (orthonormal, determinant +1)"
+    ;   Cols = [[R11,R21,R31], [R12,R22,R32], [R13,R23,R33]],
+        \+ orthonormal(Cols, 1.0e-3)
+    ->  Fault = "its 3x3 part is not a rotation (orthonormal, determinant +1)"
+    ;   Det is R11*(R22*R33 - R23*R32) - R12*(R21*R33 - R23*R31) + R13*(R21*R32 - R22*R31),
+        Det =< 0
+    ->  Fault = "its 3x3 part is a reflection (determinant -1), not a rotation"
+    ;   member(X, [T1, T2, T3]), abs(X) > 1.0e6
+    ->  Fault = "its translation is beyond 1e6 m"
+    ;   fail
+    ).
+
+finite_number(X) :-
+    number(X),
+    X =:= X,                    % not NaN
+    abs(X) =\= inf.
+
+% orthonormal(+Columns, +Tol): the columns' dot products are those of the identity within Tol.
+orthonormal(Cols, Tol) :-
+    forall(( nth1(I, Cols, A), nth1(J, Cols, B) ),
+           (   dot(A, B, D),
+               ( I =:= J -> E = 1.0 ; E = 0.0 ),
+               abs(D - E) =< Tol
+           )).
 
 identity([[1.0,0.0,0.0,0.0],[0.0,1.0,0.0,0.0],[0.0,0.0,1.0,0.0],[0.0,0.0,0.0,1.0]]).
 

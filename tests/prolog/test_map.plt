@@ -367,3 +367,85 @@ read_rest_acks(In, Acks0, Acks) :-
     ).
 
 :- end_tests(map_persistence).
+
+% Bad input the fuzzing found: every transform the map accepts is one rigid motion (one
+% check, check_pose/3).
+:- begin_tests(map_bad_input, [setup(fresh), cleanup(fresh)]).
+
+% raises(:Goal, +Error): Goal raises an error that Error subsumes (not just any error, and
+% not no error at all).
+raises(Goal, Error) :-
+    catch(Goal, E, true),
+    assertion(nonvar(E)),
+    assertion(subsumes_term(Error, E)).
+
+test(unbound_map_from_base, [setup(fresh), throws(error(instantiation_error, _))]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    perceive(R, _).                          % was: taken as identity
+
+test(unbound_element, [setup(fresh), throws(error(instantiation_error, _))]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    perceive(R, [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,_]).
+
+test(element_not_a_number, [setup(fresh), throws(error(type_error(number, one), _))]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    perceive(R, [one,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1]).
+
+test(not_a_list, [setup(fresh), throws(error(type_error(list, pose(1)), _))]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    perceive(R, pose(1)).
+
+test(scaling_is_not_rigid, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    T = [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+    raises(perceive(R, T),                   % was: taken, scaling every distance
+           error(domain_error(rigid_transform, T), context(perceive/3, _))),
+    assertion(\+ map_instance(_, _, _)).
+
+test(nan_is_not_rigid, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    NaN is nan,
+    T = [NaN,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+    raises(perceive(R, T, []),      % was: a bare evaluation_error of is/2
+           error(domain_error(rigid_transform, T), _)),
+    assertion(\+ map_instance(_, _, _)).
+
+test(infinite_or_huge_translation, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    Inf is inf,
+    T1 = [1,0,0,Inf, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+    raises(perceive(R, T1, []),
+           error(domain_error(rigid_transform, T1), _)),
+    T2 = [1,0,0,1.0e300, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+    raises(perceive(R, T2, []),
+           error(domain_error(rigid_transform, T2), _)),
+    assertion(\+ map_observation(_, _)).
+
+test(reflection_and_last_row, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    T1 = [-1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+    raises(perceive(R, T1, []),
+           error(domain_error(rigid_transform, T1), _)),
+    T2 = [1,0,0,0, 0,1,0,0, 0,0,1,0, 0.5,0,0,1],
+    raises(perceive(R, T2, []),
+           error(domain_error(rigid_transform, T2), _)).
+
+test(a_rotation_within_tolerance_is_taken, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    C is cos(0.3), S is sin(0.3), NS is -S,
+    perceive(R, [C,NS,0,1.5, S,C,0,-2, 0,0,1,0, 0,0,0,1], []),
+    assertion(map_instance(chair_1, chair, present)).
+
+test(scene_transform_not_rigid, [setup(fresh)]) :-
+    T = [1,0,0,0, 0,1,0,0, 0,0,3,0, 0,0,0,1],
+    R = recognition(scene(T, given, [], []), []),
+    raises(perceive(R, identity, []),
+           error(domain_error(rigid_transform, T), context(perceive/3, _))),
+    assertion(\+ map_observation(_, _)).
+
+test(perceive_cloud_checks_the_pose_first, [setup(fresh)]) :-
+    T = [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+    raises(perceive_cloud(not_a_cloud, T, []),
+           error(domain_error(rigid_transform, T), context(perceive_cloud/3, _))).
+
+:- end_tests(map_bad_input).
