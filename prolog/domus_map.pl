@@ -564,6 +564,13 @@ current_state(state(Is, Ps, Ss, Os, Us, Cs)) :-
 %   update is flushed to the operating system before perceive/3 returns,
 %   which survives kill -9) or `close` (the file is closed after each
 %   update).  Any other map file is detached first.
+%
+%   @error permission_error(open, source_sink, Abs) if File exists but is
+%   not a regular file (a directory, a device such as /dev/zero, a FIFO);
+%   Abs is its absolute path.  It is checked before anything is read, and
+%   the map attached before is then left as it was.
+%   @error domain_error(map_attach_option, O), domain_error(sync, S) for
+%   a bad option.
 
 map_attach(File) :-
     map_attach(File, []).
@@ -585,6 +592,7 @@ map_attach(File, Options) :-
     ;   Sync = flush
     ),
     absolute_file_name(File, Abs),
+    check_map_file(Abs, map_attach/2),
     with_mutex(domus_map,
                ( detach_if_attached,
                  retractall(event(_, _, _)),
@@ -615,6 +623,21 @@ map_detach :-
 
 map_attached(File) :-
     db_attached(File).
+
+% check_map_file(+Abs, +PI): a map file that exists is a regular file.  A device (/dev/zero)
+% or a FIFO would be read without end (library(persistency) reads the whole journal into
+% memory), a directory cannot hold a journal; none of them must be replaced either.
+% exists_file/1 is true only for regular files (and links to them).
+check_map_file(Abs, PI) :-
+    (   access_file(Abs, exist),
+        \+ exists_file(Abs)
+    ->  (   exists_directory(Abs)
+        ->  format(string(Msg), "the map file ~w is a directory, not a regular file", [Abs])
+        ;   format(string(Msg), "the map file ~w is not a regular file (a device or a FIFO?)", [Abs])
+        ),
+        throw(error(permission_error(open, source_sink, Abs), context(PI, Msg)))
+    ;   true
+    ).
 
 % repair_journal(+File): if the last term of File is incomplete (a crash in the middle of a
 % write), truncate File to the end of the last complete term and save the rest in
@@ -716,9 +739,15 @@ map_compact :-
 %
 %   Writes the current map to File as a journal of one checkpoint, which
 %   map_attach/1 can open (in this or another process).
+%
+%   @error permission_error(open, source_sink, Abs) if File exists but is
+%   not a regular file (a directory or a device, which the snapshot would
+%   replace); Abs is its absolute path.
 
 map_snapshot(File) :-
     must_be(atomic, File),
+    absolute_file_name(File, Abs),
+    check_map_file(Abs, map_snapshot/1),
     with_mutex(domus_map, current_state(State)),
     (   aggregate_all(max(S), event(S, _, _), Seq) -> true ; Seq = 0 ),
     get_time(Now),

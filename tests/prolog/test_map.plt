@@ -369,7 +369,7 @@ read_rest_acks(In, Acks0, Acks) :-
 :- end_tests(map_persistence).
 
 % Bad input the fuzzing found: every transform the map accepts is one rigid motion (one
-% check, check_pose/3).
+% check, check_pose/3), and a map file that exists is a regular file.
 :- begin_tests(map_bad_input, [setup(fresh), cleanup(fresh)]).
 
 % raises(:Goal, +Error): Goal raises an error that Error subsumes (not just any error, and
@@ -447,5 +447,39 @@ test(perceive_cloud_checks_the_pose_first, [setup(fresh)]) :-
     T = [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
     raises(perceive_cloud(not_a_cloud, T, []),
            error(domain_error(rigid_transform, T), context(perceive_cloud/3, _))).
+
+test(attach_a_device, [setup(fresh)]) :-
+    raises(map_attach('/dev/zero'),          % was: out of memory, swipl aborted
+           error(permission_error(open, source_sink, '/dev/zero'), context(map_attach/2, _))),
+    assertion(\+ map_attached(_)).
+
+test(attach_a_directory, [setup(fresh)]) :-
+    tmp_kb_file('map_dir.db', D),
+    (   exists_directory(D) -> true ; make_directory(D) ),
+    catch(map_attach(D, [sync(close)]), E, true),
+    delete_directory(D),
+    assertion(nonvar(E)),
+    assertion(subsumes_term(error(permission_error(open, source_sink, D),
+                                  context(map_attach/2, _)), E)).
+
+test(a_refused_file_keeps_the_attached_map, [setup(fresh)]) :-
+    tmp_kb_file('kept.db', F),
+    (   exists_file(F) -> delete_file(F) ; true ),
+    map_attach(F),
+    hand_recognition(chair, 1.0, 0.0, 0.45, R), perceive(R, identity, []),
+    catch(map_attach('/dev/zero'), error(permission_error(_, _, _), _), true),
+    assertion(map_attached(F)),
+    assertion(map_instance(chair_1, chair, present)),
+    map_detach.
+
+% Not onto a device: without the check the snapshot would replace it (as root, /dev/null).
+test(snapshot_onto_a_directory, [setup(fresh)]) :-
+    tmp_kb_file('snap_dir.db', D),
+    (   exists_directory(D) -> true ; make_directory(D) ),
+    catch(map_snapshot(D), E, true),
+    delete_directory(D),
+    assertion(nonvar(E)),
+    assertion(subsumes_term(error(permission_error(open, source_sink, D),
+                                  context(map_snapshot/1, _)), E)).
 
 :- end_tests(map_bad_input).
