@@ -77,6 +77,10 @@ measurements with the thresholds they were compared to.
 %
 %   Options override the settings of the same name (kb_setting/2):
 %   max_tilt_deg(D), max_flat_dev(M), reach(Min, Max), unrecognised(Bool).
+%
+%   @error domain_error(query_option, O) for an unknown option; the errors
+%   of kb_check_setting/2 for a value out of the setting's range.
+%   @error domain_error(reach, reach(Min, Max)) when Min > Max.
 
 supporting_surface(S) :-
     supporting_surface(S, []).
@@ -172,6 +176,7 @@ surface_flat_dev(Props, FlatDev, Dev, Noise) :-
 %
 %   @error existence_error(object_footprint, Object) for an object with no
 %   footprint.
+%   @error as supporting_surface/2 for the options.
 
 place_for(Object, Surface, Point) :-
     place_for(Object, Surface, Point, []).
@@ -487,36 +492,104 @@ stands_why(S, clutter(point(X, Y, Z), Area), Why) :-
 %   Instance (present or missing) has its position within RadiusM of
 %   Point (point(X,Y,Z) or X-Y, map frame; distance on the floor plane)
 %   [m].  Nearest first.
+%
+%   @error instantiation_error if Point, a coordinate or RadiusM is
+%   unbound.
+%   @error type_error(point, Point) if Point is neither point(X,Y,Z) nor
+%   X-Y; type_error(number, C) for a coordinate or RadiusM that is not a
+%   number.
+%   @error domain_error(point, Point) for a coordinate that is not finite
+%   or lies beyond 1e6 m of the origin.
+%   @error domain_error(radius, RadiusM) for a radius that is negative or
+%   not finite.
 
 furniture_near(Point, Radius, Instance, Dist) :-
-    point_xy(Point, X, Y),
-    must_be(number, Radius),
+    point_xy(Point, X, Y, furniture_near/4),
+    check_radius(Radius, furniture_near/4),
     findall(D-I, ( map_pose(I, point(IX, IY, _), _),
                    D is sqrt((IX-X)**2 + (IY-Y)**2),
                    D =< Radius ), L0),
     keysort(L0, L),
     member(Dist-Instance, L).
 
-point_xy(point(X, Y, _), X, Y) :- !, must_be(number, X), must_be(number, Y).
-point_xy(X-Y, X, Y) :- !, must_be(number, X), must_be(number, Y).
-point_xy(P, _, _) :-
-    throw(error(type_error(point, P), context(furniture_near/4, "a point is point(X,Y,Z) or X-Y"))).
+% point_xy(+Point, -X, -Y, +PI): the floor coordinates of Point, checked.
+point_xy(P, _, _, _) :-
+    var(P), !,
+    instantiation_error(P).
+point_xy(point(X, Y, Z), X, Y, PI) :- !,
+    check_coordinates(point(X, Y, Z), [X, Y, Z], point, PI).
+point_xy(X-Y, X, Y, PI) :- !,
+    check_coordinates(X-Y, [X, Y], point, PI).
+point_xy(P, _, _, PI) :-
+    throw(error(type_error(point, P), context(PI, "a point is point(X,Y,Z) or X-Y"))).
+
+% check_coordinates(+Term, +Cs, +Domain, +PI): the coordinates Cs of Term are numbers (type
+% errors), finite and within 1e6 m of the origin (domain_error(Domain, Term)): the queries'
+% distances and crossings are then computed without overflow.
+check_coordinates(Term, Cs, Domain, PI) :-
+    maplist(must_be(number), Cs),
+    (   maplist(map_coordinate, Cs)
+    ->  true
+    ;   format(string(Msg), "the coordinates of ~q must be finite numbers within 1e6 m of \c
+                             the origin [m]", [Term]),
+        throw(error(domain_error(Domain, Term), context(PI, Msg)))
+    ).
+
+map_coordinate(C) :-
+    C =:= C,                    % not NaN
+    abs(C) =< 1.0e6.
+
+check_radius(R, PI) :-
+    must_be(number, R),
+    (   R =:= R, R >= 0, R =\= inf
+    ->  true
+    ;   throw(error(domain_error(radius, R),
+                    context(PI, "RadiusM is a finite number >= 0 [m]")))
+    ).
 
 %!  furniture_in_region(+Region, -Instance) is nondet.
 %
 %   Instance's position lies in Region, `box(X0, Y0, X1, Y1)` or
-%   `polygon([X-Y, ...])` on the floor plane of the map frame [m].
+%   `polygon([X-Y, ...])` (at least three vertices) on the floor plane of
+%   the map frame [m].
+%
+%   @error instantiation_error if Region, a vertex or a coordinate is
+%   unbound.
+%   @error type_error(number, C) for a coordinate that is not a number;
+%   type_error(pair, V) for a polygon vertex that is not X-Y;
+%   type_error(list, L) for polygon(L) with L not a list.
+%   @error domain_error(region, Region) for another term, a polygon of
+%   fewer than three vertices, or a coordinate that is not finite or lies
+%   beyond 1e6 m of the origin.
 
 furniture_in_region(Region, Instance) :-
     region_check(Region),
     map_pose(Instance, point(X, Y, _), _),
     in_region(Region, X, Y).
 
-region_check(box(A, B, C, D)) :- !, maplist(must_be(number), [A, B, C, D]).
-region_check(polygon(L)) :- !, must_be(list, L), length(L, N), N >= 3.
+region_check(R) :-
+    var(R), !,
+    instantiation_error(R).
+region_check(box(A, B, C, D)) :- !,
+    check_coordinates(box(A, B, C, D), [A, B, C, D], region, furniture_in_region/2).
+region_check(polygon(L)) :- !,
+    must_be(list, L),
+    maplist(polygon_vertex, L, Cs0),
+    append(Cs0, Cs),
+    check_coordinates(polygon(L), Cs, region, furniture_in_region/2),
+    length(L, N),
+    (   N >= 3
+    ->  true
+    ;   throw(error(domain_error(region, polygon(L)),
+                    context(furniture_in_region/2, "a polygon has at least three vertices")))
+    ).
 region_check(R) :-
     throw(error(domain_error(region, R),
                 context(furniture_in_region/2, "a region is box(X0,Y0,X1,Y1) or polygon([X-Y,...])"))).
+
+polygon_vertex(V, [X, Y]) :-
+    must_be(pair, V),
+    V = X-Y.
 
 in_region(box(X0, Y0, X1, Y1), X, Y) :-
     X >= min(X0, X1), X =< max(X0, X1), Y >= min(Y0, Y1), Y =< max(Y0, Y1).
@@ -665,7 +738,12 @@ query_options(Options, Q) :-
     ;   kb_setting(unrecognised, U)
     ),
     (   memberchk(reach(RMin, RMax), Options)
-    ->  kb_check_setting(reach_min, RMin), kb_check_setting(reach_max, RMax)
+    ->  kb_check_setting(reach_min, RMin), kb_check_setting(reach_max, RMax),
+        (   RMin =< RMax
+        ->  true
+        ;   throw(error(domain_error(reach, reach(RMin, RMax)),
+                        context(place_for/4, "reach(Min, Max) needs Min =< Max")))
+        )
     ;   kb_setting(reach_min, RMin), kb_setting(reach_max, RMax)
     ),
     findall(N-V, ( member(N, [max_tilt_deg, max_flat_dev, clutter_margin, edge_margin]),

@@ -662,3 +662,74 @@ test(runs, [forall(example(F))]) :-
     assertion(sub_string(Text, _, _, _, Expect)).
 
 :- end_tests(query_examples).
+
+% Numeric arguments of the queries: a bad one is an error, not a query that silently fails
+% (the fuzzing found furniture_near/4 with a radius of -1, NaN or inf, and a box with a NaN,
+% answering nothing).  The map holds a table at (2, 0), so a check that let a bad value
+% through could not hide behind an empty map.
+:- begin_tests(query_bad_input, [setup(fresh), cleanup(fresh)]).
+
+table_map :-
+    fresh,
+    floor_part(Fl),
+    table_parts(1.5, -0.4, 2.5, 0.4, 0.75, T),
+    perceive_parts([Fl|T], [dining_table-0.75]).
+
+% raises(:Goal, +Error): Goal raises an error that Error subsumes.
+raises(Goal, Error) :-
+    catch(Goal, E, true),
+    assertion(nonvar(E)),
+    assertion(subsumes_term(Error, E)).
+
+test(near_radius, [setup(table_map)]) :-
+    assertion(furniture_near(point(0, 0, 0), 3, dining_table_1, _)),
+    NaN is nan, Inf is inf,
+    forall(member(R, [-1, -0.5, NaN, Inf]),
+           raises(furniture_near(point(0, 0, 0), R, _, _),
+                  error(domain_error(radius, R), context(furniture_near/4, _)))),
+    raises(furniture_near(point(0, 0, 0), far, _, _), error(type_error(number, far), _)),
+    raises(furniture_near(point(0, 0, 0), _, _, _), error(instantiation_error, _)),
+    assertion(\+ furniture_near(point(0, 0, 0), 0, _, _)).      % zero is a radius
+
+test(near_point, [setup(table_map)]) :-
+    NaN is nan, NInf is -inf,
+    P1 = point(NaN, 0, 0),
+    raises(furniture_near(P1, 3, _, _), error(domain_error(point, P1), context(furniture_near/4, _))),
+    P2 = 1-NInf,
+    raises(furniture_near(P2, 3, _, _), error(domain_error(point, P2), _)),
+    P3 = point(1.0e300, 0, 0),                                  % was: float overflow in is/2
+    raises(furniture_near(P3, 3, _, _), error(domain_error(point, P3), _)),
+    raises(furniture_near(point(0, 0, z), 3, _, _), error(type_error(number, z), _)),
+    raises(furniture_near(_, 3, _, _), error(instantiation_error, _)),
+    raises(furniture_near(here, 3, _, _), error(type_error(point, here), _)).
+
+test(region_box, [setup(table_map)]) :-
+    assertion(furniture_in_region(box(0, -1, 3, 1), dining_table_1)),
+    NaN is nan, Inf is inf,
+    B1 = box(0, 0, NaN, 1),
+    raises(furniture_in_region(B1, _), error(domain_error(region, B1), context(furniture_in_region/2, _))),
+    B2 = box(0, -1, Inf, 1),
+    raises(furniture_in_region(B2, _), error(domain_error(region, B2), _)),
+    raises(furniture_in_region(box(0, 0, a, 1), _), error(type_error(number, a), _)),
+    raises(furniture_in_region(_, _), error(instantiation_error, _)).
+
+test(region_polygon, [setup(table_map)]) :-
+    assertion(furniture_in_region(polygon([0-(-1), 3-(-1), 3-1, 0-1]), dining_table_1)),
+    P1 = polygon([0-0, 3-1]),                                   % was: failed silently
+    raises(furniture_in_region(P1, _), error(domain_error(region, P1), _)),
+    raises(furniture_in_region(polygon([0-0, 3-1, corner]), _), error(type_error(pair, corner), _)),
+    raises(furniture_in_region(polygon([0-0, 3-1, 2-y]), _), error(type_error(number, y), _)),
+    NaN is nan,
+    P2 = polygon([0-0, 3-0, 3-NaN]),
+    raises(furniture_in_region(P2, _), error(domain_error(region, P2), _)),
+    P3 = polygon([0-0, 1.0e300-0, 3-1]),                        % was: float overflow in is/2
+    raises(furniture_in_region(P3, _), error(domain_error(region, P3), _)),
+    raises(furniture_in_region(polygon([0-0, 3-0|_]), _), error(instantiation_error, _)).
+
+test(reach_upside_down, [setup(table_map)]) :-
+    R = reach(1.0, 0.5),                                        % was: no surface, silently
+    raises(supporting_surface(_, [R]), error(domain_error(reach, R), _)),
+    raises(place_for(glass, _, _, [R]), error(domain_error(reach, R), _)),
+    assertion(supporting_surface(dining_table_1, [reach(0.7, 0.8)])).      % Min < Max: fine
+
+:- end_tests(query_bad_input).
