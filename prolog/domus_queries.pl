@@ -393,12 +393,16 @@ posture_answers(Agent, Posture, Furniture, Point) :-
     must_be(atom, Agent),
     (   agent_posture(Agent, Posture, _)
     ->  true
-    ;   throw(error(existence_error(agent_posture, Agent-Posture),
-                    context(can_sit/3, "no agent_posture/3 for this agent")))
+    ;   posture_query(Posture, PI),
+        throw(error(existence_error(agent_posture, Agent-Posture),
+                    context(PI, "no agent_posture/3 for this agent")))
     ),
     findall(D-(F-P), ( posture_why(Agent, Posture, F, P, _), robot_distance(P, D) ), L0),
     keysort(L0, L),
     member(_-(Furniture-Point), L).
+
+posture_query(sitting, can_sit/3).
+posture_query(lying, can_lie/3).
 
 posture_why(Agent, Posture, F, Center, Why) :-
     agent_posture(Agent, Posture, Req),

@@ -732,4 +732,8 @@ test(reach_upside_down, [setup(table_map)]) :-
     raises(place_for(glass, _, _, [R]), error(domain_error(reach, R), _)),
     assertion(supporting_surface(dining_table_1, [reach(0.7, 0.8)])).      % Min < Max: fine
 
+test(can_lie_names_itself, [setup(table_map)]) :-
+    raises(can_lie(robot, _, _),
+           error(existence_error(agent_posture, robot-lying), context(can_lie/3, _))).
+
 :- end_tests(query_bad_input).
