@@ -104,7 +104,10 @@ domus_load_models(Dir) :-
     must_be(atomic, Dir),
     (   exists_directory(Dir)
     ->  true
-    ;   format(string(Msg), "no such model directory: ~w", [Dir]),
+    ;   (   access_file(Dir, exist)
+        ->  format(string(Msg), "~w is not a directory of models", [Dir])
+        ;   format(string(Msg), "no such model directory: ~w", [Dir])
+        ),
         throw(error(existence_error(directory, Dir), context(domus_load_models/1, Msg)))
     ),
     directory_files(Dir, Entries0),
@@ -123,6 +126,8 @@ domus_load_models(Dir) :-
 %   it is sound, stores it, replacing a model of the same name.
 %
 %   @error existence_error(file, File) if File does not exist.
+%   @error permission_error(open, source_sink, File) if File exists but is
+%   not a regular file (a directory, a device such as /dev/zero).
 %   @error syntax_error(...) when File is not valid Prolog text.
 %   @error domain_error(domus_model, model_fault(File, Model, Fault)) when
 %   the model is not sound; nothing of it is stored.  Faults:
@@ -155,8 +160,15 @@ domus_load_model_file(File) :-
 load_model_file(File0, PI) :-
     must_be(atomic, File0),
     absolute_file_name(File0, File),
-    (   exists_file(File)
+    (   exists_file(File)                   % a regular file (or a link to one)
     ->  true
+    ;   access_file(File, exist)
+    ->  (   exists_directory(File)
+        ->  format(string(Msg), "the model file ~w is a directory, not a regular file", [File])
+        ;   format(string(Msg), "the model file ~w is not a regular file (a device or a FIFO?)",
+                   [File])
+        ),
+        throw(error(permission_error(open, source_sink, File), context(PI, Msg)))
     ;   format(string(Msg), "no such model file: ~w", [File]),
         throw(error(existence_error(file, File), context(PI, Msg)))
     ),

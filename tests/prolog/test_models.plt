@@ -176,6 +176,14 @@ test(syntax_error, [throws(error(syntax_error(_), _))]) :-
     domus_load_model_file(Path).
 test(missing_file, [throws(error(existence_error(file, _), _))]) :-
     domus_load_model_file('/no/such/model.pl').
+% A path that exists but is no regular file: was "no such model file".
+test(model_file_is_a_device, [throws(error(permission_error(open, source_sink, '/dev/zero'),
+                                           context(domus_load_model_file/1, _)))]) :-
+    domus_load_model_file('/dev/zero').
+test(model_file_is_a_directory, [throws(error(permission_error(open, source_sink, Dir), _))]) :-
+    tmp_path('dir.pl', Dir),
+    (   exists_directory(Dir) -> true ; make_directory(Dir) ),
+    domus_load_model_file(Dir).
 test(instance_model, [nondet]) :-
     domus_instance_model(chair, my_chair, [seat-[height(0.47), area(0.20)]], []),
     domus_model_property(my_chair, kind(instance)),
