@@ -136,6 +136,13 @@ domus_load_models(Dir) :-
 %     - other_model(Term): a fact about another model than the file's;
 %     - bad_model_name(N), bad_model_properties(P): model/2 with a name that
 %       is not an atom or properties that are not a list;
+%     - unknown_kind(K), several_kinds(Ks): a kind other than `category`
+%       or `instance`, or more than one kind(_) (a model may give none);
+%     - bad_category(C), several_categories(Cs), category_not_instance(C),
+%       category_is_itself(C): category(C) with C not an atom, given twice,
+%       in a model that is not kind(instance), or naming the model itself.
+%       The category need not be loaded (it may be loaded later, or not at
+%       all: docs/learning.md);
 %     - missing_main, several_mains(Vs), main_not_vertex(V),
 %       main_not_horizontal(V), main_faces_side(V, Side) (every view shows
 %       the main node: it faces up or any), max_width_not_main(V) (only the
@@ -211,10 +218,11 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
     ->  true
     ;   fault(File, Name, bad_model_name(Name), PI)
     ),
-    (   is_list(Props)
+    (   is_list(Props), \+ ( member(P, Props), var(P) )
     ->  true
     ;   fault(File, Name, bad_model_properties(Props), PI)
     ),
+    check_kind(File, Name, Props, PI),
     forall(member(T, Terms), check_fact(File, Name, T, PI)),
     findall(vertex(V, Ty, R, F, P), member(vertex(Name, V, Ty, R, F, P), Terms), Vertices),
     findall(A-B, member(edge(Name, A, B), Terms), Edges),
@@ -245,6 +253,35 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
     check_connected(File, Name, Main, Vertices, Edges, PI),
     check_opposites(File, Name, Vertices, PI),
     check_weights(File, Name, model(Name, Props, Main, Vertices, Edges, []), Weights, PI).
+
+% check_kind(+File, +Name, +Props, +PI): at most one kind(K), K category or instance, and at
+% most one category(C), C an atom, only in an instance model and not the model itself.  A
+% category need not be loaded: instance models may be loaded before their category, or
+% without it (docs/learning.md §5), so an unknown category is not a fault.
+check_kind(File, Name, Props, PI) :-
+    findall(K, member(kind(K), Props), Kinds),
+    (   Kinds = [_, _|_]
+    ->  fault(File, Name, several_kinds(Kinds), PI)
+    ;   Kinds = [K], \+ ( atom(K), model_kind(K) )
+    ->  fault(File, Name, unknown_kind(K), PI)
+    ;   true
+    ),
+    findall(C, member(category(C), Props), Cats),
+    (   Cats = []
+    ->  true
+    ;   Cats = [_, _|_]
+    ->  fault(File, Name, several_categories(Cats), PI)
+    ;   Cats = [C], \+ atom(C)
+    ->  fault(File, Name, bad_category(C), PI)
+    ;   Kinds \== [instance]
+    ->  Cats = [C], fault(File, Name, category_not_instance(C), PI)
+    ;   Cats == [Name]
+    ->  fault(File, Name, category_is_itself(Name), PI)
+    ;   true
+    ).
+
+model_kind(category).
+model_kind(instance).
 
 check_fact(File, Name, T, PI) :-
     (   fact_model(T, M)
@@ -704,7 +741,13 @@ domus_write_model(Name, File) :-
 fault_text(no_model, "the file defines no model(Name, Properties) fact").
 fault_text(several_models(Ns), T) :- format(string(T), "the file defines several models ~w (one per file)", [Ns]).
 fault_text(bad_model_name(N), T) :- format(string(T), "the model name ~q is not an atom", [N]).
-fault_text(bad_model_properties(P), T) :- format(string(T), "model properties ~q are not a list", [P]).
+fault_text(bad_model_properties(P), T) :- format(string(T), "model properties ~q are not a list (of bound terms)", [P]).
+fault_text(unknown_kind(K), T) :- format(string(T), "kind(~q) is not a kind of model (category or instance)", [K]).
+fault_text(several_kinds(Ks), T) :- format(string(T), "several kinds ~q (one kind(category|instance))", [Ks]).
+fault_text(bad_category(C), T) :- format(string(T), "category(~q): the category is not an atom (a model name)", [C]).
+fault_text(several_categories(Cs), T) :- format(string(T), "several categories ~q (one category(C))", [Cs]).
+fault_text(category_not_instance(C), T) :- format(string(T), "category(~q) is given, but only a model of kind(instance) has a category", [C]).
+fault_text(category_is_itself(C), T) :- format(string(T), "category(~q) names the model itself", [C]).
 fault_text(unknown_fact(F), T) :- format(string(T), "~q is not a model fact (model/2, main/2, vertex/6, edge/3, weights/3)", [F]).
 fault_text(other_model(F), T) :- format(string(T), "~q is about another model", [F]).
 fault_text(missing_main, "no main(Model, Vertex) fact: the main node is missing").

@@ -171,6 +171,32 @@ test(message_names_file_model_fault, [nondet]) :-
     sub_string(S, _, _, _, "stool"),
     sub_string(S, _, _, _, "msg.pl"),
     sub_string(S, _, _, _, "pole").
+% Faults the fuzzing found loading silently (or, for the weights, as a bare float_overflow of
+% is/2 naming neither the file nor the model).
+test(unknown_kind) :-
+    good_text(T), replace(T, "kind(category)", "kind(bogus)", B),
+    fault_of(B, unknown_kind(bogus)).
+test(several_kinds) :-
+    good_text(T), replace(T, "kind(category)", "kind(category), kind(instance)", B),
+    fault_of(B, several_kinds([category, instance])).
+test(category_of_a_category_model) :-
+    good_text(T), replace(T, "kind(category)", "kind(category), category(chair)", B),
+    fault_of(B, category_not_instance(chair)).
+test(category_not_an_atom) :-
+    good_text(T), replace(T, "kind(category)", "kind(instance), category(\"chair\")", B),
+    fault_of(B, bad_category("chair")).
+test(category_is_itself) :-
+    good_text(T), replace(T, "kind(category)", "kind(instance), category(stool)", B),
+    fault_of(B, category_is_itself(stool)).
+% An instance model may name a category that is not loaded (yet): instance models are loaded
+% before their categories (alphabetical order) or without them (docs/learning.md section 5).
+test(instance_of_a_category_not_loaded, [nondet]) :-
+    domus_unload_model(stool),
+    good_text(T), replace(T, "kind(category)", "kind(instance), category(nosuch)", B),
+    write_model('inst.pl', B, Path),
+    domus_load_model_file(Path),
+    domus_model_property(stool, category(nosuch)),
+    domus_unload_model(stool).
 test(syntax_error, [throws(error(syntax_error(_), _))]) :-
     write_model('syn.pl', "model(stool, [kind(category)]\n", Path),
     domus_load_model_file(Path).
