@@ -150,7 +150,9 @@ domus_load_models(Dir) :-
 %     - bad_vertex_name(V), duplicate_vertex(V), unknown_type(V, Type),
 %       bad_role(V, Role);
 %     - missing_feature(V, Name), bad_feature(V, Term) (a value that is not a
-%       finite number, or a negative epsilon, deviation or area);
+%       finite number, or a negative epsilon, deviation or area),
+%       duplicate_feature(V, Name), duplicate_placement(V, Name) (a feature
+%       or placement given twice: only the first would be used);
 %     - bad_placement(V, Term), unknown_opposite(V, O),
 %       asymmetric_opposites(V, O) (V lists O but O does not list V),
 %       opposites_same_side(V, O), opposites_seen_together(V, O) (one of
@@ -339,7 +341,21 @@ check_vertex(File, Name, V, Type, Role, Features, Placement, PI) :-
     ->  true
     ;   fault(File, Name, bad_placement(V, Placement), PI)
     ),
-    forall(member(P, Placement), check_placement(File, Name, V, P, PI)).
+    forall(member(P, Placement), check_placement(File, Name, V, P, PI)),
+    (   repeated_name(Features, FN)
+    ->  fault(File, Name, duplicate_feature(V, FN), PI)
+    ;   repeated_name(Placement, PN)
+    ->  fault(File, Name, duplicate_placement(V, PN), PI)
+    ;   true
+    ).
+
+% repeated_name(+Terms, -Name): two of Terms have the functor Name.  Only the first would be
+% used (memberchk/2), so a second one is a mistake that must not pass silently.
+repeated_name(Terms, Name) :-
+    findall(N, ( member(T, Terms), functor(T, N, _) ), Ns),
+    msort(Ns, Sorted),
+    append(_, [Name, Name|_], Sorted),
+    !.
 
 check_feature(File, Name, V, F, PI) :-
     (   F =.. [FN, Val, Eps],
@@ -760,6 +776,8 @@ fault_text(duplicate_vertex(V), T) :- format(string(T), "vertex ~q is defined tw
 fault_text(bad_vertex_name(V), T) :- format(string(T), "vertex name ~q is not an atom", [V]).
 fault_text(unknown_type(V, Ty), T) :- format(string(T), "vertex ~q has unknown component type ~q (horizontal, vertical or leg)", [V, Ty]).
 fault_text(bad_role(V, R), T) :- format(string(T), "vertex ~q has role ~q, not an atom", [V, R]).
+fault_text(duplicate_feature(V, F), T) :- format(string(T), "vertex ~q gives feature ~w twice (only the first would be used)", [V, F]).
+fault_text(duplicate_placement(V, P), T) :- format(string(T), "vertex ~q gives placement ~w twice (only the first would be used)", [V, P]).
 fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks feature ~w(Value, Epsilon)", [V, F]).
 fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers, epsilon >= 0, height_dev and area >= 0, max_width > 0)", [V, F]).
 fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), front(long_side|short_side|any), opposites(List))", [V, P]).

@@ -197,6 +197,19 @@ test(instance_of_a_category_not_loaded, [nondet]) :-
     domus_load_model_file(Path),
     domus_model_property(stool, category(nosuch)),
     domus_unload_model(stool).
+test(duplicate_feature, [nondet]) :-
+    good_text(T), replace(T, "area(0.1, 0.05)]", "area(0.1, 0.05), area(5, 1)]", B),
+    fault_of(B, duplicate_feature(top, area)),
+    write_model('dup.pl', B, Path),
+    catch(domus_load_model_file(Path), E, true),
+    assertion(subsumes_term(error(domain_error(domus_model, model_fault(_, stool, _)), _), E)),
+    message_to_codes(E, Codes), string_codes(S, Codes),
+    assertion(sub_string(S, _, _, _, "stool")),
+    assertion(sub_string(S, _, _, _, "dup.pl")),
+    assertion(sub_string(S, _, _, _, "area twice")).
+test(duplicate_placement) :-
+    good_text(T), replace(T, "[faces(up)]", "[faces(up), faces(any)]", B),
+    fault_of(B, duplicate_placement(top, faces)).
 test(syntax_error, [throws(error(syntax_error(_), _))]) :-
     write_model('syn.pl', "model(stool, [kind(category)]\n", Path),
     domus_load_model_file(Path).
