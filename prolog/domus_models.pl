@@ -159,7 +159,8 @@ domus_load_models(Dir) :-
 %       them faces up or any side, so a view would show both);
 %     - edge_to_unknown_vertex(A, B), self_edge(V), duplicate_edge(A, B),
 %       unconnected_vertex(V) (no edge reaches it from the main node);
-%     - bad_weights(View, Term), unknown_view(View),
+%     - bad_weights(View, Term) (not a list Vertex-Weight, or a weight that
+%       is not a number in [0, 1]), unknown_view(View),
 %       weights_not_summing_to_one(View, Sum) (tolerance 0.005),
 %       weights_vertices(View, Vs) (not exactly the view's vertices).
 
@@ -460,8 +461,9 @@ check_opposites(File, Name, Vertices, PI) :-
 
 check_weights(File, Name, Model, Weights, PI) :-
     forall(member(View-Ws, Weights),
-           (   (   is_list(Ws),
-                   forall(member(E, Ws), ( E = V-W, atom(V), finite(W), W >= 0 ))
+           (   (   is_list(Ws),               % a share each: in [0, 1], so the sum is finite
+                   forall(member(E, Ws), ( nonvar(E), E = V-W, atom(V), finite(W),
+                                           W >= 0, W =< 1 ))
                ->  true
                ;   fault(File, Name, bad_weights(View, Ws), PI)
                ),
@@ -789,7 +791,7 @@ fault_text(edge_to_unknown_vertex(A, B), T) :- format(string(T), "edge ~q-~q joi
 fault_text(self_edge(V), T) :- format(string(T), "edge ~q-~q joins a vertex to itself", [V, V]).
 fault_text(duplicate_edge(A, B), T) :- format(string(T), "edge ~q-~q is given twice", [A, B]).
 fault_text(unconnected_vertex(V), T) :- format(string(T), "vertex ~q is not connected to the main node", [V]).
-fault_text(bad_weights(View, W), T) :- format(string(T), "weights of view ~q are not a list Vertex-Weight: ~q", [View, W]).
+fault_text(bad_weights(View, W), T) :- format(string(T), "weights of view ~q are not a list Vertex-Weight, each weight a number in [0, 1]: ~q", [View, W]).
 fault_text(unknown_view(View), T) :- format(string(T), "weights for view ~q, which the model does not have", [View]).
 fault_text(weights_not_summing_to_one(View, S), T) :- format(string(T), "weights of view ~q sum to ~4f, not 1 (tolerance 0.005)", [View, S]).
 fault_text(weights_vertices(View, Vs), T) :- format(string(T), "weights of view ~q name ~w, not exactly the view's vertices", [View, Vs]).

@@ -210,6 +210,25 @@ test(duplicate_feature, [nondet]) :-
 test(duplicate_placement) :-
     good_text(T), replace(T, "[faces(up)]", "[faces(up), faces(any)]", B),
     fault_of(B, duplicate_placement(top, faces)).
+test(weights_overflowing, [nondet]) :-
+    good_text(T), string_concat(T, "weights(stool, full, [top-1e308, leg1-1e308]).\n", B),
+    fault_of(B, bad_weights(full, Ws)),
+    assertion(Ws == [top-1.0e308, leg1-1.0e308]).
+test(weight_above_one) :-            % the sum, 1.004, is within the tolerance
+    good_text(T), string_concat(T, "weights(stool, full, [top-1.004, leg1-0]).\n", B),
+    fault_of(B, bad_weights(full, _)).
+test(new_faults_keep_the_loaded_model, [nondet]) :-
+    good_text(T), write_model('stool.pl', T, P1), domus_load_model_file(P1),
+    string_concat(T, "weights(stool, full, [top-1e308, leg1-1e308]).\n", B1),
+    write_model('stool_w.pl', B1, P2),
+    catch(domus_load_model_file(P2), error(domain_error(domus_model, _), _), true),
+    replace(T, "kind(category)", "kind(bogus)", B2),
+    write_model('stool_k.pl', B2, P3),
+    catch(domus_load_model_file(P3), error(domain_error(domus_model, _), _), true),
+    domus_model_property(stool, file(F)), sub_atom(F, _, _, 0, 'stool.pl'),
+    domus_model_property(stool, kind(category)),
+    \+ domus_model_weights(stool, _, _),
+    domus_unload_model(stool).
 test(syntax_error, [throws(error(syntax_error(_), _))]) :-
     write_model('syn.pl', "model(stool, [kind(category)]\n", Path),
     domus_load_model_file(Path).
