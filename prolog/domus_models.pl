@@ -104,7 +104,10 @@ domus_load_models(Dir) :-
     must_be(atomic, Dir),
     (   exists_directory(Dir)
     ->  true
-    ;   format(string(Msg), "no such model directory: ~w", [Dir]),
+    ;   (   access_file(Dir, exist)
+        ->  format(string(Msg), "~w is not a directory of models", [Dir])
+        ;   format(string(Msg), "no such model directory: ~w", [Dir])
+        ),
         throw(error(existence_error(directory, Dir), context(domus_load_models/1, Msg)))
     ),
     directory_files(Dir, Entries0),
@@ -123,6 +126,8 @@ domus_load_models(Dir) :-
 %   it is sound, stores it, replacing a model of the same name.
 %
 %   @error existence_error(file, File) if File does not exist.
+%   @error permission_error(open, source_sink, File) if File exists but is
+%   not a regular file (a directory, a device such as /dev/zero).
 %   @error syntax_error(...) when File is not valid Prolog text.
 %   @error domain_error(domus_model, model_fault(File, Model, Fault)) when
 %   the model is not sound; nothing of it is stored.  Faults:
@@ -131,6 +136,13 @@ domus_load_models(Dir) :-
 %     - other_model(Term): a fact about another model than the file's;
 %     - bad_model_name(N), bad_model_properties(P): model/2 with a name that
 %       is not an atom or properties that are not a list;
+%     - unknown_kind(K), several_kinds(Ks): a kind other than `category`
+%       or `instance`, or more than one kind(_) (a model may give none);
+%     - bad_category(C), several_categories(Cs), category_not_instance(C),
+%       category_is_itself(C): category(C) with C not an atom, given twice,
+%       in a model that is not kind(instance), or naming the model itself.
+%       The category need not be loaded (it may be loaded later, or not at
+%       all: docs/learning.md);
 %     - missing_main, several_mains(Vs), main_not_vertex(V),
 %       main_not_horizontal(V), main_faces_side(V, Side) (every view shows
 %       the main node: it faces up or any), max_width_not_main(V) (only the
@@ -138,14 +150,17 @@ domus_load_models(Dir) :-
 %     - bad_vertex_name(V), duplicate_vertex(V), unknown_type(V, Type),
 %       bad_role(V, Role);
 %     - missing_feature(V, Name), bad_feature(V, Term) (a value that is not a
-%       finite number, or a negative epsilon, deviation or area);
+%       finite number, or a negative epsilon, deviation or area),
+%       duplicate_feature(V, Name), duplicate_placement(V, Name) (a feature
+%       or placement given twice: only the first would be used);
 %     - bad_placement(V, Term), unknown_opposite(V, O),
 %       asymmetric_opposites(V, O) (V lists O but O does not list V),
 %       opposites_same_side(V, O), opposites_seen_together(V, O) (one of
 %       them faces up or any side, so a view would show both);
 %     - edge_to_unknown_vertex(A, B), self_edge(V), duplicate_edge(A, B),
 %       unconnected_vertex(V) (no edge reaches it from the main node);
-%     - bad_weights(View, Term), unknown_view(View),
+%     - bad_weights(View, Term) (not a list Vertex-Weight, or a weight that
+%       is not a number in [0, 1]), unknown_view(View),
 %       weights_not_summing_to_one(View, Sum) (tolerance 0.005),
 %       weights_vertices(View, Vs) (not exactly the view's vertices).
 
@@ -155,8 +170,15 @@ domus_load_model_file(File) :-
 load_model_file(File0, PI) :-
     must_be(atomic, File0),
     absolute_file_name(File0, File),
-    (   exists_file(File)
+    (   exists_file(File)                   % a regular file (or a link to one)
     ->  true
+    ;   access_file(File, exist)
+    ->  (   exists_directory(File)
+        ->  format(string(Msg), "the model file ~w is a directory, not a regular file", [File])
+        ;   format(string(Msg), "the model file ~w is not a regular file (a device or a FIFO?)",
+                   [File])
+        ),
+        throw(error(permission_error(open, source_sink, File), context(PI, Msg)))
     ;   format(string(Msg), "no such model file: ~w", [File]),
         throw(error(existence_error(file, File), context(PI, Msg)))
     ),
@@ -199,10 +221,11 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
     ->  true
     ;   fault(File, Name, bad_model_name(Name), PI)
     ),
-    (   is_list(Props)
+    (   is_list(Props), \+ ( member(P, Props), var(P) )
     ->  true
     ;   fault(File, Name, bad_model_properties(Props), PI)
     ),
+    check_kind(File, Name, Props, PI),
     forall(member(T, Terms), check_fact(File, Name, T, PI)),
     findall(vertex(V, Ty, R, F, P), member(vertex(Name, V, Ty, R, F, P), Terms), Vertices),
     findall(A-B, member(edge(Name, A, B), Terms), Edges),
@@ -233,6 +256,35 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
     check_connected(File, Name, Main, Vertices, Edges, PI),
     check_opposites(File, Name, Vertices, PI),
     check_weights(File, Name, model(Name, Props, Main, Vertices, Edges, []), Weights, PI).
+
+% check_kind(+File, +Name, +Props, +PI): at most one kind(K), K category or instance, and at
+% most one category(C), C an atom, only in an instance model and not the model itself.  A
+% category need not be loaded: instance models may be loaded before their category, or
+% without it (docs/learning.md §5), so an unknown category is not a fault.
+check_kind(File, Name, Props, PI) :-
+    findall(K, member(kind(K), Props), Kinds),
+    (   Kinds = [_, _|_]
+    ->  fault(File, Name, several_kinds(Kinds), PI)
+    ;   Kinds = [K], \+ ( atom(K), model_kind(K) )
+    ->  fault(File, Name, unknown_kind(K), PI)
+    ;   true
+    ),
+    findall(C, member(category(C), Props), Cats),
+    (   Cats = []
+    ->  true
+    ;   Cats = [_, _|_]
+    ->  fault(File, Name, several_categories(Cats), PI)
+    ;   Cats = [C], \+ atom(C)
+    ->  fault(File, Name, bad_category(C), PI)
+    ;   Kinds \== [instance]
+    ->  Cats = [C], fault(File, Name, category_not_instance(C), PI)
+    ;   Cats == [Name]
+    ->  fault(File, Name, category_is_itself(Name), PI)
+    ;   true
+    ).
+
+model_kind(category).
+model_kind(instance).
 
 check_fact(File, Name, T, PI) :-
     (   fact_model(T, M)
@@ -290,7 +342,21 @@ check_vertex(File, Name, V, Type, Role, Features, Placement, PI) :-
     ->  true
     ;   fault(File, Name, bad_placement(V, Placement), PI)
     ),
-    forall(member(P, Placement), check_placement(File, Name, V, P, PI)).
+    forall(member(P, Placement), check_placement(File, Name, V, P, PI)),
+    (   repeated_name(Features, FN)
+    ->  fault(File, Name, duplicate_feature(V, FN), PI)
+    ;   repeated_name(Placement, PN)
+    ->  fault(File, Name, duplicate_placement(V, PN), PI)
+    ;   true
+    ).
+
+% repeated_name(+Terms, -Name): two of Terms have the functor Name.  Only the first would be
+% used (memberchk/2), so a second one is a mistake that must not pass silently.
+repeated_name(Terms, Name) :-
+    findall(N, ( member(T, Terms), functor(T, N, _) ), Ns),
+    msort(Ns, Sorted),
+    append(_, [Name, Name|_], Sorted),
+    !.
 
 check_feature(File, Name, V, F, PI) :-
     (   F =.. [FN, Val, Eps],
@@ -395,8 +461,9 @@ check_opposites(File, Name, Vertices, PI) :-
 
 check_weights(File, Name, Model, Weights, PI) :-
     forall(member(View-Ws, Weights),
-           (   (   is_list(Ws),
-                   forall(member(E, Ws), ( E = V-W, atom(V), finite(W), W >= 0 ))
+           (   (   is_list(Ws),               % a share each: in [0, 1], so the sum is finite
+                   forall(member(E, Ws), ( nonvar(E), E = V-W, atom(V), finite(W),
+                                           W >= 0, W =< 1 ))
                ->  true
                ;   fault(File, Name, bad_weights(View, Ws), PI)
                ),
@@ -692,7 +759,13 @@ domus_write_model(Name, File) :-
 fault_text(no_model, "the file defines no model(Name, Properties) fact").
 fault_text(several_models(Ns), T) :- format(string(T), "the file defines several models ~w (one per file)", [Ns]).
 fault_text(bad_model_name(N), T) :- format(string(T), "the model name ~q is not an atom", [N]).
-fault_text(bad_model_properties(P), T) :- format(string(T), "model properties ~q are not a list", [P]).
+fault_text(bad_model_properties(P), T) :- format(string(T), "model properties ~q are not a list (of bound terms)", [P]).
+fault_text(unknown_kind(K), T) :- format(string(T), "kind(~q) is not a kind of model (category or instance)", [K]).
+fault_text(several_kinds(Ks), T) :- format(string(T), "several kinds ~q (one kind(category|instance))", [Ks]).
+fault_text(bad_category(C), T) :- format(string(T), "category(~q): the category is not an atom (a model name)", [C]).
+fault_text(several_categories(Cs), T) :- format(string(T), "several categories ~q (one category(C))", [Cs]).
+fault_text(category_not_instance(C), T) :- format(string(T), "category(~q) is given, but only a model of kind(instance) has a category", [C]).
+fault_text(category_is_itself(C), T) :- format(string(T), "category(~q) names the model itself", [C]).
 fault_text(unknown_fact(F), T) :- format(string(T), "~q is not a model fact (model/2, main/2, vertex/6, edge/3, weights/3)", [F]).
 fault_text(other_model(F), T) :- format(string(T), "~q is about another model", [F]).
 fault_text(missing_main, "no main(Model, Vertex) fact: the main node is missing").
@@ -705,6 +778,8 @@ fault_text(duplicate_vertex(V), T) :- format(string(T), "vertex ~q is defined tw
 fault_text(bad_vertex_name(V), T) :- format(string(T), "vertex name ~q is not an atom", [V]).
 fault_text(unknown_type(V, Ty), T) :- format(string(T), "vertex ~q has unknown component type ~q (horizontal, vertical or leg)", [V, Ty]).
 fault_text(bad_role(V, R), T) :- format(string(T), "vertex ~q has role ~q, not an atom", [V, R]).
+fault_text(duplicate_feature(V, F), T) :- format(string(T), "vertex ~q gives feature ~w twice (only the first would be used)", [V, F]).
+fault_text(duplicate_placement(V, P), T) :- format(string(T), "vertex ~q gives placement ~w twice (only the first would be used)", [V, P]).
 fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks feature ~w(Value, Epsilon)", [V, F]).
 fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers, epsilon >= 0, height_dev and area >= 0, max_width > 0)", [V, F]).
 fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), front(long_side|short_side|any), opposites(List))", [V, P]).
@@ -716,7 +791,7 @@ fault_text(edge_to_unknown_vertex(A, B), T) :- format(string(T), "edge ~q-~q joi
 fault_text(self_edge(V), T) :- format(string(T), "edge ~q-~q joins a vertex to itself", [V, V]).
 fault_text(duplicate_edge(A, B), T) :- format(string(T), "edge ~q-~q is given twice", [A, B]).
 fault_text(unconnected_vertex(V), T) :- format(string(T), "vertex ~q is not connected to the main node", [V]).
-fault_text(bad_weights(View, W), T) :- format(string(T), "weights of view ~q are not a list Vertex-Weight: ~q", [View, W]).
+fault_text(bad_weights(View, W), T) :- format(string(T), "weights of view ~q are not a list Vertex-Weight, each weight a number in [0, 1]: ~q", [View, W]).
 fault_text(unknown_view(View), T) :- format(string(T), "weights for view ~q, which the model does not have", [View]).
 fault_text(weights_not_summing_to_one(View, S), T) :- format(string(T), "weights of view ~q sum to ~4f, not 1 (tolerance 0.005)", [View, S]).
 fault_text(weights_vertices(View, Vs), T) :- format(string(T), "weights of view ~q name ~w, not exactly the view's vertices", [View, Vs]).

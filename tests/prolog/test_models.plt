@@ -171,11 +171,77 @@ test(message_names_file_model_fault, [nondet]) :-
     sub_string(S, _, _, _, "stool"),
     sub_string(S, _, _, _, "msg.pl"),
     sub_string(S, _, _, _, "pole").
+% Faults the fuzzing found loading silently (or, for the weights, as a bare float_overflow of
+% is/2 naming neither the file nor the model).
+test(unknown_kind) :-
+    good_text(T), replace(T, "kind(category)", "kind(bogus)", B),
+    fault_of(B, unknown_kind(bogus)).
+test(several_kinds) :-
+    good_text(T), replace(T, "kind(category)", "kind(category), kind(instance)", B),
+    fault_of(B, several_kinds([category, instance])).
+test(category_of_a_category_model) :-
+    good_text(T), replace(T, "kind(category)", "kind(category), category(chair)", B),
+    fault_of(B, category_not_instance(chair)).
+test(category_not_an_atom) :-
+    good_text(T), replace(T, "kind(category)", "kind(instance), category(\"chair\")", B),
+    fault_of(B, bad_category("chair")).
+test(category_is_itself) :-
+    good_text(T), replace(T, "kind(category)", "kind(instance), category(stool)", B),
+    fault_of(B, category_is_itself(stool)).
+% An instance model may name a category that is not loaded (yet): instance models are loaded
+% before their categories (alphabetical order) or without them (docs/learning.md section 5).
+test(instance_of_a_category_not_loaded, [nondet]) :-
+    domus_unload_model(stool),
+    good_text(T), replace(T, "kind(category)", "kind(instance), category(nosuch)", B),
+    write_model('inst.pl', B, Path),
+    domus_load_model_file(Path),
+    domus_model_property(stool, category(nosuch)),
+    domus_unload_model(stool).
+test(duplicate_feature, [nondet]) :-
+    good_text(T), replace(T, "area(0.1, 0.05)]", "area(0.1, 0.05), area(5, 1)]", B),
+    fault_of(B, duplicate_feature(top, area)),
+    write_model('dup.pl', B, Path),
+    catch(domus_load_model_file(Path), E, true),
+    assertion(subsumes_term(error(domain_error(domus_model, model_fault(_, stool, _)), _), E)),
+    message_to_codes(E, Codes), string_codes(S, Codes),
+    assertion(sub_string(S, _, _, _, "stool")),
+    assertion(sub_string(S, _, _, _, "dup.pl")),
+    assertion(sub_string(S, _, _, _, "area twice")).
+test(duplicate_placement) :-
+    good_text(T), replace(T, "[faces(up)]", "[faces(up), faces(any)]", B),
+    fault_of(B, duplicate_placement(top, faces)).
+test(weights_overflowing, [nondet]) :-
+    good_text(T), string_concat(T, "weights(stool, full, [top-1e308, leg1-1e308]).\n", B),
+    fault_of(B, bad_weights(full, Ws)),
+    assertion(Ws == [top-1.0e308, leg1-1.0e308]).
+test(weight_above_one) :-            % the sum, 1.004, is within the tolerance
+    good_text(T), string_concat(T, "weights(stool, full, [top-1.004, leg1-0]).\n", B),
+    fault_of(B, bad_weights(full, _)).
+test(new_faults_keep_the_loaded_model, [nondet]) :-
+    good_text(T), write_model('stool.pl', T, P1), domus_load_model_file(P1),
+    string_concat(T, "weights(stool, full, [top-1e308, leg1-1e308]).\n", B1),
+    write_model('stool_w.pl', B1, P2),
+    catch(domus_load_model_file(P2), error(domain_error(domus_model, _), _), true),
+    replace(T, "kind(category)", "kind(bogus)", B2),
+    write_model('stool_k.pl', B2, P3),
+    catch(domus_load_model_file(P3), error(domain_error(domus_model, _), _), true),
+    domus_model_property(stool, file(F)), sub_atom(F, _, _, 0, 'stool.pl'),
+    domus_model_property(stool, kind(category)),
+    \+ domus_model_weights(stool, _, _),
+    domus_unload_model(stool).
 test(syntax_error, [throws(error(syntax_error(_), _))]) :-
     write_model('syn.pl', "model(stool, [kind(category)]\n", Path),
     domus_load_model_file(Path).
 test(missing_file, [throws(error(existence_error(file, _), _))]) :-
     domus_load_model_file('/no/such/model.pl').
+% A path that exists but is no regular file: was "no such model file".
+test(model_file_is_a_device, [throws(error(permission_error(open, source_sink, '/dev/zero'),
+                                           context(domus_load_model_file/1, _)))]) :-
+    domus_load_model_file('/dev/zero').
+test(model_file_is_a_directory, [throws(error(permission_error(open, source_sink, Dir), _))]) :-
+    tmp_path('dir.pl', Dir),
+    (   exists_directory(Dir) -> true ; make_directory(Dir) ),
+    domus_load_model_file(Dir).
 test(instance_model, [nondet]) :-
     domus_instance_model(chair, my_chair, [seat-[height(0.47), area(0.20)]], []),
     domus_model_property(my_chair, kind(instance)),
