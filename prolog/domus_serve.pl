@@ -317,6 +317,21 @@ query_text(Text, Query) :-
     ).
 
 % Nothing but white space after the JSON value.
+% bracket_depth(+Text, -Depth): the deepest nesting of (, [ and { in Text, quotes not told
+% apart (an upper bound). The parser recurses on the C stack per level: a 15,000-deep term
+% overflowed an HTTP worker's stack and took the whole server down, so deep text is refused
+% before it is parsed.
+bracket_depth(Text, Depth) :-
+    string_codes(Text, Codes),
+    foldl(bracket_step, Codes, 0-0, _-Depth).
+
+bracket_step(C, D0-M0, D-M) :-
+    (   memberchk(C, `([{`) -> D is D0 + 1
+    ;   memberchk(C, `)]}`) -> D is max(0, D0 - 1)
+    ;   D = D0
+    ),
+    M is max(M0, D).
+
 json_end(In) :-
     read_string(In, _, Rest),
     split_string(Rest, "", " \t\r\n", [""]).
@@ -331,6 +346,12 @@ domus_serve_answer(Text, Status, Reply) :-
           Reply = json([error=Kind, message=Msg])).
 
 answer(Text, 200, json(Pairs)) :-
+    bracket_depth(Text, Depth),
+    (   Depth > 1000
+    ->  format(string(TooDeep), "the query nests brackets ~d deep (at most 1000)", [Depth]),
+        http_error(400, bad_request, TooDeep)
+    ;   true
+    ),
     (   catch(term_string(Goal, Text, [variable_names(Bindings)]), E, true)
     ->  true
     ;   E = error(syntax_error(end_of_file), _)

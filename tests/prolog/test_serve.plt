@@ -135,6 +135,19 @@ test(syntax_error) :-
     ask("test_point(a, P", 400, J),
     assertion(J.error == "syntax_error").
 
+% A term nested 15,000 deep overflowed the C stack of the parsing HTTP worker and killed the
+% server; deeper than 1,000 (here 1,200, within this server's 4 KB body) is refused before
+% parsing, and the server still answers.
+test(too_deeply_nested) :-
+    length(Opens, 1200), maplist(=("("), Opens),
+    length(Closes, 1200), maplist(=(")"), Closes),
+    append([Opens, ["a"], Closes], Parts),
+    atomics_to_string(Parts, Deep),
+    ask(Deep, 400, J),
+    assertion(J.error == "bad_request"),
+    assertion(sub_string(J.message, _, _, _, "1200 deep")),
+    ask("test_point(c, P)", 200, _).
+
 test(forbidden_goals) :-
     forall(member(Q, ["halt", "shell('touch /tmp/domus_serve_pwned')", "X",
                       "test_point(a, P), halt", "(halt ; test_point(a, P))",
