@@ -143,6 +143,20 @@ TEST_F(AskCli, GoalsWithoutScene) {
   r = run_domus(dir_, "ask 'member(X, [b, a])' --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out), json::parse(R"({"solutions": [{"X": "b"}, {"X": "a"}]})"));
+  // a goal without end stops at --max-solutions (it ran out of memory once); one with exactly
+  // that many is not truncated
+  r = run_domus(dir_, "ask 'between(1, inf, X)' --json --max-solutions 5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out), json::parse(R"({"solutions": [{"X": 1}, {"X": 2}, {"X": 3}, {"X": 4}, {"X": 5}],
+                                                "truncated": true})"));
+  r = run_domus(dir_, "ask 'between(1, 3, X)' --max-solutions 3");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "X = 1\nX = 2\nX = 3\n");
+  EXPECT_EQ(r.err.find("stopped"), std::string::npos) << r.err;
+  r = run_domus(dir_, "ask 'between(1, inf, X)' --max-solutions 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "X = 1\nX = 2\n");
+  EXPECT_NE(r.err.find("stopped after 2 solutions"), std::string::npos) << r.err;
 }
 
 TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
@@ -153,6 +167,8 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
   };
   const std::string bad = dir_.file("bad.pcd");
   std::ofstream(bad) << "this is not a point cloud\n";
+  const std::string rules = dir_.file("rules.pl");  // a syntax error between two good clauses
+  std::ofstream(rules) << "foo(1).\nfoo(2 :- .\nbar(3).\n";
   const Case cases[] = {
       {"ask 'place_for(glass, S'", 2, "the goal is not Prolog"},
       {"ask ''", 2, "the goal is empty"},
@@ -163,10 +179,13 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
       {"ask 'true' --explain --no-explain", 2, "excludes"},
       {"ask 'true' --pose 1,2,0", 2, "--pose needs --scene"},
       {"ask 'true' --scene " + q(kOffice) + " --pose 1,2", 2, "--pose takes X,Y,YAW"},
-      // 16 numbers: a map <- base transform that tilts z (x and z swapped) is refused
-      {"ask 'true' --scene " + q(kOffice) + " --pose 0,0,1,0,0,1,0,0,1,0,0,0,0,0,0,1", 1, "must keep z up"},
+      // 16 numbers: a map <- base transform that tilts z (a quarter turn about y) is refused,
+      // and one with x and z swapped is no rotation at all (a reflection)
+      {"ask 'true' --scene " + q(kOffice) + " --pose 0,0,1,0,0,1,0,0,-1,0,0,0,0,0,0,1", 1, "must keep z up"},
+      {"ask 'true' --scene " + q(kOffice) + " --pose 0,0,1,0,0,1,0,0,1,0,0,0,0,0,0,1", 1, "rigid_transform"},
       {"ask 'true' --scene " + q(dir_.file("missing.pcd")), 1, "does not exist"},
       {"ask 'true' --scene " + q(bad), 1, "not a PCD file"},
+      {"ask 'bar(X)' --load " + q(rules), 1, "1 error(s) while loading it"},
   };
   for (const auto& c : cases) {
     const Outcome r = run_domus(dir_, c.args);

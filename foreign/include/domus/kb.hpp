@@ -165,7 +165,9 @@ struct Options {
   // {"domus_kb", "domus_map", "domus_queries"} (ontology, map_attach/perceive, place_for/3, ...);
   // see kWorldMap. Default: none (library(domus) alone).
   std::vector<std::string> libraries;
-  // Prolog files loaded into module user after the libraries, in order (e.g. a KB's rules).
+  // Prolog files loaded into module user after the libraries, in order (e.g. a KB's rules). A
+  // file that prints errors while loading (a syntax error) is a PrologError
+  // (domain_error(prolog_file_without_errors, File)).
   std::vector<std::string> files;
   // Furniture model directories loaded after the files (domus_load_models/1 of
   // library(domus_models): every *.pl model of the directory; the repository's models/ is
@@ -205,7 +207,8 @@ class KnowledgeBase {
                             std::size_t max_solutions = 0) const;
   std::optional<Solution> once(const std::string& predicate, const std::vector<Value>& args) const;
 
-  // Loads one more Prolog file into module user (as ensure_loaded/1).
+  // Loads one more Prolog file into module user (as ensure_loaded/1); PrologError if it prints
+  // errors while loading (domain_error(prolog_file_without_errors, File)).
   void load_file(const std::string& path) const;
 
   // Perceives a cloud file (PCD, PLY, depth PNG) seen from the robot pose map_from_base (16

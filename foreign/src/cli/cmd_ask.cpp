@@ -138,6 +138,11 @@ class AskCommand : public Command {
                              "with --json adds \"explanation\" to each solution");
     sub->add_flag("--no-explain", no_explain_, "Print the solutions only")->excludes(ex);
     sub->add_flag("--json", json_, "Print one JSON object {\"transform\", \"solutions\"} on stdout");
+    sub->add_option("--max-solutions", max_solutions_,
+                    "Stop after this many solutions (a goal such as between(1, inf, X) has no end); "
+                    "the JSON then has \"truncated\": true")
+        ->check(CLI::Range(1, 1000000))
+        ->capture_default_str();
     return sub;
   }
 
@@ -172,15 +177,20 @@ class AskCommand : public Command {
         for (const auto& o : ontologies_) kb.once("domus_kb:kb_load_ontology(" + quoted(o) + ")");
         if (!map_.empty()) kb.once("domus_map:map_attach(" + quoted(map_) + ")");
         if (have_scene) transform = perceive_scene(kb, p, pose);
+        // one more than shown, to tell a goal with exactly max_solutions_ from one with more
+        const std::size_t ask_for = max_solutions_ + 1;
         solutions = explained ? kb.ask("domus_queries:explain((" + goal + "), _DomusWhy), " +
-                                       "domus_queries:explanation_lines(_DomusWhy, " + kExplanationVar + ")")
-                              : kb.ask(goal);
+                                           "domus_queries:explanation_lines(_DomusWhy, " + kExplanationVar + ")",
+                                       ask_for)
+                              : kb.ask(goal, ask_for);
       } catch (const kb::PrologError& e) {
         if (e.term_text().find("syntax_error") != std::string::npos)
           throw UsageError(std::string("the goal is not Prolog: ") + e.what());
         throw;
       }
     }
+    const bool truncated = solutions.size() > max_solutions_;
+    if (truncated) solutions.resize(max_solutions_);
     if (json_) {
       std::ostringstream os;
       os << "{";
@@ -206,7 +216,7 @@ class AskCommand : public Command {
         }
         os << (i ? ", " : "") << obj;
       }
-      os << "]}";
+      os << "]" << (truncated ? ", \"truncated\": true" : "") << "}";
       std::cout << os.str() << std::endl;
       return 0;
     }
@@ -232,6 +242,8 @@ class AskCommand : public Command {
           std::cout << "    - " << (w.is_string() ? w.as_string() : w.to_text()) << std::endl;
       }
     }
+    if (truncated)
+      std::cerr << "domus ask: stopped after " << max_solutions_ << " solutions (--max-solutions)" << std::endl;
     return 0;
   }
 
@@ -290,6 +302,7 @@ class AskCommand : public Command {
   bool explain_ = false;
   bool no_explain_ = false;
   bool json_ = false;
+  std::size_t max_solutions_ = 1000;
 };
 
 }  // namespace

@@ -101,8 +101,26 @@ boot(Dir) :-
     directory_file_path(Dir, 'domus.pl', File),
     user:use_module(File).
 
+% A file that prints errors while loading (a syntax error, a clause that cannot be added) is an
+% error of its own: SWI-Prolog reports them and goes on, which left a knowledge base with some
+% of the file's rules silently missing. The errors printed meanwhile are counted.
 load_file(File) :-
-    load_files(user:File, [if(not_loaded)]).
+    flag(domus_load_errors, _, 0),
+    setup_call_cleanup(nb_setval(domus_loading, true),
+                       load_files(user:File, [if(not_loaded)]),
+                       nb_setval(domus_loading, false)),
+    flag(domus_load_errors, N, 0),
+    (   N =:= 0
+    ->  true
+    ;   format(string(Msg), "~w: ~d error(s) while loading it (printed above)", [File, N]),
+        throw(error(domain_error(prolog_file_without_errors, File), context(load_file/1, Msg)))
+    ).
+
+:- multifile user:message_hook/3.
+user:message_hook(_, error, _) :-
+    nb_current(domus_loading, true),
+    flag(domus_load_errors, N, N + 1),
+    fail.
 
 %!  use_library(+Name) is det.
 %   Loads library(Name) into user.
