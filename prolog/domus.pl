@@ -191,8 +191,10 @@ error:has_type(domus_cloud, X) :-
 %       (value/5000, TUM RGB-D), `mm` (value/1000, Kinect v2, Redwood,
 %       ICL-NUIM), `sun` (SUN RGB-D: rotate right by 3 bits, then /1000) or
 %       `scale` (value * depth_scale).  Default `mm`.
-%     - depth_scale(+M): metres per unit for depth_encoding(scale), > 0.
-%       Default 0.001.
+%     - depth_scale(+M): metres per unit for depth_encoding(scale), > 0;
+%       required with it (domain_error(domus_load_option, _) without).
+%       A scale so small that no depth is left (1e-320) gives
+%       domain_error(non_empty_cloud, Path).
 %     - max_depth(+M): farther readings are invalid [m], > 0.  Default 10.
 %
 %   Numbers may be integers or floats.  See [Errors](#domus-errors) for the

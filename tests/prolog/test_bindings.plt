@@ -360,6 +360,16 @@ test(depth_scale_negative, throws(error(domain_error(depth_scale, -0.001), _))) 
     depth_path(P),
     domus_load_cloud(P, _, [depth_encoding(scale), depth_scale(-0.001)]).
 
+% as on the CLI (--depth-scale is required with --depth-encoding scale)
+test(depth_scale_missing, throws(error(domain_error(domus_load_option, _), _))) :-
+    depth_path(P),
+    domus_load_cloud(P, _, [depth_encoding(scale)]).
+
+% every depth underflows to 0 in float: no valid point, at load time
+test(depth_scale_underflow, throws(error(domain_error(non_empty_cloud, _), _))) :-
+    depth_path(P),
+    domus_load_cloud(P, _, [depth_encoding(scale), depth_scale(1.0e-320)]).
+
 :- end_tests(domus_load_errors).
 
                  /*******************************

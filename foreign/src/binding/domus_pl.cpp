@@ -660,10 +660,18 @@ NAMED_PREDICATE("$domus_load_cloud", domus_load_cloud, 4) {
       throw_type_error("text", A1.C_, A3.C_, "a file name is an atom or a string");
     }
     domus::DepthImageParams depth;
+    term_t encoding_pair = 0;
+    bool scale_given = false;
     for_each_pair(A2.C_, A3.C_, "domus_load_option",
                   [&](const std::string& name, term_t, term_t value, term_t pair) {
                     set_depth_option(depth, name, value, pair, A3.C_);
+                    if (name == "depth_encoding") encoding_pair = pair;
+                    if (name == "depth_scale") scale_given = true;
                   });
+    // as on the CLI: the scale encoding has no default scale to fall back on silently
+    if (depth.encoding == domus::DepthEncoding::scale && !scale_given)
+      throw_domain_error("domus_load_option", encoding_pair, A3.C_,
+                         "depth_encoding(scale) needs depth_scale(M) [m per unit]");
     auto box = std::make_unique<CloudBox>(ends_with_png(*path) ? domus::load_depth_png(*path, depth)
                                                                : domus::load_cloud(*path));
     CloudBox* raw = box.get();

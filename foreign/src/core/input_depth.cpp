@@ -156,7 +156,9 @@ std::vector<float> depth_table(const DepthImageParams& p) {
         break;
       }
     }
-    t[v] = (d > 0.0 && d <= p.max_depth_m) ? static_cast<float>(d) : nan;
+    // compared as stored: a depth that underflows to 0 in float (a scale of 1e-320 m) is none
+    const float df = static_cast<float>(d);
+    t[v] = (df > 0.0f && d <= p.max_depth_m) ? df : nan;
   }
   return t;
 }
