@@ -666,7 +666,10 @@ std::vector<LearnView> simulate_mesh_views(const MeshViewParams& mp, const Learn
   const aiScene* sc = aiImportFile(mp.mesh_path.c_str(), aiProcess_ValidateDataStructure | aiProcess_PreTransformVertices);
   if (!sc || !sc->mNumMeshes) {
     if (sc) aiReleaseImport(sc);
-    throw Error(ErrorKind::format, "cannot read mesh '" + mp.mesh_path + "': " + aiGetErrorString(), mp.mesh_path);
+    const std::string why = aiGetErrorString();  // assimp gives none for a file it has no importer for
+    throw Error(ErrorKind::format,
+                "cannot read mesh '" + mp.mesh_path + "': " + (why.empty() ? "not a mesh format assimp reads (PLY, OBJ, STL, DAE, ...)" : why),
+                mp.mesh_path);
   }
   Eigen::AlignedBox3d bb;
   for (unsigned mi = 0; mi < sc->mNumMeshes; ++mi)

@@ -24,6 +24,7 @@
 #include <sstream>
 
 #include "domus/error.hpp"
+#include "input_detail.hpp"
 
 namespace domus {
 namespace {
@@ -371,6 +372,7 @@ Cloud transform_cloud(const Cloud& in, const Eigen::Matrix4d& T) {
 Eigen::Matrix4d read_transform_file(const std::string& path) {
   if (!std::filesystem::exists(path))
     throw Error(ErrorKind::existence, path + ": no such transform file", path);
+  input_detail::require_readable_file(path);  // a directory or a device is no transform file
   std::ifstream f(path);
   if (!f) throw Error(ErrorKind::permission, path + ": cannot open the transform file", path);
   std::stringstream ss;

@@ -418,7 +418,10 @@ void build_mesh(Builder& b, const FurnitureSpec& s) {
   aiReleasePropertyStore(props);
   if (!sc || !sc->mNumMeshes) {
     if (sc) aiReleaseImport(sc);
-    throw Error(ErrorKind::format, "cannot read mesh '" + s.mesh_path + "': " + aiGetErrorString(), s.mesh_path);
+    const std::string why = aiGetErrorString();  // assimp gives none for a file it has no importer for
+    throw Error(ErrorKind::format,
+                "cannot read mesh '" + s.mesh_path + "': " + (why.empty() ? "not a mesh format assimp reads (PLY, OBJ, STL, DAE, ...)" : why),
+                s.mesh_path);
   }
   std::vector<Vec3> v;
   std::vector<Eigen::Matrix<std::uint32_t, 3, 1>> tri;
