@@ -842,12 +842,22 @@ range_text(range(LK, L, H, HK), T) :-
 %       closed [cells], in [0, 5].  Default 1.
 %
 %   @error domain_error(Name, Value) for a bad option or plane.
+%   @error domain_error(domus_occupancy_option, O) for an option that is
+%   not Name(Value).
+%   @error domain_error(transform, T) unless Transform is a rigid motion
+%   (a rotation within 1e-3, last row 0 0 0 1).
 
 domus_surface_occupancy(Cloud, Transform, Plane, Grid, Options) :-
     PI = domus_surface_occupancy/5,
     check_cloud(Cloud, PI),
     must_be(list, Transform),
     must_be(list, Options),
+    forall(member(O, Options),
+           (   var(O) -> instantiation_error(O)
+           ;   compound(O), compound_name_arity(O, _, 1) -> true
+           ;   throw(error(domain_error(domus_occupancy_option, O),
+                           context(PI, "an option is Name(Value)")))
+           )),
     findall(N-V, ( member(O, Options), O =.. [N, V] ), Pairs),
     '$domus_occupancy'(Cloud, Transform, Plane, Pairs, PI, Grid).
 

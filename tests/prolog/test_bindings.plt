@@ -929,6 +929,34 @@ test(keep_indices_is_not_an_option, throws(error(domain_error(domus_extract_opti
 :- end_tests(domus_extract_errors).
 
                  /*******************************
+                 *    OCCUPANCY: BAD ARGUMENTS   *
+                 *******************************/
+
+:- begin_tests(domus_occupancy_errors).
+
+occupancy_plane(plane(point(2.9, 1.4, 0.81), normal(0, 0, 1), [2.5-1.2, 3.5-1.2, 3.5-1.8, 2.5-1.8])).
+
+% a scaled matrix would give a grid of the wrong size: the matrix is the culprit, not the cloud
+test(non_rigid_transform, throws(error(domain_error(transform, T), _))) :-
+    office_path(P), domus_load_cloud(P, C),
+    T = [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+    occupancy_plane(Plane),
+    domus_surface_occupancy(C, T, Plane, _, []).
+
+% an option of another arity was dropped silently
+test(option_of_two_arguments, throws(error(domain_error(domus_occupancy_option, cell(0.02, 3)), _))) :-
+    office_path(P), domus_load_cloud(P, C),
+    occupancy_plane(Plane),
+    domus_surface_occupancy(C, [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], Plane, _, [cell(0.02, 3)]).
+
+test(unbound_option, throws(error(instantiation_error, _))) :-
+    office_path(P), domus_load_cloud(P, C),
+    occupancy_plane(Plane),
+    domus_surface_occupancy(C, [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], Plane, _, [_]).
+
+:- end_tests(domus_occupancy_errors).
+
+                 /*******************************
                  *      GARBAGE COLLECTION      *
                  *******************************/
 

@@ -56,4 +56,8 @@ Cloud transform_cloud(const Cloud& cloud, const Eigen::Matrix4d& T);
 // Reads 16 whitespace- or comma-separated numbers (row-major, sensor -> base).
 Eigen::Matrix4d read_transform_file(const std::string& path);
 
+// Throws domus::Error(domain, culprit "transform") unless T is a finite rigid motion: its 3x3
+// part a rotation (orthonormal within 1e-3, determinant +1), its last row 0 0 0 1 (1e-6).
+void check_rigid_transform(const Eigen::Matrix4d& T);
+
 }  // namespace domus

@@ -959,6 +959,11 @@ NAMED_PREDICATE("$domus_occupancy", domus_occupancy, 6) {
   return guard(s, [&]() -> foreign_t {
     const CloudBox* b = require_cloud(A1.C_, A5.C_);
     const Eigen::Matrix4d T = get_transform16(A2.C_, A5.C_);
+    try {
+      domus::check_rigid_transform(T);
+    } catch (const domus::Error& e) {
+      throw_domain_error("transform", A2.C_, A5.C_, e.what());  // the matrix is the culprit, not the cloud
+    }
     domus::SurfacePlane plane;
     plane.point = get_xyz(get_arg_of(A3.C_, "plane", 3, 1, A5.C_, "plane"), "point", A5.C_);
     plane.normal = get_xyz(get_arg_of(A3.C_, "plane", 3, 2, A5.C_, "plane"), "normal", A5.C_);

@@ -369,6 +369,19 @@ Cloud transform_cloud(const Cloud& in, const Eigen::Matrix4d& T) {
   return out;
 }
 
+void check_rigid_transform(const Eigen::Matrix4d& T) {
+  if (!T.allFinite()) throw Error(ErrorKind::domain, "the transform has a non-finite entry", "transform");
+  const Eigen::RowVector4d last = T.row(3);
+  if ((last - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
+    throw Error(ErrorKind::domain, "the transform's last row must be 0 0 0 1", "transform");
+  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
+  const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  if (ortho > 1e-3 || R.determinant() < 0)
+    throw Error(ErrorKind::domain,
+                "the transform's 3x3 part must be a rotation (orthonormal, determinant +1)",
+                "transform");
+}
+
 Eigen::Matrix4d read_transform_file(const std::string& path) {
   if (!std::filesystem::exists(path))
     throw Error(ErrorKind::existence, path + ": no such transform file", path);

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "domus/error.hpp"
+#include "domus/levelling.hpp"
 
 namespace domus {
 namespace {
@@ -115,6 +116,7 @@ void validate_grid(const OccupancyGrid& g) {
 
 OccupancyGrid surface_occupancy(const Cloud& cloud, const Eigen::Matrix4d& T, const SurfacePlane& plane,
                                 const OccupancyParams& p) {
+  check_rigid_transform(T);  // a scaled or sheared matrix would give a grid of the wrong size
   if (!(p.cell_m >= 0.005 && p.cell_m <= 0.2)) domain("occupancy cell must be in [0.005, 0.2] m", "cell");
   if (!(p.min_above_m >= 0) || !finite(p.min_above_m)) domain("clutter_min must be >= 0 m", "clutter_min");
   if (!(p.max_above_m > p.min_above_m) || !finite(p.max_above_m))

@@ -25,19 +25,6 @@ std::string str(double v) {
   return os.str();
 }
 
-// A given sensor -> base transform must be a finite rigid motion.
-void check_rigid(const Eigen::Matrix4d& T) {
-  if (!T.allFinite()) throw Error(ErrorKind::domain, "the transform has a non-finite entry", "transform");
-  const Eigen::RowVector4d last = T.row(3);
-  if ((last - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
-    throw Error(ErrorKind::domain, "the transform's last row must be 0 0 0 1", "transform");
-  const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-  const double ortho = (R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  if (ortho > 1e-3 || R.determinant() < 0)
-    throw Error(ErrorKind::domain,
-                "the transform's 3x3 part must be a rotation (orthonormal, determinant +1)",
-                "transform");
-}
 
 // Rounds v to a multiple of 1/inv_quantum (inv_quantum = 1e4 rounds to 0.1 mm for metres).
 // Dividing by an exact power of ten gives the shortest decimal in the JSON text.
@@ -85,7 +72,7 @@ SceneResult process(const Cloud& sensor_cloud, const PipelineOptions& options) {
 
   Levelling lev;
   if (options.transform) {
-    check_rigid(*options.transform);
+    check_rigid_transform(*options.transform);
     lev.sensor_to_base = *options.transform;
     lev.method = "given";
     lev.camera_height_m = (*options.transform)(2, 3);  // z of the sensor origin in the base frame

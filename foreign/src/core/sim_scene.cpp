@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "domus/error.hpp"
+#include "domus/levelling.hpp"
 #include "sim_model.hpp"
 
 namespace domus::sim {
@@ -187,12 +188,12 @@ SceneDescription parse_scene_checked(const std::string& text, const std::string&
         if (!a[i].is_number()) bad(src, "camera 'pose' must hold numbers");
         T(i / 4, i % 4) = a[i].get<double>();
       }
-      // a rigid transform: a rotation (orthonormal, det +1) and a last row 0 0 0 1
-      const Eigen::Matrix3d R = T.topLeftCorner<3, 3>();
-      if (!T.allFinite() || (R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-3 ||
-          R.determinant() < 0 || (T.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-9 ||
-          T.block<3, 1>(0, 3).cwiseAbs().maxCoeff() > 1e6)
-        bad(src, "camera 'pose' must be a rigid transform (a rotation, a translation within 1e6 m, last row 0 0 0 1)");
+      try {
+        check_rigid_transform(T);
+      } catch (const Error& e) {
+        bad(src, std::string("camera 'pose' must be a rigid transform: ") + e.what());
+      }
+      if (T.block<3, 1>(0, 3).cwiseAbs().maxCoeff() > 1e6) bad(src, "camera 'pose' must translate by at most 1e6 m");
       k.pose = T;
     }
     if (k.width < 8 || k.width > 8192 || k.height < 8 || k.height > 8192)
