@@ -288,7 +288,12 @@ test(bad_rising_side_min_length, [throws(error(domain_error(_, _), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [rising_side_min_length(-0.5)]).
 
-test(bad_raised_top_min_width, [throws(error(domain_error(_, _), _))]) :-
+% the culprit is the option and its value, not the component list
+test(bad_option_culprit, [throws(error(domain_error(touch_distance, -1), _))]) :-
+    table4_scene(Scene),
+    domus_recognise(Scene, _, [touch_distance(-1)]).
+
+test(bad_raised_top_min_width, [throws(error(domain_error(raised_top_min_width, -0.07), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [raised_top_min_width(-0.07)]).
 

@@ -343,6 +343,29 @@ NAMED_PREDICATE("$domus_rec_similarity", domus_rec_similarity, 6) {
   });
 }
 
+// domus::validate(p), its domain error as domain_error(Option, Value): the option's Prolog name
+// (the C++ field's without its unit suffix) and the value given in Pairs (Name-Value), not the
+// component list the call is about.
+void validate_options(const domus::RecognitionParams& p, term_t pairs, term_t pred) {
+  try {
+    domus::validate(p);
+  } catch (const domus::Error& e) {
+    std::string name = e.culprit();
+    for (const char* unit : {"_deg", "_m"})
+      if (name.size() > std::strlen(unit) && name.compare(name.size() - std::strlen(unit), std::string::npos, unit) == 0) {
+        name.resize(name.size() - std::strlen(unit));
+        break;
+      }
+    for (term_t pair : list_items(pairs, pred, "options")) {
+      const term_t n = new_ref(), v = new_ref();
+      char* text = nullptr;
+      if (PL_get_arg(1, pair, n) && PL_get_arg(2, pair, v) && PL_get_chars(n, &text, CVT_ATOM) && name == text)
+        throw_formal2("domain_error", name, v, pred, e.what());
+    }
+    throw;  // a value no option set: guard() reports it
+  }
+}
+
 // '$domus_rec_recognise'(+Components, +ModelsJSON, +Pairs, +Main, -Detections)
 NAMED_PREDICATE("$domus_rec_recognise", domus_rec_recognise, 5) {
   const term_t pred = pred_indicator("domus_recognise", 3);
@@ -361,7 +384,7 @@ NAMED_PREDICATE("$domus_rec_recognise", domus_rec_recognise, 5) {
         throw_formal2("type_error", "pair", pair, pred, "expected Name-Value");
       set_param(p, atom_text(n, pred, "an option name"), v, pred);
     }
-    domus::validate(p);
+    validate_options(p, A3.C_, pred);
     int main = -1;
     if (!PL_get_integer(A4.C_, &main)) throw_formal2("type_error", "integer", A4.C_, pred, "main index");
     std::vector<term_t> out;
