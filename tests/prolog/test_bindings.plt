@@ -954,6 +954,18 @@ test(unbound_option, throws(error(instantiation_error, _))) :-
     occupancy_plane(Plane),
     domus_surface_occupancy(C, [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], Plane, _, [_]).
 
+% a bad option or argument is the culprit, with its value (it was the cloud or the grid)
+test(bad_option_is_the_culprit, throws(error(domain_error(plane_dev, -1), _))) :-
+    office_path(P), domus_load_cloud(P, C),
+    occupancy_plane(Plane),
+    domus_surface_occupancy(C, [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], Plane, _, [plane_dev(-1)]).
+
+test(bad_radius_is_the_culprit, throws(error(domain_error(radius, 0), _))) :-
+    office_path(P), domus_load_cloud(P, C),
+    occupancy_plane(Plane),
+    domus_surface_occupancy(C, [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], Plane, G, []),
+    domus_free_spot(G, 0, _, []).
+
 :- end_tests(domus_occupancy_errors).
 
                  /*******************************

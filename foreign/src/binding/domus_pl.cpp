@@ -461,11 +461,9 @@ term_t option_value(const std::string& name, const Subject& s) {
       // A parameter: domain_error(OptionName, Value). Anything else (e.g. "floor": no floor
       // found to level the cloud): domain_error(Culprit, PathOrCloud).
       std::string name = prolog_option_name(e.culprit());
-      term_t value = option_value(name, s);
-      if (!value) {
-        if (name.empty()) name = e.culprit().empty() ? std::string("domus_input") : e.culprit();
-        value = s.subject;
-      }
+      if (name.empty()) name = e.culprit().empty() ? std::string("domus_input") : e.culprit();
+      term_t value = option_value(name, s);  // an option of this call (occupancy: min_above, ...)
+      if (!value) value = s.subject;
       const term_t a = PL_new_term_refs(2);
       if (!a) throw PlFail();
       put_atom(a, name);
@@ -998,7 +996,16 @@ NAMED_PREDICATE("$domus_occupancy", domus_occupancy, 6) {
 // Prefer: none or point(X,Y). Spot = spot(point(X,Y), ClutterClearance, EdgeClearance,
 // FreeArea, FittingCells); fails when no spot fits.
 NAMED_PREDICATE("$domus_free_spot", domus_free_spot, 7) {
-  const Subject s{A6.C_, A1.C_, 0};
+  // the arguments as Name-Value pairs, so that a bad one is the culprit (not the grid)
+  const term_t pairs = new_ref();
+  PL_put_nil(pairs);
+  const std::pair<const char*, term_t> args[] = {{"radius", A2.C_}, {"clutter_margin", A3.C_}, {"edge_margin", A4.C_}};
+  for (const auto& [name, value] : args) {
+    const term_t pair = new_ref();
+    check(PL_unify_term(pair, PL_FUNCTOR_CHARS, "-", 2, PL_CHARS, name, PL_TERM, value));
+    check(PL_cons_list(pairs, pair, pairs));
+  }
+  const Subject s{A6.C_, A1.C_, pairs};
   return guard(s, [&]() -> foreign_t {
     const domus::OccupancyGrid g = get_grid(A1.C_, A6.C_);
     domus::FreeSpotParams p;

@@ -118,11 +118,11 @@ OccupancyGrid surface_occupancy(const Cloud& cloud, const Eigen::Matrix4d& T, co
                                 const OccupancyParams& p) {
   check_rigid_transform(T);  // a scaled or sheared matrix would give a grid of the wrong size
   if (!(p.cell_m >= 0.005 && p.cell_m <= 0.2)) domain("occupancy cell must be in [0.005, 0.2] m", "cell");
-  if (!(p.min_above_m >= 0) || !finite(p.min_above_m)) domain("clutter_min must be >= 0 m", "clutter_min");
+  if (!(p.min_above_m >= 0) || !finite(p.min_above_m)) domain("min_above must be >= 0 m", "min_above");
   if (!(p.max_above_m > p.min_above_m) || !finite(p.max_above_m))
-    domain("clutter_max must be finite and above clutter_min", "clutter_max");
+    domain("max_above must be finite and above min_above", "max_above");
   if (!(p.noise_factor >= 0) || !finite(p.noise_factor)) domain("noise_factor must be >= 0", "noise_factor");
-  if (!(p.plane_dev_m >= 0) || !finite(p.plane_dev_m)) domain("plane deviation must be >= 0 m", "height_dev");
+  if (!(p.plane_dev_m >= 0) || !finite(p.plane_dev_m)) domain("plane deviation must be >= 0 m", "plane_dev");
   if (p.min_clutter_points < 1) domain("min_clutter_points must be >= 1", "min_clutter_points");
   if (p.closing_cells < 0 || p.closing_cells > 5) domain("closing_cells must be in [0, 5]", "closing_cells");
   if (plane.polygon.size() < 3) domain("a surface polygon needs at least 3 vertices", "polygon");
