@@ -577,6 +577,20 @@ bool matched_as(const domus::Detection& d, const std::string& name, int comp, co
   return false;
 }
 
+// Is any hypothesis of model `name` in d consistent?
+bool consistent_as(const domus::Detection& d, const std::string& name) {
+  for (const domus::Hypothesis& h : d.hypotheses)
+    if (models()[static_cast<std::size_t>(h.model)].name == name && h.consistent) return true;
+  return false;
+}
+
+// Does the reason of some hypothesis of model `name` in d contain `text`?
+bool reason_of_mentions(const domus::Detection& d, const std::string& name, const std::string& text) {
+  for (const domus::Hypothesis& h : d.hypotheses)
+    if (models()[static_cast<std::size_t>(h.model)].name == name && h.reason.find(text) != std::string::npos) return true;
+  return false;
+}
+
 // Relation rising (the couch's arms): a 2.0 m x 0.95 m mattress at 0.50 m, seen from its
 // front left, with a plane along its left edge from the floor cut up. A bed's side reaches the
 // mattress's top (0.50 m) and is no couch arm; a plane up to 0.68 m (an arm: 0.55-0.70 m)
@@ -942,11 +956,7 @@ TEST(Recognition, APlaneWiderThanTheModelsMaxWidthIsNoCandidate) {
 TEST(Recognition, APartlyHiddenPanelAtThePlanesEdgeIsClosed) {
   REQUIRE_MODELS();
   auto table_consistent = [](const std::vector<domus::Component>& cs) {
-    const domus::Detection d = domus::recognise_main(cs, 0, models(), {});
-    bool any = false;
-    for (const domus::Hypothesis& h : d.hypotheses)
-      if (models()[static_cast<std::size_t>(h.model)].name == "dining_table") any = any || h.consistent;
-    return any;
+    return consistent_as(domus::recognise_main(cs, 0, models(), {}), "dining_table");
   };
   const domus::Component top = plane("h0", 3.0, 0.0, 0.9, 1.6, 0.74);
   EXPECT_TRUE(table_consistent({top}));
@@ -1039,19 +1049,11 @@ TEST(Recognition, APlaneRisingAlongALongSideIsNoBedsHeadboard) {
                                               panel("v1", 2.55, -1.0, 2.55, 1.0, 0.10, 0.44)};
     return cs;
   };
-  auto bed_consistent = [](const domus::Detection& d) {
-    for (const domus::Hypothesis& h : d.hypotheses)
-      if (models()[static_cast<std::size_t>(h.model)].name == "bed" && h.consistent) return true;
-    return false;
-  };
+  auto bed_consistent = [](const domus::Detection& d) { return consistent_as(d, "bed"); };
   const domus::Detection on = domus::recognise_main(scene(2.0), 0, models(), {});
   EXPECT_EQ(on.label, "couch");
   EXPECT_FALSE(bed_consistent(on));
-  bool named = false;
-  for (const domus::Hypothesis& h : on.hypotheses)
-    if (models()[static_cast<std::size_t>(h.model)].name == "bed")
-      named = named || h.reason.find("component v0") != std::string::npos;
-  EXPECT_TRUE(named) << "the reason names the plane";
+  EXPECT_TRUE(reason_of_mentions(on, "bed", "component v0")) << "the reason names the plane";
   domus::RecognitionParams off;
   off.rising_side_min_length_m = 0;
   EXPECT_TRUE(bed_consistent(domus::recognise_main(scene(2.0), 0, models(), off)));
@@ -1075,19 +1077,11 @@ TEST(Recognition, ARaisedTopBesideTheSeatIsNoBedsPart) {
                                               panel("v1", 0.95, -0.47 - top_width, 0.95, -0.47, face_from, 0.58)};
     return cs;
   };
-  auto bed_consistent = [](const domus::Detection& d) {
-    for (const domus::Hypothesis& h : d.hypotheses)
-      if (models()[static_cast<std::size_t>(h.model)].name == "bed" && h.consistent) return true;
-    return false;
-  };
+  auto bed_consistent = [](const domus::Detection& d) { return consistent_as(d, "bed"); };
   const domus::Detection on = domus::recognise_main(scene(0.22, 0.10), 0, models(), {});
   EXPECT_EQ(on.label, "couch");
   EXPECT_FALSE(bed_consistent(on));
-  bool named = false;
-  for (const domus::Hypothesis& h : on.hypotheses)
-    if (models()[static_cast<std::size_t>(h.model)].name == "bed")
-      named = named || h.reason.find("component h1") != std::string::npos;
-  EXPECT_TRUE(named) << "the reason names the raised top";
+  EXPECT_TRUE(reason_of_mentions(on, "bed", "component h1")) << "the reason names the raised top";
   domus::RecognitionParams off;
   off.raised_top_min_width_m = 0;
   const domus::Detection without = domus::recognise_main(scene(0.22, 0.10), 0, models(), off);
