@@ -75,6 +75,16 @@ struct Relations {
 // is (a + b) / 2 and the deviation (b - a) / sqrt(12), so b = mean + sqrt(3) * deviation.
 double even_top(double mean, double dev) { return mean + std::sqrt(3.0) * dev; }
 
+// The lowest and the highest top a plane with vertex v's features can have [m]: even_top of its
+// mean and deviation, both at their smallest (value - epsilon) or largest (rules 10, 35, 43).
+struct TopRange {
+  double min, max;
+};
+TopRange top_range(const ModelVertex& v) {
+  return {even_top(v.height.value - v.height.eps, std::max(0.0, v.height_dev.value - v.height_dev.eps)),
+          even_top(v.height.value + v.height.eps, v.height_dev.value + v.height_dev.eps)};
+}
+
 // Whether no vertex of the model rises above its main plane (relation rising, above or
 // across): a box, such as a chest of drawers (rule 22, unseen_face_min_angle_deg).
 bool is_box(const Model& model) {
@@ -492,9 +502,8 @@ bool a_part_tops_at(const Model& model, double z, const RecognitionParams& p) {
     if (static_cast<int>(k) == model.main || v.type != ComponentType::vertical ||
         (v.relation != Relation::above && v.relation != Relation::across && v.relation != Relation::rising))
       continue;
-    const double top_max = even_top(v.height.value + v.height.eps, v.height_dev.value + v.height_dev.eps);
-    const double top_min = even_top(v.height.value - v.height.eps, std::max(0.0, v.height_dev.value - v.height_dev.eps));
-    if (z >= top_min - p.vertex_top_margin_m && z <= top_max + p.vertex_top_margin_m) return true;
+    const TopRange top = top_range(v);
+    if (z >= top.min - p.vertex_top_margin_m && z <= top.max + p.vertex_top_margin_m) return true;
   }
   return false;
 }
@@ -725,10 +734,7 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
         break;
       }
     }
-    // The highest and the lowest top a plane with this vertex's features can have: even_top of
-    // its mean and deviation, both at their largest (value + epsilon) or smallest.
-    const double top_max = even_top(v.height.value + v.height.eps, v.height_dev.value + v.height_dev.eps);
-    const double top_min = even_top(v.height.value - v.height.eps, std::max(0.0, v.height_dev.value - v.height_dev.eps));
+    const TopRange top = top_range(v);
     for (std::size_t a = 0; a < adjacent.size(); ++a) {
       const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
       if (!may_be(v, c, rel[a])) continue;
@@ -738,7 +744,7 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
       // touching or rising are left out: a couch's front or a chest's side joins the arms or
       // the top at its upper end, and a couch's arm plane may run on into what stands by it.
       if (v.type == ComponentType::vertical && (v.relation == Relation::above || v.relation == Relation::across) &&
-          c.z_max > top_max + p.vertex_top_margin_m)
+          c.z_max > top.max + p.vertex_top_margin_m)
         continue;
       // (rule 35) A part's top is a free edge that a nearer thing rarely hides (it would have
       // to stand taller), so neither is a plane whose top stays more than vertex_top_margin_m
@@ -748,7 +754,7 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
       // unmatched.
       if (v.type == ComponentType::vertical && c.type == ComponentType::vertical && !c.top_cut &&
           (v.relation == Relation::above || v.relation == Relation::across || v.relation == Relation::rising) &&
-          c.z_max < top_min - p.vertex_top_margin_m)
+          c.z_max < top.min - p.vertex_top_margin_m)
         continue;
       const Vec2 d = c.center.head<2>() - h.center.head<2>();
       if (v.has_center) {
