@@ -135,6 +135,11 @@ empties it.  Without map_attach/1 the map lives in memory only.
 %   3x3 part not a rotation (orthonormal within 1e-3, determinant +1), its
 %   last row not 0 0 0 1 (within 1e-6) or a translation beyond 1e6 m.
 %   @error domain_error(perceive_option, O) for an unknown option.
+%   @error domain_error(Name, V) for a measurement of the Furniture that is
+%   not finite or beyond 1e6 (m or rad), or a negative area: Name is one of
+%   position, yaw, center, height_dev, area, footprint, pca_vectors;
+%   type_error(number, V) for one that is not a number.  Checked before
+%   anything is recorded, so no journalled event can fail when replayed.
 
 perceive(Recognition, MapFromBase) :-
     perceive(Recognition, MapFromBase, []).
@@ -300,8 +305,9 @@ detection(M, MS, Cloud, OccOpts, furniture(FId, Class, Score, Props), Det) :-
     ;   throw(error(domain_error(furniture_props, Props),
                     context(perceive/3, "furniture needs position(point(X,Y,Z))")))
     ),
+    check_measure_point(FId, position, P0),
     transform_point(M, P0, P),
-    (   memberchk(yaw(Yaw0), Props) -> true ; Yaw0 = 0.0 ),
+    (   memberchk(yaw(Yaw0), Props) -> check_measure(FId, yaw, Yaw0) ; Yaw0 = 0.0 ),
     matrix_yaw(M, DYaw),
     Yaw is atan2(sin(Yaw0 + DYaw), cos(Yaw0 + DYaw)),
     (   memberchk(main(Main), Props) -> true ; Main = none ),
@@ -317,18 +323,59 @@ detection(M, MS, Cloud, OccOpts, furniture(FId, Class, Score, Props), Det) :-
 
 is_horizontal(component(_, horizontal, _)).
 
+% check_measure(+Id, +Name, +V): V, the measurement Name of furniture or component Id, is a
+% number, finite and within 1e6 (metres, m^2 or radians), so that no arithmetic on it after
+% the event is journalled can fail: a type_error or a domain_error naming it otherwise.
+check_measure(Id, Name, V) :-
+    (   var(V)
+    ->  instantiation_error(V)
+    ;   \+ number(V)
+    ->  format(string(Msg), "~w of ~w must be a number", [Name, Id]),
+        throw(error(type_error(number, V), context(perceive/3, Msg)))
+    ;   finite_number(V), abs(V) =< 1.0e6, ( Name == area -> V >= 0 ; true )
+    ->  true
+    ;   (   Name == area
+        ->  format(string(Msg), "area of ~w must be finite, not negative and within 1e6 m^2", [Id])
+        ;   format(string(Msg), "~w of ~w must be finite and within 1e6 (m or rad)", [Name, Id])
+        ),
+        throw(error(domain_error(Name, V), context(perceive/3, Msg)))
+    ).
+
+check_measure_point(Id, Name, P) :-
+    (   var(P)
+    ->  instantiation_error(P)
+    ;   P = point(X, Y, Z)
+    ->  maplist(check_measure(Id, Name), [X, Y, Z])
+    ;   format(string(Msg), "~w of ~w must be point(X, Y, Z)", [Name, Id]),
+        throw(error(type_error(point, P), context(perceive/3, Msg)))
+    ).
+
 surface_measure(M, MS, Origin, Cloud, OccOpts, _Class, Main,
                 component(CId, horizontal, CP), surface(Role, CId, Props)) :-
     (   CId == Main -> Role = main ; Role = other ),
     memberchk(center(C0), CP),
+    check_measure_point(CId, center, C0),
     transform_point(M, C0, C),
     C = point(_, _, Z),
     memberchk(height_dev(Dev), CP),
+    check_measure(CId, height_dev, Dev),
     memberchk(area(Area), CP),
+    check_measure(CId, area, Area),
     memberchk(footprint(F0), CP),
+    must_be(list, F0),
+    forall(member(V, F0),
+           (   V = X-Y
+           ->  check_measure(CId, footprint, X), check_measure(CId, footprint, Y)
+           ;   throw(error(type_error(pair, V),
+                           context(perceive/3, "a footprint is a list of X-Y pairs")))
+           )),
     maplist(transform_xy(M), F0, Poly),
     (   memberchk(pca_vectors([_, _, N0]), CP)
-    ->  N0 = [NX0, NY0, NZ0],
+    ->  (   N0 = [NX0, NY0, NZ0]
+        ->  maplist(check_measure(CId, pca_vectors), N0)
+        ;   throw(error(type_error(list, N0),
+                        context(perceive/3, "pca_vectors holds three [X,Y,Z] lists")))
+        ),
         ( NZ0 < 0 -> NB = [-NX0, -NY0, -NZ0] ; NB = N0 ),
         rotate(M, NB, [NX, NY, NZ])
     ;   NX = 0.0, NY = 0.0, NZ = 1.0

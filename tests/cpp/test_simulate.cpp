@@ -2,6 +2,7 @@
 // model's statistics, the ground truth, the description format, and extraction on simulated
 // scenes reaching the figures of docs/evaluation.md.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <Eigen/Geometry>
 
@@ -402,6 +403,55 @@ TEST(Simulate, DescriptionFormat) {
   } catch (const Error& e) {
     EXPECT_EQ(e.kind(), ErrorKind::existence);
   }
+}
+
+// A corrupt ground-truth file is a format error naming the file and the fault, never scores:
+// a non-rigid sensor_to_base, a number that is not finite, a fraction outside [0, 1], an
+// instance or a part label given twice, an empty class.
+TEST(Simulate, TruthFormatRefusesCorruptFiles) {
+  GroundTruth g;
+  g.name = "scene_x";
+  g.width = 640;
+  g.height = 480;
+  g.camera_height_m = 1.0;
+  InstanceTruth table;
+  table.instance = 1;
+  table.cls = "dining_table";
+  PartTruth top;
+  top.label = make_label(1, 0, PartKind::top);
+  top.kind = PartKind::top;
+  top.name = "top";
+  top.expected_type = "horizontal";
+  top.visible_fraction = 0.8;
+  table.parts = {top};
+  g.instances = {table};
+  const nlohmann::json good = nlohmann::json::parse(to_json(g));
+  ASSERT_EQ(parse_truth(good.dump(), "t.json").instances.size(), 1u);
+  auto fault = [&](auto&& edit) {
+    nlohmann::json j = good;
+    edit(j);
+    try {
+      parse_truth(j.dump(), "t.json");
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::format);
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(fault([](nlohmann::json& j) { j["sensor_to_base"][10] = 3.0; }),
+            "t.json: sensor_to_base: the transform's 3x3 part must be a rotation (orthonormal, determinant +1)");
+  EXPECT_EQ(fault([](nlohmann::json& j) { j["instances"][0]["yaw_deg"] = 1e300; }),
+            "t.json: instance 1 yaw_deg is not a finite number within 1e6");
+  EXPECT_EQ(fault([](nlohmann::json& j) { j["instances"][0]["parts"][0]["visible_fraction"] = 1.5; }),
+            "t.json: instance 1 part " + std::to_string(top.label) + " visible_fraction must lie in [0, 1]");
+  EXPECT_EQ(fault([](nlohmann::json& j) { j["instances"].push_back(j["instances"][0]); }),
+            "t.json: instance 1 is given twice");
+  EXPECT_EQ(fault([](nlohmann::json& j) {
+              j["instances"].push_back(j["instances"][0]);
+              j["instances"][1]["instance"] = 2;
+            }),
+            "t.json: part label " + std::to_string(top.label) + " is given twice");
+  EXPECT_EQ(fault([](nlohmann::json& j) { j["instances"][0]["class"] = ""; }), "t.json: instance 1 has an empty class");
 }
 
 TEST(Simulate, RandomScenesStayInTheirRanges) {

@@ -443,6 +443,32 @@ test(scene_transform_not_rigid, [setup(fresh)]) :-
            error(domain_error(rigid_transform, T), context(perceive/3, _))),
     assertion(\+ map_observation(_, _)).
 
+% A hand-written recognition whose numbers would fail in arithmetic (NaN, 1e200) or mean
+% nothing (a negative area) is refused before anything is recorded; what was there stays.
+test(unbounded_measurements_refused_before_recording, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R0),
+    perceive(R0, identity, []),
+    aggregate_all(count, map_observation(_, _), N0),
+    NaN is nan,
+    with_table_prop(position(_), position(point(NaN, 0.0, 0.74)), R1),
+    raises(perceive(R1, identity, []), error(domain_error(position, _), context(perceive/3, _))),
+    with_table_prop(position(_), position(point(1.0e200, 0.0, 0.74)), R2),
+    raises(perceive(R2, identity, []), error(domain_error(position, 1.0e200), _)),
+    with_table_prop(components([component(C, horizontal, CP)]),
+                    components([component(C, horizontal, [area(-0.5)|CP1])]), R3),
+    once(select(area(_), CP, CP1)),
+    raises(perceive(R3, identity, []), error(domain_error(area, -0.5), _)),
+    aggregate_all(count, map_observation(_, _), N1),
+    assertion(N1 == N0),
+    assertion(map_instance(chair_1, chair, present)),
+    assertion(\+ map_instance(_, table, _)).
+
+% with_table_prop(?Old, +New, -Recognition): a hand-written table at (2, 0, 0.74) whose
+% furniture property Old is replaced by New.
+with_table_prop(Old, New, recognition(S, [furniture(F, table, Sc, [New|Props1])])) :-
+    hand_recognition(table, 2.0, 0.0, 0.74, recognition(S, [furniture(F, table, Sc, Props)])),
+    once(select(Old, Props, Props1)).
+
 test(perceive_cloud_checks_the_pose_first, [setup(fresh)]) :-
     T = [2,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
     raises(perceive_cloud(not_a_cloud, T, []),

@@ -12,10 +12,12 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <set>
 #include <sstream>
 #include <thread>
 
 #include "domus/error.hpp"
+#include "domus/levelling.hpp"
 #include "domus/output.hpp"
 #include "sim_model.hpp"
 
@@ -410,39 +412,67 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
     g.seed = j.at("seed").get<std::uint64_t>();
     g.width = j.at("width").get<int>();
     g.height = j.at("height").get<int>();
-    g.camera_height_m = j.at("camera_height_m").get<double>();
-    g.pitch_deg = j.at("pitch_deg").get<double>();
     const auto& T = j.at("sensor_to_base");
     if (!T.is_array() || T.size() != 16) throw Error(ErrorKind::format, src + ": sensor_to_base needs 16 numbers", src);
     for (int i = 0; i < 16; ++i) g.sensor_to_base(i / 4, i % 4) = T.at(static_cast<std::size_t>(i)).get<double>();
     if (g.width < 1 || g.width > 8192 || g.height < 1 || g.height > 8192)
       throw Error(ErrorKind::format, src + ": width and height must be 1-8192 pixels", src);
+    // Every number an evaluation computes with is finite and within the simulator's world
+    // bound, every fraction within [0, 1]: a corrupt truth file is an error, not scores.
+    auto bounded = [&](const json& v, const std::string& what) {
+      const double x = v.get<double>();
+      if (!(std::abs(x) <= 1e6)) throw Error(ErrorKind::format, src + ": " + what + " is not a finite number within 1e6", src);
+      return x;
+    };
+    auto fraction = [&](const json& v, const std::string& what) {
+      const double x = v.get<double>();
+      if (!(x >= 0 && x <= 1)) throw Error(ErrorKind::format, src + ": " + what + " must lie in [0, 1]", src);
+      return x;
+    };
+    g.camera_height_m = bounded(j.at("camera_height_m"), "camera_height_m");
+    g.pitch_deg = bounded(j.at("pitch_deg"), "pitch_deg");
+    try {
+      check_rigid_transform(g.sensor_to_base);
+    } catch (const Error& e) {
+      throw Error(ErrorKind::format, src + ": sensor_to_base: " + e.what(), src);
+    }
+    std::set<std::uint32_t> instances, labels;
     for (const auto& ji : j.at("instances")) {
       InstanceTruth in;
       in.instance = ji.at("instance").get<std::uint32_t>();
+      const std::string who = "instance " + std::to_string(in.instance);
+      if (!instances.insert(in.instance).second) throw Error(ErrorKind::format, src + ": " + who + " is given twice", src);
       in.cls = ji.at("class").get<std::string>();
+      if (in.cls.empty()) throw Error(ErrorKind::format, src + ": " + who + " has an empty class", src);
       // at(): an array shorter than expected is a json::out_of_range, not a read past its end
-      in.position_m = {ji.at("position_m").at(0).get<double>(), ji.at("position_m").at(1).get<double>()};
-      in.yaw_deg = ji.at("yaw_deg").get<double>();
-      for (auto it = ji.at("dims").begin(); it != ji.at("dims").end(); ++it) in.dims[it.key()] = it->get<double>();
+      in.position_m = {bounded(ji.at("position_m").at(0), who + " position_m"),
+                       bounded(ji.at("position_m").at(1), who + " position_m")};
+      in.yaw_deg = bounded(ji.at("yaw_deg"), who + " yaw_deg");
+      for (auto it = ji.at("dims").begin(); it != ji.at("dims").end(); ++it)
+        in.dims[it.key()] = bounded(*it, who + " dims." + it.key());
       for (const auto& jp : ji.at("parts")) {
         PartTruth p;
         p.label = jp.at("label").get<std::uint32_t>();
+        if (!labels.insert(p.label).second)
+          throw Error(ErrorKind::format, src + ": part label " + std::to_string(p.label) + " is given twice", src);
+        const std::string part = who + " part " + std::to_string(p.label);
         p.name = jp.at("name").get<std::string>();
         p.kind = parse_part_kind(jp.at("kind").get<std::string>());
         p.expected_type = jp.at("expected_type").get<std::string>();
-        p.surface_area_m2 = jp.at("surface_area_m2").get<double>();
-        p.visible_fraction = jp.at("visible_fraction").get<double>();
-        p.in_view_fraction = jp.at("in_view_fraction").get<double>();
-        p.occluded_fraction = jp.at("occluded_fraction").get<double>();
-        p.visible_area_m2 = jp.at("visible_area_m2").get<double>();
+        p.surface_area_m2 = bounded(jp.at("surface_area_m2"), part + " surface_area_m2");
+        p.visible_fraction = fraction(jp.at("visible_fraction"), part + " visible_fraction");
+        p.in_view_fraction = fraction(jp.at("in_view_fraction"), part + " in_view_fraction");
+        p.occluded_fraction = fraction(jp.at("occluded_fraction"), part + " occluded_fraction");
+        p.visible_area_m2 = bounded(jp.at("visible_area_m2"), part + " visible_area_m2");
         // truth written before observed_fraction existed: no incidence limit known
-        p.observed_fraction = jp.value("observed_fraction", p.visible_fraction);
-        p.height_m = jp.at("height_m").get<double>();
+        p.observed_fraction = jp.contains("observed_fraction") ? fraction(jp["observed_fraction"], part + " observed_fraction")
+                                                                : p.visible_fraction;
+        p.height_m = bounded(jp.at("height_m"), part + " height_m");
         p.points = jp.at("points").get<std::size_t>();
-        p.distance_m = jp.at("distance_m").get<double>();
+        p.distance_m = bounded(jp.at("distance_m"), part + " distance_m");
         const auto& c = jp.at("center_m");
-        p.center_m = {c.at(0).get<double>(), c.at(1).get<double>(), c.at(2).get<double>()};
+        p.center_m = {bounded(c.at(0), part + " center_m"), bounded(c.at(1), part + " center_m"),
+                      bounded(c.at(2), part + " center_m")};
         in.parts.push_back(p);
       }
       g.instances.push_back(std::move(in));
