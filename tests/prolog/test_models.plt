@@ -145,6 +145,9 @@ test(missing_feature) :-
 test(negative_epsilon) :-
     good_text(T), replace(T, "height(0.6, 0.05)", "height(0.6, -0.05)", B),
     fault_of(B, bad_feature(top, height(0.6, -0.05))).
+test(huge_height) :-                      % finite, but no furniture is a kilometre tall
+    good_text(T), replace(T, "height(0.6, 0.05)", "height(1.0e29, 0.05)", B),
+    fault_of(B, bad_feature(top, height(1.0e29, 0.05))).
 test(no_model) :-
     fault_of("main(stool, top).\n", no_model).
 test(unknown_fact) :-

@@ -32,7 +32,8 @@ std::string str(const json& o, const char* key, const std::string& model) {
 double num(const json& v, const std::string& model, const std::string& what) {
   if (!v.is_number()) bad(model, what + " is not a number");
   const double d = v.get<double>();
-  if (!std::isfinite(d)) bad(model, what + " is not finite");
+  // the bound of the Prolog loader's check (prolog/domus_models.pl, finite/1)
+  if (!(std::abs(d) <= 1000)) bad(model, what + " is not a finite number within 1000");
   return d;
 }
 
