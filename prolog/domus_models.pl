@@ -150,7 +150,7 @@ domus_load_models(Dir) :-
 %     - bad_vertex_name(V), duplicate_vertex(V), unknown_type(V, Type),
 %       bad_role(V, Role);
 %     - missing_feature(V, Name), bad_feature(V, Term) (a value that is not a
-%       finite number within 1000, or a negative epsilon, deviation or area),
+%       finite number within 1e6, or a negative epsilon, deviation or area),
 %       duplicate_feature(V, Name), duplicate_placement(V, Name) (a feature
 %       or placement given twice: only the first would be used);
 %     - bad_placement(V, Term), unknown_opposite(V, O),
@@ -372,13 +372,14 @@ check_feature(File, Name, V, F, PI) :-
     ;   fault(File, Name, bad_feature(V, F), PI)
     ).
 
-% finite(+X): X is a number a model can mean: finite and at most 1000 in size (metres, m^2
-% or a weight; furniture is not a kilometre tall, and the similarity's arithmetic on larger
-% numbers would overflow or lose every digit of the measurement it is compared with).
+% finite(+X): X is a finite number of at most 1e6 in size: the bound of every measurement
+% Domus takes (the map's, the simulator's). Models in other units than metres stay possible
+% (the paper's Table 2 and 3 areas are in cm^2), but a height of 1e29 is no measurement and
+% the similarity's arithmetic on it would lose every digit of what it is compared with.
 finite(X) :-
     number(X),
     X =:= X,
-    abs(X) =< 1000.
+    abs(X) =< 1.0e6.
 
 side(front).
 side(back).
@@ -784,7 +785,7 @@ fault_text(bad_role(V, R), T) :- format(string(T), "vertex ~q has role ~q, not a
 fault_text(duplicate_feature(V, F), T) :- format(string(T), "vertex ~q gives feature ~w twice (only the first would be used)", [V, F]).
 fault_text(duplicate_placement(V, P), T) :- format(string(T), "vertex ~q gives placement ~w twice (only the first would be used)", [V, P]).
 fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks feature ~w(Value, Epsilon)", [V, F]).
-fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers within 1000, epsilon >= 0, height_dev and area >= 0, max_width > 0)", [V, F]).
+fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers within 1e6, epsilon >= 0, height_dev and area >= 0, max_width > 0)", [V, F]).
 fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), front(long_side|short_side|any), opposites(List))", [V, P]).
 fault_text(unknown_opposite(V, O), T) :- format(string(T), "vertex ~q lists opposite ~q, which is not a vertex", [V, O]).
 fault_text(asymmetric_opposites(V, O), T) :- format(string(T), "vertex ~q lists ~q as opposite but ~q does not list ~q", [V, O, O, V]).

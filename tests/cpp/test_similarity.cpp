@@ -158,11 +158,11 @@ TEST(ModelsJson, Errors) {
   EXPECT_THROW(domus::models_from_json(broken("\"main\": \"top\"", "\"main\": \"seat\"")), domus::Error);
   EXPECT_THROW(domus::models_from_json(broken("[\"top\", \"leg1\"]]", "[\"top\", \"leg2\"]]")), domus::Error);
   EXPECT_THROW(domus::models_from_json(broken("0.8333, 0.1667", "0.8, 0.3")), domus::Error);
-  try {  // finite but no furniture's height: the Prolog loader's bound, 1000
+  try {  // finite but no furniture's height: the Prolog loader's bound, 1e6
     domus::models_from_json(broken("\"height\": [0.6, 0.05]", "\"height\": [1e29, 0.05]"));
     ADD_FAILURE() << "a height of 1e29 m was accepted";
   } catch (const domus::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("height is not a finite number within 1000"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("height is not a finite number within 1e6"), std::string::npos) << e.what();
   }
   try {
     domus::models_from_json(broken("\"type\": \"leg\"", "\"type\": \"pole\""));

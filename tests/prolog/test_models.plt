@@ -145,7 +145,7 @@ test(missing_feature) :-
 test(negative_epsilon) :-
     good_text(T), replace(T, "height(0.6, 0.05)", "height(0.6, -0.05)", B),
     fault_of(B, bad_feature(top, height(0.6, -0.05))).
-test(huge_height) :-                      % finite, but no furniture is a kilometre tall
+test(huge_height) :-                      % finite, but no measurement
     good_text(T), replace(T, "height(0.6, 0.05)", "height(1.0e29, 0.05)", B),
     fault_of(B, bad_feature(top, height(1.0e29, 0.05))).
 test(no_model) :-

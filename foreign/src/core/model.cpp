@@ -33,7 +33,7 @@ double num(const json& v, const std::string& model, const std::string& what) {
   if (!v.is_number()) bad(model, what + " is not a number");
   const double d = v.get<double>();
   // the bound of the Prolog loader's check (prolog/domus_models.pl, finite/1)
-  if (!(std::abs(d) <= 1000)) bad(model, what + " is not a finite number within 1000");
+  if (!(std::abs(d) <= 1e6)) bad(model, what + " is not a finite number within 1e6");
   return d;
 }
 
