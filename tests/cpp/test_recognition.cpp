@@ -1008,6 +1008,25 @@ TEST(Recognition, ClutterOnABoxsTopEdgeIsNoPartOfIt) {
   EXPECT_NE(domus::recognise_main(chest(0.97, 0.45), 0, models(), {}).label, "chest_of_drawers");
 }
 
+// Rule 44 (rule 31 on a table): a dining table top (1.2 x 0.9 m at 0.75 m) on two legs at its
+// near corners, and beyond its far edge (the top seen only up to the box standing on it) the
+// face of a box 0.2 m wide, from the top's level up 0.15 m. A table has no vertex rising above
+// its top, so that face would rule it out ("no match"); narrow, rising at most reach_m and with
+// a free top edge, it is clutter on the top. Not when its top is cut by the image (how far it
+// rises is unknown: a chair's backrest seen up to the image's top), nor 0.4 m wide.
+TEST(Recognition, ClutterOnATablesTopEdgeIsNoPartOfIt) {
+  REQUIRE_MODELS();
+  auto label = [](double y1, bool cut) {
+    std::vector<domus::Component> cs = {plane("h0", 3.0, 0.0, 0.9, 1.2, 0.75), leg("l0", 2.58, -0.55, 0.74),
+                                        leg("l1", 2.58, 0.55, 0.74), panel("v0", 3.47, -0.1, 3.47, y1, 0.76, 0.90)};
+    cs[3].top_cut = cut;
+    return domus::recognise_main(cs, 0, models(), {}).label;
+  };
+  EXPECT_EQ(label(0.1, false), "dining_table");
+  EXPECT_NE(label(0.1, true), "dining_table");
+  EXPECT_NE(label(0.3, false), "dining_table");
+}
+
 // Rule 35: a 1.0 x 2.0 m plane at 0.50 m with, across its near short end, a plane from the
 // floor cut up to 0.65 m (a couch's arm, 0.15 m above its seat). The bed's headboard can top
 // out no lower than even_top(0.45, 0.20) = 0.80 m, so that plane is no headboard (0.65 <

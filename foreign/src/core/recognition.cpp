@@ -611,9 +611,10 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
   // of the view could be.
   std::vector<Relations> rel(adjacent.size());
   // a box of panels (a chest of drawers): clutter on its top may join a panel below (§3.3)
-  const bool box = is_box(model) && std::any_of(model.vertices.begin(), model.vertices.end(), [](const ModelVertex& v) {
+  const bool panels = std::any_of(model.vertices.begin(), model.vertices.end(), [](const ModelVertex& v) {
                return v.type == ComponentType::vertical;
              });
+  const bool box = is_box(model);  // no vertex above the main plane (rules 31, 44)
   for (std::size_t a = 0; a < adjacent.size(); ++a) {
     const Component& c = comps[static_cast<std::size_t>(adjacent[a])];
     rel[a] = relations_of(c, h.height, p);
@@ -643,9 +644,13 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
     // rises no more than reach_m above the top is clutter standing on the top at its edge (a
     // box, a pile of books), its face joined by the extraction to the panel below: it neither
     // rises above the box nor is an upright. (A chair's backrest or a couch's arm, so narrow
-    // when seen edge-on, still counts for the models that have one.)
+    // when seen edge-on, still counts for the models that have one.) So it is on a table
+    // (rule 44: no vertex rises above its top either) when the plane's top edge is free,
+    // neither cut by the image nor hidden: a box standing at the far edge of the part of the
+    // top that was seen. A plane whose top the view ends may rise any height (a chair's
+    // backrest seen up to the image's top behind a seat taken for a centre table's top).
     const bool clutter = box && p.box_clutter_max_width_m > 0 && c.type == ComponentType::vertical &&
-                         c.z_max <= h.height + p.reach_m &&
+                         c.z_max <= h.height + p.reach_m && (panels || (!c.top_cut && !c.top_hidden)) &&
                          c.footprint.size() >= 2 && min_rect(c.footprint).length <= p.box_clutter_max_width_m;
     const bool rising = rel[a].above && c.z_max > h.height + margin && !clutter;
     // A closed panel under the plane: a vertical plane below it, at its edge (outside it or
