@@ -613,9 +613,14 @@ current_state(state(Is, Ps, Ss, Os, Us, Cs)) :-
 %   update).  Any other map file is detached first.
 %
 %   @error permission_error(open, source_sink, Abs) if File exists but is
-%   not a regular file (a directory, a device such as /dev/zero, a FIFO);
-%   Abs is its absolute path.  It is checked before anything is read, and
-%   the map attached before is then left as it was.
+%   not a regular file (a directory, a device such as /dev/zero, a FIFO),
+%   or cannot be written; Abs is its absolute path.
+%   @error existence_error(directory, Dir) if File's directory does not
+%   exist.
+%   @error domain_error(map_file, Abs) if File is not empty and is not a
+%   map journal (a point cloud, a text): it is neither read nor changed.
+%   All are checked before anything is read, and the map attached before
+%   is then left as it was.
 %   @error domain_error(map_attach_option, O), domain_error(sync, S) for
 %   a bad option.
 
@@ -640,6 +645,8 @@ map_attach(File, Options) :-
     ),
     absolute_file_name(File, Abs),
     check_map_file(Abs, map_attach/2),
+    check_writable(Abs, map_attach/2),
+    check_journal(Abs, map_attach/2),
     with_mutex(domus_map,
                ( detach_if_attached,
                  retractall(event(_, _, _)),
@@ -685,6 +692,66 @@ check_map_file(Abs, PI) :-
         throw(error(permission_error(open, source_sink, Abs), context(PI, Msg)))
     ;   true
     ).
+
+% check_writable(+Abs, +PI): the map file can be created or appended to: its directory exists
+% and it (or, when it does not exist yet, its directory) is writable.  Checked before the map
+% attached before is detached, so a typo in the path leaves the map as it was.
+check_writable(Abs, PI) :-
+    file_directory_name(Abs, Dir),
+    (   \+ exists_directory(Dir)
+    ->  format(string(Msg), "the directory of the map file ~w does not exist", [Abs]),
+        throw(error(existence_error(directory, Dir), context(PI, Msg)))
+    ;   access_file(Abs, write)
+    ->  true
+    ;   format(string(Msg), "the map file ~w cannot be written", [Abs]),
+        throw(error(permission_error(open, source_sink, Abs), context(PI, Msg)))
+    ).
+
+% check_journal(+Abs, +PI): a map file that exists and is not empty is a journal of this
+% module: its complete lines are created(Time), then assert(event(Seq, Stamp, Event)) with an
+% Event perceive/3 or map_compact/0 writes, or retractall(event(...), Count) (map_clear/0).
+% An incomplete last line is allowed (repair_journal/1 moves it aside).  Anything else (a
+% point cloud, a text, another program's database) is refused before it is read, truncated or
+% replaced, and the map attached before is left as it was.
+check_journal(Abs, PI) :-
+    (   exists_file(Abs),
+        size_file(Abs, Size),
+        Size > 0
+    ->  setup_call_cleanup(open(Abs, read, In, [encoding(utf8)]),
+                           journal_fault(In, 1, Fault),
+                           close(In)),
+        (   Fault == none
+        ->  true
+        ;   format(string(Msg), "~w is not a Domus map journal: ~w", [Abs, Fault]),
+            throw(error(domain_error(map_file, Abs), context(PI, Msg)))
+        )
+    ;   true
+    ).
+
+journal_fault(In, N, Fault) :-
+    read_line_to_string(In, Line),
+    (   Line == end_of_file
+    ->  ( N == 1 -> Fault = "it holds no term" ; Fault = none )
+    ;   catch(term_string(T, Line), _, fail),
+        sub_string(Line, _, 1, 0, ".")
+    ->  (   journal_term(N, T)
+        ->  N1 is N + 1,
+            journal_fault(In, N1, Fault)
+        ;   N == 1
+        ->  Fault = "its first line is not created(Time)"
+        ;   format(string(Fault), "line ~d is no map event", [N])
+        )
+    ;   at_end_of_stream(In), N > 1
+    ->  Fault = none                               % an incomplete last line
+    ;   format(string(Fault), "line ~d is not a complete term", [N])
+    ).
+
+journal_term(1, created(T)) :- !, number(T).
+journal_term(N, assert(event(Seq, Stamp, E))) :-
+    N > 1, integer(Seq), number(Stamp), nonvar(E),
+    ( E = observation(_, _, _, _) ; E = checkpoint(_) ), !.
+journal_term(N, retractall(event(_, _, _), Count)) :-
+    N > 1, integer(Count).
 
 % repair_journal(+File): if the last term of File is incomplete (a crash in the middle of a
 % write), truncate File to the end of the last complete term and save the rest in
@@ -789,12 +856,18 @@ map_compact :-
 %
 %   @error permission_error(open, source_sink, Abs) if File exists but is
 %   not a regular file (a directory or a device, which the snapshot would
-%   replace); Abs is its absolute path.
+%   replace) or cannot be written; Abs is its absolute path.
+%   @error existence_error(directory, Dir) if File's directory does not
+%   exist.
+%   @error domain_error(map_file, Abs) if File exists, is not empty and is
+%   not a map journal: a snapshot replaces only a journal.
 
 map_snapshot(File) :-
     must_be(atomic, File),
     absolute_file_name(File, Abs),
     check_map_file(Abs, map_snapshot/1),
+    check_writable(Abs, map_snapshot/1),
+    check_journal(Abs, map_snapshot/1),
     with_mutex(domus_map, current_state(State)),
     (   aggregate_all(max(S), event(S, _, _), Seq) -> true ; Seq = 0 ),
     get_time(Now),

@@ -679,6 +679,23 @@ export_json(File) :-
 %       across views reported in §5.2 is of that order);
 %     - min_epsilon(+M): default 0.01 [m or m^2];
 %     - file(+File): also write the model to File (domus_write_model/2).
+%
+%   Everything is checked before the model is stored:
+%
+%   @error existence_error(domus_model, Category) if no such model is
+%   loaded; existence_error(model_vertex, V) for a measured vertex that
+%   Category does not have.
+%   @error permission_error(replace, category_model, Name) if Name is a
+%   loaded category model (an instance replaces only an instance).
+%   @error type_error(pair, E), domain_error(measured_feature, F),
+%   type_error(number, X), domain_error(Feature, X) for a bad entry of
+%   Measured (a value not finite, beyond 1e6, or a negative height_dev or
+%   area).
+%   @error domain_error(domus_instance_option, O) for an unknown option;
+%   domain_error(tolerance, F), domain_error(min_epsilon, M) for a value
+%   that is not a finite number >= 0.
+%   @error existence_error(directory, Dir), permission_error(open,
+%   source_sink, Abs) if file(File) cannot be written.
 
 domus_instance_model(Category, Name, Measured, Options) :-
     must_be(atom, Category),
@@ -691,6 +708,17 @@ domus_instance_model(Category, Name, Measured, Options) :-
     (   domus_model_term(Category, model(_, Props0, Main, Vs0, Edges, _))
     ->  true
     ;   existence_error(domus_model, Category)
+    ),
+    (   m_model(Name, NameProps, _),
+        \+ memberchk(kind(instance), NameProps)
+    ->  format(string(Msg), "~q is a category model; an instance model does not replace it", [Name]),
+        throw(error(permission_error(replace, category_model, Name), context(domus_instance_model/4, Msg)))
+    ;   true
+    ),
+    forall(member(M, Measured), check_measured(Category, Vs0, M)),
+    (   memberchk(file(Out), Options)
+    ->  check_model_output(Out, domus_instance_model/4)
+    ;   true
     ),
     maplist(instance_vertex(Measured, Tol, MinE), Vs0, Vs),
     exclude([P]>>(P = kind(_) ; P = category(_) ; P = description(_)), Props0, Props1),
@@ -709,10 +737,74 @@ domus_instance_model(Category, Name, Measured, Options) :-
     ).
 
 check_instance_option(Opt) :-
-    (   compound(Opt), compound_name_arity(Opt, N, 1), memberchk(N, [tolerance, min_epsilon, file])
-    ->  true
+    (   var(Opt)
+    ->  instantiation_error(Opt)
+    ;   compound(Opt), compound_name_arity(Opt, N, 1), memberchk(N, [tolerance, min_epsilon, file])
+    ->  arg(1, Opt, V),
+        (   var(V)
+        ->  instantiation_error(V)
+        ;   N == file
+        ->  must_be(atomic, V)
+        ;   \+ number(V)
+        ->  throw(error(type_error(number, V), context(domus_instance_model/4, N)))
+        ;   finite(V), V >= 0
+        ->  true
+        ;   format(string(Msg), "~w is a finite number >= 0", [N]),
+            throw(error(domain_error(N, V), context(domus_instance_model/4, Msg)))
+        )
     ;   throw(error(domain_error(domus_instance_option, Opt),
                     context(domus_instance_model/4, "options: tolerance(F), min_epsilon(M), file(F)")))
+    ).
+
+% check_measured(+Category, +Vertices, +Entry): Entry of Measured is Vertex-Features, Vertex a
+% vertex of Category, Features a list of height(V), height_dev(V), area(V) with V a finite
+% number within 1e6 (height_dev and area not negative).
+check_measured(Category, Vertices, Entry) :-
+    PI = domus_instance_model/4,
+    (   var(Entry)
+    ->  instantiation_error(Entry)
+    ;   Entry = V-Fs
+    ->  true
+    ;   throw(error(type_error(pair, Entry), context(PI, "Measured is a list of Vertex-Features")))
+    ),
+    (   atom(V), memberchk(vertex(V, _, _, _, _), Vertices)
+    ->  true
+    ;   var(V)
+    ->  instantiation_error(V)
+    ;   format(string(Msg), "~q is no vertex of model ~q", [V, Category]),
+        throw(error(existence_error(model_vertex, V), context(PI, Msg)))
+    ),
+    must_be(list, Fs),
+    forall(member(F, Fs),
+           (   var(F)
+           ->  instantiation_error(F)
+           ;   F =.. [N, X], memberchk(N, [height, height_dev, area])
+           ->  (   var(X)
+               ->  instantiation_error(X)
+               ;   \+ number(X)
+               ->  throw(error(type_error(number, X), context(PI, N)))
+               ;   finite(X), ( N == height -> true ; X >= 0 )
+               ->  true
+               ;   format(string(Msg), "~w of ~q is a finite number within 1e6, not negative but for a height",
+                          [N, V]),
+                   throw(error(domain_error(N, X), context(PI, Msg)))
+               )
+           ;   throw(error(domain_error(measured_feature, F),
+                           context(PI, "measured features are height(V), height_dev(V), area(V)")))
+           )).
+
+% check_model_output(+File, +PI): File can be written: its directory exists and it is no
+% directory (checked before anything is stored).
+check_model_output(File, PI) :-
+    absolute_file_name(File, Abs),
+    file_directory_name(Abs, Dir),
+    (   exists_directory(Abs)
+    ->  throw(error(permission_error(open, source_sink, Abs), context(PI, "the model file is a directory")))
+    ;   \+ exists_directory(Dir)
+    ->  throw(error(existence_error(directory, Dir), context(PI, "the model file's directory does not exist")))
+    ;   access_file(Abs, write)
+    ->  true
+    ;   throw(error(permission_error(open, source_sink, Abs), context(PI, "the model file cannot be written")))
     ).
 
 option_value(Options, Name, Default, Value) :-
@@ -740,10 +832,13 @@ instance_feature(_, _, _, F, F).
 %   loaded again by domus_load_models/1).
 
 domus_write_model(Name, File) :-
+    must_be(atom, Name),
+    must_be(atomic, File),
     (   domus_model_term(Name, model(_, Props, Main, Vs, Edges, Ws))
     ->  true
     ;   existence_error(domus_model, Name)
     ),
+    check_model_output(File, domus_write_model/2),
     setup_call_cleanup(
         open(File, write, S),
         ( format(S, "% Model ~q, written by domus_write_model/2.~n~n", [Name]),

@@ -320,11 +320,29 @@ furniture_dict(furniture(Id, Class, Score, Props), D) :-
 %   furniture/4 term whose class is a loaded model): the matched components'
 %   height, height_dev and area become the vertices' values
 %   (domus_instance_model/4; Options are its options).
+%
+%   @error instantiation_error if Furniture is unbound; type_error(furniture,
+%   F) if it is not a furniture/4 term; domain_error(recognised_furniture,
+%   F) for class `unknown` or without matches and components; and the
+%   errors of domus_instance_model/4.
 
-domus_instance_from_furniture(furniture(_, Class, _, Props), Name, Options) :-
+domus_instance_from_furniture(Furniture, Name, Options) :-
+    (   var(Furniture)
+    ->  instantiation_error(Furniture)
+    ;   Furniture = furniture(_, Class, _, Props), atom(Class), is_list(Props)
+    ->  true
+    ;   throw(error(type_error(furniture, Furniture),
+                    context(domus_instance_from_furniture/3,
+                            "expected furniture(Id, Class, Score, Props) of a recognition")))
+    ),
     (   Class == unknown -> domain_error(recognised_furniture, unknown) ; true ),
-    memberchk(matches(Ms), Props),
-    memberchk(components(Cs), Props),
+    (   memberchk(matches(Ms), Props), is_list(Ms),
+        memberchk(components(Cs), Props), is_list(Cs)
+    ->  true
+    ;   throw(error(domain_error(recognised_furniture, Furniture),
+                    context(domus_instance_from_furniture/3,
+                            "the furniture has no matches(List) and components(List) properties")))
+    ),
     findall(V-[height(H), height_dev(D), area(A)],
             ( member(match(V, CId, _), Ms),
               memberchk(component(CId, _, P), Cs),

@@ -97,7 +97,8 @@ weighted(Vertices, Explicit, View-Vs, view(View, Vs, Ws)) :-
         sum_list(As, Total),
         (   Total > 0
         ->  maplist(area_share(Total), As, Ws)
-        ;   length(Vs, N),
+        ;   length(Vs, N),                       % all areas 0: equal shares
+            length(Ws, N),
             W is 1.0 / N,
             maplist(=(W), Ws)
         )

@@ -498,6 +498,40 @@ test(a_refused_file_keeps_the_attached_map, [setup(fresh)]) :-
     assertion(map_instance(chair_1, chair, present)),
     map_detach.
 
+% A file that is no journal (here a point cloud's header and a text) is neither attached nor
+% changed (it was truncated and moved to File.partial), and the map attached before stays; so
+% with a path whose directory does not exist (it detached the map). A snapshot does not
+% replace such a file either.
+test(a_file_that_is_no_journal_is_left_alone, [setup(fresh)]) :-
+    tmp_kb_file('kept2.db', F),
+    (   exists_file(F) -> delete_file(F) ; true ),
+    map_attach(F),
+    hand_recognition(chair, 1.0, 0.0, 0.45, R), perceive(R, identity, []),
+    tmp_kb_file('not_a_journal.pcd', P),
+    Text = "# .PCD v0.7 - Point Cloud Data file format\nVERSION 0.7\n",
+    setup_call_cleanup(open(P, write, Out), write(Out, Text), close(Out)),
+    catch(map_attach(P), E1, true),
+    assertion(subsumes_term(error(domain_error(map_file, P), context(map_attach/2, _)), E1)),
+    read_file_to_string(P, After, []),
+    assertion(After == Text),
+    atom_concat(P, '.partial', Partial),
+    assertion(\+ exists_file(Partial)),
+    catch(map_snapshot(P), E2, true),
+    assertion(subsumes_term(error(domain_error(map_file, P), context(map_snapshot/1, _)), E2)),
+    read_file_to_string(P, After2, []),
+    assertion(After2 == Text),
+    tmp_kb_file('events.db', U),             % a journal term that is no map event
+    setup_call_cleanup(open(U, write, Out2),
+                       format(Out2, "created(1.0).~nassert(event(a,b,c)).~n", []), close(Out2)),
+    catch(map_attach(U), E3, true),
+    assertion(subsumes_term(error(domain_error(map_file, U), _), E3)),
+    catch(map_attach('/nonexistent_dir/x.db'), E4, true),
+    assertion(subsumes_term(error(existence_error(directory, '/nonexistent_dir'), context(map_attach/2, _)), E4)),
+    assertion(map_attached(F)),
+    assertion(map_instance(chair_1, chair, present)),
+    map_detach,
+    delete_file(P), delete_file(U).
+
 % Not onto a device: without the check the snapshot would replace it (as root, /dev/null).
 test(snapshot_onto_a_directory, [setup(fresh)]) :-
     tmp_kb_file('snap_dir.db', D),

@@ -257,6 +257,34 @@ test(instance_model, [nondet]) :-
     domus_load_model_file(Out),
     domus_model_vertex(my_chair, seat, _, _, F2, _), F2 == F,
     domus_unload_model(my_chair).
+% Everything is checked before the instance is stored: nothing is stored after an error, and a
+% category model is never replaced.
+test(instance_model_errors) :-
+    Caught = [E1, E2, E3, E4, E5, E6, E7],
+    catch(domus_instance_model(chair, dining_table, [], []), E1, true),
+    catch(domus_instance_model(chair, n1, [nosuchvertex-[height(0.5)]], []), E2, true),
+    catch(domus_instance_model(chair, n1, [seat-[height(a)]], []), E3, true),
+    catch(domus_instance_model(chair, n1, [seat-[area(-1.0)]], []), E4, true),
+    catch(domus_instance_model(chair, n1, [seat-foo], []), E5, true),
+    catch(domus_instance_model(chair, n1, [], [tolerance(a)]), E6, true),
+    catch(domus_instance_model(chair, n1, [], [file('/nonexistent_dir/n1.pl')]), E7, true),
+    assertion(Caught = [ error(permission_error(replace, category_model, dining_table), _),
+                         error(existence_error(model_vertex, nosuchvertex), _),
+                         error(type_error(number, a), _),
+                         error(domain_error(area, -1.0), _),
+                         error(type_error(list, foo), _),
+                         error(type_error(number, a), _),
+                         error(existence_error(directory, '/nonexistent_dir'), _) ]),
+    assertion(\+ domus_model(n1)),
+    assertion(domus_model_property(dining_table, kind(category))).
+% A model whose areas are all 0 has equal weights in its views (the weights were left unbound:
+% the JSON export looped for ever and every recognition failed).
+test(views_of_a_model_without_area) :-
+    write_model('area0.pl', "model(zz_area0, [kind(category)]).\nmain(zz_area0, top).\nvertex(zz_area0, top, horizontal, top, [height(0.7,0.1), height_dev(0.01,0.01), area(0,0)], [faces(up)]).\n", Path),
+    domus_load_model_file(Path),
+    domus_model_views(zz_area0, Views),
+    domus_unload_model(zz_area0),
+    assertion(Views == [view(full, [top], [1.0])]).
 test(json_export, [nondet]) :-
     domus_models_json([chest_of_drawers], J),
     sub_string(J, _, _, _, "\"front_left\""),

@@ -190,6 +190,11 @@ test(instance_from_furniture) :-
     memberchk(height(0.46, _), Feat),
     domus_unload_model(this_chair).
 
+test(instance_from_unbound_furniture, [throws(error(instantiation_error, _))]) :-
+    domus_instance_from_furniture(_, n1, []).
+test(instance_from_furniture_not_a_term, [throws(error(type_error(furniture, foo), _))]) :-
+    domus_instance_from_furniture(foo, n1, []).
+
 test(bad_option, [throws(error(type_error(float, abc), _))]) :-
     table4_scene(Scene),
     domus_recognise(Scene, _, [min_score(abc)]).
@@ -335,7 +340,9 @@ test(part_of_property) :-
     memberchk(part_of(CId), TP),
     \+ memberchk(part_of(_), CP),
     domus_recognition_dict(recognition(Scene, Fs), _{furniture: Ds}),
-    member(D, Ds), D.main == h1, D.part_of == CId.
+    include([D]>>get_dict(main, D, h1), Ds, [D1]),
+    get_dict(part_of, D1, Owner),
+    assertion(Owner == CId).
 
 test(scene_input_rejects_extraction_options, [throws(error(domain_error(domus_recognise_option, camera_height(1.2)), _))]) :-
     table4_scene(Scene),
