@@ -443,12 +443,18 @@ kb_setting(Name, Value) :-
 %
 %   @error domain_error(kb_setting, Name) for an unknown setting.
 %   @error type_error(number, Value) (type_error(boolean, Value) for
-%   `unrecognised`), domain_error(Name, Value) for a bad value.
+%   `unrecognised`), domain_error(Name, Value) for a bad value (NaN and
+%   infinities are out of every range).
+%   @error domain_error(Name, Value) for a bound on the wrong side of its
+%   partner: reach_min < reach_max, clutter_min < clutter_max,
+%   view_min_range < view_max_range, missing_after =< remove_after.  To
+%   move both, set first the one that makes room.
 
 kb_set_setting(Name, Value) :-
     must_be(atom, Name),
     (   setting_spec(Name, Type, _, _)
-    ->  check_setting_value(Type, Name, Value, V),
+    ->  check_setting_value(Type, Name, Value, V, kb_set_setting/2),
+        check_setting_order(Name, V),
         retractall(setting_value(Name, _)),
         assertz(setting_value(Name, V))
     ;   throw(error(domain_error(kb_setting, Name),
@@ -466,7 +472,7 @@ kb_set_setting(Name, Value) :-
 kb_check_setting(Name, Value) :-
     must_be(atom, Name),
     (   setting_spec(Name, Type, _, _)
-    ->  check_setting_value(Type, Name, Value, _)
+    ->  check_setting_value(Type, Name, Value, _, kb_check_setting/2)
     ;   throw(error(domain_error(kb_setting, Name),
                     context(kb_check_setting/2, "unknown setting")))
     ).
@@ -478,20 +484,53 @@ kb_check_setting(Name, Value) :-
 kb_reset_settings :-
     retractall(setting_value(_, _)).
 
-check_setting_value(float_range(L, H), Name, Value, V) :-
+% check_setting_value(+Type, +Name, +Value, -V, +PI): V is Value as setting Name stores it.
+% NaN, an infinity or an integer too large for a float are out of every range (no arithmetic
+% error).
+check_setting_value(float_range(L, H), Name, Value, V, PI) :-
     must_be(number, Value),
-    V is float(Value),
-    (   V >= L, V =< H
+    (   float(Value) -> V = Value
+    ;   catch(V is float(Value), _, V = inf)
+    ),
+    (   V >= L, V =< H                  % false for NaN
     ->  true
     ;   format(string(Msg), "setting ~w must be in [~w, ~w]", [Name, L, H]),
-        throw(error(domain_error(Name, Value), context(kb_set_setting/2, Msg)))
+        throw(error(domain_error(Name, Value), context(PI, Msg)))
     ).
-check_setting_value(boolean, _Name, Value, Value) :-
+check_setting_value(boolean, _Name, Value, Value, _) :-
     must_be(boolean, Value).
-check_setting_value(int_range(L, H), Name, Value, Value) :-
+check_setting_value(int_range(L, H), Name, Value, Value, PI) :-
     must_be(integer, Value),
     (   Value >= L, Value =< H
     ->  true
     ;   format(string(Msg), "setting ~w must be in [~w, ~w]", [Name, L, H]),
-        throw(error(domain_error(Name, Value), context(kb_set_setting/2, Msg)))
+        throw(error(domain_error(Name, Value), context(PI, Msg)))
     ).
+
+% Settings that bound a range from below and above: setting_order(Low, High, Strict).
+setting_order(reach_min, reach_max, strict).
+setting_order(clutter_min, clutter_max, strict).
+setting_order(view_min_range, view_max_range, strict).
+setting_order(missing_after, remove_after, loose).
+
+% check_setting_order(+Name, +V): V for setting Name keeps it on its side of its partner's
+% current value (a lower bound below the upper one): a pair set the other way round would make
+% every later perceive or place_for fail.  Set the partner first to move both.
+check_setting_order(Name, V) :-
+    forall(setting_order(Name, Other, Kind), ordered(Name, V, below, Other, Kind)),
+    forall(setting_order(Other, Name, Kind), ordered(Name, V, above, Other, Kind)).
+
+ordered(Name, V, Rel, Other, Kind) :-
+    kb_setting(Other, W),
+    (   in_order(Rel, Kind, V, W)
+    ->  true
+    ;   ( Kind == strict -> Or = "" ; Or = " or equal to it" ),
+        format(string(Msg), "setting ~w must be ~w ~w (now ~w)~w; set ~w first to move both",
+               [Name, Rel, Other, W, Or, Other]),
+        throw(error(domain_error(Name, V), context(kb_set_setting/2, Msg)))
+    ).
+
+in_order(below, strict, V, W) :- V < W.
+in_order(below, loose, V, W) :- V =< W.
+in_order(above, strict, V, W) :- V > W.
+in_order(above, loose, V, W) :- V >= W.

@@ -135,6 +135,10 @@ empties it.  Without map_attach/1 the map lives in memory only.
 %   3x3 part not a rotation (orthonormal within 1e-3, determinant +1), its
 %   last row not 0 0 0 1 (within 1e-6) or a translation beyond 1e6 m.
 %   @error domain_error(perceive_option, O) for an unknown option.
+%   @error domain_error(score, S) for a furniture's score outside [0, 1];
+%   domain_error(stamp, T) for a stamp that is not finite;
+%   domain_error(remove_after, N) below missing_after, domain_error(clutter_max,
+%   M) not above clutter_min (options or settings).
 %   @error domain_error(Name, V) for a measurement of the Furniture that is
 %   not finite or beyond 1e6 (m or rad), or a negative area: Name is one of
 %   position, yaw, center, height_dev, area, footprint, pca_vectors;
@@ -156,6 +160,11 @@ perceive(Recognition, MapFromBase, Options) :-
     opt(gate, Options, gate, Gate),
     opt(missing_after, Options, missing_after, MA),
     opt(remove_after, Options, remove_after, RA),
+    (   MA =< RA
+    ->  true
+    ;   format(string(MsgR), "remove_after (~w) must be at least missing_after (~w)", [RA, MA]),
+        throw(error(domain_error(remove_after, RA), context(perceive/3, MsgR)))
+    ),
     occupancy_options(Options, OccOpts),
     (   option_given(cloud(Cloud), Options)
     ->  check_cloud_arg(Cloud)
@@ -165,7 +174,11 @@ perceive(Recognition, MapFromBase, Options) :-
     (   option_given(view(V0), Options) -> true ; V0 = auto ),
     view_spec(V0, Method, MS, View),
     (   option_given(stamp(Stamp), Options)
-    ->  must_be(number, Stamp)
+    ->  must_be(number, Stamp),
+        (   finite_number(Stamp)
+        ->  true
+        ;   throw(error(domain_error(stamp, Stamp), context(perceive/3, "the stamp is a finite time [s]")))
+        )
     ;   get_time(Stamp)
     ),
     matrix_list(M, MList),
@@ -229,7 +242,12 @@ opt(Name, Options, Setting, Value) :-
 occupancy_options(Options, [cell(Cell), min_above(Min), max_above(Max)]) :-
     opt(cell, Options, occupancy_cell, Cell),
     opt(clutter_min, Options, clutter_min, Min),
-    opt(clutter_max, Options, clutter_max, Max).
+    opt(clutter_max, Options, clutter_max, Max),
+    (   Min < Max
+    ->  true
+    ;   format(string(Msg), "clutter_max (~w) must be above clutter_min (~w)", [Max, Min]),
+        throw(error(domain_error(clutter_max, Max), context(perceive/3, Msg)))
+    ).
 
 check_recognition(R) :-
     (   var(R)
@@ -300,7 +318,7 @@ unknown_furniture(C, furniture(Id, unknown, 0.0, Props), K0, K) :-
 % detection(+M, +MapFromSensor16, +Cloud, +OccOpts, +Furniture, -Det)
 detection(M, MS, Cloud, OccOpts, furniture(FId, Class, Score, Props), Det) :-
     must_be(atom, Class),
-    must_be(number, Score),
+    check_score(FId, Score),
     (   memberchk(position(P0), Props) -> true
     ;   throw(error(domain_error(furniture_props, Props),
                     context(perceive/3, "furniture needs position(point(X,Y,Z))")))
@@ -339,6 +357,17 @@ check_measure(Id, Name, V) :-
         ;   format(string(Msg), "~w of ~w must be finite and within 1e6 (m or rad)", [Name, Id])
         ),
         throw(error(domain_error(Name, V), context(perceive/3, Msg)))
+    ).
+
+check_score(Id, S) :-
+    (   var(S)
+    ->  instantiation_error(S)
+    ;   \+ number(S)
+    ->  throw(error(type_error(number, S), context(perceive/3, "a furniture's score is a number")))
+    ;   S >= 0, S =< 1
+    ->  true
+    ;   format(string(Msg), "the score of ~w must lie in [0, 1]", [Id]),
+        throw(error(domain_error(score, S), context(perceive/3, Msg)))
     ).
 
 check_measure_point(Id, Name, P) :-

@@ -96,4 +96,22 @@ test(settings) :-
     catch(kb_check_setting(unrecognised, maybe), E5, true),
     assertion(E5 = error(type_error(boolean, maybe), _)).
 
+% NaN is out of every range (it was an arithmetic evaluation_error); a bound is kept on its
+% side of its partner (clutter_min 0.9 above clutter_max 0.3 made every perceive_cloud fail).
+test(settings_nan_and_order, [cleanup(kb_reset_settings)]) :-
+    NaN is nan,
+    catch(kb_set_setting(gate, NaN), E1, true),
+    assertion(subsumes_term(error(domain_error(gate, _), context(kb_set_setting/2, _)), E1)),
+    catch(kb_check_setting(max_tilt_deg, NaN), E2, true),
+    assertion(subsumes_term(error(domain_error(max_tilt_deg, _), context(kb_check_setting/2, _)), E2)),
+    catch(kb_set_setting(clutter_min, 0.9), E3, true),
+    assertion(E3 = error(domain_error(clutter_min, 0.9), _)),
+    kb_setting(clutter_min, Min), assertion(Min =:= 0.01),
+    catch(kb_set_setting(remove_after, 1), E4, true),
+    assertion(E4 = error(domain_error(remove_after, 1), _)),
+    kb_set_setting(clutter_max, 1.5), kb_set_setting(clutter_min, 0.9),   % the partner first
+    kb_setting(clutter_min, Min2), assertion(Min2 =:= 0.9),
+    kb_set_setting(missing_after, 4),                                     % equal is allowed
+    kb_setting(missing_after, MA), assertion(MA == 4).
+
 :- end_tests(footprints_and_settings).
