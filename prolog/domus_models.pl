@@ -97,8 +97,9 @@ domus_models_dir(Dir) :-
 %
 %   @error existence_error(directory, Dir) if Dir is not a directory.
 %   @error domain_error(domus_model, model_fault(File, Model, Fault)) for the
-%   first bad file; the files before it stay loaded, the bad one and those
-%   after it are not.
+%   first bad file (and the errors of domus_load_model_file/1): every file
+%   is checked before any is stored, so then none of the directory's models
+%   is loaded and those loaded before stay as they were.
 
 domus_load_models(Dir) :-
     must_be(atomic, Dir),
@@ -112,13 +113,16 @@ domus_load_models(Dir) :-
     ),
     directory_files(Dir, Entries0),
     msort(Entries0, Entries),
-    forall(( member(E, Entries),
-             file_name_extension(_, pl, E),
-             \+ sub_atom(E, 0, _, _, '.'),
-             directory_file_path(Dir, E, File),
-             exists_file(File)
-           ),
-           load_model_file(File, domus_load_models/1)).
+    findall(File-Model,
+            ( member(E, Entries),
+              file_name_extension(_, pl, E),
+              \+ sub_atom(E, 0, _, _, '.'),
+              directory_file_path(Dir, E, File),
+              exists_file(File),
+              checked_model_file(File, domus_load_models/1, Model)
+            ),
+            Checked),
+    forall(member(File-Model, Checked), store_model(Model, File)).
 
 %!  domus_load_model_file(+File) is det.
 %
@@ -168,6 +172,12 @@ domus_load_model_file(File) :-
     load_model_file(File, domus_load_model_file/1).
 
 load_model_file(File0, PI) :-
+    checked_model_file(File0, PI, Model),
+    absolute_file_name(File0, File),
+    store_model(Model, File).
+
+% checked_model_file(+File, +PI, -Model): the sound model of File (nothing stored).
+checked_model_file(File0, PI, Model) :-
     must_be(atomic, File0),
     absolute_file_name(File0, File),
     (   exists_file(File)                   % a regular file (or a link to one)
@@ -183,8 +193,7 @@ load_model_file(File0, PI) :-
         throw(error(existence_error(file, File), context(PI, Msg)))
     ),
     read_file_terms(File, Terms),
-    check_model_terms(File, Terms, PI, Model),
-    store_model(Model, File).
+    check_model_terms(File, Terms, PI, Model).
 
 read_file_terms(File, Terms) :-
     setup_call_cleanup(

@@ -285,6 +285,23 @@ test(views_of_a_model_without_area) :-
     domus_model_views(zz_area0, Views),
     domus_unload_model(zz_area0),
     assertion(Views == [view(full, [top], [1.0])]).
+% A directory with a good and a bad model file loads neither.
+test(bad_file_loads_none_of_its_directory) :-
+    tmp_path(mdir, Dir),
+    (   exists_directory(Dir) -> true ; make_directory(Dir) ),
+    good_text(T),
+    replace(T, "stool", "zz_ok", T1), replace(T1, "stool", "zz_ok", T2), replace(T2, "stool", "zz_ok", T3),
+    replace(T3, "stool", "zz_ok", T4), replace(T4, "stool", "zz_ok", Good),
+    directory_file_path(Dir, 'a_ok.pl', A),
+    setup_call_cleanup(open(A, write, S1), write(S1, Good), close(S1)),
+    directory_file_path(Dir, 'b_bad.pl', B),
+    setup_call_cleanup(open(B, write, S2), write(S2, "main(zz_bad, top).\n"), close(S2)),
+    catch(domus_load_models(Dir), E, true),
+    assertion(subsumes_term(error(domain_error(domus_model, model_fault(_, _, _)), _), E)),
+    assertion(\+ domus_model(zz_ok)),
+    domus_load_model_file(A),                % the good file alone loads
+    assertion(domus_model(zz_ok)),
+    domus_unload_model(zz_ok).
 test(json_export, [nondet]) :-
     domus_models_json([chest_of_drawers], J),
     sub_string(J, _, _, _, "\"front_left\""),
