@@ -21,6 +21,7 @@
           ]).
 :- use_module(library(semweb/rdf11)).
 :- use_module(library(semweb/turtle)).
+:- use_module(library(sgml)).
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
@@ -89,18 +90,62 @@ memo_solutions(Key, Template, Goal, Sols) :-
 %   loaded.  Loading a file twice is harmless (semweb keeps one graph per
 %   file).
 %
+%   The whole file is parsed before anything of it is loaded: a file with a
+%   syntax error adds no triple (and a graph loaded from it before stays).
+%
 %   @error existence_error(file, File) if File does not exist.
+%   @error permission_error(open, source_sink, File) if it is a directory
+%   or a device.
+%   @error domain_error(ontology_file, File) if its extension is none of
+%   .ttl, .owl, .rdf.
+%   @error syntax_error(What) if it is not valid Turtle or RDF/XML.
 
 kb_load_ontology(File) :-
     must_be(atomic, File),
+    PI = kb_load_ontology/1,
     (   exists_file(File)
     ->  true
-    ;   throw(error(existence_error(file, File),
-                    context(kb_load_ontology/1, "no such ontology file")))
+    ;   access_file(File, exist)
+    ->  throw(error(permission_error(open, source_sink, File),
+                    context(PI, "the ontology file is a directory or a device, not a regular file")))
+    ;   throw(error(existence_error(file, File), context(PI, "no such ontology file")))
     ),
     absolute_file_name(File, Abs),
+    file_name_extension(_, Ext0, Abs),
+    downcase_atom(Ext0, Ext),
+    (   memberchk(Ext-Format, [ttl-turtle, owl-xml, rdf-xml])
+    ->  true
+    ;   throw(error(domain_error(ontology_file, File),
+                    context(PI, "an ontology file is .ttl (Turtle) or .owl / .rdf (RDF/XML)")))
+    ),
+    check_ontology_syntax(Format, Abs),
     rdf_load(Abs, [silent(true)]),
     (   loaded_ontology(Abs) -> true ; assertz(loaded_ontology(Abs)) ).
+
+% check_ontology_syntax(+Format, +Abs): Abs parses as Format, or a syntax_error naming it
+% (semweb's loader prints the errors and loads what it can).
+check_ontology_syntax(Format, Abs) :-
+    catch(parse_ontology(Format, Abs), E, true),
+    (   var(E)
+    ->  true
+    ;   E = error(syntax_error(What), Where)
+    ->  (   Where = stream(_, Line, _, _) -> true
+        ;   Where = file(_, Line, _, _) -> true
+        ;   Line = '?'
+        ),
+        format_name(Format, Name),
+        format(string(Msg), "~w, line ~w, is not valid ~w; nothing of it was loaded", [Abs, Line, Name]),
+        throw(error(syntax_error(What), context(kb_load_ontology/1, Msg)))
+    ;   throw(E)
+    ).
+
+format_name(turtle, "Turtle").
+format_name(xml, "RDF/XML").
+
+parse_ontology(turtle, Abs) :-
+    rdf_read_turtle(Abs, _, [on_error(error)]).
+parse_ontology(xml, Abs) :-
+    load_structure(Abs, _, [dialect(xmlns), max_errors(0)]).
 
 %!  kb_ontology_loaded(-Files) is det.
 %

@@ -63,6 +63,32 @@ test(affordance_classes) :-
 test(missing_ontology_file, [error(existence_error(file, 'no/such.ttl'))]) :-
     kb_load_ontology('no/such.ttl').
 
+% A file with a syntax error adds nothing (semweb printed the error and loaded the triples
+% before it); a valid RDF/XML file loads; a file of another kind is refused.
+test(ontology_syntax_errors) :-
+    tmp_file(onto, Base),
+    file_name_extension(Base, ttl, Ttl),
+    setup_call_cleanup(open(Ttl, write, S1),
+                       format(S1, "@prefix ex: <http://example.org/zz#> .~nex:a ex:b ex:c .~nex:d ex:e~nex:f ex:g .~n", []),
+                       close(S1)),
+    catch(kb_load_ontology(Ttl), E1, true),
+    assertion(subsumes_term(error(syntax_error(_), context(kb_load_ontology/1, _)), E1)),
+    assertion(\+ rdf(_, 'http://example.org/zz#b', _)),
+    kb_ontology_loaded(Files),
+    assertion(\+ memberchk(Ttl, Files)),
+    file_name_extension(Base, owl, Owl),
+    setup_call_cleanup(open(Owl, write, S2),
+                       format(S2, "<rdf:RDF xmlns:rdf=\"http://www.w3.org/1999/02/22-rdf-syntax-ns#\" xmlns:ex=\"http://example.org/zz#\"><rdf:Description rdf:about=\"http://example.org/zz#x\"><ex:p rdf:resource=\"http://example.org/zz#y\"/></rdf:Description></rdf:RDF>~n", []),
+                       close(S2)),
+    kb_load_ontology(Owl),
+    assertion(rdf('http://example.org/zz#x', 'http://example.org/zz#p', 'http://example.org/zz#y')),
+    rdf_unload(Owl),
+    file_name_extension(Base, pl, Pl),
+    setup_call_cleanup(open(Pl, write, S3), format(S3, "a.~n", []), close(S3)),
+    catch(kb_load_ontology(Pl), E3, true),
+    assertion(subsumes_term(error(domain_error(ontology_file, Pl), _), E3)),
+    maplist(delete_file, [Ttl, Owl, Pl]).
+
 :- end_tests(ontology).
 
 :- begin_tests(footprints_and_settings, [cleanup(kb_reset_settings)]).
