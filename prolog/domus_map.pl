@@ -364,7 +364,7 @@ check_score(Id, S) :-
     ->  instantiation_error(S)
     ;   \+ number(S)
     ->  throw(error(type_error(number, S), context(perceive/3, "a furniture's score is a number")))
-    ;   S >= 0, S =< 1
+    ;   S >= -1.0e-6, S =< 1 + 1.0e-6           % a sum of weighted similarities rounds
     ->  true
     ;   format(string(Msg), "the score of ~w must lie in [0, 1]", [Id]),
         throw(error(domain_error(score, S), context(perceive/3, Msg)))
