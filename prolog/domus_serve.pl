@@ -113,15 +113,21 @@ domus_serve(Options) :-
     option(host(Host), Options, '127.0.0.1'),
     option(workers(Workers), Options, 8),
     (   var(Port0) -> true ; Port0 =:= 0 -> true ; Port = Port0 ),
-    forall(member(N-D, [time_limit-5, perceive_time_limit-120, max_solutions-100,
-                        max_body-65536, max_upload-67108864]),
-           ( Opt =.. [N, V], option(Opt, Options, D),
-             retractall(setting_(N, _)), assertz(setting_(N, V)) )),
-    (   option(map(File), Options)
-    ->  load_map(File)
-    ;   true
-    ),
-    http_server(http_dispatch, [port(Host:Port), workers(Workers)]),
+    % the settings before, put back when the service cannot start (a port in use, a bad map)
+    findall(N-V, setting_(N, V), Before),
+    catch(( forall(member(N-D, [time_limit-5, perceive_time_limit-120, max_solutions-100,
+                                max_body-65536, max_upload-67108864]),
+                   ( Opt =.. [N, V], option(Opt, Options, D),
+                     retractall(setting_(N, _)), assertz(setting_(N, V)) )),
+            (   option(map(File), Options)
+            ->  load_map(File)
+            ;   true
+            ),
+            http_server(http_dispatch, [port(Host:Port), workers(Workers)]) ),
+          E,
+          ( retractall(setting_(_, _)),
+            forall(member(N-V, Before), assertz(setting_(N, V))),
+            throw(E) )),
     (   var(Port0) -> Port0 = Port ; true ),
     print_message(informational, domus_serve(listening(Host, Port))).
 
@@ -142,13 +148,26 @@ check_option(Opt) :-
     ;   option_type(Opt, Type)
     ->  arg(1, Opt, V),
         (   Type == port
-        ->  (var(V) -> true ; must_be(between(0, 65535), V))
+        ->  (var(V) -> true ; integer_in(V, 0, 65535))
         ;   Type == positive_number
         ->  must_be(number, V),
             (   V > 0 -> true ; domain_error(positive_number, V) )
+        ;   Type = between(L, H)
+        ->  integer_in(V, L, H)
+        ;   Type == positive_integer
+        ->  integer_in(V, 1, inf)
         ;   must_be(Type, V)
         )
     ;   domain_error(domus_serve_option, Opt)
+    ).
+
+% integer_in(+V, +L, +H): V is an integer in [L, H]: a type_error for a non-integer, a
+% domain_error for one out of range (must_be/2 gives a type_error for both).
+integer_in(V, L, H) :-
+    must_be(integer, V),
+    (   V >= L, ( H == inf -> true ; V =< H )
+    ->  true
+    ;   domain_error(between(L, H), V)
     ).
 
 option_type(port(_), port).
@@ -452,7 +471,7 @@ domus_serve_json(V, J) :-
     ;   number(V) -> J is float(V)
     ;   atom(V) -> atom_string(V, J)
     ;   string(V) -> J = V
-    ;   V = point(X, Y, Z), number(X), number(Y), number(Z) -> J = [X, Y, Z]
+    ;   V = point(X, Y, Z), number(X), number(Y), number(Z) -> maplist(domus_serve_json, [X, Y, Z], J)
     ;   is_list(V) -> maplist(domus_serve_json, V, J)
     ;   compound(V), \+ is_dict(V)
     ->  compound_name_arguments(V, Name, Args),

@@ -79,6 +79,27 @@ ask(Query, Status, JSON) :-
 
 :- begin_tests(domus_serve, [setup(start)]).
 
+% A second service on the port in use fails and leaves the running one's settings (its time
+% limit was changed before the port was found taken); out-of-range options are domain errors.
+test(second_service_on_a_taken_port_changes_nothing) :-
+    port(P),
+    catch(domus_serve([port(P), time_limit(7)]), E, true),
+    assertion(nonvar(E)),
+    domus_serve:setting(time_limit, T),
+    assertion(T =:= 0.5),
+    catch(domus_serve([workers(0)]), E2, true),
+    assertion(subsumes_term(error(domain_error(between(1, 256), 0), _), E2)),
+    catch(domus_serve([port(-1)]), E3, true),
+    assertion(subsumes_term(error(domain_error(between(0, 65535), -1), _), E3)).
+
+% NaN and infinities are null wherever they stand (a point's NaN gave [NaN, 0, 0], no JSON).
+test(json_of_non_finite_numbers) :-
+    NaN is nan,
+    domus_serve_json(point(NaN, 0, 1.5), J),
+    assertion(J == [null, 0, 1.5]),
+    domus_serve_json([NaN, f(NaN)], J2),
+    assertion(J2 == [null, json([name="f", args=[null]])]).
+
 test(health) :-
     request(get, '/health', none, 200, J),
     assertion(J.status == "ok"),
