@@ -361,8 +361,12 @@ json_end(In) :-
 %   the HTTP status code and Reply the JSON term (json([...])) sent back.
 
 domus_serve_answer(Text, Status, Reply) :-
-    catch(answer(Text, Status, Reply), http_error(Status, Kind, Msg, _),
-          Reply = json([error=Kind, message=Msg])).
+    must_be(text, Text),
+    % fresh variables: answer/3 binds its status to 200 in its head, before it can throw
+    catch(answer(Text, S0, R0), http_error(S1, Kind, Msg, _),
+          ( S0 = S1, R0 = json([error=Kind, message=Msg]) )),
+    Status = S0,
+    Reply = R0.
 
 answer(Text, 200, json(Pairs)) :-
     bracket_depth(Text, Depth),

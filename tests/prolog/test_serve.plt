@@ -92,6 +92,15 @@ test(second_service_on_a_taken_port_changes_nothing) :-
     catch(domus_serve([port(-1)]), E3, true),
     assertion(subsumes_term(error(domain_error(between(0, 65535), -1), _), E3)).
 
+% The answer to a query refused is its status and error reply, not the thrown http_error.
+test(answer_of_a_refused_query) :-
+    domus_serve_answer("halt", S1, json(R1)),
+    assertion(S1 == 403), assertion(memberchk(error=forbidden, R1)),
+    domus_serve_answer("place_for(", S2, json(R2)),
+    assertion(S2 == 400), assertion(memberchk(error=syntax_error, R2)),
+    catch(domus_serve_answer(_, _, _), E, true),
+    assertion(subsumes_term(error(instantiation_error, _), E)).
+
 % NaN and infinities are null wherever they stand (a point's NaN gave [NaN, 0, 0], no JSON).
 test(json_of_non_finite_numbers) :-
     NaN is nan,
