@@ -316,7 +316,9 @@ unknown_furniture(C, furniture(Id, unknown, 0.0, Props), K0, K) :-
                  *******************************/
 
 % detection(+M, +MapFromSensor16, +Cloud, +OccOpts, +Furniture, -Det)
-detection(M, MS, Cloud, OccOpts, furniture(FId, Class, Score, Props), Det) :-
+detection(M, MS, Cloud, OccOpts, F, Det) :-
+    check_furniture_term(F),
+    F = furniture(FId, Class, Score, Props),
     must_be(atom, Class),
     check_score(FId, Score),
     (   memberchk(position(P0), Props) -> true
@@ -340,6 +342,44 @@ detection(M, MS, Cloud, OccOpts, furniture(FId, Class, Score, Props), Det) :-
     Det = det(Class, Score, P, Yaw, Surfaces, source(FId, Main)).
 
 is_horizontal(component(_, horizontal, _)).
+
+% check_furniture_term(+F): F is furniture(Id, Class, Score, Props) with Props a list whose
+% components(Cs), if given, is a list of component(Id, Type, Props) terms, each horizontal one
+% with the measurements the map keeps (center, height_dev, area, footprint): a type_error or a
+% domain_error naming what is wrong, not a failure of perceive/3.
+check_furniture_term(F) :-
+    PI = perceive/3,
+    (   var(F)
+    ->  instantiation_error(F)
+    ;   F = furniture(_, _, _, Props), is_list(Props)
+    ->  true
+    ;   throw(error(type_error(furniture, F),
+                    context(PI, "a recognition's furniture is furniture(Id, Class, Score, Props)")))
+    ),
+    (   memberchk(components(Cs), Props)
+    ->  (   is_list(Cs)
+        ->  maplist(check_component_term, Cs)
+        ;   throw(error(type_error(list, Cs), context(PI, "components(List) of a furniture")))
+        )
+    ;   true
+    ).
+
+check_component_term(C) :-
+    PI = perceive/3,
+    (   nonvar(C), C = component(Id, Type, CP), atom(Id), atom(Type), is_list(CP)
+    ->  true
+    ;   throw(error(type_error(component, C),
+                    context(PI, "a component is component(Id, Type, Props), Props a list")))
+    ),
+    (   Type == horizontal
+    ->  forall(member(Name, [center, height_dev, area, footprint]),
+               (   T =.. [Name, _], memberchk(T, CP)
+               ->  true
+               ;   format(string(Msg), "horizontal component ~w has no ~w(_)", [Id, Name]),
+                   throw(error(domain_error(component, C), context(PI, Msg)))
+               ))
+    ;   true
+    ).
 
 % check_measure(+Id, +Name, +V): V, the measurement Name of furniture or component Id, is a
 % number, finite and within 1e6 (metres, m^2 or radians), so that no arithmetic on it after

@@ -472,6 +472,18 @@ test(unbounded_measurements_refused_before_recording, [setup(fresh)]) :-
     assertion(map_instance(chair_1, chair, present)),
     assertion(\+ map_instance(_, table, _)).
 
+% A malformed furniture or component term is an error naming it (perceive failed).
+test(malformed_furniture_is_an_error, [setup(fresh)]) :-
+    T = [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0],
+    S = scene(T, identity, [], []),
+    raises(perceive(recognition(S, [foo]), identity, []), error(type_error(furniture, foo), _)),
+    raises(perceive(recognition(S, [furniture(f0, chair, 0.9, [position(point(1,0,0)), components(foo)])]), identity, []),
+           error(type_error(list, foo), _)),
+    C = component(h0, horizontal, [center(point(1,0,0.5))]),
+    raises(perceive(recognition(S, [furniture(f0, chair, 0.9, [position(point(1,0,0)), components([C])])]), identity, []),
+           error(domain_error(component, C), _)),
+    assertion(\+ map_observation(_, _)).
+
 % with_table_prop(?Old, +New, -Recognition): a hand-written table at (2, 0, 0.74) whose
 % furniture property Old is replaced by New.
 with_table_prop(Old, New, recognition(S, [furniture(F, table, Sc, [New|Props1])])) :-
