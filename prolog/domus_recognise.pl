@@ -232,7 +232,9 @@ detection_furniture(detection(Main, Label, Score, View, Pos, Yaw, Adj, Cands, Hy
 %   Reads a furniture/4 term of domus_recognise/3: id(Id), class(Class),
 %   score(S), or any of its properties.
 
-domus_furniture_property(furniture(Id, Class, Score, Props), P) :-
+domus_furniture_property(F, P) :-
+    check_furniture(F, domus_furniture_property/2),
+    F = furniture(Id, Class, Score, Props),
     (   P = id(Id)
     ;   P = class(Class)
     ;   P = score(Score)
@@ -252,7 +254,17 @@ domus_component_similarity(C, M, V, S) :-
     domus_component_similarity(C, M, V, S, []).
 
 domus_component_similarity(C, M, V, S, Options) :-
+    must_be(atom, M),
+    must_be(atom, V),
     must_be(list, Options),
+    forall(member(O, Options),
+           (   var(O)
+           ->  instantiation_error(O)
+           ;   O = method(_) -> true
+           ;   O = terms(_) -> true
+           ;   throw(error(domain_error(domus_similarity_option, O),
+                           context(domus_component_similarity/5, "options: method(M), terms(-T)")))
+           )),
     (   memberchk(method(Method), Options) -> true ; Method = graph_paper ),
     must_be(oneof([graph_paper, earlier_paper]), Method),
     (   domus_model_vertex(M, V, Type, _, F, _)
@@ -275,7 +287,9 @@ domus_component_similarity(C, M, V, S, Options) :-
 
 domus_score_graph(Components, MainId, Model, Result, Options) :-
     must_be(list, Components),
+    must_be(atom, MainId),
     must_be(atom, Model),
+    must_be(list, Options),
     split_options(Options, Pairs, _, Rest),
     (   Rest == [] -> true ; domain_error(domus_recognise_option, Rest) ),
     (   nth0(I, Components, component(MainId, _, _)) -> true
@@ -294,8 +308,25 @@ domus_score_graph(Components, MainId, Model, Result, Options) :-
 %   seen, rule 26: main is then its front), and part_of (the id of the piece it
 %   is part of) when the piece is part of another.
 
-domus_recognition_dict(recognition(_, Furniture), _{furniture: Ds}) :-
+domus_recognition_dict(R, _{furniture: Ds}) :-
+    (   var(R)
+    ->  instantiation_error(R)
+    ;   R = recognition(_, Furniture), is_list(Furniture)
+    ->  true
+    ;   throw(error(type_error(recognition, R),
+                    context(domus_recognition_dict/2, "expected recognition(Scene, Furniture)")))
+    ),
+    forall(member(F, Furniture), check_furniture(F, domus_recognition_dict/2)),
     maplist(furniture_dict, Furniture, Ds).
+
+% check_furniture(+F, +PI): F is a furniture(Id, Class, Score, Props) term, Props a list.
+check_furniture(F, PI) :-
+    (   var(F)
+    ->  instantiation_error(F)
+    ;   F = furniture(_, _, _, Props), is_list(Props)
+    ->  true
+    ;   throw(error(type_error(furniture, F), context(PI, "expected furniture(Id, Class, Score, Props)")))
+    ).
 
 furniture_dict(furniture(Id, Class, Score, Props), D) :-
     memberchk(view(View), Props),
@@ -327,14 +358,9 @@ furniture_dict(furniture(Id, Class, Score, Props), D) :-
 %   errors of domus_instance_model/4.
 
 domus_instance_from_furniture(Furniture, Name, Options) :-
-    (   var(Furniture)
-    ->  instantiation_error(Furniture)
-    ;   Furniture = furniture(_, Class, _, Props), atom(Class), is_list(Props)
-    ->  true
-    ;   throw(error(type_error(furniture, Furniture),
-                    context(domus_instance_from_furniture/3,
-                            "expected furniture(Id, Class, Score, Props) of a recognition")))
-    ),
+    check_furniture(Furniture, domus_instance_from_furniture/3),
+    Furniture = furniture(_, Class, _, Props),
+    must_be(atom, Class),
     (   Class == unknown -> domain_error(recognised_furniture, unknown) ; true ),
     (   memberchk(matches(Ms), Props), is_list(Ms),
         memberchk(components(Cs), Props), is_list(Cs)

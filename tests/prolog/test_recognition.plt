@@ -190,6 +190,28 @@ test(instance_from_furniture) :-
     memberchk(height(0.46, _), Feat),
     domus_unload_model(this_chair).
 
+% Inputs left unbound are instantiation errors (they picked an arbitrary model, vertex, main
+% component or furniture); wrong terms and options are type or domain errors, not failures.
+test(unbound_and_malformed_inputs) :-
+    H = component(h0, horizontal, [height(0.45), height_dev(0.01), area(0.2), center(point(1,0,0.45))]),
+    Goals = [ domus_component_similarity(H, _, seat, _),
+              domus_component_similarity(H, chair, _, _),
+              domus_score_graph([H], _, chair, _, []),
+              domus_furniture_property(_, _),
+              domus_recognition_dict(_, _) ],
+    forall(member(G, Goals),
+           (   catch(G, E, true),
+               assertion(subsumes_term(error(instantiation_error, _), E))
+           )),
+    catch(domus_component_similarity(H, chair, seat, _, [foo]), E1, true),
+    assertion(subsumes_term(error(domain_error(domus_similarity_option, foo), _), E1)),
+    catch(domus_score_graph([H], h0, chair, _, foo), E2, true),
+    assertion(subsumes_term(error(type_error(list, foo), _), E2)),
+    catch(domus_furniture_property(foo, _), E3, true),
+    assertion(subsumes_term(error(type_error(furniture, foo), _), E3)),
+    catch(domus_recognition_dict(foo, _), E4, true),
+    assertion(subsumes_term(error(type_error(recognition, foo), _), E4)).
+
 test(instance_from_unbound_furniture, [throws(error(instantiation_error, _))]) :-
     domus_instance_from_furniture(_, n1, []).
 test(instance_from_furniture_not_a_term, [throws(error(type_error(furniture, foo), _))]) :-
