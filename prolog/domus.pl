@@ -184,8 +184,8 @@ error:has_type(domus_cloud, X) :-
 %   first occurrence of an option counts; written Name(Value) or
 %   Name = Value):
 %
-%     - fx(+F), fy(+F): focal lengths [pixels], > 0.  Default 525.
-%     - cx(+F), cy(+F): principal point [pixels], finite.  Default 319.5
+%     - fx(+F), fy(+F): focal lengths [pixels], 1 to 1e6.  Default 525.
+%     - cx(+F), cy(+F): principal point [pixels], within 1e6.  Default 319.5
 %       and 239.5.
 %     - depth_encoding(+Enc): how the 16-bit values map to metres: `tum`
 %       (value/5000, TUM RGB-D), `mm` (value/1000, Kinect v2, Redwood,

@@ -343,6 +343,11 @@ test(fx_zero, throws(error(domain_error(fx, 0), context(domus_load_cloud/3, _)))
     depth_path(P),
     domus_load_cloud(P, _, [fx(0)]).
 
+% a focal length below a pixel made every ray's direction overflow: a cloud with no valid point
+test(fx_below_a_pixel, throws(error(domain_error(fx, 1.0e-320), context(domus_load_cloud/3, _)))) :-
+    depth_path(P),
+    domus_load_cloud(P, _, [fx(1.0e-320)]).
+
 test(cy_not_finite, throws(error(domain_error(cy, Inf), _))) :-
     Inf is inf,
     depth_path(P),

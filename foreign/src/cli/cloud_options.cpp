@@ -110,8 +110,10 @@ Prepared prepare(const CloudArgs& c, const CloudOptions& o) {
   for (auto* d : o.depth) depth_given = depth_given || d->count() > 0;
   if (depth_given && !p.depth_png) warn("the depth image options are ignored for a ." + ext + " file");
   if (p.depth_png) {
-    if (!finite_positive(c.fx) || !finite_positive(c.fy)) throw UsageError("--fx and --fy must be > 0 pixels");
-    if (!std::isfinite(c.cx) || !std::isfinite(c.cy)) throw UsageError("--cx and --cy must be finite");
+    // the core's bounds (input_depth.cpp, validate), as usage errors
+    auto focal = [](double f) { return f >= 1 && f <= 1e6; };
+    if (!focal(c.fx) || !focal(c.fy)) throw UsageError("--fx and --fy must be focal lengths in [1, 1e6] pixels");
+    if (!(std::abs(c.cx) <= 1e6) || !(std::abs(c.cy) <= 1e6)) throw UsageError("--cx and --cy must be within 1e6 pixels");
     p.depth.fx = c.fx;
     p.depth.fy = c.fy;
     p.depth.cx = c.cx;

@@ -127,12 +127,15 @@ void require(bool ok, const std::string& name, const std::string& what, double v
 }
 
 void validate(const DepthImageParams& p) {
-  require(std::isfinite(p.fx) && p.fx > 0.0, "fx", "must be a finite focal length > 0 [pixels]",
+  // A focal length below a pixel or beyond 1e6 pixels, or a principal point farther than
+  // 1e6 pixels, is no camera: the rays' directions overflow or lose every digit, and every
+  // point comes out invalid (the simulator's camera has the same bounds).
+  require(std::isfinite(p.fx) && p.fx >= 1.0 && p.fx <= 1e6, "fx", "must be a focal length in [1, 1e6] [pixels]",
           p.fx);
-  require(std::isfinite(p.fy) && p.fy > 0.0, "fy", "must be a finite focal length > 0 [pixels]",
+  require(std::isfinite(p.fy) && p.fy >= 1.0 && p.fy <= 1e6, "fy", "must be a focal length in [1, 1e6] [pixels]",
           p.fy);
-  require(std::isfinite(p.cx), "cx", "must be a finite principal point [pixels]", p.cx);
-  require(std::isfinite(p.cy), "cy", "must be a finite principal point [pixels]", p.cy);
+  require(std::abs(p.cx) <= 1e6, "cx", "must be a principal point within 1e6 [pixels]", p.cx);
+  require(std::abs(p.cy) <= 1e6, "cy", "must be a principal point within 1e6 [pixels]", p.cy);
   require(!std::isnan(p.max_depth_m) && p.max_depth_m > 0.0, "max_depth_m",
           "must be > 0 [m]", p.max_depth_m);
   if (p.encoding == DepthEncoding::scale)
