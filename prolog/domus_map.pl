@@ -217,7 +217,7 @@ check_perceive_options(Options) :-
            (   var(O)
            ->  instantiation_error(O)
            ;   \+ \+ perceive_option(O)
-           ->  true
+           ->  (   arg(1, O, V), var(V) -> instantiation_error(V) ; true )
            ;   throw(error(domain_error(perceive_option, O),
                            context(perceive/3, "unknown option")))
            )),
@@ -277,6 +277,11 @@ check_cloud_arg(C) :-
 perceive_cloud(Cloud, MapFromBase, Options) :-
     map_from_base_matrix(MapFromBase, perceive_cloud/3, _),
     must_be(list, Options),
+    (   memberchk(O, Options), nonvar(O), O = cloud(_)
+    ->  throw(error(domain_error(perceive_cloud_option, O),
+                    context(perceive_cloud/3, "the cloud is the first argument, not an option")))
+    ;   true
+    ),
     (   select(scene(SO), Options, O1) -> true ; SO = [], O1 = Options ),
     (   select(recognise(RO), O1, O2) -> true ; RO = [], O2 = O1 ),
     domus_scene(Cloud, Scene, SO),
@@ -701,7 +706,7 @@ map_attach(File, Options) :-
     must_be(list, Options),
     forall(member(O, Options),
            (   var(O) -> instantiation_error(O)
-           ;   O = sync(_) -> true
+           ;   O = sync(S) -> ( var(S) -> instantiation_error(S) ; true )
            ;   throw(error(domain_error(map_attach_option, O),
                            context(map_attach/2, "the only option is sync(flush|close)")))
            )),

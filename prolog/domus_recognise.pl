@@ -181,7 +181,8 @@ split_options([O|Os], Rec, Models, Scene) :-
     (   var(O)
     ->  instantiation_error(O)
     ;   O = models(M)
-    ->  Models = M, split_options(Os, Rec, _, Scene)
+    ->  (   var(M) -> instantiation_error(M) ; true ),
+        Models = M, split_options(Os, Rec, _, Scene)
     ;   compound(O), compound_name_arity(O, N, 1), rec_option(N, Type)
     ->  arg(1, O, V),
         check_rec_value(Type, N, V),

@@ -484,6 +484,18 @@ test(malformed_furniture_is_an_error, [setup(fresh)]) :-
            error(domain_error(component, C), _)),
     assertion(\+ map_observation(_, _)).
 
+% An option value left unbound is an instantiation error (view(_) was bound to auto, sync(_)
+% to flush); perceive_cloud/3 takes no cloud(_) option (it was ignored).
+test(unbound_option_values, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    raises(perceive(R, identity, [view(_)]), error(instantiation_error, _)),
+    tmp_kb_file('unbound_sync.db', F),
+    raises(map_attach(F, [sync(_)]), error(instantiation_error, _)),
+    raises(perceive_cloud(nocloud, identity, [cloud(foo)]),
+           error(domain_error(perceive_cloud_option, cloud(foo)), _)),
+    assertion(\+ map_observation(_, _)),
+    assertion(\+ map_attached(_)).
+
 % with_table_prop(?Old, +New, -Recognition): a hand-written table at (2, 0, 0.74) whose
 % furniture property Old is replaced by New.
 with_table_prop(Old, New, recognition(S, [furniture(F, table, Sc, [New|Props1])])) :-
