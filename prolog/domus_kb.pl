@@ -171,10 +171,18 @@ load_project_ontology :-
 %   Class is the local name (an atom) of the Domus IRI IRI.
 
 kb_class_iri(Class, IRI) :-
+    class_arg(Class, kb_class_iri/2),
     (   atom(Class)
     ->  rdf_global_id(domus:Class, IRI)
     ;   atom(IRI),
         rdf_global_id(domus:Class, IRI)
+    ).
+
+% class_arg(@X, +PI): a class argument is unbound or an atom (a class name).
+class_arg(X, PI) :-
+    (   var(X) -> true
+    ;   atom(X) -> true
+    ;   throw(error(type_error(atom, X), context(PI, "a class is named by an atom")))
     ).
 
 %!  kb_furniture_class(?Class) is nondet.
@@ -183,6 +191,7 @@ kb_class_iri(Class, IRI) :-
 %   domus:furniture, furniture itself excluded).
 
 kb_furniture_class(Class) :-
+    class_arg(Class, kb_furniture_class/1),
     rdf_global_id(domus:furniture, F),
     (   atom(Class)
     ->  kb_class_iri(Class, C),
@@ -209,6 +218,8 @@ kb_known_class(Class) :-
 %   true; `kb_is_a(chair, table)` is false.
 
 kb_is_a(Class, Super) :-
+    class_arg(Class, kb_is_a/2),
+    class_arg(Super, kb_is_a/2),
     (   atom(Class)
     ->  kb_class_iri(Class, C),
         rdf_reachable(C, rdfs:subClassOf, S),
@@ -348,6 +359,7 @@ kb_component_class(Type, Class) :-
 %   (rdfs:seeAlso).
 
 kb_external_class(Class, IRI) :-
+    class_arg(Class, kb_external_class/2),
     (   atom(Class) -> kb_class_iri(Class, C) ; true ),
     (   rdf(C, owl:equivalentClass, IRI)
     ;   rdf(C, rdfs:seeAlso, IRI)

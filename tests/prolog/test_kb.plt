@@ -60,6 +60,15 @@ test(affordance_classes) :-
     findall(A, kb_affordance(A), As), msort(As, S),
     assertion(S == [lying, sitting, supporting]).
 
+% A class that is not an atom is a type error of the predicate asked (it came from
+% atom_concat/3 inside rdf_global_id/2, or was an instantiation_error).
+test(class_not_an_atom) :-
+    forall(member(G, [kb_furniture_class(f(x)), kb_is_a(123, _), kb_external_class(f(x), _)]),
+           (   catch(G, E, true),
+               functor(G, N, A),
+               assertion(subsumes_term(error(type_error(atom, _), context(N/A, _)), E))
+           )).
+
 test(missing_ontology_file, [error(existence_error(file, 'no/such.ttl'))]) :-
     kb_load_ontology('no/such.ttl').
 
