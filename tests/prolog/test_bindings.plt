@@ -792,6 +792,12 @@ test(float_type, throws(error(type_error(float, abc), context(domus_extract/3, _
     office_cloud(C),
     domus_extract(C, _, [floor_cut(abc)]).
 
+% an integer beyond 64 bits has the right type and is out of range (was a type_error)
+test(integer_beyond_64_bits, throws(error(domain_error(min_horizontal_points, X), _))) :-
+    X is 10^23,
+    office_cloud(C),
+    domus_extract(C, _, [min_horizontal_points(X)]).
+
 test(integer_type, throws(error(type_error(integer, 1.5), _))) :-
     office_cloud(C),
     domus_extract(C, _, [max_samples(1.5)]).

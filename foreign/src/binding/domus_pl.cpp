@@ -295,8 +295,9 @@ double get_real(term_t v, term_t pred, const char* name) {
 
 long long get_integer(term_t v, term_t pred, const char* name) {
   int64_t i = 0;
-  if (!PL_is_integer(v) || !PL_get_int64(v, &i))
-    throw_type_error("integer", v, pred, std::string("option ") + name + " needs an integer");
+  if (!PL_is_integer(v)) throw_type_error("integer", v, pred, std::string("option ") + name + " needs an integer");
+  // an integer beyond 64 bits is the right type, out of every parameter's range
+  if (!PL_get_int64(v, &i)) throw_domain_error(name, v, pred, std::string("option ") + name + " is out of range");
   return i;
 }
 
