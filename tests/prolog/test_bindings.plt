@@ -792,6 +792,12 @@ test(float_type, throws(error(type_error(float, abc), context(domus_extract/3, _
     office_cloud(C),
     domus_extract(C, _, [floor_cut(abc)]).
 
+% a parameter left at its default that another one set puts out of bounds: its value is the
+% culprit (it was the cloud)
+test(derived_bound_names_the_default, throws(error(domain_error(vertical_gap, 0.06), _))) :-
+    office_cloud(C),
+    domus_extract(C, _, [cell(0.5)]).
+
 % an integer beyond 64 bits has the right type and is out of range (was a type_error)
 test(integer_beyond_64_bits, throws(error(domain_error(min_horizontal_points, X), _))) :-
     X is 10^23,

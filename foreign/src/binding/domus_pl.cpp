@@ -464,6 +464,15 @@ term_t option_value(const std::string& name, const Subject& s) {
       std::string name = prolog_option_name(e.culprit());
       if (name.empty()) name = e.culprit().empty() ? std::string("domus_input") : e.culprit();
       term_t value = option_value(name, s);  // an option of this call (occupancy: min_above, ...)
+      // A parameter the call did not set, found out of bounds by another one set (vertical_gap
+      // below a cell set to 0.5 m): its value, the default, rather than the cloud.
+      if (const domus::ParamInfo* pi = value ? nullptr : domus::find_param(e.culprit())) {
+        value = new_ref();
+        const domus::ParamValue v = domus::get_param(*pi, domus::ExtractionParams{}, domus::LevellingParams{});
+        if (const double* d = std::get_if<double>(&v)) check(PL_put_float(value, *d));
+        else if (const long long* i = std::get_if<long long>(&v)) check(PL_put_int64(value, *i));
+        else check(PL_put_atom_chars(value, std::get<bool>(v) ? "true" : "false"));
+      }
       if (!value) value = s.subject;
       const term_t a = PL_new_term_refs(2);
       if (!a) throw PlFail();
