@@ -977,6 +977,16 @@ test(bad_option_is_the_culprit, throws(error(domain_error(plane_dev, -1), _))) :
     occupancy_plane(Plane),
     domus_surface_occupancy(C, [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], Plane, _, [plane_dev(-1)]).
 
+test(bad_plane_is_the_culprit) :-
+    office_path(P), domus_load_cloud(P, C),
+    T = [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],
+    Flat = plane(point(2.0, 1.4, 0.8), normal(0.0, 0.0, 0.0), [1.8-1.2, 2.2-1.2, 2.2-1.6]),
+    catch(domus_surface_occupancy(C, T, Flat, _, []), E1, true),
+    assertion(subsumes_term(error(domain_error(plane, Flat), _), E1)),
+    Two = plane(point(2.0, 1.4, 0.8), normal(0.0, 0.0, 1.0), [1.8-1.2, 2.2-1.2]),
+    catch(domus_surface_occupancy(C, T, Two, _, []), E2, true),
+    assertion(subsumes_term(error(domain_error(polygon, [1.8-1.2, 2.2-1.2]), _), E2)).
+
 test(bad_radius_is_the_culprit, throws(error(domain_error(radius, 0), _))) :-
     office_path(P), domus_load_cloud(P, C),
     occupancy_plane(Plane),

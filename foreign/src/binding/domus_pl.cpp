@@ -963,7 +963,18 @@ void put_point2(term_t t, const Eigen::Vector2d& p) {
 // Pairs: cell, min_above, max_above, plane_dev, noise_factor (numbers), min_clutter_points,
 // closing_cells (integers), as Name-Value.
 NAMED_PREDICATE("$domus_occupancy", domus_occupancy, 6) {
-  const Subject s{A5.C_, A1.C_, A4.C_};
+  // the plane and its polygon as Name-Value pairs before the options, so that a bad one is
+  // the culprit of the core's error (plane: its point or normal; polygon), not the cloud
+  const term_t pairs = PL_copy_term_ref(A4.C_);
+  auto add = [&](const char* name, term_t value) {
+    const term_t pair = new_ref();
+    check(PL_unify_term(pair, PL_FUNCTOR_CHARS, "-", 2, PL_CHARS, name, PL_TERM, value));
+    check(PL_cons_list(pairs, pair, pairs));
+  };
+  add("plane", A3.C_);
+  const term_t poly = new_ref();
+  if (PL_is_compound(A3.C_) && PL_get_arg(3, A3.C_, poly)) add("polygon", poly);
+  const Subject s{A5.C_, A1.C_, pairs};
   return guard(s, [&]() -> foreign_t {
     const CloudBox* b = require_cloud(A1.C_, A5.C_);
     const Eigen::Matrix4d T = get_transform16(A2.C_, A5.C_);
