@@ -402,19 +402,24 @@ object_footprint(Object, Shape) :-
 %   clearance) with no clutter.
 %
 %   @error existence_error(object_footprint, Object) for an object without
-%   a footprint fact.
+%   a footprint fact; domain_error(object_footprint, Object-Shape) for a
+%   footprint that is not circle(D) or box(W, D) with sizes in (0, 20] m.
 
 object_radius(Object, R) :-
     must_be(atom, Object),
     (   footprint(Object, Shape)
-    ->  shape_radius(Shape, R)
+    ->  (   shape_radius(Shape, R0), R0 > 0, R0 =< 10
+        ->  R = R0
+        ;   format(string(Msg), "the footprint of ~w is circle(D) or box(W, D), sizes in (0, 20] m", [Object]),
+            throw(error(domain_error(object_footprint, Object-Shape), context(object_radius/2, Msg)))
+        )
     ;   throw(error(existence_error(object_footprint, Object),
                     context(object_radius/2,
                             "no footprint for this object; add domus_kb:footprint/2")))
     ).
 
-shape_radius(circle(D), R) :- R is D / 2.
-shape_radius(box(W, D), R) :- R is sqrt(W*W + D*D) / 2.
+shape_radius(circle(D), R) :- number(D), D > 0, D =< 20, R is D / 2.
+shape_radius(box(W, D), R) :- number(W), number(D), W > 0, D > 0, W =< 20, D =< 20, R is sqrt(W*W + D*D) / 2.
 
                  /*******************************
                  *           SETTINGS           *

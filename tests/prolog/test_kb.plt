@@ -131,6 +131,13 @@ test(settings) :-
     catch(kb_check_setting(unrecognised, maybe), E5, true),
     assertion(E5 = error(type_error(boolean, maybe), _)).
 
+% A footprint added with a negative or non-numeric size is an error naming the object and
+% its shape (it reached the free-spot search, which named a surface).
+test(bad_footprint, [cleanup(retractall(domus_kb:footprint(zz_neg, _)))]) :-
+    assertz(domus_kb:footprint(zz_neg, circle(-1))),
+    catch(object_radius(zz_neg, _), E, true),
+    assertion(subsumes_term(error(domain_error(object_footprint, zz_neg-circle(-1)), _), E)).
+
 % NaN is out of every range (it was an arithmetic evaluation_error); a bound is kept on its
 % side of its partner (clutter_min 0.9 above clutter_max 0.3 made every perceive_cloud fail).
 test(settings_nan_and_order, [cleanup(kb_reset_settings)]) :-
