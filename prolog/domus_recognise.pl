@@ -196,11 +196,15 @@ split_options([O|Os], Rec, Models, Scene) :-
 check_rec_value(float, N, V) :-
     (   number(V) -> true
     ;   var(V) -> instantiation_error(V)
-    ;   throw(error(type_error(float, V), context(domus_recognise/3, N)))
+    ;   format(string(Msg), "option ~w needs a number", [N]),
+        throw(error(type_error(float, V), context(domus_recognise/3, Msg)))
     ).
 check_rec_value(oneof(L), N, V) :-
     (   atom(V), memberchk(V, L) -> true
-    ;   throw(error(domain_error(N, V), context(domus_recognise/3, L)))
+    ;   var(V) -> instantiation_error(V)
+    ;   atomic_list_concat(L, ', ', Alts),
+        format(string(Msg), "option ~w is one of ~w", [N, Alts]),
+        throw(error(domain_error(N, V), context(domus_recognise/3, Msg)))
     ).
 
 numbered_furniture([], _, _, []).
@@ -292,7 +296,11 @@ domus_score_graph(Components, MainId, Model, Result, Options) :-
     must_be(atom, Model),
     must_be(list, Options),
     split_options(Options, Pairs, _, Rest),
-    (   Rest == [] -> true ; domain_error(domus_recognise_option, Rest) ),
+    (   Rest = [Bad|_]
+    ->  throw(error(domain_error(domus_recognise_option, Bad),
+                    context(domus_score_graph/5, "not a recognition option")))
+    ;   true
+    ),
     (   nth0(I, Components, component(MainId, _, _)) -> true
     ;   existence_error(domus_component, MainId)
     ),

@@ -212,6 +212,18 @@ test(unbound_and_malformed_inputs) :-
     catch(domus_recognition_dict(foo, _), E4, true),
     assertion(subsumes_term(error(type_error(recognition, foo), _), E4)).
 
+% NaN is a number outside every domain (it was a type_error); a bad option of
+% domus_score_graph/5 is named alone (it was the list of all the bad ones).
+test(nan_options_and_bad_score_graph_option) :-
+    table4_scene(Scene),
+    NaN is nan,
+    catch(domus_recognise(Scene, _, [min_score(NaN)]), E1, true),
+    assertion(subsumes_term(error(domain_error(min_score, _), context(domus_recognise/3, _)), E1)),
+    Scene = scene(_, _, Cs, _),
+    Cs = [component(Id, _, _)|_],
+    catch(domus_score_graph(Cs, Id, chair, _, [foo(1)]), E2, true),
+    assertion(subsumes_term(error(domain_error(domus_recognise_option, foo(1)), _), E2)).
+
 test(instance_from_unbound_furniture, [throws(error(instantiation_error, _))]) :-
     domus_instance_from_furniture(_, n1, []).
 test(instance_from_furniture_not_a_term, [throws(error(type_error(furniture, foo), _))]) :-

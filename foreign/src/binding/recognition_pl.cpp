@@ -108,8 +108,9 @@ bool get_bool(term_t t, term_t pred, const char* what) {
 
 double get_number(term_t t, term_t pred, const char* what) {
   double d = 0;
-  if (!PL_get_float(t, &d) || !std::isfinite(d))
-    throw_formal2("type_error", "float", t, pred, std::string(what) + " must be a finite number");
+  if (!PL_get_float(t, &d)) throw_formal2("type_error", "float", t, pred, std::string(what) + " must be a number");
+  // a number, but NaN or an infinity: the right type, outside every domain
+  if (!std::isfinite(d)) throw_formal2("domain_error", what, t, pred, std::string(what) + " must be a finite number");
   return d;
 }
 
