@@ -86,7 +86,7 @@ supporting_surface(S) :-
     supporting_surface(S, []).
 
 supporting_surface(S, Options) :-
-    query_options(Options, Q),
+    query_options(Options, supporting_surface/2, Q),
     supporting_why(S, Q, _).
 
 supporting_why(S, Q, Why) :-
@@ -182,7 +182,7 @@ place_for(Object, Surface, Point) :-
     place_for(Object, Surface, Point, []).
 
 place_for(Object, Surface, Point, Options) :-
-    query_options(Options, Q),
+    query_options(Options, place_for/4, Q),
     object_radius(Object, R),
     ranked_places(R, Q, Ranked),
     member(_-(Surface-Point), Ranked).
@@ -728,14 +728,19 @@ query_option(clutter_margin(_)).
 query_option(edge_margin(_)).
 query_option(unrecognised(_)).
 
-% query_options(+Options, -Q): Q a list Name-Value with every query parameter.
+% query_options(+Options, -Q): the defaults (the settings).
 query_options(Options, Q) :-
+    query_options(Options, place_for/4, Q).
+
+% query_options(+Options, +PI, -Q): Q a list Name-Value with every query parameter; errors
+% name PI, the predicate asked.
+query_options(Options, PI, Q) :-
     must_be(list, Options),
     forall(member(O, Options),
            (   var(O) -> instantiation_error(O)
            ;   \+ \+ query_option(O) -> true
            ;   throw(error(domain_error(query_option, O),
-                           context(place_for/4, "known: max_tilt_deg, max_flat_dev, reach, clutter_margin, edge_margin, unrecognised")))
+                           context(PI, "known: max_tilt_deg, max_flat_dev, reach, clutter_margin, edge_margin, unrecognised")))
            )),
     (   memberchk(unrecognised(U0), Options)
     ->  must_be(boolean, U0), U = U0
@@ -746,7 +751,7 @@ query_options(Options, Q) :-
         (   RMin =< RMax
         ->  true
         ;   throw(error(domain_error(reach, reach(RMin, RMax)),
-                        context(place_for/4, "reach(Min, Max) needs Min =< Max")))
+                        context(PI, "reach(Min, Max) needs Min =< Max")))
         )
     ;   kb_setting(reach_min, RMin), kb_setting(reach_max, RMax)
     ),
