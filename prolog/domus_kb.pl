@@ -101,7 +101,7 @@ memo_solutions(Key, Template, Goal, Sols) :-
 %   @error syntax_error(What) if it is not valid Turtle or RDF/XML.
 
 kb_load_ontology(File) :-
-    must_be(atomic, File),
+    must_be(text, File),
     PI = kb_load_ontology/1,
     (   exists_file(File)
     ->  true

@@ -702,7 +702,7 @@ map_attach(File) :-
     map_attach(File, []).
 
 map_attach(File, Options) :-
-    must_be(atomic, File),
+    must_be(text, File),
     must_be(list, Options),
     forall(member(O, Options),
            (   var(O) -> instantiation_error(O)
@@ -937,7 +937,7 @@ map_compact :-
 %   not a map journal: a snapshot replaces only a journal.
 
 map_snapshot(File) :-
-    must_be(atomic, File),
+    must_be(text, File),
     absolute_file_name(File, Abs),
     check_map_file(Abs, map_snapshot/1),
     check_writable(Abs, map_snapshot/1),

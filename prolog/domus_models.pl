@@ -102,7 +102,7 @@ domus_models_dir(Dir) :-
 %   is loaded and those loaded before stay as they were.
 
 domus_load_models(Dir) :-
-    must_be(atomic, Dir),
+    must_be(text, Dir),
     (   exists_directory(Dir)
     ->  true
     ;   (   access_file(Dir, exist)
@@ -178,7 +178,7 @@ load_model_file(File0, PI) :-
 
 % checked_model_file(+File, +PI, -Model): the sound model of File (nothing stored).
 checked_model_file(File0, PI, Model) :-
-    must_be(atomic, File0),
+    must_be(text, File0),
     absolute_file_name(File0, File),
     (   exists_file(File)                   % a regular file (or a link to one)
     ->  true
@@ -753,7 +753,7 @@ check_instance_option(Opt) :-
         (   var(V)
         ->  instantiation_error(V)
         ;   N == file
-        ->  must_be(atomic, V)
+        ->  must_be(text, V)
         ;   \+ number(V)
         ->  throw(error(type_error(number, V), context(domus_instance_model/4, N)))
         ;   finite(V), V >= 0
@@ -842,7 +842,7 @@ instance_feature(_, _, _, F, F).
 
 domus_write_model(Name, File) :-
     must_be(atom, Name),
-    must_be(atomic, File),
+    must_be(text, File),
     (   domus_model_term(Name, model(_, Props, Main, Vs, Edges, Ws))
     ->  true
     ;   existence_error(domus_model, Name)
