@@ -763,7 +763,9 @@ check_value(transform, _, _, Name, Value, PI) :-
     ;   throw(error(type_error(list, Value),
                     context(PI, "transform(List) needs a list of 16 numbers")))
     ),
-    (   member(X, Value), \+ number(X)
+    (   member(X, Value), var(X)
+    ->  instantiation_error(X)
+    ;   member(X, Value), \+ number(X)
     ->  throw(error(type_error(float, X),
                     context(PI, "transform(List) needs a list of 16 numbers")))
     ;   true
@@ -876,7 +878,8 @@ domus_free_spot(Grid, Radius, Spot, Options) :-
     must_be(list, Options),
     forall(member(O, Options),
            (   var(O) -> instantiation_error(O)
-           ;   memberchk(O, [clutter_margin(_), edge_margin(_), prefer(_)]) -> true
+           ;   memberchk(O, [clutter_margin(_), edge_margin(_), prefer(_)])
+           ->  (   arg(1, O, V), var(V) -> instantiation_error(V) ; true )
            ;   throw(error(domain_error(domus_free_spot_option, O),
                            context(domus_free_spot/4, "known: clutter_margin, edge_margin, prefer")))
            )),

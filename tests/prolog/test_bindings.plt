@@ -798,6 +798,12 @@ test(derived_bound_names_the_default, throws(error(domain_error(vertical_gap, 0.
     office_cloud(C),
     domus_extract(C, _, [cell(0.5)]).
 
+% unbound numbers are instantiation errors (they were type_error(float, _))
+test(unbound_transform_numbers, throws(error(instantiation_error, _))) :-
+    office_cloud(C),
+    length(T, 16),
+    domus_extract(C, _, [transform(T)]).
+
 % an integer beyond 64 bits has the right type and is out of range (was a type_error)
 test(integer_beyond_64_bits, throws(error(domain_error(min_horizontal_points, X), _))) :-
     X is 10^23,
