@@ -85,11 +85,15 @@ TopRange top_range(const ModelVertex& v) {
           even_top(v.height.value + v.height.eps, v.height_dev.value + v.height_dev.eps)};
 }
 
-// Whether no vertex of the model rises above its main plane (relation rising, above or
-// across): a box, such as a chest of drawers (rule 22, unseen_face_min_angle_deg).
+// Whether a vertex of relation r reaches above the main plane: a part rising from it (an arm),
+// standing above it (a backrest) or across its level (a couch's rear).
+bool rises_above_main(Relation r) { return r == Relation::rising || r == Relation::above || r == Relation::across; }
+
+// Whether no vertex of the model rises above its main plane: a box, such as a chest of
+// drawers (rule 22, unseen_face_min_angle_deg).
 bool is_box(const Model& model) {
   for (const ModelVertex& v : model.vertices)
-    if (v.relation == Relation::rising || v.relation == Relation::above || v.relation == Relation::across) return false;
+    if (rises_above_main(v.relation)) return false;
   return true;
 }
 
@@ -499,8 +503,7 @@ std::vector<int> raised_tops_beside(const std::vector<Component>& comps, int mai
 bool a_part_tops_at(const Model& model, double z, const RecognitionParams& p) {
   for (std::size_t k = 0; k < model.vertices.size(); ++k) {
     const ModelVertex& v = model.vertices[k];
-    if (static_cast<int>(k) == model.main || v.type != ComponentType::vertical ||
-        (v.relation != Relation::above && v.relation != Relation::across && v.relation != Relation::rising))
+    if (static_cast<int>(k) == model.main || v.type != ComponentType::vertical || !rises_above_main(v.relation))
       continue;
     const TopRange top = top_range(v);
     if (z >= top.min - p.vertex_top_margin_m && z <= top.max + p.vertex_top_margin_m) return true;
@@ -758,7 +761,7 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
       // headboard (0.80 m at least). The price: a headboard whose top something hides is left
       // unmatched.
       if (v.type == ComponentType::vertical && c.type == ComponentType::vertical && !c.top_cut &&
-          (v.relation == Relation::above || v.relation == Relation::across || v.relation == Relation::rising) &&
+          rises_above_main(v.relation) &&
           c.z_max < top.min - p.vertex_top_margin_m)
         continue;
       const Vec2 d = c.center.head<2>() - h.center.head<2>();
