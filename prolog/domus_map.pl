@@ -271,8 +271,12 @@ check_cloud_arg(C) :-
 %   furniture (scene_recognition/3) and perceives it with the cloud
 %   (perceive/3).  Options: scene(+SceneOptions) for domus_scene/3 (e.g.
 %   [camera_height(1.2), pitch(30)]), recognise(+RecOptions) for
-%   recognition, and the options of perceive/3.  MapFromBase is checked
-%   before anything is extracted, with the errors of perceive/3.
+%   recognition, and the options of perceive/3 but cloud(_) (Cloud is that
+%   cloud).  MapFromBase is checked before anything is extracted, with the
+%   errors of perceive/3.
+%
+%   @error domain_error(perceive_cloud_option, cloud(C)) for a cloud(_)
+%   option.
 
 perceive_cloud(Cloud, MapFromBase, Options) :-
     map_from_base_matrix(MapFromBase, perceive_cloud/3, _),
