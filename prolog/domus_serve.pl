@@ -368,6 +368,26 @@ domus_serve_answer(Text, Status, Reply) :-
     Status = S0,
     Reply = R0.
 
+% one_term(+Text, -Goal, -Bindings): Text holds exactly one term (a final full stop allowed):
+% text after it ("place_for(glass, S, P). halt") is a syntax error, not dropped.
+one_term(Text, Goal, Bindings) :-
+    term_string(Goal, Text, [variable_names(Bindings)]),
+    (   Goal \== end_of_file, more_terms(Text)
+    ->  throw(error(syntax_error(one_query_only),
+                    context(domus_serve_answer/3, "the query holds more than one term")))
+    ;   true
+    ).
+
+% more_terms(+Text): a second term follows the first (read with a full stop added at the end,
+% as term_string/3 does not need one).
+more_terms(Text) :-
+    split_string(Text, "", " \t\r\n", [T0]),
+    (   sub_string(T0, _, 1, 0, ".") -> T = T0 ; string_concat(T0, " .", T) ),
+    setup_call_cleanup(open_string(T, In),
+                       catch(( read_term(In, _, []), read_term(In, Second, []) ), _, fail),
+                       close(In)),
+    Second \== end_of_file.
+
 answer(Text, 200, json(Pairs)) :-
     bracket_depth(Text, Depth),
     (   Depth > 1000
@@ -375,7 +395,7 @@ answer(Text, 200, json(Pairs)) :-
         http_error(400, bad_request, TooDeep)
     ;   true
     ),
-    (   catch(term_string(Goal, Text, [variable_names(Bindings)]), E, true)
+    (   catch(one_term(Text, Goal, Bindings), E, true)
     ->  true
     ;   E = error(syntax_error(end_of_file), _)
     ),
@@ -469,9 +489,10 @@ message_text(E, Msg) :-
 %   anything else (blobs such as clouds, dicts) as its written form.
 
 domus_serve_json(V, J) :-
-    (   var(V) -> J = null
+    (   var(V) -> J = @(null)                       % json_write/3's JSON null (an atom null is "null")
+    ;   cyclic_term(V) -> J = "<cyclic term>"      % as the C++ to_json; it would never end
     ;   integer(V) -> J = V
-    ;   float(V) -> ( V =:= V, abs(V) =\= inf -> J = V ; J = null )
+    ;   float(V) -> ( V =:= V, abs(V) =\= inf -> J = V ; J = @(null) )
     ;   number(V) -> J is float(V)
     ;   atom(V) -> atom_string(V, J)
     ;   string(V) -> J = V

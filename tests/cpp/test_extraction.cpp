@@ -672,6 +672,25 @@ TEST(InvalidPoints, AFloorGridTooLargeIsAnError) {
   EXPECT_EQ(domus::extract(c, P).points_above_floor, 2u);
 }
 
+// A cloud whose arrays disagree (built by hand) is a domain error, not a read past its end:
+// an organized cloud of 640 x 480 pixels holding 2 points, colours for fewer points than it has.
+// So is a transform that is no rigid motion (a zero matrix made every point invalid).
+TEST(InvalidPoints, ACloudWhoseArraysDisagreeIsAnError) {
+  Cloud c;
+  c.width = 640;
+  c.height = 480;
+  c.xyz = {Eigen::Vector3f(1, 0, 0.5), Eigen::Vector3f(1, 0.1f, 0.5)};
+  expect_error([&] { domus::extract(c); }, ErrorKind::domain, "cloud");
+  expect_error([&] { domus::estimate_levelling(c); }, ErrorKind::domain, "cloud");
+  c.width = 2;
+  c.height = 1;
+  c.rgb = {0xff0000};
+  expect_error([&] { domus::extract(c); }, ErrorKind::domain, "cloud");
+  c.rgb.clear();
+  EXPECT_EQ(domus::extract(c).points_above_floor, 2u);
+  expect_error([&] { domus::transform_cloud(c, Eigen::Matrix4d::Zero()); }, ErrorKind::domain, "transform");
+}
+
 // Valid points, but none above the floor cut (or all above max_height_m): no component, no error.
 TEST(InvalidPoints, NothingAboveTheFloor) {
   Cloud c;
@@ -1031,6 +1050,18 @@ TEST(Features, EmptyComponentIsAnError) {
   c.width = 1;
   domus::Component comp;
   expect_error([&] { domus::compute_features(c, comp, {}); }, ErrorKind::domain);
+  // an index of an invalid point, or of one beyond 1e4 m: a domain error (was std::length_error
+  // or std::bad_alloc from a grid sized by it)
+  c.xyz = {Eigen::Vector3f(1, 1, 1), Eigen::Vector3f(std::nanf(""), 0, 0), Eigen::Vector3f(1e30f, 0, 1)};
+  c.width = 3;
+  comp.indices = {0, 1};
+  expect_error([&] { domus::compute_features(c, comp, {}); }, ErrorKind::domain, "indices");
+  comp.indices = {0, 2};
+  expect_error([&] { domus::compute_features(c, comp, {}); }, ErrorKind::domain, "indices");
+  ExtractionParams zero;
+  zero.cell_m = 0;
+  comp.indices = {0};
+  expect_error([&] { domus::compute_features(c, comp, zero); }, ErrorKind::domain, "cell_m");
 }
 
 // ------------------------------------------------------------------ tops cut by the image

@@ -99,15 +99,25 @@ test(answer_of_a_refused_query) :-
     domus_serve_answer("place_for(", S2, json(R2)),
     assertion(S2 == 400), assertion(memberchk(error=syntax_error, R2)),
     catch(domus_serve_answer(_, _, _), E, true),
-    assertion(subsumes_term(error(instantiation_error, _), E)).
+    assertion(subsumes_term(error(instantiation_error, _), E)),
+    domus_serve_answer("place_for(glass, S, P). halt", S3, json(R3)),   % the rest was dropped
+    assertion(S3 == 400), assertion(memberchk(error=syntax_error, R3)),
+    X = f(X),                                                       % converting it never ended
+    domus_serve_json(X, JX),
+    assertion(JX == "<cyclic term>").
 
-% NaN and infinities are null wherever they stand (a point's NaN gave [NaN, 0, 0], no JSON).
+% NaN and infinities are JSON null wherever they stand (a point's NaN gave [NaN, 0, 0], no JSON;
+% a NaN elsewhere gave the string "null").
 test(json_of_non_finite_numbers) :-
     NaN is nan,
     domus_serve_json(point(NaN, 0, 1.5), J),
-    assertion(J == [null, 0, 1.5]),
+    assertion(J == [@(null), 0, 1.5]),
     domus_serve_json([NaN, f(NaN)], J2),
-    assertion(J2 == [null, json([name="f", args=[null]])]).
+    assertion(J2 == [@(null), json([name="f", args=[@(null)]])]),
+    with_output_to(string(Text), json_write(current_output, J, [width(0)])),
+    atom_string(TextA, Text),
+    atom_json_term(TextA, Back, []),                % read back: JSON null, not a string
+    assertion(Back == [@(null), 0, 1.5]).
 
 test(health) :-
     request(get, '/health', none, 200, J),

@@ -35,4 +35,10 @@ struct Cloud {
   }
 };
 
+// Throws domus::Error(domain, culprit "cloud") unless the cloud's arrays agree: an organized
+// cloud has width * height points, and rgb and label are empty or one per point. A cloud
+// built by hand that breaks this would be read past its end (input.cpp). (The width of an
+// unorganized cloud is not read by any algorithm.)
+void check_cloud_shape(const Cloud& cloud);
+
 }  // namespace domus

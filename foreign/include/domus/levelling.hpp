@@ -51,6 +51,8 @@ void validate(const LevellingParams& params);
 Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& params = {});
 
 // Applies T to every valid point, keeping invalid points as NaN (organization preserved).
+// Throws domus::Error(domain) for a cloud whose arrays disagree (check_cloud_shape) or a T
+// that is no rigid motion (check_rigid_transform).
 Cloud transform_cloud(const Cloud& cloud, const Eigen::Matrix4d& T);
 
 // Reads 16 whitespace- or comma-separated numbers (row-major, sensor -> base).

@@ -605,6 +605,7 @@ ExtractionParams effective_params(const Cloud& cloud, const ExtractionParams& pa
 }
 
 Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
+  check_cloud_shape(cloud);
   const ExtractionParams P = effective_params(cloud, params);
   Extraction X;
   const auto t_all = Clock::now();
@@ -1417,6 +1418,7 @@ Pinhole fit_pinhole(const Cloud& base, const Eigen::Matrix3d& Rt, const Eigen::V
 // hidden when at least 3 points, and at least half of those decided, are. A side border ends
 // the walk undecided (it cuts a side, not the top). Each plane costs at most 16 x 13 pixels.
 void mark_hidden_tops(const Cloud& base, const Eigen::Matrix4d& sensor_to_base, std::vector<Component>& comps) {
+  check_cloud_shape(base);
   const Eigen::Matrix3d Rt = sensor_to_base.topLeftCorner<3, 3>().transpose();
   const Eigen::Vector3d t = sensor_to_base.topRightCorner<3, 1>();
   bool fitted = false;

@@ -113,6 +113,10 @@ void compute_extent(PointSpan pts, const Moments& box, Component& c, const Extra
   const int a0 = static_cast<int>(std::floor(amin * inv)), b0 = static_cast<int>(std::floor(bmin * inv));
   const int aw = static_cast<int>(std::floor(amax * inv)) - a0 + 1;
   const int bh = static_cast<int>(std::floor(bmax * inv)) - b0 + 1;
+  // A component larger than the extraction can give (points built by hand, far apart) must
+  // not size a grid of billions of cells: 64 M cells (8 MB of bits) at most.
+  if (!(static_cast<double>(aw) * static_cast<double>(bh) <= 64e6))
+    throw Error(ErrorKind::domain, "a component spanning more than 64 M cells of cell_m on its own plane", "cell_m");
   static thread_local BitGrid mask;  // scratch kept per thread between calls
   mask.reset(a0 - pad, b0 - pad, aw + 2 * pad, bh + 2 * pad);
   const int nxcol = static_cast<int>(std::floor((xmax - xmin) / cell)) + 1;
@@ -156,7 +160,13 @@ std::vector<Eigen::Vector3f> gather(const Cloud& cloud, const std::vector<std::u
   for (std::uint32_t i : indices) {
     if (i >= cloud.xyz.size())
       throw Error(ErrorKind::domain, "component index " + std::to_string(i) + " outside the cloud", "indices");
-    pts.push_back(cloud.xyz[i]);
+    // a component's points are measured points: finite and within the extraction's range
+    // (larger coordinates overflow the own-plane grid's cell numbers)
+    const Eigen::Vector3f& p = cloud.xyz[i];
+    if (!Cloud::valid(p) || !(p.cwiseAbs().maxCoeff() <= 1e4f))
+      throw Error(ErrorKind::domain,
+                  "component index " + std::to_string(i) + " is an invalid point or one beyond 1e4 m", "indices");
+    pts.push_back(p);
   }
   return pts;
 }
@@ -164,6 +174,7 @@ std::vector<Eigen::Vector3f> gather(const Cloud& cloud, const std::vector<std::u
 }  // namespace detail
 
 void compute_features(const Cloud& cloud, Component& c, const ExtractionParams& P) {
+  validate(P);  // cell_m and closing_cells size the own-plane grid
   const std::vector<Eigen::Vector3f> pts = detail::gather(cloud, c.indices);
   const detail::Moments m = detail::moments(pts);
   detail::shape_from_moments(m, c);

@@ -30,6 +30,20 @@
 #include "input_detail.hpp"
 
 namespace domus {
+
+void check_cloud_shape(const Cloud& c) {
+  const std::string what = c.source.empty() ? std::string("cloud") : c.source;
+  const std::size_t n = c.xyz.size();
+  if (c.organized() && static_cast<std::size_t>(c.width) * c.height != n)
+    throw Error(ErrorKind::domain,
+                what + ": an organized cloud of " + std::to_string(c.width) + " x " + std::to_string(c.height) +
+                    " pixels holds " + std::to_string(n) + " points",
+                "cloud");
+  if (!c.rgb.empty() && c.rgb.size() != n)
+    throw Error(ErrorKind::domain, what + ": " + std::to_string(c.rgb.size()) + " colours for " + std::to_string(n) + " points", "cloud");
+  if (!c.label.empty() && c.label.size() != n)
+    throw Error(ErrorKind::domain, what + ": " + std::to_string(c.label.size()) + " labels for " + std::to_string(n) + " points", "cloud");
+}
 namespace input_detail {
 
 std::uintmax_t require_readable_file(const std::string& path) {

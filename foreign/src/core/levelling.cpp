@@ -288,6 +288,7 @@ void validate(const LevellingParams& P) {
 }
 
 Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& P) {
+  check_cloud_shape(cloud);
   validate(P);
   Levelling L;
   if (P.frame == InputFrame::base) {
@@ -352,6 +353,8 @@ Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& P) {
 }
 
 Cloud transform_cloud(const Cloud& in, const Eigen::Matrix4d& T) {
+  check_cloud_shape(in);
+  check_rigid_transform(T);  // a zero, scaled or NaN matrix made every point invalid, silently
   Cloud out;
   out.width = in.width;
   out.height = in.height;

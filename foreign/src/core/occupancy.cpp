@@ -116,6 +116,7 @@ void validate_grid(const OccupancyGrid& g) {
 
 OccupancyGrid surface_occupancy(const Cloud& cloud, const Eigen::Matrix4d& T, const SurfacePlane& plane,
                                 const OccupancyParams& p) {
+  check_cloud_shape(cloud);
   check_rigid_transform(T);  // a scaled or sheared matrix would give a grid of the wrong size
   if (!(p.cell_m >= 0.005 && p.cell_m <= 0.2)) domain("occupancy cell must be in [0.005, 0.2] m", "cell");
   if (!(p.min_above_m >= 0) || !finite(p.min_above_m)) domain("min_above must be >= 0 m", "min_above");
@@ -335,6 +336,7 @@ std::vector<ClutterBlob> clutter_blobs(const OccupancyGrid& g) {
 std::vector<std::pair<std::uint32_t, std::size_t>> labels_near(const Cloud& cloud, const Eigen::Matrix4d& T,
                                                                const Eigen::Vector2d& centre, double radius_m,
                                                                double z_min_m, double z_max_m) {
+  check_cloud_shape(cloud);
   if (!(radius_m > 0) || !finite(radius_m)) domain("radius must be > 0 m", "radius");
   if (!T.allFinite() || !centre.allFinite()) domain("the transform and the centre must be finite", "transform");
   std::vector<std::pair<std::uint32_t, std::size_t>> out;
