@@ -502,6 +502,18 @@ TEST(Recognition, LegsAtTheCornersShowThePlaneWhole) {
   EXPECT_TRUE(has_candidate(domus::recognise_main(inner, 0, models(), {}), "centre_table"));
 }
 
+// Indices given by the caller must name a component, a model and a view: a domus::Error (a
+// bad adjacent index read past the components, a bad main one threw std::out_of_range).
+TEST(Recognition, BadIndicesAreErrors) {
+  REQUIRE_MODELS();
+  const std::vector<domus::Component> cs = {plane("h0", 2.0, 0.0, 0.45, 0.45, 0.46)};
+  EXPECT_THROW(domus::match_view(cs, 0, {12345}, models(), 0, 0, {}), domus::Error);
+  EXPECT_THROW(domus::match_view(cs, 0, {}, models(), 99, 0, {}), domus::Error);
+  EXPECT_THROW(domus::match_view(cs, 0, {}, models(), 0, 99, {}), domus::Error);
+  EXPECT_THROW(domus::recognise_main(cs, 3, models(), {}), domus::Error);
+  EXPECT_NO_THROW(domus::match_view(cs, 0, {}, models(), 0, 0, {}));
+}
+
 TEST(Recognition, ParamsValidated) {
   using P = domus::RecognitionParams;
   const std::vector<std::function<void(P&)>> bad = {

@@ -511,6 +511,15 @@ bool a_part_tops_at(const Model& model, double z, const RecognitionParams& p) {
   return false;
 }
 
+// An index the caller gives (a main component, a model, a view, an adjacent component) must
+// name one: a domus::Error, not std::out_of_range or a read past the end.
+void check_index(int i, std::size_t n, const char* what) {
+  if (i < 0 || static_cast<std::size_t>(i) >= n)
+    throw Error(ErrorKind::domain, std::string("recognition: ") + what + " index " + std::to_string(i) + " is not in [0, " +
+                                       std::to_string(n) + ")",
+                what);
+}
+
 }  // namespace
 
 void validate(const RecognitionParams& p) {
@@ -586,9 +595,13 @@ std::vector<int> adjacent_components(const std::vector<Component>& comps, int ma
 Hypothesis match_view(const std::vector<Component>& comps, int main, const std::vector<int>& adjacent,
                       const std::vector<Model>& models, int model_index, int view_index,
                       const RecognitionParams& p) {
-  const Model& model = models.at(static_cast<std::size_t>(model_index));
-  const ModelView& view = model.views.at(static_cast<std::size_t>(view_index));
-  const Component& h = comps.at(static_cast<std::size_t>(main));
+  check_index(main, comps.size(), "main");
+  check_index(model_index, models.size(), "model");
+  check_index(view_index, models[static_cast<std::size_t>(model_index)].views.size(), "view");
+  for (int a : adjacent) check_index(a, comps.size(), "adjacent");
+  const Model& model = models[static_cast<std::size_t>(model_index)];
+  const ModelView& view = model.views[static_cast<std::size_t>(view_index)];
+  const Component& h = comps[static_cast<std::size_t>(main)];
   Hypothesis hyp;
   hyp.model = model_index;
   hyp.view = view_index;
@@ -861,9 +874,10 @@ Hypothesis match_view(const std::vector<Component>& comps, int main, const std::
 
 Detection recognise_main(const std::vector<Component>& comps, int main, const std::vector<Model>& models,
                          const RecognitionParams& p, bool apply_threshold) {
+  check_index(main, comps.size(), "main");
   Detection d;
   d.main_component = main;
-  const Component& h = comps.at(static_cast<std::size_t>(main));
+  const Component& h = comps[static_cast<std::size_t>(main)];
   // The centre of the smallest rectangle around the main plane's footprint, not the mean of
   // its points (a plane seen at a slant has many more points on its near side: their mean
   // leans towards the robot by 0.3 m on a dining table 3.5 m away) nor the centre of its area
