@@ -900,3 +900,23 @@ option_value(Name, Options, Default, Value) :-
 
 domus_clutter_blobs(Grid, Blobs) :-
     '$domus_clutter_blobs'(Grid, domus_clutter_blobs/2, Blobs).
+
+% query_term(+Text, -Goal, -Bindings): the one term of a query text (a final full stop
+% allowed), for domus_serve's /ask and the C++ KnowledgeBase::ask: text after it
+% ("place_for(glass, S, P). halt") is a syntax error, not dropped.
+query_term(Text, Goal, Bindings) :-
+    term_string(Goal, Text, [variable_names(Bindings)]),
+    (   Goal \== end_of_file, more_terms(Text)
+    ->  throw(error(syntax_error(one_query_only), context(_, "the query holds more than one term")))
+    ;   true
+    ).
+
+% more_terms(+Text): a second term follows the first (read with a full stop added at the end,
+% as term_string/3 does not need one).
+more_terms(Text) :-
+    split_string(Text, "", " \t\r\n", [T0]),
+    (   sub_string(T0, _, 1, 0, ".") -> T = T0 ; string_concat(T0, " .", T) ),
+    setup_call_cleanup(open_string(T, In),
+                       catch(( read_term(In, _, []), read_term(In, Second, []) ), _, fail),
+                       close(In)),
+    Second \== end_of_file.

@@ -368,26 +368,6 @@ domus_serve_answer(Text, Status, Reply) :-
     Status = S0,
     Reply = R0.
 
-% one_term(+Text, -Goal, -Bindings): Text holds exactly one term (a final full stop allowed):
-% text after it ("place_for(glass, S, P). halt") is a syntax error, not dropped.
-one_term(Text, Goal, Bindings) :-
-    term_string(Goal, Text, [variable_names(Bindings)]),
-    (   Goal \== end_of_file, more_terms(Text)
-    ->  throw(error(syntax_error(one_query_only),
-                    context(domus_serve_answer/3, "the query holds more than one term")))
-    ;   true
-    ).
-
-% more_terms(+Text): a second term follows the first (read with a full stop added at the end,
-% as term_string/3 does not need one).
-more_terms(Text) :-
-    split_string(Text, "", " \t\r\n", [T0]),
-    (   sub_string(T0, _, 1, 0, ".") -> T = T0 ; string_concat(T0, " .", T) ),
-    setup_call_cleanup(open_string(T, In),
-                       catch(( read_term(In, _, []), read_term(In, Second, []) ), _, fail),
-                       close(In)),
-    Second \== end_of_file.
-
 answer(Text, 200, json(Pairs)) :-
     bracket_depth(Text, Depth),
     (   Depth > 1000
@@ -395,7 +375,7 @@ answer(Text, 200, json(Pairs)) :-
         http_error(400, bad_request, TooDeep)
     ;   true
     ),
-    (   catch(one_term(Text, Goal, Bindings), E, true)
+    (   catch(domus:query_term(Text, Goal, Bindings), E, true)
     ->  true
     ;   E = error(syntax_error(end_of_file), _)
     ),

@@ -175,6 +175,29 @@ TEST(KnowledgeBase, PrologErrorsBecomePrologError) {
   }
   EXPECT_THROW(kb().ask("no_such_predicate_anywhere(1)"), PrologError);
   EXPECT_THROW(kb().ask("   "), PrologError);
+  // Text after the goal is a syntax error (it was dropped: "X = 1. Y = 2" gave X only).
+  EXPECT_THROW(kb().ask("X = 1. Y = 2"), PrologError);
+  // A query cannot end the program that embeds the knowledge base (halt(3) exited it).
+  try {
+    kb().ask("halt(3)");
+    FAIL() << "no PrologError";
+  } catch (const PrologError& e) {
+    EXPECT_EQ(e.term().args()[0].name(), "permission_error") << e.term_text();
+  }
+  EXPECT_EQ(kb().ask("catch(halt, error(permission_error(halt, _, _), _), true)").size(), 1u);
+  // An answer nested 30,000 deep is converted down to 10,000 levels (it overflowed the stack).
+  {
+    const auto sols = kb().ask("length(L, 30000), foldl([_, A, f(A)]>>true, L, x, X)");
+    ASSERT_EQ(sols.size(), 1u);
+    const Value* v = &sols[0].at("X");
+    int depth = 0;
+    while (v->is_compound() && v->name() == "f") {
+      v = &v->args()[0];
+      ++depth;
+    }
+    EXPECT_EQ(depth, 10001);
+    EXPECT_EQ(v->kind(), Value::Kind::Other);
+  }
   // A user's throw/1 with any ball.
   try {
     kb().ask("throw(my_ball(42))");

@@ -45,11 +45,21 @@ Loaded from a string by libdomus_kb when SWI-Prolog starts inside a C++ program.
 :- multifile load_models/1, load_map/1.
 :- dynamic load_models/1, load_map/1.
 
+% A query (or a file loaded) must not end the program that embeds the knowledge base: halt/0,1
+% called from user (where queries run) raise a permission error. The C++ side shuts
+% SWI-Prolog down with PL_cleanup, which does not call them.
+:- user:redefine_system_predicate(halt(_)).
+:- user:redefine_system_predicate(halt).
+user:halt(Status) :-
+    throw(error(permission_error(halt, prolog, Status),
+                context(halt/1, "a knowledge-base query cannot end the program that embeds it"))).
+user:halt :- user:halt(0).
+
 %!  solve(+Text, +Module, -Names, -Values) is nondet.
 %   Parses Text as a goal and calls it in Module; Names are the names of its variables
 %   that do not start with an underscore, Values their values (in the same order).
 solve(Text, Module, Names, Values) :-
-    term_string(Goal, Text, [variable_names(Bindings)]),
+    domus:query_term(Text, Goal, Bindings),
     (   Goal == end_of_file
     ->  throw(error(domain_error(goal_text, Text), context(_, "the goal text is empty")))
     ;   true
@@ -234,9 +244,14 @@ std::string term_chars(term_t t, unsigned flags) {
   return std::string(s, len);
 }
 
-Value to_value(term_t t);
+// Terms deeper than this are not converted (each level is a C++ frame here, in the Value's
+// destructor and in to_json): the deeper part becomes Value::other (30,000 levels overflowed
+// the stack of the host program).
+constexpr int kMaxValueDepth = 10000;
 
-Value to_compound(term_t t) {
+Value to_value(term_t t, int depth = 0);
+
+Value to_compound(term_t t, int depth) {
   atom_t name;
   size_t arity;
   if (!PL_get_name_arity(t, &name, &arity)) return Value::other(term_chars(t, CVT_WRITEQ));
@@ -254,7 +269,7 @@ Value to_compound(term_t t) {
   args.reserve(arity);
   for (size_t i = 1; i <= arity; ++i) {
     _PL_get_arg(i, t, a);
-    args.push_back(to_value(a));
+    args.push_back(to_value(a, depth + 1));
   }
   std::string n;
   if (nm) {
@@ -269,7 +284,8 @@ Value to_compound(term_t t) {
   return Value::compound(std::move(n), std::move(args));
 }
 
-Value to_value(term_t t) {
+Value to_value(term_t t, int depth) {
+  if (depth > kMaxValueDepth) return Value::other("<term nested more than 10000 deep>");
   switch (PL_term_type(t)) {
     case PL_VARIABLE: return Value::variable(term_chars(t, CVT_VARIABLE));
     case PL_INTEGER: {
@@ -287,15 +303,15 @@ Value to_value(term_t t) {
     case PL_NIL: return Value::list({});
     case PL_LIST_PAIR: {
       size_t len = 0;
-      if (PL_skip_list(t, 0, &len) != PL_LIST) return to_compound(t);
+      if (PL_skip_list(t, 0, &len) != PL_LIST) return to_compound(t, depth);
       std::vector<Value> items;
       items.reserve(len);
       term_t list = PL_copy_term_ref(t);
       term_t head = PL_new_term_ref();
-      while (PL_get_list(list, head, list)) items.push_back(to_value(head));
+      while (PL_get_list(list, head, list)) items.push_back(to_value(head, depth + 1));
       return Value::list(std::move(items));
     }
-    case PL_TERM: return to_compound(t);
+    case PL_TERM: return to_compound(t, depth);
     default: return Value::other(term_chars(t, CVT_WRITEQ));  // blobs, rationals, dicts
   }
 }
