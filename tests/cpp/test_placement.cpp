@@ -118,6 +118,7 @@ TEST(PlaceIndex, TiltedPlaneGivesTheHeightAtTheSpot) {
   domus::PlaceSurface s = surface("t", "it", free_rect(20, 20), 1.0);
   s.normal = Eigen::Vector3d(0.1, 0.0, 1.0).normalized();
   index.put(s);
+  EXPECT_THROW(index.rank(Eigen::Vector2d(std::nan(""), 0.0)), domus::Error);  // gave NaN scores
   const auto r = index.rank(std::nullopt);
   ASSERT_EQ(r.size(), 1u);
   const Eigen::Vector2d d = r[0].spot.point - s.centre.head<2>();
@@ -152,6 +153,12 @@ TEST(PlaceIndex, BadInputIsADomainError) {
   w = {};
   w.nearness = std::nan("");
   EXPECT_THROW(domus::place_score(w, 1, 1, 1), domus::Error);
+  // NaN, a negative area or distance are errors, not a NaN or infinite score
+  const domus::PlaceWeights ok;
+  EXPECT_THROW(domus::place_score(ok, std::nan(""), 1, 1), domus::Error);
+  EXPECT_THROW(domus::place_score(ok, 1, -1, 1), domus::Error);
+  EXPECT_THROW(domus::place_score(ok, 1, 1, -1), domus::Error);
+  EXPECT_TRUE(std::isfinite(domus::place_score(ok, 1, 1, 1)));
   domus::PlaceIndex index;
   domus::PlaceSurface s = surface("v", "iv", free_rect(20, 20), 1.0);
   s.normal = Eigen::Vector3d::UnitX();  // a wall is no supporting surface

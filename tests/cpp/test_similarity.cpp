@@ -96,6 +96,10 @@ TEST(ComponentSimilarity, EarlierPaperEq1To4) {
   EXPECT_NEAR(s.terms[1], 0.5, 1e-12);
   EXPECT_NEAR(s.terms[2], 0.75, 1e-12);
   EXPECT_NEAR(s.similarity, 0.5 * 0.95 + 0.25 * 0.5 + 0.25 * 0.75, 1e-12);
+  // a NaN height matches nothing, as with the core paper's method (it gave a NaN similarity)
+  const auto n = domus::component_similarity(seat, comp(ComponentType::horizontal, std::nan(""), 0.03, 0.25), p);
+  EXPECT_EQ(n.terms[0], 0.0);
+  EXPECT_NEAR(n.similarity, 0.25 * 0.5 + 0.25 * 0.75, 1e-12);
 }
 
 TEST(GraphSimilarity, Eq9UnmatchedCountZero) {
@@ -105,6 +109,7 @@ TEST(GraphSimilarity, Eq9UnmatchedCountZero) {
   const double s = domus::graph_similarity({wt, wl, wl, wl, wl}, {0.8743, 0.7015, 0, 0, 0});
   EXPECT_NEAR(s, wt * 0.8743 + wl * 0.7015, 1e-12);
   EXPECT_THROW(domus::graph_similarity({0.5, 0.5}, {1.0}), domus::Error);
+  EXPECT_THROW(domus::graph_similarity({std::nan("")}, {1.0}), domus::Error);  // was NaN
 }
 
 TEST(SimilarityParams, Validation) {

@@ -34,6 +34,9 @@ double score_of(const PlaceWeights& w, double flatness_term, double free_area_m2
 
 double place_score(const PlaceWeights& w, double flatness_term, double free_area_m2, double distance_m) {
   check_weights(w);
+  if (!(flatness_term >= 0 && flatness_term <= 1)) domain("the flatness term must lie in [0, 1]", "flatness_term");
+  if (!(free_area_m2 >= 0) || !std::isfinite(free_area_m2)) domain("the free area must be finite and >= 0 m^2", "free_area");
+  if (!(distance_m >= 0) || !std::isfinite(distance_m)) domain("the distance must be finite and >= 0 m", "distance");
   return score_of(w, flatness_term, free_area_m2, distance_m);
 }
 
@@ -70,6 +73,7 @@ std::size_t PlaceIndex::remove_instance(const std::string& instance) {
 }
 
 std::vector<RankedPlace> PlaceIndex::rank(const std::optional<Eigen::Vector2d>& robot) const {
+  if (robot && !robot->allFinite()) domain("the robot's position must be finite", "robot");
   std::vector<RankedPlace> out;
   out.reserve(by_order_.size());
   for (const auto& [order, s] : by_order_) {

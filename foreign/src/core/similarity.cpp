@@ -48,7 +48,8 @@ ComponentScore component_similarity(const ModelVertex& v, const Component& c,
                feature_distance(v.area, c.area)};
     s.similarity = 1.0 - (w[0] * s.terms[0] + w[1] * s.terms[1] + w[2] * s.terms[2]);
   } else {
-    auto clamp01 = [](double x) { return std::clamp(x, 0.0, 1.0); };
+    // a feature that is not finite matches nothing (std::clamp passed NaN through)
+    auto clamp01 = [](double x) { return std::isfinite(x) ? std::clamp(x, 0.0, 1.0) : 0.0; };
     auto rel = [&](double m, double x) {
       return m > 0 ? clamp01(1.0 - std::abs(m - x) / m) : (m == x ? 1.0 : 0.0);
     };
@@ -64,7 +65,11 @@ double graph_similarity(const std::vector<double>& weights, const std::vector<do
   if (weights.size() != sims.size())
     throw Error(ErrorKind::domain, "graph_similarity: as many similarities as weights are needed", "similarities");
   double s = 0;
-  for (std::size_t i = 0; i < weights.size(); ++i) s += weights[i] * sims[i];
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    if (!std::isfinite(weights[i]) || !std::isfinite(sims[i]))
+      throw Error(ErrorKind::domain, "graph_similarity: weights and similarities must be finite", "similarities");
+    s += weights[i] * sims[i];
+  }
   return s;
 }
 
