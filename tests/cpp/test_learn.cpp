@@ -134,6 +134,18 @@ double score_of(const std::string& pcd, const fs::path& models, const std::strin
 
 // ---------------------------------------------------------------- the core
 
+// A voxel below a millimetre is refused by the parameter check (PCL's voxel grid overflowed and
+// the merge then found no plane).
+TEST(Learn, TinyVoxelIsAParameterError) {
+  LearnParams p;
+  p.voxel_m = 1e-9;
+  EXPECT_THROW(domus::validate(p), domus::Error);
+  p = {};
+  p.icp_voxel_m = 1e-9;
+  EXPECT_THROW(domus::validate(p), domus::Error);
+  EXPECT_NO_THROW(domus::validate(LearnParams{}));
+}
+
 TEST(Learn, TableFromThreeViewsWithPoses) {
   std::vector<LearnView> views;
   int k = 0;

@@ -203,6 +203,7 @@ TEST(Params, BadNamesAndValuesAreDomainErrors) {
       {"cell_m", "nan", "finite"},
       {"cell_m", "1e999", "finite"},
       {"cell_m", "0.1x", "0.1x"},
+      {"cell_m", "0x10", "needs a finite number"},  // hexadecimal (strtod read 16)
       {"cluster_gap_cells", "1.5", "needs an integer"},
       {"cluster_gap_cells", "99999999999", "out of the range of an int"},
       {"min_leg_points", "-3", "must be >= 0"},

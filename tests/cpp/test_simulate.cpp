@@ -516,6 +516,18 @@ TEST(Simulate, MeshFromTheApartment) {
   bad.mesh_path = "/nonexistent.ply";
   s.furniture = {bad};
   EXPECT_THROW(simulate(s), Error);
+  // a description built in C++ gets the checks of a scene file: a scaled pose, an empty range
+  // and no baseline gave a cloud without a valid point
+  SceneDescription t;
+  t.camera.pose = Eigen::Matrix4d::Identity() * 4.0;
+  EXPECT_THROW(simulate(t), Error);
+  t = {};
+  t.sensor.min_range_m = 10;
+  t.sensor.max_range_m = 1;
+  EXPECT_THROW(simulate(t), Error);
+  t = {};
+  t.sensor.baseline_m = 0;
+  EXPECT_THROW(simulate(t), Error);
 }
 
 namespace {

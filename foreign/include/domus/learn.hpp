@@ -27,7 +27,7 @@ struct LearnParams {
   double crop_margin_m = 0.35;   // the piece = points above the floor cut whose floor projection
                                  //   lies within this of the view's largest horizontal plane [m]
   // --- registration (each view onto the merged cloud, x, y and yaw only: views are levelled) ---
-  double icp_voxel_m = 0.02;            // views and merged cloud downsampled to this for ICP [m]
+  double icp_voxel_m = 0.02;            // views and merged cloud downsampled to this for ICP, >= 0.001 [m]
   double icp_max_correspondence_m = 0.15;  // first ICP pass; a second pass uses a third of it [m]
   int icp_max_iterations = 60;          // per pass
   double coarse_yaw_step_deg = 15;      // unknown poses: initial yaws tried about the main plane
@@ -38,7 +38,7 @@ struct LearnParams {
                                         //   view's piece points are inliers ...
   double max_rms_m = 0.02;              // ... and their RMS distance is at most this [m]
   // --- the merged cloud ---
-  double voxel_m = 0.01;                // voxel grid leaf of the merged cloud [m]
+  double voxel_m = 0.01;                // voxel grid leaf of the merged cloud, 0.001-0.1 [m]
   // --- correspondences between the merged components and those of each view ---
   double match_distance_m = 0.12;       // a view's component centre within this of the merged
                                         //   component's footprint (same type) [m]

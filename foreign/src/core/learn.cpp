@@ -271,14 +271,14 @@ void validate(const LearnParams& p) {
   auto pos = [](double v) { return std::isfinite(v) && v > 0; };
   auto nonneg = [](double v) { return std::isfinite(v) && v >= 0; };
   check(nonneg(p.crop_margin_m), "crop_margin_m");
-  check(pos(p.icp_voxel_m), "icp_voxel_m");
+  check(p.icp_voxel_m >= 1e-3 && std::isfinite(p.icp_voxel_m), "icp_voxel_m");
   check(pos(p.icp_max_correspondence_m), "icp_max_correspondence_m");
   check(p.icp_max_iterations >= 1 && p.icp_max_iterations <= 10000, "icp_max_iterations");
   check(pos(p.coarse_yaw_step_deg) && p.coarse_yaw_step_deg <= 180, "coarse_yaw_step_deg");
   check(pos(p.inlier_distance_m), "inlier_distance_m");
   check(p.min_overlap >= 0 && p.min_overlap <= 1, "min_overlap");
   check(pos(p.max_rms_m), "max_rms_m");
-  check(pos(p.voxel_m) && p.voxel_m <= 0.1, "voxel_m");
+  check(p.voxel_m >= 1e-3 && p.voxel_m <= 0.1, "voxel_m");  // below 1 mm PCL's voxel grid overflows
   check(pos(p.match_distance_m), "match_distance_m");
   check(p.match_normal_deg >= 0 && p.match_normal_deg <= 90, "match_normal_deg");
   check(nonneg(p.min_height_eps_m), "min_height_eps_m");

@@ -206,7 +206,9 @@ void set_param_text(const ParamInfo& p, ExtractionParams& ex, LevellingParams& l
   switch (p.kind) {
     case ParamKind::real: {
       const double d = std::strtod(s, &end);
-      if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(d))
+      // decimal only: strtod also reads hexadecimal ("0x10" is 16), "inf" and "nan"
+      const bool decimal = text.find_first_of("xXpP") == std::string::npos;
+      if (text.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(d) || !decimal)
         bad(p, "needs a finite number" + unit_text(p) + ", got '" + text + "'");
       set_param_value(p, ex, lv, d);
       return;

@@ -185,7 +185,14 @@ SimResult simulate(const SceneDescription& scene) {
   const auto& sm = scene.sensor;
   if (cam.width < 8 || cam.height < 8 || cam.width > 8192 || cam.height > 8192)
     throw Error(ErrorKind::domain, "camera width/height must be in [8, 8192] pixels", "width");
+  // The checks of a scene file (parse_scene), for a description built in C++: without them a
+  // scaled pose or an empty range gave a cloud with no valid point and no error.
+  if (!(sm.min_range_m >= 0) || !(sm.max_range_m > sm.min_range_m))
+    throw Error(ErrorKind::domain, "sensor ranges need 0 <= min_range_m < max_range_m", "max_range_m");
+  if (!(sm.baseline_m > 0) || !std::isfinite(sm.baseline_m))
+    throw Error(ErrorKind::domain, "sensor baseline_m must be > 0 m", "baseline_m");
   const Eigen::Matrix4d T = cam.sensor_to_base();
+  check_rigid_transform(T);
   const Eigen::Matrix3f R = T.block<3, 3>(0, 0).cast<float>();
   const Eigen::Vector3f o = T.block<3, 1>(0, 3).cast<float>();
   const int W = cam.width, H = cam.height;
