@@ -123,7 +123,9 @@ domus_serve(Options) :-
             ->  load_map(File)
             ;   true
             ),
-            http_server(http_dispatch, [port(Host:Port), workers(Workers)]) ),
+            % timeout: a connection that sends nothing (or stops mid-body) for that long is closed,
+    % so that as many idle connections as workers cannot hold the service (60 s by default)
+    http_server(http_dispatch, [port(Host:Port), workers(Workers), timeout(10)]) ),
           E,
           ( retractall(setting_(_, _)),
             forall(member(N-V, Before), assertz(setting_(N, V))),
@@ -286,6 +288,10 @@ body_length(Request, Max, Len) :-
     (   memberchk(content_length(Len), Request)
     ->  true
     ;   http_error(411, length_required, "the request needs a Content-Length header")
+    ),
+    (   integer(Len), Len >= 0
+    ->  true
+    ;   http_error(400, bad_request, "the Content-Length header must be a byte count >= 0")
     ),
     (   Len > Max
     ->  format(string(Msg), "the body has ~D bytes; at most ~D are accepted", [Len, Max]),
