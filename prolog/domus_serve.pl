@@ -526,7 +526,27 @@ perceive_file(Search, File) :-
     pose_param(Search, Pose),
     setting(perceive_time_limit, Limit),
     catch(call_with_time_limit(Limit, with_mutex(domus_serve_perceive, perceive_once(File, Pose))),
-          E, goal_error(E, Limit)).
+          E, perceive_error(E, File, Limit)).
+
+% perceive_error(+E, +TmpFile, +Limit): as goal_error/2, with the upload named as such (not the
+% server's temporary file), and a cloud that could not be levelled (no floor found) a 422: the
+% request was sound, the map could not take it.
+perceive_error(E, File, Limit) :-
+    (   E = error(Formal, _), Formal \= existence_error(procedure, _)
+    ->  message_text(E, Msg0),
+        atomic_list_concat(Parts, File, Msg0),
+        atomic_list_concat(Parts, 'the upload', MsgA),
+        atom_string(MsgA, Msg),
+        (   Formal = domain_error(floor, _)
+        ->  http_error(422, not_perceived, Msg)
+        ;   client_error(Formal)
+        ->  http_error(400, bad_request, Msg)
+        ;   Formal = resource_error(_)
+        ->  http_error(503, resource_error, Msg)
+        ;   http_error(500, internal_error, Msg)
+        )
+    ;   goal_error(E, Limit)
+    ).
 
 perceive_once(File, Pose) :-
     (   perceive(File, Pose)

@@ -248,7 +248,9 @@ test(perceive_bad_requests) :-
     request(post, '/perceive?format=pcd', "not a cloud", Status, J3),     % corrupt file
     assertion(Status == 400),
     assertion(sub_string(J3.message, _, _, _, "cloud_file")
-             ; sub_string(J3.message, _, _, _, "cloud")).
+             ; sub_string(J3.message, _, _, _, "cloud")),
+    assertion(sub_string(J3.message, _, _, _, "the upload")),        % not the server's temp file
+    assertion(\+ sub_string(J3.message, _, _, _, "/tmp")).
 
 test(oversized_upload) :-
     root_dir(Root),
