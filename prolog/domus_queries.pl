@@ -740,7 +740,7 @@ query_options(Options, PI, Q) :-
            (   var(O) -> instantiation_error(O)
            ;   \+ \+ query_option(O) -> true
            ;   throw(error(domain_error(query_option, O),
-                           context(PI, "known: max_tilt_deg, max_flat_dev, reach, clutter_margin, edge_margin, unrecognised")))
+                           context(PI, "known: max_tilt_deg(D), max_flat_dev(M), reach(Min, Max), clutter_margin(M), edge_margin(M), unrecognised(Bool)")))
            )),
     (   memberchk(unrecognised(U0), Options)
     ->  must_be(boolean, U0), U = U0
