@@ -337,9 +337,26 @@ query_text(Text, Query) :-
     ;   http_error(400, malformed_json, "the body is not valid JSON")
     ),
     (   JSON = json(Pairs), memberchk(query=Q, Pairs), ( string(Q) ; atom(Q) )
-    ->  atom_string(Q, Query)
+    ->  atom_string(Q, Query0)
     ;   http_error(400, bad_request, "the body must be a JSON object with a string \"query\"")
+    ),
+    string_codes(Query0, Codes0),
+    (   utf16_pairs(Codes0, Codes)
+    ->  string_codes(Query, Codes)
+    ;   http_error(400, bad_request, "the query holds a lone UTF-16 surrogate (\\ud800-\\udfff): not Unicode text")
     ).
+
+% utf16_pairs(+Codes0, -Codes): JSON's escaped surrogate pairs ("\ud83d\ude00", which the JSON
+% reader keeps as two code points) joined into their character; fails on a lone surrogate.
+utf16_pairs([], []).
+utf16_pairs([H, L|T0], [C|T]) :-
+    H >= 0xD800, H =< 0xDBFF, L >= 0xDC00, L =< 0xDFFF,
+    !,
+    C is 0x10000 + ((H - 0xD800) << 10) + (L - 0xDC00),
+    utf16_pairs(T0, T).
+utf16_pairs([C|T0], [C|T]) :-
+    \+ ( C >= 0xD800, C =< 0xDFFF ),
+    utf16_pairs(T0, T).
 
 % Nothing but white space after the JSON value.
 % bracket_depth(+Text, -Depth): the deepest nesting of (, [ and { in Text, quotes not told

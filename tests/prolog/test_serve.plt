@@ -92,6 +92,15 @@ test(second_service_on_a_taken_port_changes_nothing) :-
     catch(domus_serve([port(-1)]), E3, true),
     assertion(subsumes_term(error(domain_error(between(0, 65535), -1), _), E3)).
 
+% JSON's escaped surrogate pairs are one character (they were refused: "cannot represent"); a
+% lone surrogate is no text (it was taken, and the reply was not UTF-8).
+test(json_surrogates) :-
+    request(post, '/ask', "{\"query\": \"test_error('\\ud83d\\ude00')\"}", S1, J1),
+    assertion(S1 == 200),
+    assertion(J1.solutions =@= [_{}]),
+    request(post, '/ask', "{\"query\": \"test_error('\\ud800')\"}", S2, _),
+    assertion(S2 == 400).
+
 % The answer to a query refused is its status and error reply, not the thrown http_error.
 test(answer_of_a_refused_query) :-
     domus_serve_answer("halt", S1, json(R1)),
