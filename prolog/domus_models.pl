@@ -663,6 +663,8 @@ model_views(T, Views) :-
 %   Writes domus_models_json(all, JSON) to File.
 
 export_json(File) :-
+    must_be(text, File),
+    check_model_output(File, export_json/1),
     domus_models_json(all, JSON),
     setup_call_cleanup(open(File, write, S), write(S, JSON), close(S)).
 

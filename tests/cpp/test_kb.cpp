@@ -120,6 +120,9 @@ TEST(KnowledgeBase, ValuesWriteBackAsProlog) {
   ASSERT_TRUE(s);
   EXPECT_EQ((*s)["X"], v);
   EXPECT_EQ(domus::kb::quoted("data/a b.pcd"), "'data/a b.pcd'");
+  EXPECT_EQ(domus::kb::quoted("caf\xc3\xa9 \xf0\x9f\x98\x80"), "'caf\xc3\xa9 \xf0\x9f\x98\x80'");  // UTF-8 passes
+  EXPECT_THROW(domus::kb::quoted("\xff\xc3"), std::invalid_argument);  // not UTF-8: it came back as 4 bytes
+  EXPECT_THROW(domus::kb::quoted("\xed\xa0\x80"), std::invalid_argument);  // a surrogate
 }
 
 TEST(KnowledgeBase, TypedQueryWithVariables) {

@@ -247,6 +247,7 @@ std::string to_json(const std::vector<Solution>& solutions);
 
 // The atom with this text, always single-quoted, for goal text: quoted("it's") == "'it\\'s'",
 // quoted("glass") == "'glass'" (UTF-8 passes through; \\, ' and control characters escaped).
+// Throws std::invalid_argument for text that is not valid UTF-8.
 std::string quoted(const std::string& atom_text);
 // Exact matches for non-const strings and literals: an unqualified quoted(s) must not pick
 // std::quoted (found by argument-dependent lookup on std::string).

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
+#include <stdexcept>
 
 #include "domus/kb.hpp"
 
@@ -307,7 +308,29 @@ std::string to_json(const std::vector<Solution>& solutions) {
   return out + "]}";
 }
 
+// Whether s is well-formed UTF-8 (no stray continuation bytes, overlong forms, surrogates or
+// code points past U+10FFFF).
+static bool valid_utf8(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const unsigned char c = static_cast<unsigned char>(s[i]);
+    std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    if (n == 0 || i + n > s.size()) return false;
+    std::uint32_t cp = n == 1 ? c : c & (0x7F >> n);
+    for (std::size_t k = 1; k < n; ++k) {
+      const unsigned char d = static_cast<unsigned char>(s[i + k]);
+      if ((d >> 6) != 0x2) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    static const std::uint32_t kMin[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < kMin[n] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return false;
+    i += n;
+  }
+  return true;
+}
+
 std::string quoted(const std::string& atom_text) {
+  // Text that is not UTF-8 would be read back as other characters (two bytes came back as four)
+  if (!valid_utf8(atom_text)) throw std::invalid_argument("domus::kb::quoted: the text is not valid UTF-8");
   std::string out;
   append_escaped(out, atom_text, '\'');
   return out;
