@@ -188,7 +188,7 @@ TEST(KnowledgeBase, PrologErrorsBecomePrologError) {
     EXPECT_EQ(e.term().args()[0].name(), "permission_error") << e.term_text();
   }
   EXPECT_EQ(kb().ask("catch(halt, error(permission_error(halt, _, _), _), true)").size(), 1u);
-  // An answer nested 30,000 deep is converted down to 10,000 levels (it overflowed the stack).
+  // An answer nested 30,000 deep is converted down to 1,000 levels (it overflowed the stack).
   {
     const auto sols = kb().ask("length(L, 30000), foldl([_, A, f(A)]>>true, L, x, X)");
     ASSERT_EQ(sols.size(), 1u);
@@ -198,7 +198,7 @@ TEST(KnowledgeBase, PrologErrorsBecomePrologError) {
       v = &v->args()[0];
       ++depth;
     }
-    EXPECT_EQ(depth, 10001);
+    EXPECT_EQ(depth, 1001);
     EXPECT_EQ(v->kind(), Value::Kind::Other);
   }
   // A user's throw/1 with any ball.

@@ -246,8 +246,8 @@ std::string term_chars(term_t t, unsigned flags) {
 
 // Terms deeper than this are not converted (each level is a C++ frame here, in the Value's
 // destructor and in to_json): the deeper part becomes Value::other (30,000 levels overflowed
-// the stack of the host program).
-constexpr int kMaxValueDepth = 10000;
+// the stack of the host program; with AddressSanitizer's larger frames 10,000 did).
+constexpr int kMaxValueDepth = 1000;
 
 Value to_value(term_t t, int depth = 0);
 
@@ -285,7 +285,7 @@ Value to_compound(term_t t, int depth) {
 }
 
 Value to_value(term_t t, int depth) {
-  if (depth > kMaxValueDepth) return Value::other("<term nested more than 10000 deep>");
+  if (depth > kMaxValueDepth) return Value::other("<term nested more than 1000 deep>");
   switch (PL_term_type(t)) {
     case PL_VARIABLE: return Value::variable(term_chars(t, CVT_VARIABLE));
     case PL_INTEGER: {
