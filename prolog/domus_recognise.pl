@@ -138,6 +138,17 @@ rec_option(method, oneof([graph_paper, earlier_paper])).
 %       scene declared in the base frame; NaN turns rule 26 off): see
 %       docs/recognition.md
 %       (RecognitionParams).
+%
+%   A hand-written scene's components are checked as they are read: each
+%   property is one of domus_component_property/2's, with a value of its
+%   type (height, height_dev, area and center required; area, height_dev
+%   and pca_values >= 0; pca_vectors three [X,Y,Z] lists; points a count;
+%   z_min =< z_max).
+%
+%   @error domain_error(domus_component_property, P) for an unknown
+%   property, type_error(domus_component_property, P) for one that is not
+%   Name(Value), domain_error(Name, Value) or type_error(T, Value) for a
+%   value out of its domain or of the wrong type.
 
 domus_recognise(Input, recognition(Scene, Furniture), Options) :-
     must_be(list, Options),

@@ -369,8 +369,8 @@ couch_and_top_scene(scene([], given, [H0, H1, V0, V1], [])) :-
 test(part_of_property) :-
     couch_and_top_scene(Scene),
     domus_recognise(Scene, recognition(_, Fs), []),
-    member(furniture(CId, couch, _, CP), Fs), memberchk(main(h0), CP),
-    member(furniture(_, unknown, _, TP), Fs), memberchk(main(h1), TP),
+    once(( member(furniture(CId, couch, _, CP), Fs), memberchk(main(h0), CP) )),
+    once(( member(furniture(_, unknown, _, TP), Fs), memberchk(main(h1), TP) )),
     memberchk(part_of(CId), TP),
     \+ memberchk(part_of(_), CP),
     domus_recognition_dict(recognition(Scene, Fs), _{furniture: Ds}),
@@ -455,5 +455,43 @@ test(bad_sensor_height, [throws(error(type_error(float, high), _))]) :-
     unseen_top_scene(false, Scene),
     domus_recognise(Scene, _, [sensor_height(high)]).
 
+
+% A hand-written component is checked property by property: a malformed or misspelt one is an
+% error, not a default.
+with_property(Old, New, scene(T, M, [component(Id, Ty, Ps0)], Ti), scene(T, M, [component(Id, Ty, Ps)], Ti)) :-
+    (   Old == none
+    ->  append(Ps0, [New], Ps)
+    ;   selectchk(Old, Ps0, New, Ps)
+    ).
+
+bad_property(Old, New, E) :-
+    unseen_top_scene(false, Scene0),
+    with_property(Old, New, Scene0, Scene),
+    catch((domus_recognise(Scene, _, []), E = none), error(E, _), true).
+
+test(component_properties_checked) :-
+    bad_property(pca_vectors(_), pca_vectors([[0.0, 1.0]]), E1),
+    assertion(E1 == domain_error(pca_vectors, [[0.0, 1.0]])),
+    bad_property(none, points(many), E2),
+    assertion(E2 == type_error(integer, many)),
+    bad_property(none, points(-3), E3),
+    assertion(E3 == domain_error(points, -3)),
+    bad_property(area(_), area(-0.5), E4),
+    assertion(E4 == domain_error(area, -0.5)),
+    bad_property(height_dev(_), height_dev(-0.1), E5),
+    assertion(E5 == domain_error(height_dev, -0.1)),
+    bad_property(z_min(_), z_min(1.2), E6),
+    assertion(E6 = domain_error(domus_component, component(v0, vertical, _))),
+    bad_property(none, colour(red), E7),
+    assertion(E7 == domain_error(domus_component_property, colour(red))),
+    bad_property(none, pca_values([1.0, 0.5]), E8),
+    assertion(E8 == domain_error(pca_values, [1.0, 0.5])),
+    bad_property(none, topcut, E9),
+    assertion(E9 == type_error(domus_component_property, topcut)),
+    % the unchanged scene is recognised, and so is one with points/1 and indices/1 added
+    bad_property(none, points(340), E10),
+    assertion(E10 == none),
+    bad_property(none, indices([1, 2, 3]), E11),
+    assertion(E11 == none).
 
 :- end_tests(domus_recognise).

@@ -148,27 +148,40 @@ domus::Component get_component(term_t t, term_t pred) {
   else if (ty == "leg") c.type = domus::ComponentType::leg;
   else throw_formal2("domain_error", "domus_component_type", type, pred, "a component type is horizontal, vertical or leg");
   bool h = false, d = false, a = false, ctr = false, zmin = false, zmax = false;
+  // Every property is checked: a hand-written component with a misspelt or malformed property
+  // would otherwise be recognised with the property's default, silently.
+  auto non_negative = [&](term_t v, const char* what) {
+    const double x = get_number(v, pred, what);
+    if (x < 0) throw_formal2("domain_error", what, v, pred, std::string(what) + " must be >= 0");
+    return x;
+  };
   for (term_t p : list_items(props, pred, "component properties")) {
     atom_t name = 0;
     size_t arity = 0;
-    if (!PL_get_name_arity(p, &name, &arity) || arity != 1) continue;
+    if (!PL_get_name_arity(p, &name, &arity) || arity != 1)
+      throw_formal2("type_error", "domus_component_property", p, pred, "a component property is Name(Value)");
     const term_t v = new_ref();
     check(PL_get_arg(1, p, v));
     const char* n = PL_atom_chars(name);
     const std::string key = n ? n : "";
     if (key == "height") { c.height = get_number(v, pred, "height"); h = true; }
-    else if (key == "height_dev") { c.height_dev = get_number(v, pred, "height_dev"); d = true; }
-    else if (key == "area") { c.area = get_number(v, pred, "area"); a = true; }
+    else if (key == "height_dev") { c.height_dev = non_negative(v, "height_dev"); d = true; }
+    else if (key == "area") { c.area = non_negative(v, "area"); a = true; }
     else if (key == "z_min") { c.z_min = get_number(v, pred, "z_min"); zmin = true; }
     else if (key == "z_max") { c.z_max = get_number(v, pred, "z_max"); zmax = true; }
-    else if (key == "points") { int64_t np = 0; if (PL_get_int64(v, &np) && np >= 0) c.points = static_cast<std::size_t>(np); }
-    else if (key == "center") {
+    else if (key == "points") {
+      int64_t np = 0;
+      if (!PL_is_integer(v)) throw_formal2("type_error", "integer", v, pred, "points is a count of points");
+      if (!PL_get_int64(v, &np) || np < 0) throw_formal2("domain_error", "points", v, pred, "points must be >= 0");
+      c.points = static_cast<std::size_t>(np);
+    } else if (key == "center") {
       const term_t x = new_ref(), y = new_ref(), z = new_ref();
       if (!PL_is_functor(v, functor("point", 3)) || !PL_get_arg(1, v, x) || !PL_get_arg(2, v, y) || !PL_get_arg(3, v, z))
         throw_formal2("type_error", "point", v, pred, "center(point(X, Y, Z))");
       c.center = {get_number(x, pred, "center"), get_number(y, pred, "center"), get_number(z, pred, "center")};
       ctr = true;
     } else if (key == "footprint") {
+      // fewer than 3 vertices is a degenerate hull (points on a line), as extract gives too
       for (term_t q : list_items(v, pred, "footprint")) c.footprint.push_back(get_pair(q, pred));
     } else if (key == "normal_xy") {
       c.normal_xy = get_pair(v, pred);
@@ -178,19 +191,28 @@ domus::Component get_component(term_t t, term_t pred) {
       c.top_hidden = get_bool(v, pred, "top_hidden");
     } else if (key == "pca_vectors") {
       const auto rows = list_items(v, pred, "pca_vectors");
-      for (std::size_t i = 0; i < rows.size() && i < 3; ++i) {
+      if (rows.size() != 3) throw_formal2("domain_error", "pca_vectors", v, pred, "pca_vectors holds three [X,Y,Z] lists");
+      for (std::size_t i = 0; i < 3; ++i) {
         const auto cols = list_items(rows[i], pred, "pca_vectors");
-        for (std::size_t j = 0; j < cols.size() && j < 3; ++j) c.pca_vectors(static_cast<int>(i), static_cast<int>(j)) = get_number(cols[j], pred, "pca_vectors");
+        if (cols.size() != 3) throw_formal2("domain_error", "pca_vectors", v, pred, "pca_vectors holds three [X,Y,Z] lists");
+        for (std::size_t j = 0; j < 3; ++j) c.pca_vectors(static_cast<int>(i), static_cast<int>(j)) = get_number(cols[j], pred, "pca_vectors");
       }
     } else if (key == "pca_values") {
       const auto vals = list_items(v, pred, "pca_values");
-      for (std::size_t i = 0; i < vals.size() && i < 3; ++i) c.pca_values(static_cast<int>(i)) = get_number(vals[i], pred, "pca_values");
+      if (vals.size() != 3) throw_formal2("domain_error", "pca_values", v, pred, "pca_values holds three numbers");
+      for (std::size_t i = 0; i < 3; ++i) c.pca_values(static_cast<int>(i)) = non_negative(vals[i], "pca_values");
+    } else if (key == "indices") {
+      // the cloud indices of extract's indices(true): not used by recognition
+    } else {
+      throw_formal2("domain_error", "domus_component_property", p, pred,
+                    "unknown component property (see domus_component_property/2)");
     }
   }
   if (!h || !d || !a || !ctr)
     throw_formal2("domain_error", "domus_component", t, pred, "a component needs height, height_dev, area and center");
   if (!zmin) c.z_min = c.height - 2 * c.height_dev;
   if (!zmax) c.z_max = c.height + 2 * c.height_dev;
+  if (c.z_min > c.z_max) throw_formal2("domain_error", "domus_component", t, pred, "z_min must be <= z_max");
   return c;
 }
 
