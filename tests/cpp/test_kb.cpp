@@ -148,6 +148,26 @@ TEST(KnowledgeBase, TypedQueryWithVariables) {
   // Module-qualified predicate names.
   auto len = kb().once("lists:max_list", {Value::list({Value(3), Value(9), Value(4)}), Var{"M"}});
   EXPECT_EQ((*len)["M"].as_integer(), 9);
+  // UTF-8 text arrives as the same characters; text that is not UTF-8 is refused, not
+  // re-encoded into other characters.
+  auto len2 = kb().once("atom_length", {Value::atom("caf\xc3\xa9"), Var{"L"}});
+  ASSERT_TRUE(len2);
+  EXPECT_EQ((*len2)["L"].as_integer(), 4);
+  auto len3 = kb().once("string_length", {Value::string("\xf0\x9f\x98\x80"), Var{"L"}});
+  ASSERT_TRUE(len3);
+  EXPECT_EQ((*len3)["L"].as_integer(), 1);
+  auto len4 = kb().once("arg", {Value(1), Value::other("f('caf\xc3\xa9')"), Var{"A"}});
+  ASSERT_TRUE(len4);
+  EXPECT_EQ((*len4)["A"].as_atom(), "caf\xc3\xa9");
+  auto len5 = kb().once("atom_length('caf\xc3\xa9', L)");
+  ASSERT_TRUE(len5);
+  EXPECT_EQ((*len5)["L"].as_integer(), 4);
+  EXPECT_THROW(kb().once("atom_length", {Value::atom("\xff\xc3"), Var{"L"}}), std::invalid_argument);
+  EXPECT_THROW(kb().once("atom_length('\xff', L)"), std::invalid_argument);
+  EXPECT_THROW(kb().once("arg", {Value(1), Value::other("f('\xc3')"), Var{"A"}}), std::invalid_argument);
+  EXPECT_THROW(kb().load_file("/tmp/\xff.pl"), std::invalid_argument);
+  EXPECT_THROW(kb().once("string_length", {Value::string("a\xc3"), Var{"L"}}), std::invalid_argument);
+  EXPECT_THROW(kb().once("functor", {Value::compound("f\xff", {Value(1)}), Var{"N"}, Var{"A"}}), std::invalid_argument);
 }
 
 TEST(KnowledgeBase, PrologErrorsBecomePrologError) {

@@ -254,4 +254,10 @@ std::string quoted(const std::string& atom_text);
 inline std::string quoted(std::string& atom_text) { return quoted(static_cast<const std::string&>(atom_text)); }
 inline std::string quoted(const char* atom_text) { return quoted(std::string(atom_text)); }
 
+// Whether text is well-formed UTF-8 (no stray continuation bytes, overlong forms, surrogates or
+// code points past U+10FFFF). All text a KnowledgeBase is given (goal text, atom and string
+// values, compound and predicate names, Value::other text, file names) must be: other text
+// would reach Prolog as other characters, so it throws std::invalid_argument instead.
+bool valid_utf8(const std::string& text);
+
 }  // namespace domus::kb

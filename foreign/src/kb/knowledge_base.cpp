@@ -337,15 +337,21 @@ void check(int ok, const char* what) {
   throw plain_error(std::string("domus::kb: cannot build the query (") + what + ")");
 }
 
+// The text itself, when it is UTF-8 (every text is handed to Prolog as UTF-8).
+const std::string& utf8(const std::string& text, const char* what) {
+  if (!valid_utf8(text)) throw std::invalid_argument(std::string("domus::kb: ") + what + " is not valid UTF-8");
+  return text;
+}
+
 void put_value(term_t t, const Value& v, VarMap& vars) {
   switch (v.kind()) {
     case Value::Kind::Integer: check(PL_put_int64(t, v.as_integer()), "integer"); break;
     case Value::Kind::Float: check(PL_put_float(t, v.as_number()), "float"); break;
     case Value::Kind::Atom:
-      check(PL_put_chars(t, PL_ATOM | REP_UTF8, v.as_atom().size(), v.as_atom().data()), "atom");
+      check(PL_put_chars(t, PL_ATOM | REP_UTF8, v.as_atom().size(), utf8(v.as_atom(), "an atom").data()), "atom");
       break;
     case Value::Kind::String:
-      check(PL_put_chars(t, PL_STRING | REP_UTF8, v.as_string().size(), v.as_string().data()), "string");
+      check(PL_put_chars(t, PL_STRING | REP_UTF8, v.as_string().size(), utf8(v.as_string(), "a string").data()), "string");
       break;
     case Value::Kind::Point: {
       term_t a = PL_new_term_refs(3);
@@ -368,7 +374,7 @@ void put_value(term_t t, const Value& v, VarMap& vars) {
       const auto& args = v.args();
       term_t a = PL_new_term_refs(args.size());
       for (size_t i = 0; i < args.size(); ++i) put_value(a + i, args[i], vars);
-      atom_t name = PL_new_atom_mbchars(REP_UTF8, v.name().size(), v.name().data());
+      atom_t name = PL_new_atom_mbchars(REP_UTF8, v.name().size(), utf8(v.name(), "a compound's name").data());
       functor_t f = PL_new_functor(name, args.size());
       PL_unregister_atom(name);
       check(PL_cons_functor_v(t, f, a), "compound");
@@ -390,7 +396,9 @@ void put_value(term_t t, const Value& v, VarMap& vars) {
       break;
     }
     case Value::Kind::Other: {
-      if (!PL_chars_to_term(v.text().c_str(), t)) {
+      // Read as UTF-8 (PL_chars_to_term reads ISO Latin-1: "café" came back as five characters).
+      const std::string& text = utf8(v.text(), "Value::other text");
+      if (!PL_put_term_from_chars(t, REP_UTF8, text.size(), text.data())) {
         // t holds the syntax error term
         throw error_from_term(t);
       }
@@ -461,7 +469,7 @@ void call_helper(predicate_t pred, const std::vector<std::string>& texts) {
   Frame f;
   term_t a = PL_new_term_refs(texts.size());
   for (size_t i = 0; i < texts.size(); ++i)
-    check(PL_put_chars(a + i, PL_ATOM | REP_UTF8, texts[i].size(), texts[i].data()), "argument");
+    check(PL_put_chars(a + i, PL_ATOM | REP_UTF8, texts[i].size(), utf8(texts[i], "a file name").data()), "argument");
   bool ok = false;
   run_query(nullptr, pred, a, 1, [&] { ok = true; });
   if (!ok) throw plain_error("domus::kb: a helper of the embedding failed");
@@ -610,7 +618,7 @@ std::vector<Solution> KnowledgeBase::ask(const std::string& goal_text, std::size
   ensure_engine();
   Frame f;
   term_t a = PL_new_term_refs(4);
-  check(PL_put_chars(a, PL_STRING | REP_UTF8, goal_text.size(), goal_text.data()), "goal text");
+  check(PL_put_chars(a, PL_STRING | REP_UTF8, goal_text.size(), utf8(goal_text, "the goal text").data()), "goal text");
   PL_put_atom(a + 1, handles->user_atom);
   std::vector<Solution> out;
   std::vector<std::string> names;
@@ -662,12 +670,12 @@ std::vector<Solution> KnowledgeBase::ask(const std::string& predicate, const std
   VarMap vars;
   term_t goal = PL_new_term_ref();
   if (args.empty()) {
-    check(PL_put_chars(goal, PL_ATOM | REP_UTF8, name.size(), name.data()), "goal");
+    check(PL_put_chars(goal, PL_ATOM | REP_UTF8, name.size(), utf8(name, "the predicate name").data()), "goal");
   } else {
     put_value(goal, Value::compound(name, args), vars);
   }
   term_t qualified = PL_new_term_refs(3);  // qualified, module, goal
-  check(PL_put_chars(qualified + 1, PL_ATOM | REP_UTF8, module.size(), module.data()), "module");
+  check(PL_put_chars(qualified + 1, PL_ATOM | REP_UTF8, module.size(), utf8(module, "the module name").data()), "module");
   check(PL_put_term(qualified + 2, goal), "goal");
   check(PL_cons_functor(qualified, handles->colon2, qualified + 1, qualified + 2), "goal");
   std::vector<Solution> out;

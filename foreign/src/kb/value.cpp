@@ -308,9 +308,7 @@ std::string to_json(const std::vector<Solution>& solutions) {
   return out + "]}";
 }
 
-// Whether s is well-formed UTF-8 (no stray continuation bytes, overlong forms, surrogates or
-// code points past U+10FFFF).
-static bool valid_utf8(const std::string& s) {
+bool valid_utf8(const std::string& s) {
   for (std::size_t i = 0; i < s.size();) {
     const unsigned char c = static_cast<unsigned char>(s[i]);
     std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
