@@ -17,6 +17,7 @@
             kb_setting/2,               % ?Name, ?Value
             kb_set_setting/2,           % +Name, +Value
             kb_check_setting/2,         % +Name, +Value
+            kb_check_setting/3,         % +Name, +Value, +Context
             kb_reset_settings/0
           ]).
 :- use_module(library(semweb/rdf11)).
@@ -532,11 +533,23 @@ kb_set_setting(Name, Value) :-
 %   @error as kb_set_setting/2.
 
 kb_check_setting(Name, Value) :-
+    kb_check_setting(Name, Value, kb_check_setting/2).
+
+%!  kb_check_setting(+Name, +Value, +Context) is det.
+%
+%   As kb_check_setting/2, with Context (a predicate indicator such as
+%   perceive/3) in the error's context(Context, Message): the predicate
+%   whose option held Value, so that the message names what the user
+%   called.
+%
+%   @error as kb_set_setting/2.
+
+kb_check_setting(Name, Value, Context) :-
     must_be(atom, Name),
     (   setting_spec(Name, Type, _, _)
-    ->  check_setting_value(Type, Name, Value, _, kb_check_setting/2)
+    ->  check_setting_value(Type, Name, Value, _, Context)
     ;   throw(error(domain_error(kb_setting, Name),
-                    context(kb_check_setting/2, "unknown setting")))
+                    context(Context, "unknown setting")))
     ).
 
 %!  kb_reset_settings is det.

@@ -230,11 +230,11 @@ check_perceive_options(Options) :-
 option_given(Opt, Options) :-
     memberchk(Opt, Options).
 
-% opt(+Name, +Options, +Setting, -Value): option Name(V) or the setting.
+% opt(+Name, +Options, +Setting, -Value): option Name(V) of perceive/3 or the setting.
 opt(Name, Options, Setting, Value) :-
     Opt =.. [Name, V],
     (   memberchk(Opt, Options)
-    ->  kb_check_setting(Setting, V),       % the setting's type and range
+    ->  kb_check_setting(Setting, V, perceive/3),   % the setting's type and range
         Value = V
     ;   kb_setting(Setting, Value)
     ).

@@ -79,7 +79,8 @@ measurements with the thresholds they were compared to.
 %   max_tilt_deg(D), max_flat_dev(M), reach(Min, Max), unrecognised(Bool).
 %
 %   @error domain_error(query_option, O) for an unknown option; the errors
-%   of kb_check_setting/2 for a value out of the setting's range.
+%   of kb_check_setting/3 (with this predicate as context) for a value
+%   out of the setting's range.
 %   @error domain_error(reach, reach(Min, Max)) when Min > Max.
 
 supporting_surface(S) :-
@@ -747,7 +748,7 @@ query_options(Options, PI, Q) :-
     ;   kb_setting(unrecognised, U)
     ),
     (   memberchk(reach(RMin, RMax), Options)
-    ->  kb_check_setting(reach_min, RMin), kb_check_setting(reach_max, RMax),
+    ->  kb_check_setting(reach_min, RMin, PI), kb_check_setting(reach_max, RMax, PI),
         (   RMin =< RMax
         ->  true
         ;   throw(error(domain_error(reach, reach(RMin, RMax)),
@@ -757,7 +758,7 @@ query_options(Options, PI, Q) :-
     ),
     findall(N-V, ( member(N, [max_tilt_deg, max_flat_dev, clutter_margin, edge_margin]),
                    O =.. [N, V0],
-                   (   memberchk(O, Options) -> kb_check_setting(N, V0), V = V0
+                   (   memberchk(O, Options) -> kb_check_setting(N, V0, PI), V = V0
                    ;   kb_setting(N, V)
                    ) ), Q0),
     Q = [reach-reach(RMin, RMax), unrecognised-U|Q0].

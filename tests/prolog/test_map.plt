@@ -156,7 +156,7 @@ test(bad_input, [setup(fresh)]) :-
     catch(perceive(R, Tilted, []), E4, true),
     assertion(E4 = error(domain_error(map_from_base, _), _)),
     catch(perceive(R, identity, [gate(-1)]), E7, true),          % option values: the setting's range
-    assertion(E7 = error(domain_error(gate, -1), _)),
+    assertion(E7 = error(domain_error(gate, -1), context(perceive/3, _))),
     catch(perceive(R, identity, [missing_after(2.5)]), E8, true),
     assertion(E8 = error(type_error(integer, 2.5), _)),
     catch(perceive(R, identity, [cell(fine)]), E9, true),

@@ -105,7 +105,9 @@ test(an_empty_table_is_free_and_takes_a_laptop, [setup(fresh)]) :-
     catch(place_for(piano, _, _), E, true),
     assertion(E = error(existence_error(object_footprint, piano), _)),
     catch(place_for(glass, _, _, [max_tilt_deg(200)]), E2, true),
-    assertion(E2 = error(domain_error(max_tilt_deg, 200), _)),
+    assertion(E2 = error(domain_error(max_tilt_deg, 200), context(place_for/4, _))),   % the caller, not kb_check_setting/2
+    catch(place_for(glass, _, _, [reach(-1, 0.5)]), E2b, true),
+    assertion(E2b = error(domain_error(reach_min, -1), context(place_for/4, _))),
     catch(place_for(glass, _, _, [reach(0.3, high)]), E3, true),
     assertion(E3 = error(type_error(number, high), _)),
     catch(place_for(glass, _, _, [_]), E4, true),
