@@ -50,7 +50,10 @@ with an HTTP status code):
     the hook perceive/2; 501 when no loaded file defines it.  Answers
     `{"perceived": true}`.
 
-Anything else is 404 (unknown path) or 405 (wrong method).
+Anything else is 404 (unknown path) or 405 (wrong method; HEAD is answered
+for the GET paths).  Every error is JSON, `{"error": Kind, "message": Text}`,
+also those the HTTP layer gives before any handler runs (400 `bad_request`
+for a request line or header that is not HTTP).
 
 ## Hooks (multifile, filled by the knowledge-base modules)
 
@@ -125,13 +128,55 @@ domus_serve(Options) :-
             ),
             % timeout: a connection that sends nothing (or stops mid-body) for that long is closed,
     % so that as many idle connections as workers cannot hold the service (60 s by default)
-    http_server(http_dispatch, [port(Host:Port), workers(Workers), timeout(10)]) ),
+    http_server(http_dispatch, [port(Host:Port), workers(Workers), timeout(10)]),
+            assertz(serving_port(Port)) ),
           E,
           ( retractall(setting_(_, _)),
             forall(member(N-V, Before), assertz(setting_(N, V))),
             throw(E) )),
     (   var(Port0) -> Port0 = Port ; true ),
     print_message(informational, domus_serve(listening(Host, Port))).
+
+% The HTTP layer answers some requests itself, before any handler runs: a request line or a
+% header that is not HTTP (400), an error escaping a handler (500), no worker free (503). On
+% the workers of a domus service those replies are JSON as well, {"error": Kind, "message":
+% Text} like the handlers' errors, not SWI-Prolog's HTML pages. Other HTTP servers of the
+% process keep their pages: the worker's thread alias (httpd@Host:Port_N) names the port.
+:- multifile http:status_reply/3.
+http:status_reply(Term, body(application/json, utf8, Content), _Options) :-
+    domus_worker,
+    layer_error(Term, Kind, Message),
+    with_output_to(string(Content),
+                   ( json_write(current_output, json([error=Kind, message=Message]), [width(0)]),
+                     nl )).
+
+:- dynamic serving_port/1.      % serving_port(Port): a service started by domus_serve/1
+
+domus_worker :-
+    thread_self(Me),
+    thread_property(Me, alias(Alias)),              % httpd@Host:Port_N or httpd@Port_N
+    atom_concat('httpd@', Rest, Alias),
+    atomic_list_concat(Parts, '_', Rest),
+    append(Front, [_Worker], Parts),
+    atomic_list_concat(Front, '_', Address),
+    atomic_list_concat(HostPort, ':', Address),
+    last(HostPort, PortText),
+    atom_number(PortText, Port),
+    serving_port(Port),
+    !.
+
+layer_error(bad_request(E), bad_request, Msg) :- message_text(E, Msg).
+layer_error(server_error(E), server_error, Msg) :- message_text(E, Msg).
+layer_error(service_unavailable(Why), service_unavailable, Msg) :-
+    (   Why == busy
+    ->  Msg = "the service is out of resources, try again later"
+    ;   message_text(Why, Msg)
+    ).
+layer_error(not_found(URL), not_found, Msg) :-
+    format(string(Msg), "no such path: ~w", [URL]).
+layer_error(method_not_allowed(Method, URL), method_not_allowed, Msg) :-
+    upcase_atom(Method, Up),
+    format(string(Msg), "~w does not support ~w", [URL, Up]).
 
 % Answers are written in one go after the query: without TCP_NODELAY on the server's side a
 % reply longer than the socket stream's buffer (a place_for/3 answer of 100 solutions, ~8 kB)
@@ -213,7 +258,8 @@ default_setting(max_upload, 67108864).
 %   Stops the service started on Port.
 
 domus_serve_stop(Port) :-
-    http_stop_server(Port, []).
+    http_stop_server(Port, []),
+    retractall(serving_port(Port)).
 
 :- multifile prolog:message//1.
 prolog:message(domus_serve(listening(Host, Port))) -->
@@ -257,9 +303,14 @@ method(Request, Method) :-
     memberchk(method(M), Request),
     (   M == Method
     ->  true
+    ;   M == head, Method == get        % the GET reply's headers; the HTTP layer drops the body
+    ->  true
     ;   upcase_atom(Method, Up),
         format(string(Msg), "use ~w for this path", [Up]),
-        format(string(Allow), "Allow: ~w", [Up]),
+        (   Method == get
+        ->  Allow = "Allow: GET, HEAD"
+        ;   format(string(Allow), "Allow: ~w", [Up])
+        ),
         throw(http_error(405, method_not_allowed, Msg, [Allow]))
     ).
 

@@ -6,6 +6,7 @@
 :- use_module(library(http/json)).
 :- use_module(library(process)).
 :- use_module(library(readutil)).
+:- use_module(library(socket)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
 :- use_module(library(domus)).
@@ -234,6 +235,46 @@ test(wrong_method_and_path) :-
     assertion(J1.error == "method_not_allowed"),
     request(get, '/nowhere', none, 404, J2),
     assertion(J2.error == "not_found").
+
+% raw_exchange(+Bytes, -Reply): Bytes sent as they are on a new connection, the whole reply
+% (the server closes the connection after it).
+raw_exchange(Bytes, Reply) :-
+    port(P),
+    setup_call_cleanup(
+        tcp_connect(localhost:P, Stream, []),
+        ( set_stream(Stream, encoding(octet)),
+          format(Stream, "~s", [Bytes]), flush_output(Stream),
+          read_string(Stream, _, Reply) ),
+        close(Stream, [force(true)])).
+
+reply_body(Reply, Status, JSON) :-
+    sub_string(Reply, 9, 3, _, S), number_string(Status, S),
+    sub_string(Reply, B, 4, _, "\r\n\r\n"), !,
+    B1 is B + 4, sub_string(Reply, B1, _, 0, Body),
+    (   Body == "" -> JSON = none ; atom_json_dict(Body, JSON, [value_string_as(string)]) ).
+
+test(requests_that_are_not_http_get_json_errors) :-
+    % answered by the HTTP layer before any handler: JSON like every other error, not HTML
+    raw_exchange("GARBAGE\r\n\r\n", R1),
+    reply_body(R1, 400, J1),
+    assertion(J1.error == "bad_request"),
+    assertion(sub_string(J1.message, _, _, _, "GARBAGE")),
+    assertion(sub_string(R1, _, _, _, "Content-Type: application/json")),
+    raw_exchange("GET /health HTTP/1.1\r\nHost: x\r\nno colon here\r\n\r\n", R2),
+    reply_body(R2, 400, J2),
+    assertion(J2.error == "bad_request").
+
+test(head_of_a_get_path) :-
+    raw_exchange("HEAD /health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", R1),
+    reply_body(R1, 200, B1),
+    assertion(B1 == none),                      % the headers of GET /health, no body
+    raw_exchange("HEAD /ask HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", R2),
+    reply_body(R2, 405, _),
+    assertion(sub_string(R2, _, _, _, "Allow: POST")),
+    raw_exchange("DELETE /health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", R3),
+    reply_body(R3, 405, J3),
+    assertion(J3.error == "method_not_allowed"),
+    assertion(sub_string(R3, _, _, _, "Allow: GET, HEAD")).
 
 test(perceive_a_real_cloud) :-
     root_dir(Root),
