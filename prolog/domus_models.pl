@@ -97,7 +97,9 @@ domus_models_dir(Dir) :-
 %
 %   @error existence_error(directory, Dir) if Dir is not a directory.
 %   @error domain_error(domus_model, model_fault(File, Model, Fault)) for the
-%   first bad file (and the errors of domus_load_model_file/1): every file
+%   first bad file (and the errors of domus_load_model_file/1), or
+%   model_fault(File2, Model, defined_in_two_files(File1)) when two of its
+%   files define the same model: every file
 %   is checked before any is stored, so then none of the directory's models
 %   is loaded and those loaded before stay as they were.
 
@@ -122,6 +124,11 @@ domus_load_models(Dir) :-
               checked_model_file(File, domus_load_models/1, Model)
             ),
             Checked),
+    (   append(_, [F1-model(N, _, _, _, _, _)|Later], Checked),
+        memberchk(F2-model(N, _, _, _, _, _), Later)
+    ->  fault(F2, N, defined_in_two_files(F1), domus_load_models/1)  % the later would win
+    ;   true
+    ),
     forall(member(File-Model, Checked), store_model(Model, File)).
 
 %!  domus_load_model_file(+File) is det.
@@ -147,7 +154,7 @@ domus_load_models(Dir) :-
 %       in a model that is not kind(instance), or naming the model itself.
 %       The category need not be loaded (it may be loaded later, or not at
 %       all: docs/learning.md);
-%     - missing_main, several_mains(Vs), main_not_vertex(V),
+%     - missing_main, several_mains(Vs), main_not_vertex(V) (also an unbound V),
 %       main_not_horizontal(V), main_faces_side(V, Side) (every view shows
 %       the main node: it faces up or any), max_width_not_main(V) (only the
 %       main node may bound its width);
@@ -161,10 +168,12 @@ domus_load_models(Dir) :-
 %       asymmetric_opposites(V, O) (V lists O but O does not list V),
 %       opposites_same_side(V, O), opposites_seen_together(V, O) (one of
 %       them faces up or any side, so a view would show both);
-%     - edge_to_unknown_vertex(A, B), self_edge(V), duplicate_edge(A, B),
+%     - edge_to_unknown_vertex(A, B) (also an unbound end), self_edge(V),
+%       duplicate_edge(A, B),
 %       unconnected_vertex(V) (no edge reaches it from the main node);
 %     - bad_weights(View, Term) (not a list Vertex-Weight, or a weight that
-%       is not a number in [0, 1]), unknown_view(View),
+%       is not a number in [0, 1]), unknown_view(View) (also an unbound one),
+%       several_weights(View) (weights/3 twice for one view),
 %       weights_not_summing_to_one(View, Sum) (tolerance 0.005),
 %       weights_vertices(View, Vs) (not exactly the view's vertices).
 
@@ -218,7 +227,7 @@ fault(File, Model, Fault, PI) :-
 % check_model_terms(+File, +Terms, +PI, -Model): Model = model(Name, Props, Main, Vertices,
 % Edges, Weights), Vertices a list vertex(V, Type, Role, Features, Placement).
 check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Weights)) :-
-    include([T]>>(T = model(_, _)), Terms, ModelFacts),
+    include([T]>>(nonvar(T), T = model(_, _)), Terms, ModelFacts),   % a bare variable is no model
     (   ModelFacts = [model(Name, Props)]
     ->  true
     ;   ModelFacts == []
@@ -240,8 +249,10 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
     findall(A-B, member(edge(Name, A, B), Terms), Edges),
     findall(View-Ws, member(weights(Name, View, Ws), Terms), Weights),
     findall(M, member(main(Name, M), Terms), Mains),
-    (   Mains = [Main]
+    (   Mains = [Main], atom(Main)
     ->  true
+    ;   Mains = [Main]
+    ->  fault(File, Name, main_not_vertex(Main), PI)
     ;   Mains == []
     ->  fault(File, Name, missing_main, PI)
     ;   fault(File, Name, several_mains(Mains), PI)
@@ -296,7 +307,7 @@ model_kind(category).
 model_kind(instance).
 
 check_fact(File, Name, T, PI) :-
-    (   fact_model(T, M)
+    (   nonvar(T), fact_model(T, M)
     ->  (   M == Name
         ->  true
         ;   fault(File, Name, other_model(T), PI)
@@ -368,7 +379,9 @@ repeated_name(Terms, Name) :-
     !.
 
 check_feature(File, Name, V, F, PI) :-
-    (   F =.. [FN, Val, Eps],
+    (   var(F)
+    ->  fault(File, Name, bad_feature(V, F), PI)
+    ;   F =.. [FN, Val, Eps],
         memberchk(FN, [height, height_dev, area]),
         finite(Val), finite(Eps), Eps >= 0,
         ( FN == height -> true ; Val >= 0 )
@@ -411,7 +424,8 @@ check_placement(File, Name, V, P, PI) :-
 
 check_edges(File, Name, Vertices, Edges, PI) :-
     forall(member(A-B, Edges),
-           (   (   memberchk(vertex(A, _, _, _, _), Vertices),
+           (   (   atom(A), atom(B),          % memberchk/2 would bind an unbound end
+                   memberchk(vertex(A, _, _, _, _), Vertices),
                    memberchk(vertex(B, _, _, _, _), Vertices)
                ->  true
                ;   fault(File, Name, edge_to_unknown_vertex(A, B), PI)
@@ -473,8 +487,17 @@ check_opposites(File, Name, Vertices, PI) :-
            )).
 
 check_weights(File, Name, Model, Weights, PI) :-
+    findall(View, member(View-_, Weights), Views0),
+    (   msort(Views0, SortedViews), append(_, [D, D2|_], SortedViews), D == D2
+    ->  fault(File, Name, several_weights(D), PI)      % only the first would be used
+    ;   true
+    ),
     forall(member(View-Ws, Weights),
-           (   (   is_list(Ws),               % a share each: in [0, 1], so the sum is finite
+           (   (   atom(View)                 % memberchk/2 would bind an unbound view
+               ->  true
+               ;   fault(File, Name, unknown_view(View), PI)
+               ),
+               (   is_list(Ws),               % a share each: in [0, 1], so the sum is finite
                    forall(member(E, Ws), ( nonvar(E), E = V-W, atom(V), finite(W),
                                            W >= 0, W =< 1 ))
                ->  true
@@ -867,6 +890,7 @@ domus_write_model(Name, File) :-
                  *******************************/
 
 fault_text(no_model, "the file defines no model(Name, Properties) fact").
+fault_text(defined_in_two_files(F1), T) :- format(string(T), "the model is defined in ~w too (one file per model in a directory)", [F1]).
 fault_text(several_models(Ns), T) :- format(string(T), "the file defines several models ~w (one per file)", [Ns]).
 fault_text(bad_model_name(N), T) :- format(string(T), "the model name ~q is not an atom", [N]).
 fault_text(bad_model_properties(P), T) :- format(string(T), "model properties ~q are not a list (of bound terms)", [P]).
@@ -902,6 +926,7 @@ fault_text(self_edge(V), T) :- format(string(T), "edge ~q-~q joins a vertex to i
 fault_text(duplicate_edge(A, B), T) :- format(string(T), "edge ~q-~q is given twice", [A, B]).
 fault_text(unconnected_vertex(V), T) :- format(string(T), "vertex ~q is not connected to the main node", [V]).
 fault_text(bad_weights(View, W), T) :- format(string(T), "weights of view ~q are not a list Vertex-Weight, each weight a number in [0, 1]: ~q", [View, W]).
+fault_text(several_weights(View), T) :- format(string(T), "weights for view ~q are given twice (only the first would be used)", [View]).
 fault_text(unknown_view(View), T) :- format(string(T), "weights for view ~q, which the model does not have", [View]).
 fault_text(weights_not_summing_to_one(View, S), T) :- format(string(T), "weights of view ~q sum to ~4f, not 1 (tolerance 0.005)", [View, S]).
 fault_text(weights_vertices(View, Vs), T) :- format(string(T), "weights of view ~q name ~w, not exactly the view's vertices", [View, Vs]).

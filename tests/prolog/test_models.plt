@@ -156,6 +156,31 @@ test(unknown_fact) :-
 test(unconnected_vertex) :-
     good_text(T), replace(T, "edge(stool, top, leg1).", "", B),
     fault_of(B, unconnected_vertex(leg1)).
+% Unbound names are faults: memberchk/2 would bind them to the first vertex or view.
+test(unbound_edge_end) :-
+    good_text(T), string_concat(T, "edge(stool, leg1, _).\n", B),
+    fault_of(B, edge_to_unknown_vertex(leg1, V)),
+    assertion(var(V)).
+test(unbound_main) :-
+    good_text(T), replace(T, "main(stool, top).", "main(stool, _).", B),
+    fault_of(B, main_not_vertex(V)),
+    assertion(var(V)).
+test(unbound_weights_view) :-
+    good_text(T), string_concat(T, "weights(stool, _, [top-0.5, leg1-0.5]).\n", B),
+    fault_of(B, unknown_view(V)),
+    assertion(var(V)).
+test(weights_given_twice) :-
+    good_text(T),
+    string_concat(T, "weights(stool, full, [top-0.5, leg1-0.5]).\nweights(stool, full, [top-0.6, leg1-0.4]).\n", B),
+    fault_of(B, several_weights(full)).
+test(unbound_feature) :-
+    good_text(T), replace(T, "[height(0.3, 0.05),", "[height(0.3, 0.05), _,", B),
+    fault_of(B, bad_feature(leg1, F)),
+    assertion(var(F)).
+test(bare_variable_term) :-
+    good_text(T), string_concat(T, "_.\n", B),
+    fault_of(B, unknown_fact(F)),
+    assertion(var(F)).
 test(not_half_loaded, [nondet]) :-
     % a sound stool is loaded; a bad file for the same model leaves it as it was
     good_text(T), write_model('stool.pl', T, P1), domus_load_model_file(P1),
@@ -302,6 +327,22 @@ test(bad_file_loads_none_of_its_directory) :-
     domus_load_model_file(A),                % the good file alone loads
     assertion(domus_model(zz_ok)),
     domus_unload_model(zz_ok).
+% Two files of one directory defining the same model: an error, not the later one winning.
+test(model_defined_in_two_files_of_a_directory) :-
+    tmp_path(mdir2, Dir),
+    (   exists_directory(Dir) -> true ; make_directory(Dir) ),
+    good_text(T),
+    forall(member(F, ['a.pl', 'b.pl']),
+           ( directory_file_path(Dir, F, P),
+             setup_call_cleanup(open(P, write, S), write(S, T), close(S)) )),
+    domus_unload_model(stool),
+    catch(domus_load_models(Dir), E, true),
+    assertion(subsumes_term(error(domain_error(domus_model,
+                                               model_fault(_, stool, defined_in_two_files(_))), _), E)),
+    E = error(domain_error(_, model_fault(F2, _, defined_in_two_files(F1))), _),
+    assertion(sub_atom(F1, _, _, 0, 'a.pl')),
+    assertion(sub_atom(F2, _, _, 0, 'b.pl')),
+    assertion(\+ domus_model(stool)).
 test(json_export, [nondet]) :-
     domus_models_json([chest_of_drawers], J),
     sub_string(J, _, _, _, "\"front_left\""),
