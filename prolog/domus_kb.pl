@@ -23,6 +23,7 @@
 :- use_module(library(semweb/rdf11)).
 :- use_module(library(semweb/turtle)).
 :- use_module(library(sgml)).
+:- use_module(library(rdf), [load_rdf/2]).
 :- use_module(library(error)).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
@@ -99,7 +100,9 @@ memo_solutions(Key, Template, Goal, Sols) :-
 %   or a device.
 %   @error domain_error(ontology_file, File) if its extension is none of
 %   .ttl, .owl, .rdf.
-%   @error syntax_error(What) if it is not valid Turtle or RDF/XML.
+%   @error syntax_error(What) if it is not valid Turtle or RDF/XML
+%   (undeclared_prefix(P) for a Turtle prefix used and not declared,
+%   not_rdf_xml for well-formed XML that is no RDF).
 
 kb_load_ontology(File) :-
     must_be(text, File),
@@ -129,15 +132,28 @@ check_ontology_syntax(Format, Abs) :-
     catch(parse_ontology(Format, Abs), E, true),
     (   var(E)
     ->  true
-    ;   E = error(syntax_error(What), Where)
-    ->  (   Where = stream(_, Line, _, _) -> true
-        ;   Where = file(_, Line, _, _) -> true
-        ;   Line = '?'
-        ),
-        format_name(Format, Name),
+    ;   parse_error(E, What, Line)
+    ->  format_name(Format, Name),
         format(string(Msg), "~w, line ~w, is not valid ~w; nothing of it was loaded", [Abs, Line, Name]),
         throw(error(syntax_error(What), context(kb_load_ontology/1, Msg)))
     ;   throw(E)
+    ).
+
+% parse_error(+E, -What, -Line): E is an error of the parser about the document (its
+% context a position in it), What the syntax_error's argument.  An undeclared Turtle prefix
+% (existence_error(turtle_prefix, P), its context a stream handle closed by then) is the
+% document's mistake too: undeclared_prefix(P).
+parse_error(error(Formal, Where), What, Line) :-
+    (   Formal = syntax_error(What)
+    ->  true
+    ;   Formal = existence_error(turtle_prefix, P)
+    ->  What = undeclared_prefix(P)
+    ;   Formal == not_rdf
+    ->  What = not_rdf_xml
+    ),
+    (   Where = stream(_, Line, _, _) -> true
+    ;   Where = file(_, Line, _, _) -> true
+    ;   Line = '?'
     ).
 
 format_name(turtle, "Turtle").
@@ -146,7 +162,13 @@ format_name(xml, "RDF/XML").
 parse_ontology(turtle, Abs) :-
     rdf_read_turtle(Abs, _, [on_error(error)]).
 parse_ontology(xml, Abs) :-
-    load_structure(Abs, _, [dialect(xmlns), max_errors(0)]).
+    load_structure(Abs, _, [dialect(xmlns), max_errors(0)]),
+    % well-formed XML that is no RDF (<foo><bar>x</bar></foo>): semweb printed warnings and
+    % loaded no triple
+    (   catch(load_rdf(Abs, _), _, fail)
+    ->  true
+    ;   throw(error(not_rdf, file(Abs, 1, 0, 0)))
+    ).
 
 %!  kb_ontology_loaded(-Files) is det.
 %
@@ -170,13 +192,19 @@ load_project_ontology :-
 %!  kb_class_iri(?Class, ?IRI) is semidet.
 %
 %   Class is the local name (an atom) of the Domus IRI IRI.
+%
+%   @error instantiation_error if both are unbound; type_error(atom, Class)
+%   for a Class that is not an atom.
 
 kb_class_iri(Class, IRI) :-
     class_arg(Class, kb_class_iri/2),
     (   atom(Class)
     ->  rdf_global_id(domus:Class, IRI)
-    ;   atom(IRI),
-        rdf_global_id(domus:Class, IRI)
+    ;   atom(IRI)
+    ->  rdf_global_id(domus:Class, IRI)
+    ;   var(IRI)
+    ->  throw(error(instantiation_error, context(kb_class_iri/2, "Class or IRI must be given")))
+    ;   fail
     ).
 
 % class_arg(@X, +PI): a class argument is unbound or an atom (a class name).
@@ -206,8 +234,14 @@ kb_furniture_class(Class) :-
 %!  kb_known_class(+Class) is semidet.
 %
 %   True when Class is declared as an OWL class in the loaded ontologies.
+%
+%   @error instantiation_error if Class is unbound; type_error(atom, Class).
 
 kb_known_class(Class) :-
+    (   var(Class)
+    ->  throw(error(instantiation_error, context(kb_known_class/1, "the class is unbound")))
+    ;   class_arg(Class, kb_known_class/1)
+    ),
     kb_class_iri(Class, C),
     rdf(C, rdf:type, owl:'Class'),
     !.
@@ -249,8 +283,12 @@ restriction(C, P, V) :-
 %   Role is the part role of the main part (the main vertex of the graph
 %   model) of furniture of Class, from the ontology's domus:mainPart
 %   restrictions, e.g. `kb_main_role(dining_table, top)`.
+%
+%   @error type_error(atom, Class) for a Class that is neither unbound nor
+%   an atom.
 
 kb_main_role(Class, Role) :-
+    class_arg(Class, kb_main_role/2),
     atom(Class),
     !,
     memo_solutions(main_role(Class), Role, main_role_(Class, Role), Roles),
@@ -307,11 +345,16 @@ kb_affordance(A) :-
 %   restriction of Affordance or a subclass of it (Via = role(Role)), or
 %   the class itself has such a restriction (Via = class).  Each pair is
 %   given once.
+%
+%   @error type_error(atom, Class) for a Class that is neither unbound nor
+%   an atom.
 
 kb_class_affords(Class, Affordance) :-
+    class_arg(Class, kb_class_affords/2),
     kb_class_affords(Class, Affordance, _).
 
 kb_class_affords(Class, Affordance, Via) :-
+    class_arg(Class, kb_class_affords/3),
     atom(Class), atom(Affordance),
     !,
     memo_solutions(affords(Class, Affordance), Via, class_affords_(Class, Affordance, Via), Vias),
@@ -409,7 +452,7 @@ object_footprint(Object, Shape) :-
 object_radius(Object, R) :-
     must_be(atom, Object),
     (   footprint(Object, Shape)
-    ->  (   shape_radius(Shape, R0), R0 > 0, R0 =< 10
+    ->  (   shape_radius(Shape, R0), R0 > 0          % sizes within 20 m: R0 < 14.2 m
         ->  R = R0
         ;   format(string(Msg), "the footprint of ~w is circle(D) or box(W, D), sizes in (0, 20] m", [Object]),
             throw(error(domain_error(object_footprint, Object-Shape), context(object_radius/2, Msg)))
@@ -505,7 +548,8 @@ kb_setting(Name, Value) :-
 %   Changes a setting for this process.
 %
 %   @error domain_error(kb_setting, Name) for an unknown setting.
-%   @error type_error(number, Value) (type_error(boolean, Value) for
+%   @error type_error(number, Value) (type_error(integer, Value) for
+%   missing_after and remove_after, type_error(boolean, Value) for
 %   `unrecognised`), domain_error(Name, Value) for a bad value (NaN and
 %   infinities are out of every range).
 %   @error domain_error(Name, Value) for a bound on the wrong side of its
@@ -526,9 +570,12 @@ kb_set_setting(Name, Value) :-
 
 %!  kb_check_setting(+Name, +Value) is det.
 %
-%   Checks Value for setting Name as kb_set_setting/2 does, without
-%   changing it: the map's and the queries' options that override a
-%   setting (gate(M), max_tilt_deg(D), ...) are checked with it.
+%   Checks Value's type and range for setting Name as kb_set_setting/2
+%   does, without changing it: the map's and the queries' options that
+%   override a setting (gate(M), max_tilt_deg(D), ...) are checked with it.
+%   Unlike kb_set_setting/2 it does not compare Value with the partner of
+%   a bounded pair (reach_min and reach_max, ...): options override such
+%   pairs together, and their callers check the two against each other.
 %
 %   @error as kb_set_setting/2.
 

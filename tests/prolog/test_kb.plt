@@ -96,7 +96,36 @@ test(ontology_syntax_errors) :-
     setup_call_cleanup(open(Pl, write, S3), format(S3, "a.~n", []), close(S3)),
     catch(kb_load_ontology(Pl), E3, true),
     assertion(subsumes_term(error(domain_error(ontology_file, Pl), _), E3)),
-    maplist(delete_file, [Ttl, Owl, Pl]).
+    % an undeclared prefix is a syntax error naming the file (it was an existence_error whose
+    % context was a closed stream); well-formed XML that is no RDF too (it loaded nothing
+    % and was listed as loaded)
+    atom_concat(Base, '_nopfx', Base2), file_name_extension(Base2, ttl, Ttl2),
+    setup_call_cleanup(open(Ttl2, write, S4), format(S4, "zz:a zz:b zz:c .~n", []), close(S4)),
+    catch(kb_load_ontology(Ttl2), E4, true),
+    assertion(subsumes_term(error(syntax_error(undeclared_prefix(zz)), context(kb_load_ontology/1, _)), E4)),
+    atom_concat(Base, '_notrdf', Base3), file_name_extension(Base3, rdf, Rdf),
+    setup_call_cleanup(open(Rdf, write, S5), format(S5, "<foo><bar>x</bar></foo>~n", []), close(S5)),
+    catch(kb_load_ontology(Rdf), E5, true),
+    assertion(subsumes_term(error(syntax_error(not_rdf_xml), context(kb_load_ontology/1, _)), E5)),
+    kb_ontology_loaded(Files2),
+    assertion(\+ memberchk(Ttl2, Files2)),
+    assertion(\+ memberchk(Rdf, Files2)),
+    maplist(delete_file, [Ttl, Owl, Pl, Ttl2, Rdf]).
+
+test(class_arguments_checked) :-
+    catch(kb_known_class(_), E1, true),
+    assertion(subsumes_term(error(instantiation_error, context(kb_known_class/1, _)), E1)),
+    catch(kb_known_class(42), E2, true),
+    assertion(subsumes_term(error(type_error(atom, 42), context(kb_known_class/1, _)), E2)),
+    catch(kb_class_iri(_, _), E3, true),
+    assertion(subsumes_term(error(instantiation_error, context(kb_class_iri/2, _)), E3)),
+    catch(kb_main_role(42, _), E4, true),
+    assertion(subsumes_term(error(type_error(atom, 42), context(kb_main_role/2, _)), E4)),
+    catch(kb_class_affords(42, _), E5, true),
+    assertion(subsumes_term(error(type_error(atom, 42), context(kb_class_affords/2, _)), E5)),
+    assertion(kb_known_class(chair)),
+    assertion(\+ kb_known_class(no_such_class)),
+    assertion(kb_main_role(dining_table, top)).
 
 :- end_tests(ontology).
 
@@ -136,7 +165,16 @@ test(settings) :-
 test(bad_footprint, [cleanup(retractall(domus_kb:footprint(zz_neg, _)))]) :-
     assertz(domus_kb:footprint(zz_neg, circle(-1))),
     catch(object_radius(zz_neg, _), E, true),
-    assertion(subsumes_term(error(domain_error(object_footprint, zz_neg-circle(-1)), _), E)).
+    assertion(subsumes_term(error(domain_error(object_footprint, zz_neg-circle(-1)), _), E)),
+    % sizes up to 20 m, as documented (box(15, 15) was refused: its radius is over 10 m)
+    retractall(domus_kb:footprint(zz_neg, _)),
+    assertz(domus_kb:footprint(zz_neg, box(15, 15))),
+    object_radius(zz_neg, R),
+    assertion(abs(R - sqrt(450)/2) < 1e-12),
+    assertz(domus_kb:footprint(zz_big, box(21, 1))),
+    catch(object_radius(zz_big, _), E2, true),
+    retractall(domus_kb:footprint(zz_big, _)),
+    assertion(subsumes_term(error(domain_error(object_footprint, zz_big-box(21, 1)), _), E2)).
 
 % NaN is out of every range (it was an arithmetic evaluation_error); a bound is kept on its
 % side of its partner (clutter_min 0.9 above clutter_max 0.3 made every perceive_cloud fail).
