@@ -81,7 +81,7 @@ measurements with the thresholds they were compared to.
 %   @error domain_error(query_option, O) for an unknown option; the errors
 %   of kb_check_setting/3 (with this predicate as context) for a value
 %   out of the setting's range.
-%   @error domain_error(reach, reach(Min, Max)) when Min > Max.
+%   @error domain_error(reach, reach(Min, Max)) unless Min < Max.
 
 supporting_surface(S) :-
     supporting_surface(S, []).
@@ -362,7 +362,9 @@ plane_z(Props, X, Y, Z) :-
 %
 %   What Agent needs to take Posture (`sitting`, `lying`): the surface
 %   heights [m] and the least area [m^2], as heights(Min, Max) and
-%   min_area(A).  Extensible (multifile, dynamic).
+%   min_area(A).  Extensible (multifile, dynamic): a fact added is checked
+%   when can_sit/3 or can_lie/3 uses it (Min =< Max finite numbers, A a
+%   finite number >= 0).
 
 :- multifile agent_posture/3.
 :- dynamic agent_posture/3.
@@ -379,6 +381,13 @@ agent_posture(robot,  sitting, [heights(0.30, 0.60), min_area(0.10)]).
 %   cushion, bed mattress), with the main surface at a height and of an
 %   area that suit Agent.  Point is the centre of that surface.  Nearest
 %   to the robot first.
+%
+%   @error instantiation_error if Agent is unbound; type_error(atom, Agent).
+%   @error existence_error(agent_posture, Agent-Posture) when no
+%   agent_posture/3 fact is about Agent.
+%   @error domain_error(agent_posture, agent_posture(Agent, Posture, Req))
+%   for a fact whose requirements are not [heights(Min, Max), min_area(A)]
+%   as agent_posture/3 describes.
 
 can_sit(Agent, Furniture, Point) :-
     posture_answers(Agent, sitting, Furniture, Point).
@@ -386,6 +395,8 @@ can_sit(Agent, Furniture, Point) :-
 %!  can_lie(+Agent, -Furniture, -Point) is nondet.
 %
 %   Like can_sit/3 for the affordance `lying` (a bed's mattress).
+%
+%   @error as can_sit/3.
 
 can_lie(Agent, Furniture, Point) :-
     posture_answers(Agent, lying, Furniture, Point).
@@ -398,9 +409,26 @@ posture_answers(Agent, Posture, Furniture, Point) :-
         throw(error(existence_error(agent_posture, Agent-Posture),
                     context(PI, "no agent_posture/3 for this agent")))
     ),
+    forall(agent_posture(Agent, Posture, Req), check_posture(Agent, Posture, Req)),
     findall(D-(F-P), ( posture_why(Agent, Posture, F, P, _), robot_distance(P, D) ), L0),
     keysort(L0, L),
     member(_-(Furniture-Point), L).
+
+% check_posture(+Agent, +Posture, +Req): an agent_posture/3 fact (extensible) is sound.
+check_posture(Agent, Posture, Req) :-
+    (   is_list(Req),
+        memberchk(heights(HMin, HMax), Req), posture_number(HMin), posture_number(HMax),
+        HMin =< HMax,
+        memberchk(min_area(AMin), Req), posture_number(AMin), AMin >= 0
+    ->  true
+    ;   posture_query(Posture, PI),
+        throw(error(domain_error(agent_posture, agent_posture(Agent, Posture, Req)),
+                    context(PI, "requirements are [heights(Min, Max), min_area(A)]: \c
+                                 Min =< Max and A >= 0 finite numbers [m, m^2]")))
+    ).
+
+posture_number(X) :-
+    number(X), X =:= X, abs(X) =< 1.0e6.
 
 posture_query(sitting, can_sit/3).
 posture_query(lying, can_lie/3).
@@ -622,6 +650,8 @@ above(A, B, T) :- ( A > B -> T = 1 ; T = 0 ).
 %
 %   Runs Goal (one of the queries of this module) and prints, for each
 %   answer, what it rests on (see explain/2).
+%
+%   @error as explain/2.
 
 :- meta_predicate explain(0).
 
@@ -691,11 +721,14 @@ rounded(T, R) :-
 %     - measured(M, Test): a measurement and the threshold it passed;
 %     - derived(D): values computed from them (score, radius).
 %
+%   @error instantiation_error if Goal is unbound.
 %   @error domain_error(explainable_goal, Goal) for another goal.
 
 explain(Goal0, Why) :-
     strip_module(Goal0, _, Goal),
-    (   explainable(Goal, Run, Why)
+    (   var(Goal)                   % explainable/3 would bind it to the first query
+    ->  throw(error(instantiation_error, context(explain/2, "the goal to explain is unbound")))
+    ;   explainable(Goal, Run, Why)
     ->  call(Run)
     ;   throw(error(domain_error(explainable_goal, Goal),
                     context(explain/2, "explain/2 knows the goals of domus_queries")))
@@ -749,10 +782,10 @@ query_options(Options, PI, Q) :-
     ),
     (   memberchk(reach(RMin, RMax), Options)
     ->  kb_check_setting(reach_min, RMin, PI), kb_check_setting(reach_max, RMax, PI),
-        (   RMin =< RMax
+        (   RMin < RMax                 % as the settings reach_min < reach_max
         ->  true
         ;   throw(error(domain_error(reach, reach(RMin, RMax)),
-                        context(PI, "reach(Min, Max) needs Min =< Max")))
+                        context(PI, "reach(Min, Max) needs Min < Max")))
         )
     ;   kb_setting(reach_min, RMin), kb_setting(reach_max, RMax)
     ),

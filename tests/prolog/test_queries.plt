@@ -734,8 +734,30 @@ test(reach_upside_down, [setup(table_map)]) :-
     raises(place_for(glass, _, _, [R]), error(domain_error(reach, R), _)),
     assertion(supporting_surface(dining_table_1, [reach(0.7, 0.8)])).      % Min < Max: fine
 
+test(explain_unbound_goal, [setup(table_map)]) :-
+    raises(explain(_, _), error(instantiation_error, context(explain/2, _))),
+    raises(explain(foo(1), _), error(domain_error(explainable_goal, foo(1)), _)),
+    R = reach(0.8, 0.8),                                        % as the settings: Min < Max
+    raises(place_for(glass, _, _, [R]), error(domain_error(reach, R), _)).
+
 test(can_lie_names_itself, [setup(table_map)]) :-
     raises(can_lie(robot, _, _),
            error(existence_error(agent_posture, robot-lying), context(can_lie/3, _))).
+
+% An agent_posture/3 fact added by a user is checked when used (it gave type_error(evaluable,
+% a/0) from >=/2, or no answer at all for a missing min_area).
+test(bad_agent_posture_fact, [setup(table_map), cleanup(retractall(domus_queries:agent_posture(child, _, _)))]) :-
+    forall(member(Req, [[heights(a, 0.5), min_area(0.01)], foo, [heights(0.2, 0.5)],
+                        [heights(0.6, 0.5), min_area(0.01)], [heights(0.2, 0.5), min_area(-1)]]),
+           ( retractall(domus_queries:agent_posture(child, _, _)),
+             assertz(domus_queries:agent_posture(child, sitting, Req)),
+             raises(can_sit(child, _, _),
+                    error(domain_error(agent_posture, agent_posture(child, sitting, Req)),
+                          context(can_sit/3, _))) )),
+    retractall(domus_queries:agent_posture(child, _, _)),
+    assertz(domus_queries:agent_posture(child, sitting, [heights(0.2, 0.9), min_area(0.01)])),
+    findall(F, can_sit(child, F, _), Fs),
+    findall(F, can_sit(person, F, _), Ps),
+    assertion(Fs == Ps).
 
 :- end_tests(query_bad_input).
