@@ -107,10 +107,10 @@ weighted(Vertices, Explicit, View-Vs, view(View, Vs, Ws)) :-
 % Named helpers rather than lambdas: a yall lambda compiled by goal expansion does not see
 % the clause's variables unless they are declared, and whether it is compiled depends on
 % whether library(yall) happened to be loaded first.
-explicit_weight(EW, V, W) :- memberchk(V-W, EW).
+explicit_weight(EW, V, W) :- memberchk(V-W0, EW), W is float(W0).   % 1 or 1r2 as written: a float
 
 vertex_area(Vertices, V, A) :-
     memberchk(vertex(V, _, _, F, _), Vertices),
     memberchk(area(A, _), F).
 
-area_share(Total, A, W) :- W is A / Total.
+area_share(Total, A, W) :- W is float(A / Total).   % integer areas 1 / 1 gave the integer 1

@@ -110,4 +110,16 @@ test(view_weights_sum_to_one) :-
     forall(domus_model_view(_, _, _, Ws),
            ( sum_list(Ws, S), abs(S - 1) < 1e-9 )).
 
+% Weights are floats, as documented, whether shares of integer areas or written in the file as
+% integers or rationals (they came back as 1 and 1r2).
+test(weights_are_floats) :-
+    load_text(zz_w1, "model(zz_w1, []).\nmain(zz_w1, top).\nvertex(zz_w1, top, horizontal, top, [height(0.7, 0.1), height_dev(0.01, 0.01), area(1, 1)], [faces(up)]).\n"),
+    domus_model_views(zz_w1, V1),
+    domus_unload_model(zz_w1),
+    assertion(V1 == [view(full, [top], [1.0])]),
+    load_text(zz_w2, "model(zz_w2, []).\nmain(zz_w2, top).\nvertex(zz_w2, top, horizontal, top, [height(0.7, 0.1), height_dev(0.01, 0.01), area(1, 1)], [faces(up)]).\nvertex(zz_w2, l1, leg, leg, [height(0.3, 0.1), height_dev(0.1, 0.1), area(1, 1)], []).\nedge(zz_w2, top, l1).\nweights(zz_w2, full, [top-1r2, l1-1r2]).\n"),
+    domus_model_views(zz_w2, V2),
+    domus_unload_model(zz_w2),
+    assertion(V2 == [view(full, [top, l1], [0.5, 0.5])]).
+
 :- end_tests(domus_views).
