@@ -147,6 +147,8 @@ domus_load_models(Dir) :-
 %     - other_model(Term): a fact about another model than the file's;
 %     - bad_model_name(N), bad_model_properties(P): model/2 with a name that
 %       is not an atom or properties that are not a list;
+%     - derived_property(P): model/2 giving file(_), main(_), vertices(_),
+%       edges(_) or views(_), which domus_model_property/2 derives;
 %     - unknown_kind(K), several_kinds(Ks): a kind other than `category`
 %       or `instance`, or more than one kind(_) (a model may give none);
 %     - bad_category(C), several_categories(Cs), category_not_instance(C),
@@ -244,6 +246,10 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
     ;   fault(File, Name, bad_model_properties(Props), PI)
     ),
     check_kind(File, Name, Props, PI),
+    (   member(P, Props), derived_property(P)      % domus_model_property/2 would give two
+    ->  fault(File, Name, derived_property(P), PI)
+    ;   true
+    ),
     forall(member(T, Terms), check_fact(File, Name, T, PI)),
     findall(vertex(V, Ty, R, F, P), member(vertex(Name, V, Ty, R, F, P), Terms), Vertices),
     findall(A-B, member(edge(Name, A, B), Terms), Edges),
@@ -302,6 +308,13 @@ check_kind(File, Name, Props, PI) :-
     ->  fault(File, Name, category_is_itself(Name), PI)
     ;   true
     ).
+
+% The properties domus_model_property/2 derives from the model itself.
+derived_property(file(_)).
+derived_property(main(_)).
+derived_property(vertices(_)).
+derived_property(edges(_)).
+derived_property(views(_)).
 
 model_kind(category).
 model_kind(instance).
@@ -890,6 +903,7 @@ domus_write_model(Name, File) :-
                  *******************************/
 
 fault_text(no_model, "the file defines no model(Name, Properties) fact").
+fault_text(derived_property(P), T) :- format(string(T), "model property ~q is derived from the model (file, main, vertices, edges, views): it cannot be given", [P]).
 fault_text(defined_in_two_files(F1), T) :- format(string(T), "the model is defined in ~w too (one file per model in a directory)", [F1]).
 fault_text(several_models(Ns), T) :- format(string(T), "the file defines several models ~w (one per file)", [Ns]).
 fault_text(bad_model_name(N), T) :- format(string(T), "the model name ~q is not an atom", [N]).

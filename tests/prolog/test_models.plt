@@ -177,6 +177,9 @@ test(unbound_feature) :-
     good_text(T), replace(T, "[height(0.3, 0.05),", "[height(0.3, 0.05), _,", B),
     fault_of(B, bad_feature(leg1, F)),
     assertion(var(F)).
+test(derived_property_given) :-
+    good_text(T), replace(T, "[kind(category)]", "[kind(category), vertices(99)]", B),
+    fault_of(B, derived_property(vertices(99))).
 test(bare_variable_term) :-
     good_text(T), string_concat(T, "_.\n", B),
     fault_of(B, unknown_fact(F)),
