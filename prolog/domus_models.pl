@@ -737,7 +737,11 @@ export_json(File) :-
 %   @error type_error(pair, E), domain_error(measured_feature, F),
 %   type_error(number, X), domain_error(Feature, X) for a bad entry of
 %   Measured (a value not finite, beyond 1e6, or a negative height_dev or
-%   area).
+%   area); domain_error(measured_once, V) or domain_error(measured_once,
+%   V-Feature) for a vertex or a feature of it given twice.
+%   @error domain_error(domus_model, model_fault(instance(Category), Name,
+%   Fault)) when the new model fails the checks of a loaded one (e.g.
+%   bad_feature(V, F) for an epsilon beyond 1e6 from a large tolerance).
 %   @error domain_error(domus_instance_option, O) for an unknown option;
 %   domain_error(tolerance, F), domain_error(min_epsilon, M) for a value
 %   that is not a finite number >= 0.
@@ -763,6 +767,7 @@ domus_instance_model(Category, Name, Measured, Options) :-
     ;   true
     ),
     forall(member(M, Measured), check_measured(Category, Vs0, M)),
+    check_measured_once(Measured),
     (   memberchk(file(Out), Options)
     ->  check_model_output(Out, domus_instance_model/4)
     ;   true
@@ -839,6 +844,20 @@ check_measured(Category, Vertices, Entry) :-
            ;   throw(error(domain_error(measured_feature, F),
                            context(PI, "measured features are height(V), height_dev(V), area(V)")))
            )).
+
+% check_measured_once(+Measured): no vertex, and no feature of a vertex, is given twice (only
+% the first would be used).
+check_measured_once(Measured) :-
+    PI = domus_instance_model/4,
+    pairs_keys(Measured, Vs),
+    (   msort(Vs, Sorted), append(_, [V, V|_], Sorted)
+    ->  format(string(Msg), "vertex ~q is measured twice (only the first would be used)", [V]),
+        throw(error(domain_error(measured_once, V), context(PI, Msg)))
+    ;   member(V-Fs, Measured), repeated_name(Fs, N)
+    ->  format(string(Msg), "~w of vertex ~q is given twice (only the first would be used)", [N, V]),
+        throw(error(domain_error(measured_once, V-N), context(PI, Msg)))
+    ;   true
+    ).
 
 % check_model_output(+File, +PI): File can be written: its directory exists and it is no
 % directory (checked before anything is stored).

@@ -288,7 +288,7 @@ test(instance_model, [nondet]) :-
 % Everything is checked before the instance is stored: nothing is stored after an error, and a
 % category model is never replaced.
 test(instance_model_errors) :-
-    Caught = [E1, E2, E3, E4, E5, E6, E7],
+    Caught = [E1, E2, E3, E4, E5, E6, E7, E8, E9],
     catch(domus_instance_model(chair, dining_table, [], []), E1, true),
     catch(domus_instance_model(chair, n1, [nosuchvertex-[height(0.5)]], []), E2, true),
     catch(domus_instance_model(chair, n1, [seat-[height(a)]], []), E3, true),
@@ -296,13 +296,17 @@ test(instance_model_errors) :-
     catch(domus_instance_model(chair, n1, [seat-foo], []), E5, true),
     catch(domus_instance_model(chair, n1, [], [tolerance(a)]), E6, true),
     catch(domus_instance_model(chair, n1, [], [file('/nonexistent_dir/n1.pl')]), E7, true),
+    catch(domus_instance_model(chair, n1, [seat-[height(0.5)], seat-[height(0.9)]], []), E8, true),
+    catch(domus_instance_model(chair, n1, [seat-[height(0.5), height(0.9)]], []), E9, true),
     assertion(Caught = [ error(permission_error(replace, category_model, dining_table), _),
                          error(existence_error(model_vertex, nosuchvertex), _),
                          error(type_error(number, a), _),
                          error(domain_error(area, -1.0), _),
                          error(type_error(list, foo), _),
                          error(type_error(number, a), _),
-                         error(existence_error(directory, '/nonexistent_dir'), _) ]),
+                         error(existence_error(directory, '/nonexistent_dir'), _),
+                         error(domain_error(measured_once, seat), _),
+                         error(domain_error(measured_once, seat-height), _) ]),
     assertion(\+ domus_model(n1)),
     assertion(domus_model_property(dining_table, kind(category))).
 % A model whose areas are all 0 has equal weights in its views (the weights were left unbound:
