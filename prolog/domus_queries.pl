@@ -78,7 +78,8 @@ measurements with the thresholds they were compared to.
 %   Options override the settings of the same name (kb_setting/2):
 %   max_tilt_deg(D), max_flat_dev(M), reach(Min, Max), unrecognised(Bool).
 %
-%   @error domain_error(query_option, O) for an unknown option; the errors
+%   @error domain_error(query_option, O) for an unknown option (also
+%   place_for/4's clutter_margin(M) and edge_margin(M)); the errors
 %   of kb_check_setting/3 (with this predicate as context) for a value
 %   out of the setting's range.
 %   @error domain_error(reach, reach(Min, Max)) unless Min < Max.
@@ -755,12 +756,14 @@ explainable(furniture_near(P, R, I, D),
                  *           OPTIONS            *
                  *******************************/
 
-query_option(max_tilt_deg(_)).
-query_option(max_flat_dev(_)).
-query_option(reach(_, _)).
-query_option(clutter_margin(_)).
-query_option(edge_margin(_)).
-query_option(unrecognised(_)).
+% query_option(?PI, ?Option): Option is one of the predicate's.  The free-spot margins are
+% place_for/4's only: supporting_surface/2 would take and ignore them.
+query_option(_, max_tilt_deg(_)).
+query_option(_, max_flat_dev(_)).
+query_option(_, reach(_, _)).
+query_option(place_for/4, clutter_margin(_)).
+query_option(place_for/4, edge_margin(_)).
+query_option(_, unrecognised(_)).
 
 % query_options(+Options, -Q): the defaults (the settings).
 query_options(Options, Q) :-
@@ -772,9 +775,11 @@ query_options(Options, PI, Q) :-
     must_be(list, Options),
     forall(member(O, Options),
            (   var(O) -> instantiation_error(O)
-           ;   \+ \+ query_option(O) -> true
-           ;   throw(error(domain_error(query_option, O),
-                           context(PI, "known: max_tilt_deg(D), max_flat_dev(M), reach(Min, Max), clutter_margin(M), edge_margin(M), unrecognised(Bool)")))
+           ;   \+ \+ query_option(PI, O) -> true
+           ;   findall(T, ( query_option(PI, K), option_text(K, T) ), Ts),
+               atomic_list_concat(Ts, ', ', Known),
+               format(string(Msg), "known: ~w", [Known]),
+               throw(error(domain_error(query_option, O), context(PI, Msg)))
            )),
     (   memberchk(unrecognised(U0), Options)
     ->  must_be(boolean, U0), U = U0
@@ -795,6 +800,13 @@ query_options(Options, PI, Q) :-
                    ;   kb_setting(N, V)
                    ) ), Q0),
     Q = [reach-reach(RMin, RMax), unrecognised-U|Q0].
+
+option_text(max_tilt_deg(_), "max_tilt_deg(D)").
+option_text(max_flat_dev(_), "max_flat_dev(M)").
+option_text(reach(_, _), "reach(Min, Max)").
+option_text(clutter_margin(_), "clutter_margin(M)").
+option_text(edge_margin(_), "edge_margin(M)").
+option_text(unrecognised(_), "unrecognised(Bool)").
 
 q(Q, Name, Value) :-
     memberchk(Name-Value, Q).

@@ -734,6 +734,13 @@ test(reach_upside_down, [setup(table_map)]) :-
     raises(place_for(glass, _, _, [R]), error(domain_error(reach, R), _)),
     assertion(supporting_surface(dining_table_1, [reach(0.7, 0.8)])).      % Min < Max: fine
 
+test(supporting_surface_refuses_free_spot_margins, [setup(table_map)]) :-
+    % clutter_margin and edge_margin are place_for/4's: supporting_surface/2 ignored them
+    raises(supporting_surface(_, [edge_margin(0.1)]),
+           error(domain_error(query_option, edge_margin(0.1)), context(supporting_surface/2, _))),
+    assertion(supporting_surface(dining_table_1, [max_tilt_deg(10)])),
+    assertion(place_for(glass, dining_table_1, _, [edge_margin(0.1)])).
+
 test(explain_unbound_goal, [setup(table_map)]) :-
     raises(explain(_, _), error(instantiation_error, context(explain/2, _))),
     raises(explain(foo(1), _), error(domain_error(explainable_goal, foo(1)), _)),
