@@ -381,6 +381,14 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
       {"extract x.png --depth-encoding scale", "--depth-scale"},
       {"render " + t, "--output"},
       {"render " + t + " -o x.png --view-px 5", "--view-px"},
+      // empty values (an unset shell variable) and hexadecimal numbers are refused: `--pitch ''`
+      // was dropped silently, 0x10 read as 16, `--transform ''` estimated the levelling
+      {"extract " + t + " --camera-height 1.3 --pitch ''", "--pitch: an empty value"},
+      {"extract " + t + " --camera-height '' --pitch 10", "--camera-height: an empty value"},
+      {"extract " + t + " --camera-height 0x1", "not a decimal number"},
+      {"extract " + t + " --transform ''", "--transform: an empty value"},
+      {"extract ''", "CLOUD: an empty value"},
+      {"extract " + t + " --camera-height 50", "(0, 10] m"},  // the core's bound, not 100 m
   };
   for (const auto& c : cases) {
     const Outcome r = run_domus(dir_, c.args);

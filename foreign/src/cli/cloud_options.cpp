@@ -87,8 +87,8 @@ Prepared prepare(const CloudArgs& c, const CloudOptions& o) {
   Prepared p;
   p.pipeline.levelling.frame = domus::parse_input_frame(c.frame);
   if (c.camera_height_m) {
-    if (!finite_positive(*c.camera_height_m) || *c.camera_height_m > 100)
-      throw UsageError("--camera-height must be in (0, 100] m");
+    if (!finite_positive(*c.camera_height_m) || *c.camera_height_m > 10)  // the core's bound (levelling.cpp)
+      throw UsageError("--camera-height must be in (0, 10] m");
     p.pipeline.camera_height_m = *c.camera_height_m;
     p.pipeline.camera_pitch_deg = c.pitch_deg.value_or(0.0);
   }

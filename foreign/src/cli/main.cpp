@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <exception>
+#include <functional>
 #include <iostream>
 #include <new>
 #include <string>
@@ -22,6 +23,30 @@ namespace {
 
 using namespace domus::cli;
 
+// Every numeric option's value is a decimal number, and present (every text option's too): CLI11 takes an empty value
+// as "not given" for an optional one (`--pitch ''`, an unset shell variable, was dropped with
+// no word) and reads 0x10 as 16 (`--param` refused it).
+void check_numbers(CLI::App* a) {
+  for (CLI::Option* o : a->get_options()) {
+    const std::string t = o->get_type_name();
+    if (t.rfind("TEXT", 0) == 0) {  // a file, a name, a goal: never empty (--transform '' estimated)
+      o->check([](const std::string& v) -> std::string { return v.empty() ? "an empty value" : ""; }, "", "nonempty");
+      continue;
+    }
+    if (t.rfind("FLOAT", 0) != 0 && t.rfind("INT", 0) != 0 && t.rfind("UINT", 0) != 0) continue;
+    o->check(
+        [](const std::string& v) -> std::string {
+          if (v.empty()) return "an empty value: a number is expected";
+          const std::size_t k = (v[0] == '+' || v[0] == '-') ? 1 : 0;
+          if (v.size() > k + 1 && v[k] == '0' && std::string("xXbBoO").find(v[k + 1]) != std::string::npos)
+            return "'" + v + "' is not a decimal number";
+          return {};
+        },
+        "", "decimal");
+  }
+  for (CLI::App* sub : a->get_subcommands(std::function<bool(CLI::App*)>{})) check_numbers(sub);
+}
+
 int real_main(int argc, char** argv) {
   CLI::App app{"Domus: recognise household furniture from one RGB-D view and reason about it.", "domus"};
   app.set_version_flag("--version", std::string("domus ") + DOMUS_VERSION);
@@ -30,6 +55,7 @@ int real_main(int argc, char** argv) {
 
   std::vector<std::pair<CLI::App*, Command*>> apps;
   for (auto& c : commands()) apps.emplace_back(c->setup(app), c.get());
+  check_numbers(&app);
 
   if (argc >= 2 && argv[1][0] != '-') {
     const std::string name = argv[1];
