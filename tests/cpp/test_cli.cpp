@@ -313,6 +313,15 @@ TEST_F(Cli, RenderWritesAPng) {
   ASSERT_EQ(made.code, 0) << made.err;
   EXPECT_EQ(domus::test::read_bytes(nested).substr(1, 3), "PNG");
 
+  // -o naming the input cloud (another path to it) is refused: the cloud was turned into a PNG
+  const std::string cloud_bytes = domus::test::read_bytes(table_);
+  const Outcome self = run_domus(dir_, "render " + q(table_) + " --frame base -o " + q(dir_.file("./table.pcd")));
+  EXPECT_EQ(self.code, 2) << self.err;
+  EXPECT_NE(self.err.find("is the input CLOUD"), std::string::npos) << self.err;
+  const Outcome self2 = run_domus(dir_, "detect " + q(table_) + " --frame base --render " + q(table_));
+  EXPECT_EQ(self2.code, 2) << self2.err;
+  EXPECT_EQ(domus::test::read_bytes(table_), cloud_bytes);
+
   const Outcome bad = run_domus(dir_, "render " + q(table_) + " --frame base -o " + q(table_ + "/sub/x.png"));
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("domus: error: "), std::string::npos) << bad.err;

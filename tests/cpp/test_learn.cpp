@@ -418,6 +418,19 @@ TEST(LearnCli, BadInput) {
   EXPECT_EQ(r.code, 2) << r.err;
   r = run("learn t --views " + good + " --transform a b -o " + (dir / "t.pl").string());
   EXPECT_EQ(r.code, 2) << r.err;
+  // an output that is an input, or another output, is refused before anything is written (the
+  // view was replaced by the model text); -o a directory is refused before learning
+  const std::string before = domus::test::read_bytes(good);
+  r = run("learn t --views " + good + " -o " + good);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("is the input --views"), std::string::npos) << r.err;
+  EXPECT_EQ(domus::test::read_bytes(good), before);
+  r = run("learn t --views " + good + " -o " + (dir / "t.pl").string() + " --save-merged " + (dir / "t.pl").string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("are the same file"), std::string::npos) << r.err;
+  r = run("learn t --views " + good + " -o " + dir.string());
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("is a directory"), std::string::npos) << r.err;
   r = run("learn t --views " + good + " --mesh x.ply -o " + (dir / "t.pl").string());
   EXPECT_EQ(r.code, 2) << r.err;
   // a mesh that does not exist

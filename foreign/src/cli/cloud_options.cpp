@@ -82,6 +82,32 @@ std::string lower_extension(const std::string& path) {
 
 void warn(const std::string& msg) { std::cerr << "domus: warning: " << msg << "\n"; }
 
+// Whether a and b name one file: equivalent() when both exist, else the same normalised path.
+static bool same_file(const std::string& a, const std::string& b) {
+  namespace fs = std::filesystem;
+  std::error_code e1, e2;
+  if (fs::exists(a, e1) && fs::exists(b, e2)) {
+    std::error_code e;
+    const bool eq = fs::equivalent(a, b, e);
+    if (!e) return eq;
+  }
+  const fs::path pa = fs::weakly_canonical(fs::absolute(a, e1), e1), pb = fs::weakly_canonical(fs::absolute(b, e2), e2);
+  return !e1 && !e2 ? pa == pb : fs::path(a).lexically_normal() == fs::path(b).lexically_normal();
+}
+
+void check_outputs(const std::vector<FileArg>& inputs, const std::vector<FileArg>& outputs) {
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    const auto& [oname, opath] = outputs[i];
+    if (opath.empty()) continue;
+    for (const auto& [iname, ipath] : inputs)
+      if (!ipath.empty() && same_file(opath, ipath))
+        throw UsageError(oname + " " + opath + " is the input " + iname + ": it would be overwritten");
+    for (std::size_t j = 0; j < i; ++j)
+      if (!outputs[j].second.empty() && same_file(opath, outputs[j].second))
+        throw UsageError(oname + " and " + outputs[j].first + " are the same file " + opath);
+  }
+}
+
 
 Prepared prepare(const CloudArgs& c, const CloudOptions& o) {
   Prepared p;

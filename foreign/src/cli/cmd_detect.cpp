@@ -60,6 +60,7 @@ class DetectCommand : public Command {
 
   int run() override {
     Prepared p = prepare(args_, opts_);
+    check_outputs({{"CLOUD", args_.cloud}, {"--transform", args_.transform_file}}, {{"--render", render_}});
     if (no_defaults_ && model_dirs_.empty()) throw UsageError("--no-default-models needs --models DIR");
     for (const std::string& d : model_dirs_)
       if (!fs::is_directory(d)) throw Error(ErrorKind::existence, "no such model directory: " + d, d);

@@ -62,6 +62,7 @@ class RenderCommand : public Command {
   }
   int run() override {
     Prepared p = prepare(args_, opts_);
+    check_outputs({{"CLOUD", args_.cloud}, {"--transform", args_.transform_file}}, {{"-o", out_}});
     if (furniture_) p.pipeline.extraction.keep_indices = true;
     const std::vector<Model> models = furniture_ ? load_models(model_dirs_, true) : std::vector<Model>{};
     SceneResult r = run_pipeline(args_, p);

@@ -103,6 +103,16 @@ class LearnCommand : public Command {
     if (!transforms_.empty() && transforms_.size() != views_.size())
       throw UsageError("--transform: give one per view (" + std::to_string(views_.size()) + " views, " +
                        std::to_string(transforms_.size()) + " transforms)");
+    {
+      std::vector<FileArg> in;
+      for (const std::string& v : views_) in.emplace_back("--views", v);
+      for (const std::string& t : transforms_) in.emplace_back("--transform", t);
+      in.emplace_back("--mesh", mesh_);
+      check_outputs(in, {{"-o", output_}, {"--save-merged", merged_out_}, {"--render", render_out_}});
+      if (std::filesystem::is_directory(output_))
+        throw UsageError("-o " + output_ + " is a directory: give the model file to write (e.g. " + output_ + "/" +
+                         name_ + ".pl)");
+    }
     if (!valid_model_name(name_))
       throw Error(ErrorKind::domain,
                   "bad model name '" + name_ + "': use a Prolog atom of lower-case letters, digits and _, "

@@ -80,6 +80,13 @@ Prepared prepare(const CloudArgs& c, const CloudOptions& o);
 SceneResult run_pipeline(const CloudArgs& c, Prepared& p);
 
 // ---------------------------------------------------------------- output helpers
+// A file argument: the option's name ("-o", "CLOUD") and the path given.
+using FileArg = std::pair<std::string, std::string>;
+// Throws UsageError when an output is one of the inputs, or two outputs are one file (the same
+// path, or two paths to one file): the command would overwrite what it reads, or one output
+// with another. Empty paths (options not given) are skipped.
+void check_outputs(const std::vector<FileArg>& inputs, const std::vector<FileArg>& outputs);
+
 // Sends whatever is written to stdout (by us or a library) to stderr while alive, so that
 // --json keeps stdout to exactly one object.
 class StdoutToStderr {
