@@ -171,7 +171,8 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
   std::ofstream(rules) << "foo(1).\nfoo(2 :- .\nbar(3).\n";
   const Case cases[] = {
       {"ask 'place_for(glass, S'", 2, "the goal is not Prolog"},
-      {"ask ''", 2, "the goal is empty"},
+      {"ask ''", 2, "goal: an empty value"},
+      {"ask '   '", 2, "the goal is empty"},
       {"ask 'no_such_query(X)'", 1, "Unknown procedure: no_such_query/1"},
       {"ask 'place_for(piano, S, P)'", 1, "piano"},
       {"ask 'place_for(glass, S, P, [colour(red)])'", 1, "query_option"},

@@ -287,6 +287,28 @@ INSTANTIATE_TEST_SUITE_P(Walls, NoFloor,
                                   std::to_string(static_cast<int>(i.param.pitch_deg));
                          });
 
+// A camera lower than min_camera_height_m: its floor is refused as optical, and the cloud,
+// which looks optical (every point in front of the sensor), must not be read as zup instead
+// (that put the sensor 0.5 m below a "floor" that was a wall). Lowering the bound levels it.
+TEST(EstimateLevelling, ImplausibleCameraHeightIsAnErrorNotAZupReading) {
+  const Camera cam = Camera::from_height_pitch_yaw(0.10, 5.0, 0.0);
+  const Cloud cloud = room().render(cam);
+  ASSERT_GT(cloud.count_valid(), 100000u);
+  try {
+    const Levelling L = domus::estimate_levelling(cloud);
+    ADD_FAILURE() << "no domus::Error: method " << L.method << ", camera height " << L.camera_height_m << " m";
+  } catch (const domus::Error& e) {
+    EXPECT_EQ(static_cast<int>(e.kind()), static_cast<int>(ErrorKind::domain)) << e.what();
+    EXPECT_NE(std::string(e.what()).find("no plausible floor"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("min_camera_height_m"), std::string::npos) << e.what();
+  }
+  domus::LevellingParams P;
+  P.min_camera_height_m = 0.05;
+  const Levelling L = domus::estimate_levelling(cloud, P);
+  EXPECT_EQ(L.method, "estimated_optical");
+  EXPECT_NEAR(L.camera_height_m, 0.10, 0.02);
+}
+
 TEST(EstimateLevelling, EmptyAndBadParams) {
   expect_error([] { domus::estimate_levelling(Cloud{}); }, ErrorKind::empty);
   Cloud nan_cloud;

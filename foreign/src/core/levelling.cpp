@@ -308,13 +308,19 @@ Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& P) {
     for (const auto& p : pts) ahead += p.z() > 0 ? 1 : 0;
     optical_possible = static_cast<double>(ahead) >= 0.99 * static_cast<double>(pts.size());
   }
+  auto plausible = [&](const FloorFit& f) {
+    return -f.offset >= P.min_camera_height_m && -f.offset <= P.max_camera_height_m;
+  };
+  double implausible_m = std::numeric_limits<double>::quiet_NaN();  // a sensor height refused
   if (optical_possible) {
     const Eigen::Vector3f up = best_up(pts, Eigen::Vector3f(0, -1, 0), P.prior_cone_deg, 0.02);
     FloorFit f = find_floor(pts, up, P, true);
     // The sensor must stand at a plausible height above the floor it found.
-    if (f.ok && -f.offset >= P.min_camera_height_m && -f.offset <= P.max_camera_height_m) {
+    if (f.ok && plausible(f)) {
       best = f;
       best_frame = InputFrame::optical;
+    } else if (f.ok) {
+      implausible_m = -f.offset;
     }
   }
   if (!best.ok && (P.frame == InputFrame::automatic || P.frame == InputFrame::zup)) {
@@ -322,17 +328,32 @@ Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& P) {
     const Eigen::Vector3f up =
         declared ? Eigen::Vector3f(0, 0, 1) : best_up(pts, Eigen::Vector3f(0, 0, 1), P.prior_cone_deg, 0.02);
     FloorFit f = find_floor(pts, up, P, !declared);
-    if (f.ok) {
+    // A declared zup frame says nothing of where the sensor is. A cloud that looks optical
+    // (every point in front of the sensor) read as zup instead must still have its sensor at a
+    // plausible height: a camera 0.12 m high, refused as optical, came out 0.5 m below the
+    // floor with a wall taken for it.
+    if (f.ok && (declared || !optical_possible || plausible(f))) {
       best = f;
       best_frame = InputFrame::zup;
+    } else if (f.ok && std::isnan(implausible_m)) {
+      implausible_m = -f.offset;
     }
   }
-  if (!best.ok)
+  if (!best.ok) {
+    std::string why = ": no floor found to level the cloud";
+    if (!std::isnan(implausible_m)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    ": no plausible floor found to level the cloud (the best puts the sensor %.2f m above it, "
+                    "outside [%.2f, %.2f] m: min_camera_height_m, max_camera_height_m)",
+                    implausible_m, P.min_camera_height_m, P.max_camera_height_m);
+      why = buf;
+    }
     throw Error(ErrorKind::domain,
-                (cloud.source.empty() ? std::string("cloud") : cloud.source) +
-                    ": no floor found to level the cloud; give the transform (--transform, "
-                    "--camera-height/--pitch) or declare the frame",
+                (cloud.source.empty() ? std::string("cloud") : cloud.source) + why +
+                    "; give the transform (--transform, --camera-height/--pitch) or declare the frame",
                 "floor");
+  }
 
   Eigen::Matrix3d R;
   if (best_frame == InputFrame::optical) {
