@@ -170,6 +170,20 @@ TEST(KnowledgeBase, TypedQueryWithVariables) {
   EXPECT_THROW(kb().once("functor", {Value::compound("f\xff", {Value(1)}), Var{"N"}, Var{"A"}}), std::invalid_argument);
 }
 
+// An answer of two million atoms (and one of as many unbound variables) comes back whole: the
+// text of each was left on SWI-Prolog's stacked string buffers, which ran out and aborted the
+// program ("Too many stacked strings").
+TEST(KnowledgeBase, HugeAnswersDoNotExhaustStringBuffers) {
+  auto atoms = kb().once("length(L, 2000000), maplist(=(a), L)");
+  ASSERT_TRUE(atoms);
+  ASSERT_EQ((*atoms)["L"].as_list().size(), 2000000u);
+  EXPECT_EQ((*atoms)["L"].as_list().back().as_atom(), "a");
+  auto vars = kb().once("length(L, 2000000)");
+  ASSERT_TRUE(vars);
+  ASSERT_EQ((*vars)["L"].as_list().size(), 2000000u);
+  EXPECT_TRUE((*vars)["L"].as_list()[0].is_variable());
+}
+
 TEST(KnowledgeBase, PrologErrorsBecomePrologError) {
   try {
     kb().ask("domus_load_cloud('/nonexistent/x.pcd', C)");

@@ -234,14 +234,23 @@ struct Handles {
 const Handles* handles = nullptr;
 
 // ---------------------------------------------------------------- terms -> values
+// The text is copied out and its buffer released at once: an answer holding a million atoms
+// exhausted SWI-Prolog's stacked string buffers and aborted the host program ("Too many
+// stacked strings").
 std::string term_chars(term_t t, unsigned flags) {
+  std::string out;
+  bool ok = false;
+  PL_STRINGS_MARK();
   char* s = nullptr;
   size_t len = 0;
-  if (!PL_get_nchars(t, &len, &s, flags | BUF_STACK | REP_UTF8 | CVT_EXCEPTION)) {
+  ok = PL_get_nchars(t, &len, &s, flags | BUF_STACK | REP_UTF8 | CVT_EXCEPTION);
+  if (ok) out.assign(s, len);
+  PL_STRINGS_RELEASE();
+  if (!ok) {
     PL_clear_exception();
     return "<unprintable term>";
   }
-  return std::string(s, len);
+  return out;
 }
 
 // Terms deeper than this are not converted (each level is a C++ frame here, in the Value's
@@ -279,7 +288,9 @@ Value to_compound(term_t t, int depth) {
     char* s = nullptr;
     term_t na = PL_new_term_ref();
     PL_put_atom(na, name);
+    PL_STRINGS_MARK();
     if (PL_get_nchars(na, &wl, &s, CVT_ATOM | BUF_STACK | REP_UTF8)) n.assign(s, wl);
+    PL_STRINGS_RELEASE();
   }
   return Value::compound(std::move(n), std::move(args));
 }
