@@ -1,5 +1,8 @@
 // The domus command, run as a separate process on temporary files: JSON contents, levelling
 // options, depth images, error messages and exit codes.
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <cstdlib>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -326,6 +329,18 @@ TEST_F(Cli, RenderWritesAPng) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_NE(bad.err.find("domus: error: "), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("x.png"), std::string::npos) << bad.err;
+}
+
+// Output that cannot be written (a full disk) is an error, not a silent success.
+TEST_F(Cli, AFullDiskIsAnError) {
+  struct stat st {};
+  if (::stat("/dev/full", &st) != 0 || !S_ISCHR(st.st_mode)) GTEST_SKIP() << "no /dev/full device here";
+  const std::string err = dir_.file("full.err");
+  const std::string cmd = std::string("'") + DOMUS_CLI + "' extract " + q(table_) + " --frame base --json >/dev/full 2>" + q(err);
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  EXPECT_NE(domus::test::read_bytes(err).find("cannot write the output"), std::string::npos) << domus::test::read_bytes(err);
 }
 
 TEST_F(Cli, InputErrorsExitWithOne) {

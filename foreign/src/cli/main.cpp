@@ -5,6 +5,9 @@
 // `domus: error: ...`; with --json stdout holds exactly one JSON object.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -89,7 +92,13 @@ int real_main(int argc, char** argv) {
   for (auto& [sub, cmd] : apps) {
     if (!sub->parsed()) continue;
     try {
-      return cmd->run();
+      const int code = cmd->run();
+      // A full disk or a closed pipe: the output is lost, which is no success (`> /dev/full`
+      // exited 0).
+      std::cout.flush();
+      if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout))
+        return fail(std::string("cannot write the output to stdout: ") + std::strerror(errno ? errno : EIO), 1);
+      return code;
     } catch (const UsageError& e) {
       return fail(e.what(), 2);
     } catch (const domus::Error& e) {
