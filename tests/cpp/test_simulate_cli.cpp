@@ -180,6 +180,25 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
   EXPECT_FALSE(std::filesystem::exists(dir_.file("x.pcd")));
 }
 
+// A dataset none of whose scenes can be evaluated is an error (it printed an all-zero table and
+// exited 0), and each failed scene says why. A camera 0.12 m high: the estimated levelling finds
+// no plausible floor; with the true levelling the scene evaluates.
+TEST_F(SimCli, EvalOfScenesThatAllFailSaysWhyAndExitsOne) {
+  domus::test::write_bytes(dir_.file("low.json"),
+                           R"({"camera": {"height_m": 0.12, "pitch_deg": 5},
+                               "furniture": [{"class": "dining_table", "position_m": [2.5, 0]}]})");
+  std::filesystem::create_directories(dir_.file("low"));
+  ASSERT_EQ(run_domus(dir_, "simulate " + q(dir_.file("low.json")) + " -o " + q(dir_.file("low/scene_0000")) + " -q").code, 0);
+  const Outcome r = run_domus(dir_, "eval-extract " + q(dir_.file("low")) + " --levelling estimated -q");
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("scene_0000 (levelling estimated) failed: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no plausible floor"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("domus: error: every scene of"), std::string::npos) << r.err;
+  const Outcome g = run_domus(dir_, "eval-extract " + q(dir_.file("low")) + " --levelling given -q");
+  EXPECT_EQ(g.code, 0) << g.err;
+  EXPECT_NE(g.out.find("1 scenes (0 failed)"), std::string::npos) << g.out;
+}
+
 TEST_F(SimCli, UsageErrorsExitWithTwo) {
   struct Case {
     std::string args, mention;

@@ -122,13 +122,7 @@ Prepared prepare(const CloudArgs& c, const CloudOptions& o) {
     throw UsageError("--pitch must be in [-90, 90] deg");
   if (o.frame->count() > 0 && (o.transform->count() > 0 || o.height->count() > 0))
     warn("--frame is ignored with --transform or --camera-height");
-  for (const auto& a : c.params) domus::cli::set_param(p.pipeline.extraction, p.pipeline.levelling, a);
-  try {
-    domus::validate(p.pipeline.extraction);
-    domus::validate(p.pipeline.levelling);
-  } catch (const domus::Error& e) {
-    throw UsageError(std::string("--param: ") + e.what());
-  }
+  set_params(p.pipeline.extraction, p.pipeline.levelling, c.params);
 
   const std::string ext = lower_extension(c.cloud);
   p.depth_png = ext == "png";

@@ -45,8 +45,7 @@ class EvalCommand : public Command {
 
   int run() override {
     PipelineOptions base;
-    for (const auto& a : params_) set_param(base.extraction, base.levelling, a);
-    validate(base.extraction);
+    set_params(base.extraction, base.levelling, params_);
     base.extraction.keep_indices = true;
     const std::vector<std::string> stems = sim::dataset_stems(dir_, limit_ > 0 ? std::size_t(limit_) : 0);
 
@@ -84,11 +83,23 @@ class EvalCommand : public Command {
       }
       if (!quiet_) std::cerr << std::endl;
     }
+    // Why each failed scene failed (the summary only counts them), and no success when none
+    // could be evaluated.
+    std::size_t failed = 0;
+    for (const auto& e : evals)
+      if (e.failed) {
+        ++failed;
+        std::cerr << "domus eval: " << e.scene << " failed: " << e.error << "\n";
+      }
+    if (!evals.empty() && failed == evals.size())
+      throw Error(ErrorKind::domain, "every scene of " + dir_ + " failed (" + evals.front().error + ")", dir_);
     const sim::RecognitionSummary within = sim::summarise_recognition(evals, max_occlusion_);
     const sim::RecognitionSummary all = sim::summarise_recognition(evals, 1.0);
     if (json_) {
-      std::cout << "{\"dataset\":" << nlohmann::json(dir_).dump() << ",\"within\":" << sim::to_json(within)
-                << ",\"all\":" << sim::to_json(all) << "}" << std::endl;
+      // (the name first, in full: a name that is not UTF-8 threw half way through the object)
+      const std::string name = nlohmann::json(dir_).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+      std::cout << "{\"dataset\":" + name + ",\"within\":" + sim::to_json(within) + ",\"all\":" + sim::to_json(all) + "}"
+                << std::endl;
       return 0;
     }
     std::printf("%zu scenes (%zu failed); extraction median %.1f ms, recognition median %.2f ms\n", within.scenes,

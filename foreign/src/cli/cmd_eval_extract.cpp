@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "command.hpp"
+#include <nlohmann/json.hpp>
+
 #include "domus/error.hpp"
 #include "domus/input.hpp"
 #include "domus/sim_eval.hpp"
@@ -39,10 +41,14 @@ class EvalExtractCommand : public Command {
 
   int run() override {
     PipelineOptions base;
-    for (const auto& a : params_) set_param(base.extraction, base.levelling, a);
-    validate(base.extraction);
-    validate(base.levelling);
+    set_params(base.extraction, base.levelling, params_);
     namespace fs = std::filesystem;
+    // the plots' directory before the work, not after it
+    if (!plots_.empty()) {
+      std::error_code ec;
+      fs::create_directories(plots_, ec);
+      if (!fs::is_directory(plots_)) throw UsageError("--plots " + plots_ + ": not a directory, and cannot be made one");
+    }
     const std::vector<std::string> stems = sim::dataset_stems(dir_, limit_ > 0 ? std::size_t(limit_) : 0);
 
     std::vector<std::string> modes;
@@ -65,16 +71,27 @@ class EvalExtractCommand : public Command {
       }
       if (!quiet_) std::cerr << std::endl;
     }
+    // Why each failed scene failed (the summary only counts them), and no success when none
+    // could be evaluated with any levelling.
+    bool any_ok = false;
+    for (std::size_t m = 0; m < modes.size(); ++m)
+      for (std::size_t i = 0; i < evals[m].size(); ++i) {
+        if (!evals[m][i].failed) { any_ok = true; continue; }
+        std::cerr << "domus eval-extract: " << fs::path(stems[i]).filename().string() << " (levelling " << modes[m]
+                  << ") failed: " << evals[m][i].error << "\n";
+      }
+    if (!stems.empty() && !any_ok) throw Error(ErrorKind::domain, "every scene of " + dir_ + " failed", dir_);
     std::vector<sim::EvalSummary> sums;
     for (std::size_t m = 0; m < modes.size(); ++m) sums.push_back(sim::summarise(evals[m], modes[m]));
     if (!plots_.empty()) {
-      fs::create_directories(plots_);
       sim::plot_recall(sums, true, (fs::path(plots_) / "sim_recall_distance.png").string());
       sim::plot_recall(sums, false, (fs::path(plots_) / "sim_recall_occlusion.png").string());
       sim::plot_height_error(sums, (fs::path(plots_) / "sim_height_error.png").string());
     }
     if (json_) {
-      std::string out = "{\"dataset\":\"" + dir_ + "\",\"results\":[";
+      // the name escaped (a quote or a backslash in it made invalid JSON), invalid UTF-8 replaced
+      std::string out = "{\"dataset\":" + nlohmann::json(dir_).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
+                        ",\"results\":[";
       for (std::size_t m = 0; m < sums.size(); ++m) out += (m ? "," : "") + sim::to_json(sums[m]);
       std::cout << out << "]}" << std::endl;
       return 0;

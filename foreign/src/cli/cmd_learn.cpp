@@ -120,7 +120,7 @@ class LearnCommand : public Command {
                   name_);
     if (!category_.empty() && !valid_model_name(category_))
       throw Error(ErrorKind::domain, "bad category name '" + category_ + "'", category_);
-    for (const std::string& a : params_) set_param(lp_.pipeline.extraction, lp_.pipeline.levelling, a);
+    set_params(lp_.pipeline.extraction, lp_.pipeline.levelling, params_);
     lp_.pipeline.levelling.frame = parse_input_frame(frame_);
     lp_.pipeline.camera_height_m = camera_height_m_;
     lp_.pipeline.camera_pitch_deg = pitch_deg_;

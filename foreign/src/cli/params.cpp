@@ -42,6 +42,16 @@ void set_param(ExtractionParams& extraction, LevellingParams& levelling, const s
   }
 }
 
+void set_params(ExtractionParams& extraction, LevellingParams& levelling, const std::vector<std::string>& assignments) {
+  for (const auto& a : assignments) set_param(extraction, levelling, a);
+  try {
+    domus::validate(extraction);
+    domus::validate(levelling);
+  } catch (const domus::Error& e) {
+    throw UsageError(std::string("--param: ") + e.what());
+  }
+}
+
 std::string describe_params() {
   const ExtractionParams ex;
   const LevellingParams lv;

@@ -3,6 +3,7 @@
 #pragma once
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "domus/extraction.hpp"
 #include "domus/levelling.hpp"
@@ -17,6 +18,11 @@ struct UsageError : std::runtime_error {
 // Sets the parameter named by its C++ name from "name=value".
 // Throws UsageError naming the parameter (unknown name, malformed or out-of-kind value).
 void set_param(ExtractionParams& extraction, LevellingParams& levelling, const std::string& assignment);
+
+// Sets every "name=value" of --param, then checks both parameter sets as a whole (ranges and
+// the bounds one parameter puts on another): UsageError "--param: ..." for any mistake, so
+// that every command reports a bad --param the same way (exit 2).
+void set_params(ExtractionParams& extraction, LevellingParams& levelling, const std::vector<std::string>& assignments);
 
 // Every settable name with its kind, unit, default and doc, one per line, for --help.
 std::string describe_params();
