@@ -140,6 +140,19 @@ TEST_F(AskCli, GoalsWithoutScene) {
   r = run_domus(dir_, "ask 'X = point(1.0, -2.5, 0.123456), Y = [1-2, a-(-0.5)], Z = \"s\"'");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.out, "X = point(1.0, -2.5, 0.1235), Y = [1-2, a- -0.5], Z = \"s\"\n");
+  // brackets where the operators' priorities need them (1-(2-3) was written 1-2-3)
+  r = run_domus(dir_, "ask 'X = 1-(2-3), Y = (1-2)-3, Z = 2/(3/4), W = (a:b):c, V = a:b:c'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "X = 1-(2-3), Y = 1-2-3, Z = 2/(3/4), W = (a:b):c, V = a:b:c\n");
+  // the goal is parsed on its own: a comment in it is a comment (it swallowed the brackets of
+  // an internal wrapper), and text that closes a bracket it did not open is a syntax error
+  r = run_domus(dir_, "ask 'X = 1 % the answer'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "X = 1\n");
+  r = run_domus(dir_, "ask 'true), (fail'");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("the goal is not Prolog"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("explainable_goal"), std::string::npos) << r.err;
   r = run_domus(dir_, "ask 'member(X, [b, a])' --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out), json::parse(R"({"solutions": [{"X": "b"}, {"X": "a"}]})"));
@@ -173,6 +186,10 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
       {"ask 'place_for(glass, S'", 2, "the goal is not Prolog"},
       {"ask ''", 2, "goal: an empty value"},
       {"ask '   '", 2, "the goal is empty"},
+      // the cloud's options without a cloud were ignored; --cloud and --scene are one option
+      {"ask true --camera-height 1.2", 2, "--camera-height needs --scene"},
+      {"ask true --param cell_m=0.05", 2, "--param needs --scene"},
+      {"ask true --cloud a.pcd --scene b.pcd", 2, "excludes"},
       {"ask 'no_such_query(X)'", 1, "Unknown procedure: no_such_query/1"},
       {"ask 'place_for(piano, S, P)'", 1, "piano"},
       {"ask 'place_for(glass, S, P, [colour(red)])'", 1, "query_option"},

@@ -90,6 +90,14 @@ std::string float_text(double v) {
 
 // A solution's value as Prolog-like text for the text output: floats rounded (float_text),
 // binary -, /, = and : infix (polygons are lists of X-Y), atoms quoted when needed.
+// The priority of an infix operator written as such (0: written as a plain term), and its type:
+// ':' 200 xfy, '/' 400 yfx, '-' 500 yfx, '=' 700 xfx, as in standard Prolog.
+int infix_priority(const kb::Value& v) {
+  if (!v.is_compound() || v.arity() != 2) return 0;
+  const std::string& n = v.name();
+  return n == ":" ? 200 : n == "/" ? 400 : n == "-" ? 500 : n == "=" ? 700 : 0;
+}
+
 std::string value_text(const kb::Value& v) {
   using K = kb::Value::Kind;
   auto join = [](const std::vector<kb::Value>& items) {
@@ -108,8 +116,15 @@ std::string value_text(const kb::Value& v) {
       return "[" + join(v.as_list()) + "]";
     case K::Compound: {
       const std::string& n = v.name();
-      if (v.arity() == 2 && (n == "-" || n == "/" || n == "=" || n == ":")) {
-        const std::string a = value_text(v.args()[0]), b = value_text(v.args()[1]);
+      if (const int pr = infix_priority(v)) {
+        // An argument that is itself such an operator is bracketed when the priorities ask for
+        // it: 1-(2-3) was written 1-2-3, which reads back as (1-2)-3.
+        const int lmax = n == "-" || n == "/" ? pr : pr - 1, rmax = n == ":" ? pr : pr - 1;
+        auto arg = [&](const kb::Value& x, int max) {
+          const std::string t = value_text(x);
+          return infix_priority(x) > max ? "(" + t + ")" : t;
+        };
+        const std::string a = arg(v.args()[0], lmax), b = arg(v.args()[1], rmax);
         return a + n + (!b.empty() && b[0] == '-' ? " " : "") + b;
       }
       return kb::Value::atom(n).to_text() + "(" + join(v.args()) + ")";
@@ -126,7 +141,8 @@ class AskCommand : public Command {
         "ask", "Ask the knowledge base a Prolog goal, e.g. 'place_for(glass, S, P)', and print every solution");
     sub->add_option("goal", goal_, "The goal (Prolog text; a final '.' is optional)")->required();
     opts_ = add_cloud_options(sub, args_, /*positional=*/false);
-    sub->add_option("--scene", args_.cloud, "The scene to perceive first: a point cloud or depth image (same as --cloud)");
+    sub->add_option("--scene", args_.cloud, "The scene to perceive first: a point cloud or depth image (same as --cloud)")
+        ->excludes(sub->get_option("--cloud"));
     sub->add_option("--pose", pose_, "Robot pose map <- base: X,Y,YAW [m, m, rad] or 16 numbers row-major")
         ->delimiter(',')
         ->expected(1, 16);
@@ -149,6 +165,13 @@ class AskCommand : public Command {
   int run() override {
     const bool have_scene = !args_.cloud.empty();
     if (!have_scene && !pose_.empty()) throw UsageError("--pose needs --scene");
+    if (!have_scene) {  // the cloud's options were ignored without a word
+      std::vector<CLI::Option*> cloud_opts = {opts_.transform, opts_.height, opts_.pitch, opts_.frame};
+      cloud_opts.insert(cloud_opts.end(), opts_.depth.begin(), opts_.depth.end());
+      for (CLI::Option* o : cloud_opts)
+        if (o && o->count() > 0) throw UsageError(o->get_name() + " needs --scene");
+      if (!args_.params.empty()) throw UsageError("--param needs --scene");
+    }
     const std::vector<double> pose = pose_.empty() ? std::vector<double>{} : pose_matrix(pose_);
     Prepared p;
     if (have_scene) p = prepare(args_, opts_);
@@ -167,8 +190,12 @@ class AskCommand : public Command {
       kb::KnowledgeBase& kb = cli_knowledge_base(ko);
       try {
         kb.once("use_module(library(domus_kb)), use_module(library(domus_map)), use_module(library(domus_queries))");
-        // The goal is parsed (and its syntax checked) before anything is perceived.
-        const bool explainable = kb.once("domus_queries:explainable_goal((" + goal + "))").has_value();
+        // The goal is parsed (and its syntax checked) on its own, before anything is perceived:
+        // pasted into a wrapper, a comment in it swallowed the wrapper's brackets and
+        // 'true), (fail' called the wrapper with two arguments.
+        const bool explainable =
+            kb.once("term_string(_DomusGoal, " + quoted(goal) + "), domus_queries:explainable_goal(_DomusGoal)")
+                .has_value();
         if (explain_ && !explainable)
           throw UsageError("--explain: explain/2 knows the queries place_for/3,4, supporting_surface/1,2, "
                            "can_sit/3, can_lie/3, free_surface/2, stands_on/2 and furniture_near/4; "
@@ -179,7 +206,8 @@ class AskCommand : public Command {
         if (have_scene) transform = perceive_scene(kb, p, pose);
         // one more than shown, to tell a goal with exactly max_solutions_ from one with more
         const std::size_t ask_for = max_solutions_ + 1;
-        solutions = explained ? kb.ask("domus_queries:explain((" + goal + "), _DomusWhy), " +
+        // (a newline ends a % comment at the end of the goal)
+        solutions = explained ? kb.ask("domus_queries:explain((" + goal + "\n), _DomusWhy), " +
                                            "domus_queries:explanation_lines(_DomusWhy, " + kExplanationVar + ")",
                                        ask_for)
                               : kb.ask(goal, ask_for);
