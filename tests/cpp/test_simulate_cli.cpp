@@ -135,6 +135,7 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
   domus::test::write_bytes(dir_.file("pose.json"),
                            R"({"camera": {"pose": [1e10,0,0,0, 0,1e10,0,0, 0,0,1e10,1, 0,0,0,1]}})");
   domus::test::write_bytes(dir_.file("huge.json"), R"({"clutter": [{"shape": "box", "size_m": [1e39, 1, 1]}]})");
+  domus::test::write_bytes(dir_.file("pitch.json"), R"({"camera": {"pitch_deg": 120}})");
   // ground truth whose part centres have one number instead of three (read past the array once)
   ASSERT_EQ(run_domus(dir_, "simulate --random 1 --seed 6 --out " + q(dir_.file("short")) + " -q").code, 0);
   for (const auto& e : std::filesystem::directory_iterator(dir_.file("short")))
@@ -164,6 +165,7 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
       {"simulate " + q(dir_.file("fx.json")) + o, "fx and fy must be at least 1 pixel"},
       {"simulate " + q(dir_.file("pose.json")) + o, "must be a rigid transform"},
       {"simulate " + q(dir_.file("huge.json")) + o, "'size_m' must hold finite numbers"},
+      {"simulate " + q(dir_.file("pitch.json")) + o, "pitch_deg must be in [-90, 90] deg"},
       {"eval-extract " + q(dir_.file("short")), "bad ground-truth JSON"},
       {"eval " + q(dir_.file("short")), "bad ground-truth JSON"},
       {"eval-extract " + q(dir_.file("nodir")), "nodir"},
@@ -199,6 +201,17 @@ TEST_F(SimCli, EvalOfScenesThatAllFailSaysWhyAndExitsOne) {
   EXPECT_NE(g.out.find("1 scenes (0 failed)"), std::string::npos) << g.out;
 }
 
+// A --random run into a directory holding more scenes of an earlier run says so (eval would
+// count them).
+TEST_F(SimCli, StaleScenesOfAnEarlierRunAreReported) {
+  ASSERT_EQ(run_domus(dir_, "simulate --random 3 --seed 5 --out " + q(dir_.file("st")) + " -q").code, 0);
+  const Outcome r = run_domus(dir_, "simulate --random 1 --seed 6 --out " + q(dir_.file("st")) + " -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("also holds 2 scene(s) of an earlier run (scene_0001 and after)"), std::string::npos) << r.err;
+  const Outcome again = run_domus(dir_, "simulate --random 3 --seed 6 --out " + q(dir_.file("st")) + " -q");
+  EXPECT_EQ(again.err.find("earlier run"), std::string::npos) << again.err;
+}
+
 TEST_F(SimCli, UsageErrorsExitWithTwo) {
   struct Case {
     std::string args, mention;
@@ -219,6 +232,9 @@ TEST_F(SimCli, UsageErrorsExitWithTwo) {
       {"eval-extract " + out + " --levelling sideways", "sideways"},
       {"eval-extract " + out + " --limit 0", "--limit"},
       {"eval-extract " + out + " --param nosuch=1", "nosuch"},
+      // -o a directory wrote the hidden files DIR/.pcd and DIR/.json
+      {"simulate " + scene + " -o " + q(dir_.file("") ), "is a directory"},
+      {"simulate " + scene + " -o " + q(dir_.file("sub/")), "is a directory"},
   };
   for (const auto& c : cases) {
     const Outcome r = run_domus(dir_, c.args);

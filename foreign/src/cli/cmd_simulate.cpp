@@ -47,8 +47,13 @@ class SimulateCommand : public Command {
     if (random_opt_->count() == 0) {
       if (scene_.empty()) throw UsageError("simulate needs SCENE (a JSON description) or --random N --out DIR");
       if (out_.empty()) throw UsageError("simulate SCENE needs -o STEM");
+      // a stem of files, not a directory (-o dir/ wrote the hidden files dir/.pcd and dir/.json)
+      if (out_.back() == '/' || std::filesystem::is_directory(out_))
+        throw UsageError("-o " + out_ + " is a directory: give the stem of the files to write, e.g. " +
+                         (std::filesystem::path(out_) / "scene").string());
       const std::string stem = strip_extension(out_);
-      for (const std::string ext : {".json", ".scene.json"})
+      // (the .scene.json is written only with --write-scene)
+      for (const std::string& ext : {std::string(".json"), std::string(write_scene_ ? ".scene.json" : ".json")})
         if (std::filesystem::exists(stem + ext) && std::filesystem::exists(scene_) &&
             std::filesystem::equivalent(stem + ext, scene_))
           throw UsageError("-o " + out_ + " would overwrite the scene description '" + scene_ + "'");
@@ -78,6 +83,20 @@ class SimulateCommand : public Command {
       if (!quiet_) std::cerr << "\rdomus simulate: " << (i + 1) << "/" << random_ << " scenes" << std::flush;
     }
     if (!quiet_) std::cerr << std::endl;
+    // Scenes of an earlier, larger run left in DIR: `domus eval DIR` would count them too.
+    std::size_t stale = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir_)) {
+      const std::string f = e.path().filename().string();
+      long k = -1;
+      char tail[8] = {0};
+      if (std::sscanf(f.c_str(), "scene_%ld.%7s", &k, tail) == 2 && std::string(tail) == "pcd" && k >= random_) ++stale;
+    }
+    if (stale > 0) {
+      char first[32];
+      std::snprintf(first, sizeof first, "scene_%04ld", random_);
+      warn(dir_ + " also holds " + std::to_string(stale) + " scene(s) of an earlier run (" + first +
+           " and after): `domus eval` would count them; use a new directory");
+    }
     std::cout << "wrote " << random_ << " scenes to " << dir_ << std::endl;
     return 0;
   }

@@ -191,6 +191,11 @@ SimResult simulate(const SceneDescription& scene) {
     throw Error(ErrorKind::domain, "sensor ranges need 0 <= min_range_m < max_range_m", "max_range_m");
   if (!(sm.baseline_m > 0) || !std::isfinite(sm.baseline_m))
     throw Error(ErrorKind::domain, "sensor baseline_m must be > 0 m", "baseline_m");
+  // A pitch beyond 90 deg turns the camera upside down: the truth's pitch (asin of the optical
+  // axis) could not say so, and recorded 60 for 120. Turn the camera with yaw_deg instead.
+  if (!cam.pose && !(std::abs(cam.pitch_deg) <= 90))
+    throw Error(ErrorKind::domain, "camera pitch_deg must be in [-90, 90] deg (turn the camera with yaw_deg)",
+                "pitch_deg");
   const Eigen::Matrix4d T = cam.sensor_to_base();
   check_rigid_transform(T);
   const Eigen::Matrix3f R = T.block<3, 3>(0, 0).cast<float>();
