@@ -190,6 +190,7 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
       {"ask true --camera-height 1.2", 2, "--camera-height needs --scene"},
       {"ask true --param cell_m=0.05", 2, "--param needs --scene"},
       {"ask true --cloud a.pcd --scene b.pcd", 2, "excludes"},
+      {"ask true --load /tmp", 1, "--load /tmp: a directory or a device, not a Prolog file"},
       {"ask 'no_such_query(X)'", 1, "Unknown procedure: no_such_query/1"},
       {"ask 'place_for(piano, S, P)'", 1, "piano"},
       {"ask 'place_for(glass, S, P, [colour(red)])'", 1, "query_option"},

@@ -413,6 +413,8 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
       {"extract " + t + " --transform ''", "--transform: an empty value"},
       {"extract ''", "CLOUD: an empty value"},
       {"extract " + t + " --camera-height 50", "(0, 10] m"},  // the core's bound, not 100 m
+      {"extract " + t + " --max-depth nan", "'nan' is not a finite number"},  // NaN passed every range
+      {"detect " + t + " --candidate-threshold nan", "--candidate-threshold: 'nan' is not a finite number"},
   };
   for (const auto& c : cases) {
     const Outcome r = run_domus(dir_, c.args);

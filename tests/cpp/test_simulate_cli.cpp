@@ -154,6 +154,7 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
   const std::string o = " -o " + q(dir_.file("x"));
   const std::vector<Case> cases = {
       {"simulate " + q(dir_.file("missing.json")) + o, "missing.json"},
+      {"simulate " + q(dir_.file("empty")) + o, "is a directory or a device, not a file"},
       {"simulate " + q(dir_.file("corrupt.json")) + o, "not valid JSON"},
       {"simulate " + q(dir_.file("sofa.json")) + o, "sofa.json: unknown furniture class 'sofa'"},
       {"simulate " + q(dir_.file("nomesh.json")) + o, "no_such_mesh.ply"},

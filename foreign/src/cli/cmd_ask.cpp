@@ -20,6 +20,7 @@
 // Exit codes: a goal that is not Prolog text, or --explain for a goal explain/2 does not know,
 // is a usage error (2); a Prolog error while perceiving or answering (a missing or bad scene
 // file, an unknown predicate, a bad query option) is an input error (1), its message on stderr.
+#include <filesystem>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -186,6 +187,9 @@ class AskCommand : public Command {
     {
       StdoutToStderr guard;  // Prolog's own output must not spoil --json
       kb::Options ko;
+      for (const std::string& f : files_)  // (Prolog said "does not exist (is a directory)")
+        if (std::filesystem::exists(f) && !std::filesystem::is_regular_file(f))
+          throw Error(ErrorKind::permission, "--load " + f + ": a directory or a device, not a Prolog file", f);
       ko.files = files_;
       kb::KnowledgeBase& kb = cli_knowledge_base(ko);
       try {

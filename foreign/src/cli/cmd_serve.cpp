@@ -3,6 +3,7 @@
 // SWI-Prolog that `domus` starts, so the service sees exactly the KB the other commands load.
 // The knowledge base's service hooks (prolog/domus_kb_serve.pl: the world map, the queries, the
 // whitelist of questions, /map and /perceive) are loaded before any --load file.
+#include <cstdlib>
 #include <chrono>
 #include <iostream>
 #include <string>
@@ -32,7 +33,12 @@ class ServeCommand : public Command {
         ->check(CLI::Range(1, 256))
         ->capture_default_str();
     sub->add_option("--time-limit", time_limit_s_, "Longest run of one query [s]")
-        ->check(CLI::PositiveNumber)
+        ->check(CLI::Validator(
+            [](const std::string& v) -> std::string {
+              const double d = std::strtod(v.c_str(), nullptr);
+              return d > 0 && d <= 1e6 ? "" : "must be in (0, 1e6] s, not " + v;
+            },
+            ""))
         ->capture_default_str();
     sub->add_option("--max-solutions", max_solutions_, "Most solutions in one answer")
         ->check(CLI::Range(1, 1000000))

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -37,12 +39,18 @@ void check_numbers(CLI::App* a) {
       continue;
     }
     if (t.rfind("FLOAT", 0) != 0 && t.rfind("INT", 0) != 0 && t.rfind("UINT", 0) != 0) continue;
+    const bool is_float = t.rfind("FLOAT", 0) == 0;
     o->check(
-        [](const std::string& v) -> std::string {
+        [is_float](const std::string& v) -> std::string {
           if (v.empty()) return "an empty value: a number is expected";
           const std::size_t k = (v[0] == '+' || v[0] == '-') ? 1 : 0;
           if (v.size() > k + 1 && v[k] == '0' && std::string("xXbBoO").find(v[k + 1]) != std::string::npos)
             return "'" + v + "' is not a decimal number";
+          // NaN passes every range check (its comparisons are false) and no option means it
+          char* end = nullptr;
+          const double d = std::strtod(v.c_str(), &end);
+          if (is_float && end != v.c_str() && *end == '\0' && !std::isfinite(d))
+            return "'" + v + "' is not a finite number";
           return {};
         },
         "", "decimal");

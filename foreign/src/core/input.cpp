@@ -836,7 +836,7 @@ Cloud load_cloud(const std::string& path) {
   if (ext == ".pcd") return load_pcd(path, size);
   if (ext == ".ply") return load_ply(path, size);
   throw Error(ErrorKind::format,
-              path + ": unsupported point-cloud file type '" + ext + "' (expected .pcd or .ply)",
+              path + ": unsupported point-cloud file type '" + ext + "' (expected .pcd or .ply, or a 16-bit depth .png read with its intrinsics)",
               path);
 }
 

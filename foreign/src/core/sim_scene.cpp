@@ -257,6 +257,8 @@ SceneDescription parse_scene(const std::string& text, const std::string& src) {
 
 SceneDescription load_scene(const std::string& path) {
   if (!std::filesystem::exists(path)) throw Error(ErrorKind::existence, "scene file '" + path + "' does not exist", path);
+  if (!std::filesystem::is_regular_file(path))
+    throw Error(ErrorKind::permission, "scene file '" + path + "' is a directory or a device, not a file", path);
   std::ifstream in(path);
   if (!in) throw Error(ErrorKind::permission, "cannot open scene file '" + path + "'", path);
   std::stringstream ss;
