@@ -341,7 +341,9 @@ TEST(LearnCli, ChairWithoutPosesIsRecognisedWithOnlyItsModel) {
 TEST(LearnCli, FromAMesh) {
   const std::string mesh = std::string(DOMUS_SOURCE_DIR) + "/data/meshes/coffee_table.ply";
   const fs::path dir = temp_dir("cli_mesh");
-  const std::string out = (dir / "m" / "coffee.pl").string();
+  // a file name near the 255-byte limit: the temporary copy beside it once added a suffix and
+  // could not be written
+  const std::string out = (dir / "m" / ("coffee" + std::string(246, 'e') + ".pl")).string();
   const std::string png = (dir / "coffee.png").string();
   const CliRun r = run("learn coffee --mesh " + mesh + " --mesh-views 6 -o " + out + " --render " + png);
   ASSERT_EQ(r.code, 0) << r.err;

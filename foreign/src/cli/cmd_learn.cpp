@@ -150,12 +150,18 @@ class LearnCommand : public Command {
 
     // Written beside OUT, checked by library(domus_models), then renamed onto OUT.
     make_parent_dir(output_);
-    const std::string tmp = output_ + ".tmp" + std::to_string(::getpid());
+    // (a short name: OUT plus a suffix could pass the file-name limit, and the message named it)
+    const fs::path parent = fs::path(output_).parent_path();
+    const std::string tmp = (parent / (".domus_learn_" + std::to_string(::getpid()) + ".pl")).string();
     {
       std::ofstream out(tmp);
       out << text;
       out.close();
-      if (!out) throw Error(ErrorKind::permission, "cannot write " + tmp, tmp);
+      if (!out) {
+        std::remove(tmp.c_str());
+        throw Error(ErrorKind::permission, "cannot write " + output_ + " (no space, or its directory is not writable)",
+                    output_);
+      }
     }
     try {
       check_model_file(tmp);
