@@ -697,6 +697,11 @@ current_state(state(Is, Ps, Ss, Os, Us, Cs)) :-
 %   exist.
 %   @error domain_error(map_file, Abs) if File is not empty and is not a
 %   map journal (a point cloud, a text): it is neither read nor changed.
+%   @error permission_error(attach, map_journal, Abs) if another running
+%   process has File attached: a journal is one process's (File.lock holds
+%   its pid, and is removed by map_detach/0 or at exit; the lock of a
+%   process that is gone is taken over).  Two processes appending to one
+%   journal numbered their events alike and did not see each other's.
 %   All are checked before anything is read, and the map attached before
 %   is then left as it was.
 %   @error domain_error(map_attach_option, O), domain_error(sync, S) for
@@ -726,18 +731,67 @@ map_attach(File, Options) :-
     check_writable(Abs, map_attach/2),
     check_journal(Abs, map_attach/2),
     with_mutex(domus_map,
-               ( detach_if_attached,
+               ( lock_journal(Abs, map_attach/2),
+                 detach_if_attached(Abs),
                  retractall(event(_, _, _)),
                  repair_journal(Abs),
                  db_attach(Abs, [sync(Sync)]),
                  rebuild )).
 
 detach_if_attached :-
-    (   db_attached(_)
+    detach_if_attached(-).
+
+% detach_if_attached(+Keep): the journal attached, if any, is closed, and its lock released
+% unless it is Keep (about to be attached again).
+detach_if_attached(Keep) :-
+    (   db_attached(Old)
     ->  db_sync(close),
-        db_detach
+        db_detach,
+        (   Old == Keep -> true ; unlock_journal(Old) )
     ;   true
     ).
+
+% lock_journal(+Abs, +PI): this process holds Abs.lock (pid(P)), or an error when a live other
+% process does.  The lock of a process that is gone (a crash) is taken over.
+lock_journal(Abs, PI) :-
+    atom_concat(Abs, '.lock', Lock),
+    current_prolog_flag(pid, Me),
+    (   lock_holder(Lock, P),
+        P =\= Me,
+        process_alive(P)
+    ->  format(string(Msg), "the map file ~w is attached by the running process ~w (lock ~w): \c
+                             a journal is one process's", [Abs, P, Lock]),
+        throw(error(permission_error(attach, map_journal, Abs), context(PI, Msg)))
+    ;   lock_holder(Lock, Me)
+    ->  true
+    ;   catch(setup_call_cleanup(open(Lock, write, S),
+                                 format(S, "pid(~d).~n", [Me]),
+                                 close(S)),
+              E,
+              ( format(string(Msg), "cannot write the lock ~w of the map file ~w", [Lock, Abs]),
+                E = error(_, _),
+                throw(error(permission_error(open, source_sink, Lock), context(PI, Msg))) ))
+    ).
+
+lock_holder(Lock, P) :-
+    exists_file(Lock),
+    catch(read_file_to_terms(Lock, [pid(P)], []), _, fail),
+    integer(P).
+
+% process_alive(+P): process P exists (Linux: /proc/P; process_kill/2 refuses signal 0).
+process_alive(P) :-
+    format(atom(Dir), '/proc/~d', [P]),
+    exists_directory(Dir).
+
+unlock_journal(Abs) :-
+    atom_concat(Abs, '.lock', Lock),
+    current_prolog_flag(pid, Me),
+    (   lock_holder(Lock, Me)
+    ->  catch(delete_file(Lock), _, true)
+    ;   true
+    ).
+
+:- at_halt(( db_attached(F) -> unlock_journal(F) ; true )).
 
 %!  map_detach is det.
 %

@@ -257,6 +257,26 @@ test(reload_after_detach, [setup(fresh)]) :-
     map_pose(chair_1, point(X, _, _), _), assertion(abs(X - 1.2) < 1e-9),
     map_detach.
 
+% A journal is one process's: a lock of a live other process refuses the attach and leaves the
+% map as it was; the lock of a process that is gone is taken over; map_detach releases it.
+test(journal_lock, [setup(fresh)]) :-
+    journal('locked.db', F),
+    atom_concat(F, '.lock', Lock),
+    setup_call_cleanup(open(Lock, write, S1), format(S1, "pid(1).~n", []), close(S1)),  % init: alive
+    catch(map_attach(F), E, true),
+    assertion(subsumes_term(error(permission_error(attach, map_journal, _), context(map_attach/2, _)), E)),
+    assertion(\+ map_attached(_)),
+    process_create(path(true), [], [process(Pid)]),
+    process_wait(Pid, _),                                  % a process that is gone
+    setup_call_cleanup(open(Lock, write, S2), format(S2, "pid(~d).~n", [Pid]), close(S2)),
+    map_attach(F),
+    read_file_to_terms(Lock, [pid(Holder)], []),
+    current_prolog_flag(pid, Me),
+    assertion(Holder == Me),
+    map_attach(F),                                         % again, by the holder: fine
+    map_detach,
+    assertion(\+ exists_file(Lock)).
+
 test(snapshot_and_compact, [setup(fresh)]) :-
     journal('compact.db', F),
     journal('snapshot.db', S),

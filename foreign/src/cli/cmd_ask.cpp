@@ -215,6 +215,8 @@ class AskCommand : public Command {
                                            "domus_queries:explanation_lines(_DomusWhy, " + kExplanationVar + ")",
                                        ask_for)
                               : kb.ask(goal, ask_for);
+        // closes the journal and releases its lock (the embedded Prolog runs no at_halt hooks)
+        if (!map_.empty()) kb.once("domus_map:map_detach");
       } catch (const kb::PrologError& e) {
         if (e.term_text().find("syntax_error") != std::string::npos)
           throw UsageError(std::string("the goal is not Prolog: ") + e.what());
