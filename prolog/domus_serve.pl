@@ -623,6 +623,12 @@ perceive_once(File, Pose) :-
     ).
 
 cloud_format(Search, Ext) :-
+    % an unknown parameter (pose=... for map_from_base=...) was ignored: the identity pose used
+    (   member(K=_, Search), \+ memberchk(K, [format, map_from_base])
+    ->  format(string(MsgK), "unknown parameter ~w (known: format, map_from_base)", [K]),
+        http_error(400, bad_request, MsgK)
+    ;   true
+    ),
     (   memberchk(format=F0, Search)
     ->  downcase_atom(F0, F),
         (   memberchk(F, [pcd, ply, png])

@@ -295,6 +295,8 @@ test(perceive_bad_requests) :-
     request(post, '/perceive', file(Cloud), 400, J1),                     % no format
     assertion(sub_string(J1.message, _, _, _, "format")),
     request(post, '/perceive?format=pcd&map_from_base=1,2,3', file(Cloud), 400, _),
+    request(post, '/perceive?format=pcd&pose=1,2,0', file(Cloud), 400, J2),   % was ignored
+    assertion(sub_string(J2.message, _, _, _, "unknown parameter pose")),
     request(post, '/perceive?format=pcd', "not a cloud", Status, J3),     % corrupt file
     assertion(Status == 400),
     assertion(sub_string(J3.message, _, _, _, "cloud_file")
