@@ -415,6 +415,7 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
       {"extract " + t + " --camera-height 50", "(0, 10] m"},  // the core's bound, not 100 m
       {"extract " + t + " --max-depth nan", "'nan' is not a finite number"},  // NaN passed every range
       {"detect " + t + " --candidate-threshold nan", "--candidate-threshold: 'nan' is not a finite number"},
+      {"extract " + t + " --indent 2", "--indent requires --json"},  // it was ignored
   };
   for (const auto& c : cases) {
     const Outcome r = run_domus(dir_, c.args);

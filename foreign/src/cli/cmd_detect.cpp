@@ -41,9 +41,10 @@ class DetectCommand : public Command {
                     "Also load the model files (*.pl) of this directory (repeatable; a model of the same name replaces "
                     "the shipped one)");
     sub->add_flag("--no-default-models", no_defaults_, "Do not use the shipped models (only --models DIR)");
-    sub->add_flag("--json", json_, "Print one JSON object (and nothing else) on stdout");
+    auto* json = sub->add_flag("--json", json_, "Print one JSON object (and nothing else) on stdout");
     sub->add_option("--indent", indent_, "Indent the JSON by this many spaces (default: one line)")
-        ->check(CLI::Range(0, 16));
+        ->check(CLI::Range(0, 16))
+        ->needs(json);  // (it was ignored without --json)
     sub->add_option("--render", render_, "Also write a PNG with the components coloured by recognised piece");
     sub->add_option("--candidate-threshold", rp_.candidate_threshold,
                     "Main-node similarity for a model to be a candidate")

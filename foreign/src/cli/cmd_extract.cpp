@@ -17,9 +17,10 @@ class ExtractCommand : public Command {
   CLI::App* setup(CLI::App& app) override {
     auto* sub = app.add_subcommand("extract", "Level a cloud and extract its components");
     opts_ = add_cloud_options(sub, args_);
-    sub->add_flag("--json", json_, "Print one JSON object (and nothing else) on stdout");
+    auto* json = sub->add_flag("--json", json_, "Print one JSON object (and nothing else) on stdout");
     sub->add_option("--indent", indent_, "Indent the JSON by this many spaces (default: one line)")
-        ->check(CLI::Range(0, 16));
+        ->check(CLI::Range(0, 16))
+        ->needs(json);  // (it was ignored without --json)
     return sub;
   }
   int run() override {
@@ -63,6 +64,7 @@ class RenderCommand : public Command {
   int run() override {
     Prepared p = prepare(args_, opts_);
     check_outputs({{"CLOUD", args_.cloud}, {"--transform", args_.transform_file}}, {{"-o", out_}});
+    if (lower_extension(out_) != "png") warn("-o " + out_ + ": the file is a PNG image whatever its name");
     if (furniture_) p.pipeline.extraction.keep_indices = true;
     const std::vector<Model> models = furniture_ ? load_models(model_dirs_, true) : std::vector<Model>{};
     SceneResult r = run_pipeline(args_, p);

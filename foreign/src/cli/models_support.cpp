@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "domus/error.hpp"
+#include "command.hpp"
 #include "kb_support.hpp"
 
 namespace domus::cli {
@@ -23,7 +24,9 @@ std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaul
   } catch (const kb::PrologError& e) {
     throw Error(ErrorKind::format, std::string("loading the models failed: ") + e.what());
   }
-  return models_from_json(json);
+  std::vector<Model> models = models_from_json(json);
+  if (models.empty()) warn("no furniture model is loaded (the directories hold none): nothing can be recognised");
+  return models;
 }
 
 std::size_t render_pieces(const SceneResult& r, const Recognition& rec, const std::string& path,
