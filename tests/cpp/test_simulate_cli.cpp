@@ -122,9 +122,9 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
   domus::test::write_bytes(dir_.file("corrupt.json"), "{\"furniture\": [");
   domus::test::write_bytes(dir_.file("sofa.json"), R"({"furniture": [{"class": "sofa"}]})");
   domus::test::write_bytes(dir_.file("nomesh.json"),
-                           R"({"furniture": [{"class": "mesh", "mesh": "no_such_mesh.ply"}]})");
+                           R"({"furniture": [{"class": "mesh", "mesh": "no_such_mesh.ply", "position_m": [2, 0]}]})");
   domus::test::write_bytes(dir_.file("junkmesh.obj"), "not a mesh\n");
-  domus::test::write_bytes(dir_.file("junkmesh.json"), R"({"furniture": [{"class": "mesh", "mesh": "junkmesh.obj"}]})");
+  domus::test::write_bytes(dir_.file("junkmesh.json"), R"({"furniture": [{"class": "mesh", "mesh": "junkmesh.obj", "position_m": [2, 0]}]})");
   domus::test::write_bytes(dir_.file("range.json"), R"({"furniture": [{"class": "chair", "dims": {"seat_height": 2}}]})");
   domus::test::write_bytes(dir_.file("key.json"), R"({"camera": {"hieght_m": 1.2}})");
   domus::test::write_bytes(dir_.file("shape.json"), R"({"clutter": [{"shape": 3}]})");
@@ -136,6 +136,7 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
                            R"({"camera": {"pose": [1e10,0,0,0, 0,1e10,0,0, 0,0,1e10,1, 0,0,0,1]}})");
   domus::test::write_bytes(dir_.file("huge.json"), R"({"clutter": [{"shape": "box", "size_m": [1e39, 1, 1]}]})");
   domus::test::write_bytes(dir_.file("pitch.json"), R"({"camera": {"pitch_deg": 120}})");
+  domus::test::write_bytes(dir_.file("nopos.json"), R"({"furniture": [{"class": "chair"}]})");
   // ground truth whose part centres have one number instead of three (read past the array once)
   ASSERT_EQ(run_domus(dir_, "simulate --random 1 --seed 6 --out " + q(dir_.file("short")) + " -q").code, 0);
   for (const auto& e : std::filesystem::directory_iterator(dir_.file("short")))
@@ -167,6 +168,7 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
       {"simulate " + q(dir_.file("pose.json")) + o, "must be a rigid transform"},
       {"simulate " + q(dir_.file("huge.json")) + o, "'size_m' must hold finite numbers"},
       {"simulate " + q(dir_.file("pitch.json")) + o, "pitch_deg must be in [-90, 90] deg"},
+      {"simulate " + q(dir_.file("nopos.json")) + o, "needs 'position_m'"},
       {"eval-extract " + q(dir_.file("short")), "bad ground-truth JSON"},
       {"eval " + q(dir_.file("short")), "bad ground-truth JSON"},
       {"eval-extract " + q(dir_.file("nodir")), "nodir"},

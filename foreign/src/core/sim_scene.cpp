@@ -144,6 +144,8 @@ SceneDescription parse_scene_checked(const std::string& text, const std::string&
           bad(src, "'mesh', 'scale' and 'z_up' are for class mesh only");
         detail::resolved_dims(fs);  // checks names and ranges
       }
+      // (without it the piece stood at the origin, where the camera is by default)
+      if (!f.contains("position_m")) bad(src, "a furniture entry needs 'position_m' [x, y] (the centre of its footprint)");
       s.furniture.push_back(fs);
     }
   }
