@@ -145,6 +145,10 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
       domus::test::write_bytes(e.path().string(),
                                std::regex_replace(text, std::regex(R"("center_m":\s*\[[^\]]*\])"), R"("center_m": [1])"));
     }
+  // a dataset whose scene_0001.json is a copy of scene_0000.json
+  ASSERT_EQ(run_domus(dir_, "simulate --random 2 --seed 6 --out " + q(dir_.file("swapped")) + " -q").code, 0);
+  std::filesystem::copy_file(dir_.file("swapped/scene_0000.json"), dir_.file("swapped/scene_0001.json"),
+                             std::filesystem::copy_options::overwrite_existing);
   std::filesystem::create_directories(dir_.file("empty"));
   std::filesystem::create_directories(dir_.file("badtruth"));
   domus::test::write_bytes(dir_.file("badtruth/s.json"), "{\"format\": \"something else\"}");
@@ -171,6 +175,7 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
       {"simulate " + q(dir_.file("nopos.json")) + o, "needs 'position_m'"},
       {"eval-extract " + q(dir_.file("short")), "bad ground-truth JSON"},
       {"eval " + q(dir_.file("short")), "bad ground-truth JSON"},
+      {"eval " + q(dir_.file("swapped")) + " -q", "the truth of scene_0000, not of scene_0001"},
       {"eval-extract " + q(dir_.file("nodir")), "nodir"},
       {"eval-extract " + q(dir_.file("empty")), "empty"},
       {"eval-extract " + q(dir_.file("badtruth")), "s.json"},

@@ -517,7 +517,18 @@ GroundTruth load_truth(const std::string& path) {
   if (!in) throw Error(ErrorKind::permission, "cannot open '" + path + "'", path);
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_truth(ss.str(), path);
+  GroundTruth g = parse_truth(ss.str(), path);
+  // In a dataset of `domus simulate --random` every scene_NNNN.json is the truth of scene_NNNN:
+  // one copied over another was evaluated against the wrong scene without a word.
+  auto numbered = [](const std::string& n) {
+    return n.size() > 6 && n.compare(0, 6, "scene_") == 0 &&
+           n.find_first_not_of("0123456789", 6) == std::string::npos;
+  };
+  const std::string stem = std::filesystem::path(path).stem().string();
+  if (numbered(stem) && numbered(g.name) && stem != g.name)
+    throw Error(ErrorKind::format, path + ": the truth of " + g.name + ", not of " + stem + " (a file copied over another?)",
+                path);
+  return g;
 }
 
 void write_outputs(const SimResult& r, const std::string& stem) {
