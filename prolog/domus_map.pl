@@ -141,7 +141,8 @@ empties it.  Without map_attach/1 the map lives in memory only.
 %   M) not above clutter_min (options or settings).
 %   @error domain_error(Name, V) for a measurement of the Furniture that is
 %   not finite or beyond 1e6 (m or rad), or a negative area: Name is one of
-%   position, yaw, center, height_dev, area, footprint, pca_vectors;
+%   position, yaw, center, height_dev, area, footprint, pca_vectors (the
+%   third, a horizontal plane's normal, a unit vector);
 %   type_error(number, V) for one that is not a number.  Checked before
 %   anything is recorded, so no journalled event can fail when replayed.
 
@@ -454,6 +455,11 @@ surface_measure(M, MS, Origin, Cloud, OccOpts, _Class, Main,
         ;   throw(error(type_error(list, N0),
                         context(perceive/3, "pca_vectors holds three [X,Y,Z] lists")))
         ),
+        (   abs(sqrt(NX0**2 + NY0**2 + NZ0**2) - 1) =< 0.01
+        ->  true
+        ;   throw(error(domain_error(pca_vectors, N0),
+                        context(perceive/3, "the plane's normal (its third pca vector) is a unit vector")))
+        ),
         ( NZ0 < 0 -> NB = [-NX0, -NY0, -NZ0] ; NB = N0 ),
         rotate(M, NB, [NX, NY, NZ])
     ;   NX = 0.0, NY = 0.0, NZ = 1.0
@@ -462,7 +468,7 @@ surface_measure(M, MS, Origin, Cloud, OccOpts, _Class, Main,
     point_distance(Origin, C, Range),
     Props0 = [ height(Z), height_dev(Dev), area(Area), tilt_deg(Tilt),
                center(C), normal(NX, NY, NZ), polygon(Poly), range(Range) ],
-    (   Cloud == none
+    (   ( Cloud == none ; Tilt > 80 )   % no surface to stand things on (occupancy refuses it)
     ->  Props = Props0
     ;   domus_surface_occupancy(Cloud, MS, plane(C, normal(NX, NY, NZ), Poly), Grid,
                                 [plane_dev(Dev)|OccOpts])

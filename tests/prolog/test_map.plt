@@ -595,4 +595,30 @@ test(snapshot_onto_a_directory, [setup(fresh)]) :-
     assertion(subsumes_term(error(permission_error(open, source_sink, D),
                                   context(map_snapshot/1, _)), E)).
 
+% with_pca_vectors(+T0, +PV, -T): T0 with every pca_vectors(_) replaced by pca_vectors(PV).
+with_pca_vectors(pca_vectors(_), PV, pca_vectors(PV)) :- !.
+with_pca_vectors(T0, PV, T) :-
+    compound(T0), !,
+    T0 =.. [N|As0], maplist(with_pca_vectors_arg(PV), As0, As), T =.. [N|As].
+with_pca_vectors(T, _, T).
+
+with_pca_vectors_arg(PV, A0, A) :- with_pca_vectors(A0, PV, A).
+
+% A plane normal that is no unit vector is the recognition's error, named by perceive/3 (it was
+% a domain_error(plane) of domus_surface_occupancy/5); a vertical "normal" only goes without
+% an occupancy grid (no surface to put things on).
+test(plane_normal_checked, [setup(fresh)]) :-
+    chair_recognition(2.0, 0.0, _, Cloud),
+    hand_recognition(chair, 2.0, 0.0, 0.45, R0),
+    with_pca_vectors(R0, [[1.0,0.0,0.0],[0.0,1.0,0.0],[0.0,0.0,0.0]], R1),
+    raises(perceive(R1, identity, [cloud(Cloud)]),
+           error(domain_error(pca_vectors, [0.0,0.0,0.0]), context(perceive/3, _))),
+    assertion(\+ map_instance(_, _, _)),
+    with_pca_vectors(R0, [[0.0,1.0,0.0],[0.0,0.0,1.0],[1.0,0.0,0.0]], R2),
+    perceive(R2, identity, [cloud(Cloud)]),
+    findall(P, map_surface(_, _, P), [Props]),
+    assertion(\+ memberchk(occupancy(_), Props)),
+    memberchk(tilt_deg(T), Props),
+    assertion(abs(T - 90) < 1e-6).
+
 :- end_tests(map_bad_input).
