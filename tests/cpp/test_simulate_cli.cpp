@@ -137,6 +137,7 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
   domus::test::write_bytes(dir_.file("huge.json"), R"({"clutter": [{"shape": "box", "size_m": [1e39, 1, 1]}]})");
   domus::test::write_bytes(dir_.file("pitch.json"), R"({"camera": {"pitch_deg": 120}})");
   domus::test::write_bytes(dir_.file("nopos.json"), R"({"furniture": [{"class": "chair"}]})");
+  domus::test::write_bytes(dir_.file("twice.json"), R"({"camera": {"height_m": 1.2, "height_m": 0.5}})");
   // ground truth whose part centres have one number instead of three (read past the array once)
   ASSERT_EQ(run_domus(dir_, "simulate --random 1 --seed 6 --out " + q(dir_.file("short")) + " -q").code, 0);
   for (const auto& e : std::filesystem::directory_iterator(dir_.file("short")))
@@ -173,6 +174,7 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
       {"simulate " + q(dir_.file("huge.json")) + o, "'size_m' must hold finite numbers"},
       {"simulate " + q(dir_.file("pitch.json")) + o, "pitch_deg must be in [-90, 90] deg"},
       {"simulate " + q(dir_.file("nopos.json")) + o, "needs 'position_m'"},
+      {"simulate " + q(dir_.file("twice.json")) + o, "key 'height_m' is given twice"},
       {"eval-extract " + q(dir_.file("short")), "bad ground-truth JSON"},
       {"eval " + q(dir_.file("short")), "bad ground-truth JSON"},
       {"eval " + q(dir_.file("swapped")) + " -q", "the truth of scene_0000, not of scene_0001"},
@@ -232,6 +234,7 @@ TEST_F(SimCli, UsageErrorsExitWithTwo) {
       {"simulate --out " + out, "--random"},
       {"simulate --random 0 --out " + out, "--random"},
       {"simulate --random abc --out " + out, "abc"},
+      {"simulate --random 1 --seed 99999999999999999999 --out " + out, "out of the range of a 64-bit integer"},
       {"simulate " + scene + " --random 2 --out " + out, "--random"},
       {"simulate --random 2 --out " + out + " -o " + q(dir_.file("s")), "--output"},
       {"simulate " + scene + " -o x --bogus", "--bogus"},

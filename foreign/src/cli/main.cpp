@@ -51,6 +51,13 @@ void check_numbers(CLI::App* a) {
           const double d = std::strtod(v.c_str(), &end);
           if (is_float && end != v.c_str() && *end == '\0' && !std::isfinite(d))
             return "'" + v + "' is not a finite number";
+          // an integer beyond 64 bits was clamped to the largest one without a word
+          if (!is_float) {
+            errno = 0;
+            end = nullptr;
+            (void)std::strtoll(v.c_str(), &end, 10);
+            if (errno == ERANGE) return "'" + v + "' is out of the range of a 64-bit integer";
+          }
           return {};
         },
         "", "decimal");

@@ -85,11 +85,23 @@ void positive(double v, const char* what) {
 namespace {
 SceneDescription parse_scene_checked(const std::string& text, const std::string& src) {
   json j;
+  // A key given twice in one object: nlohmann keeps the last one without a word.
+  std::vector<std::set<std::string>> open_objects;
+  std::string twice;
+  const json::parser_callback_t keys = [&](int, json::parse_event_t ev, json& parsed) {
+    if (ev == json::parse_event_t::object_start) open_objects.emplace_back();
+    else if (ev == json::parse_event_t::object_end && !open_objects.empty()) open_objects.pop_back();
+    else if (ev == json::parse_event_t::key && !open_objects.empty() &&
+             !open_objects.back().insert(parsed.get<std::string>()).second && twice.empty())
+      twice = parsed.get<std::string>();
+    return true;
+  };
   try {
-    j = json::parse(text);
+    j = json::parse(text, keys);
   } catch (const json::exception& e) {
     bad(src, std::string("not valid JSON: ") + e.what());
   }
+  if (!twice.empty()) bad(src, "key '" + twice + "' is given twice in one object (only the last would be used)");
   check_keys(j, {"name", "seed", "floor", "walls", "furniture", "clutter", "camera", "sensor"}, src, "the scene");
   SceneDescription s;
   if (j.contains("name")) {
