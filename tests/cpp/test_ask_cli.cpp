@@ -180,6 +180,9 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
   };
   const std::string bad = dir_.file("bad.pcd");
   std::ofstream(bad) << "this is not a point cloud\n";
+  const std::string wall = dir_.file("wall.pcd");  // two points, no floor to level them on
+  std::ofstream(wall) << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n"
+                         "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 2\n0.1 0 2\n";
   const std::string rules = dir_.file("rules.pl");  // a syntax error between two good clauses
   std::ofstream(rules) << "foo(1).\nfoo(2 :- .\nbar(3).\n";
   const Case cases[] = {
@@ -191,6 +194,8 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
       {"ask true --param cell_m=0.05", 2, "--param needs --scene"},
       {"ask true --cloud a.pcd --scene b.pcd", 2, "excludes"},
       {"ask true --load /tmp", 1, "--load /tmp: a directory or a device, not a Prolog file"},
+      // the scene's own message, not SWI-Prolog's with the cloud blob as its culprit
+      {"ask true --scene " + q(wall), 1, "wall.pcd: no floor found to level the cloud"},
       {"ask 'no_such_query(X)'", 1, "Unknown procedure: no_such_query/1"},
       {"ask 'place_for(piano, S, P)'", 1, "piano"},
       {"ask 'place_for(glass, S, P, [colour(red)])'", 1, "query_option"},
@@ -210,6 +215,7 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
     const Outcome r = run_domus(dir_, c.args);
     EXPECT_EQ(r.code, c.code) << c.args << "\n" << r.err;
     EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.find("<domus_cloud>"), std::string::npos) << c.args << ": " << r.err;
     EXPECT_EQ(r.out, "") << c.args;
   }
 }

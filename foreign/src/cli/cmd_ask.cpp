@@ -207,7 +207,24 @@ class AskCommand : public Command {
         explained = explainable && !no_explain_ && (explain_ || !json_);
         for (const auto& o : ontologies_) kb.once("domus_kb:kb_load_ontology(" + quoted(o) + ")");
         if (!map_.empty()) kb.once("domus_map:map_attach(" + quoted(map_) + ")");
-        if (have_scene) transform = perceive_scene(kb, p, pose);
+        if (have_scene) {
+          try {
+            transform = perceive_scene(kb, p, pose);
+          } catch (const kb::PrologError& e) {
+            // The scene's own error, as `domus extract` gives it: SWI-Prolog's message showed the
+            // cloud blob as the culprit (`<domus_cloud>(0x...)`).
+            const kb::Value& t = e.term();
+            if (t.is_compound() && t.name() == "error" && t.arity() == 2 && t.args()[0].is_compound() &&
+                t.args()[1].is_compound() && t.args()[1].name() == "context" && t.args()[1].arity() == 2) {
+              const kb::Value& msg = t.args()[1].args()[1];
+              const std::string text = msg.is_string() ? msg.as_string() : msg.is_atom() ? msg.as_atom() : "";
+              const std::string kind = t.args()[0].name();
+              if (!text.empty() && e.term_text().find("<domus_cloud>") != std::string::npos)
+                throw Error(kind == "existence_error" ? ErrorKind::existence : ErrorKind::domain, text);
+            }
+            throw;
+          }
+        }
         // one more than shown, to tell a goal with exactly max_solutions_ from one with more
         const std::size_t ask_for = max_solutions_ + 1;
         // (a newline ends a % comment at the end of the goal)
