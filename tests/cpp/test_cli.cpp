@@ -1,8 +1,5 @@
 // The domus command, run as a separate process on temporary files: JSON contents, levelling
 // options, depth images, error messages and exit codes.
-#include <sys/stat.h>
-#include <sys/wait.h>
-#include <cstdlib>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -331,13 +328,17 @@ TEST_F(Cli, RenderWritesAPng) {
   EXPECT_NE(bad.err.find("x.png"), std::string::npos) << bad.err;
 }
 
-// Output that cannot be written (a full disk) is an error, not a silent success.
+// Output that cannot be written (a full disk) is an error, not a silent success. The disk is
+// made full by a file-size limit of 0 on the command (SIGXFSZ ignored, so a write fails with
+// EFBIG); its stderr goes through a pipe, which the limit does not touch.
 TEST_F(Cli, AFullDiskIsAnError) {
-  struct stat st {};
-  if (::stat("/dev/full", &st) != 0 || !S_ISCHR(st.st_mode)) GTEST_SKIP() << "no /dev/full device here";
-  const std::string err = dir_.file("full.err");
-  const std::string cmd = std::string("'") + DOMUS_CLI + "' extract " + q(table_) + " --frame base --json >/dev/full 2>" + q(err);
-  const int status = std::system(cmd.c_str());
+  const std::string err = dir_.file("full.err"), script = dir_.file("full.sh");
+  {
+    std::ofstream(script) << "set -o pipefail\n( trap '' XFSZ; ulimit -f 0; exec '" << DOMUS_CLI << "' extract "
+                          << q(table_) << " --frame base --json > " << q(dir_.file("full.json")) << " ) 2>&1 | cat > "
+                          << q(err) << "\n";
+  }
+  const int status = std::system(("bash " + q(script)).c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
   EXPECT_NE(domus::test::read_bytes(err).find("cannot write the output"), std::string::npos) << domus::test::read_bytes(err);
