@@ -131,25 +131,28 @@ TEST_F(AskCli, PlaceForGlassOnOfficeFrameTextJsonAndMapAcrossInvocations) {
 }
 
 TEST_F(AskCli, GoalsWithoutScene) {
-  Outcome r = run_domus(dir_, "ask 'place_for(glass, S, P)'");  // an empty map: no answer
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, "false.\n");
-  r = run_domus(dir_, "ask 'kb_is_a(centre_table, table).'");  // a final '.' is fine
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, "true.\n");
-  r = run_domus(dir_, "ask 'X = point(1.0, -2.5, 0.123456), Y = [1-2, a-(-0.5)], Z = \"s\"'");
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, "X = point(1.0, -2.5, 0.1235), Y = [1-2, a- -0.5], Z = \"s\"\n");
-  // brackets where the operators' priorities need them (1-(2-3) was written 1-2-3)
-  r = run_domus(dir_, "ask 'X = 1-(2-3), Y = (1-2)-3, Z = 2/(3/4), W = (a:b):c, V = a:b:c'");
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, "X = 1-(2-3), Y = 1-2-3, Z = 2/(3/4), W = (a:b):c, V = a:b:c\n");
-  // the goal is parsed on its own: a comment in it is a comment (it swallowed the brackets of
-  // an internal wrapper), and text that closes a bracket it did not open is a syntax error
-  r = run_domus(dir_, "ask 'X = 1 % the answer'");
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(r.out, "X = 1\n");
-  r = run_domus(dir_, "ask 'true), (fail'");
+  struct Answer {
+    std::string args, out;
+  };
+  const Answer answers[] = {
+      {"ask 'place_for(glass, S, P)'", "false.\n"},  // an empty map: no answer
+      {"ask 'kb_is_a(centre_table, table).'", "true.\n"},  // a final '.' is fine
+      {"ask 'X = point(1.0, -2.5, 0.123456), Y = [1-2, a-(-0.5)], Z = \"s\"'",
+       "X = point(1.0, -2.5, 0.1235), Y = [1-2, a- -0.5], Z = \"s\"\n"},
+      // brackets where the operators' priorities need them (1-(2-3) was written 1-2-3)
+      {"ask 'X = 1-(2-3), Y = (1-2)-3, Z = 2/(3/4), W = (a:b):c, V = a:b:c'",
+       "X = 1-(2-3), Y = 1-2-3, Z = 2/(3/4), W = (a:b):c, V = a:b:c\n"},
+      // the goal is parsed on its own: a comment in it is a comment (it swallowed the brackets
+      // of an internal wrapper)
+      {"ask 'X = 1 % the answer'", "X = 1\n"},
+  };
+  for (const Answer& a : answers) {
+    const Outcome r = run_domus(dir_, a.args);
+    ASSERT_EQ(r.code, 0) << a.args << "\n" << r.err;
+    EXPECT_EQ(r.out, a.out) << a.args;
+  }
+  // text that closes a bracket it did not open is a syntax error
+  Outcome r = run_domus(dir_, "ask 'true), (fail'");
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("the goal is not Prolog"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("explainable_goal"), std::string::npos) << r.err;
