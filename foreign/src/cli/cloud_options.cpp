@@ -101,7 +101,7 @@ void check_outputs(const std::vector<FileArg>& inputs, const std::vector<FileArg
     if (opath.empty()) continue;
     for (const auto& [iname, ipath] : inputs)
       if (!ipath.empty() && same_file(opath, ipath))
-        throw UsageError(oname + " " + opath + " is the input " + iname + ": it would be overwritten");
+        throw UsageError(oname + " " + opath + " is the input " + iname + ": the command would overwrite it");
     for (std::size_t j = 0; j < i; ++j)
       if (!outputs[j].second.empty() && same_file(opath, outputs[j].second))
         throw UsageError(oname + " and " + outputs[j].first + " are the same file " + opath);

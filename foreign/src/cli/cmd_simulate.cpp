@@ -52,11 +52,12 @@ class SimulateCommand : public Command {
         throw UsageError("-o " + out_ + " is a directory: give the stem of the files to write, e.g. " +
                          (std::filesystem::path(out_) / "scene").string());
       const std::string stem = strip_extension(out_);
-      // (the .scene.json is written only with --write-scene)
-      for (const std::string& ext : {std::string(".json"), std::string(write_scene_ ? ".scene.json" : ".json")})
-        if (std::filesystem::exists(stem + ext) && std::filesystem::exists(scene_) &&
-            std::filesystem::equivalent(stem + ext, scene_))
-          throw UsageError("-o " + out_ + " would overwrite the scene description '" + scene_ + "'");
+      // none of the files written may be the scene description (the .scene.json is written only
+      // with --write-scene, the .png only with --png)
+      check_outputs({{"SCENE", scene_}}, {{"-o", stem + ".pcd"},
+                                          {"-o", stem + ".json"},
+                                          {"--write-scene", write_scene_ ? stem + ".scene.json" : ""},
+                                          {"--png", png_ ? stem + ".png" : ""}});
       sim::SceneDescription s = sim::load_scene(scene_);
       if (no_noise_) s.sensor.enabled = false;
       const auto r = sim::simulate(s);
