@@ -62,7 +62,9 @@ TEST_F(SimCli, SceneToLabelledCloudTruthAndPicture) {
 TEST_F(SimCli, RandomDatasetIsTheSameForTheSameSeedAndEvaluates) {
   const Outcome a = run_domus(dir_, "simulate --random 3 --seed 5 --out " + q(dir_.file("a")));
   ASSERT_EQ(a.code, 0) << a.err;
-  EXPECT_NE(a.err.find("3/3 scenes"), std::string::npos) << "progress on stderr: " << a.err;
+  // progress on stderr; not a terminal here, so whole lines (one per tenth, i.e. each of 3)
+  // and no carriage returns
+  EXPECT_EQ(a.err, "domus simulate: 1/3 scenes\ndomus simulate: 2/3 scenes\ndomus simulate: 3/3 scenes\n");
   const Outcome b = run_domus(dir_, "simulate --random 3 --seed 5 --out " + q(dir_.file("b")) + " -q");
   ASSERT_EQ(b.code, 0) << b.err;
   EXPECT_TRUE(b.err.empty()) << b.err;

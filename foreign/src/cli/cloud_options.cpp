@@ -82,6 +82,24 @@ std::string lower_extension(const std::string& path) {
 
 void warn(const std::string& msg) { std::cerr << "domus: warning: " << msg << "\n"; }
 
+Progress::Progress(std::string what, std::size_t total, bool quiet)
+    : what_(std::move(what)), total_(total), quiet_(quiet), tty_(isatty(STDERR_FILENO) == 1) {}
+
+Progress::~Progress() {
+  if (open_) std::cerr << std::endl;
+}
+
+void Progress::step(std::size_t done) {
+  if (quiet_ || total_ == 0) return;
+  const std::string line = what_ + ": " + std::to_string(done) + "/" + std::to_string(total_) + " scenes";
+  if (tty_) {
+    std::cerr << "\r" << line << std::flush;
+    open_ = true;
+  } else if (done == total_ || (done * 10) / total_ != ((done - 1) * 10) / total_) {
+    std::cerr << line << std::endl;  // each tenth done, and the end
+  }
+}
+
 // Whether a and b name one file: equivalent() when both exist, else the same normalised path.
 static bool same_file(const std::string& a, const std::string& b) {
   namespace fs = std::filesystem;

@@ -55,6 +55,7 @@ class EvalCommand : public Command {
       if (json_) guard.emplace();
       const std::vector<Model> models = load_models(model_dirs_, true);
       const RecognitionParams rp;
+      Progress progress("domus eval", stems.size(), quiet_);
       for (std::size_t i = 0; i < stems.size(); ++i) {
         const sim::GroundTruth truth = sim::load_truth(stems[i] + ".json");
         const Cloud cloud = load_cloud(stems[i] + ".pcd");
@@ -72,6 +73,7 @@ class EvalCommand : public Command {
           ev.failed = true;
           ev.error = e.what();
           evals.push_back(ev);
+          progress.step(i + 1);
           continue;
         }
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -79,9 +81,8 @@ class EvalCommand : public Command {
         ev = sim::evaluate_recognition(cloud, truth, r, rec, models, effective_params(cloud, o.extraction));
         ev.process_ms = ms;
         evals.push_back(std::move(ev));
-        if (!quiet_) std::cerr << "\rdomus eval: " << (i + 1) << "/" << stems.size() << " scenes" << std::flush;
+        progress.step(i + 1);
       }
-      if (!quiet_) std::cerr << std::endl;
     }
     // Why each failed scene failed (the summary only counts them), and no success when none
     // could be evaluated.

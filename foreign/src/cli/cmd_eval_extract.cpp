@@ -58,6 +58,7 @@ class EvalExtractCommand : public Command {
     {
       std::optional<StdoutToStderr> guard;
       if (json_) guard.emplace();
+      Progress progress("domus eval-extract", stems.size(), quiet_);
       for (std::size_t i = 0; i < stems.size(); ++i) {
         const sim::GroundTruth truth = sim::load_truth(stems[i] + ".json");
         const Cloud cloud = load_cloud(stems[i] + ".pcd");
@@ -67,9 +68,8 @@ class EvalExtractCommand : public Command {
           else o.levelling.frame = InputFrame::optical;  // the simulator's clouds are optical
           evals[m].push_back(sim::evaluate_scene(cloud, truth, o));
         }
-        if (!quiet_) std::cerr << "\rdomus eval-extract: " << (i + 1) << "/" << stems.size() << " scenes" << std::flush;
+        progress.step(i + 1);
       }
-      if (!quiet_) std::cerr << std::endl;
     }
     // Why each failed scene failed (the summary only counts them), and no success when none
     // could be evaluated with any levelling.

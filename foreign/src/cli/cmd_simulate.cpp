@@ -70,20 +70,22 @@ class SimulateCommand : public Command {
       return 0;
     }
     std::filesystem::create_directories(dir_);
-    for (long i = 0; i < random_; ++i) {
-      sim::SceneDescription s = sim::random_scene(std::uint64_t(seed_) * 1000003ull + std::uint64_t(i));
-      char name[32];
-      std::snprintf(name, sizeof name, "scene_%04ld", i);
-      s.name = name;
-      if (no_noise_) s.sensor.enabled = false;
-      const auto r = sim::simulate(s);
-      const std::string stem = (std::filesystem::path(dir_) / name).string();
-      sim::write_outputs(r, stem);
-      if (write_scene_) write_text(stem + ".scene.json", sim::to_json(s));
-      if (png_) sim::write_label_png(r, stem + ".png");
-      if (!quiet_) std::cerr << "\rdomus simulate: " << (i + 1) << "/" << random_ << " scenes" << std::flush;
+    {
+      Progress progress("domus simulate", static_cast<std::size_t>(random_), quiet_);
+      for (long i = 0; i < random_; ++i) {
+        sim::SceneDescription s = sim::random_scene(std::uint64_t(seed_) * 1000003ull + std::uint64_t(i));
+        char name[32];
+        std::snprintf(name, sizeof name, "scene_%04ld", i);
+        s.name = name;
+        if (no_noise_) s.sensor.enabled = false;
+        const auto r = sim::simulate(s);
+        const std::string stem = (std::filesystem::path(dir_) / name).string();
+        sim::write_outputs(r, stem);
+        if (write_scene_) write_text(stem + ".scene.json", sim::to_json(s));
+        if (png_) sim::write_label_png(r, stem + ".png");
+        progress.step(static_cast<std::size_t>(i) + 1);
+      }
     }
-    if (!quiet_) std::cerr << std::endl;
     // Scenes of an earlier, larger run left in DIR: `domus eval DIR` would count them too.
     std::size_t stale = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir_)) {

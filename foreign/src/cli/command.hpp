@@ -100,6 +100,23 @@ class StdoutToStderr {
   int saved_ = -1;
 };
 
+// The progress of a long loop on stderr ("domus eval: 17/200 scenes"). On a terminal the line
+// is rewritten in place; otherwise (a log file, CI) a line is printed at each tenth of the work,
+// so that logs hold a few lines instead of one line of carriage returns. Nothing when quiet.
+class Progress {
+ public:
+  Progress(std::string what, std::size_t total, bool quiet);
+  ~Progress();                  // ends the terminal line
+  void step(std::size_t done);  // `done` of the `total` items are finished
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+ private:
+  std::string what_;
+  std::size_t total_;
+  bool quiet_, tty_, open_ = false;
+};
+
 void warn(const std::string& msg);           // "domus: warning: ..." on stderr
 int fail(const std::string& msg, int code);  // "domus: error: ..." on stderr, returns code
 std::string fmt(const char* printf_format, double v);
