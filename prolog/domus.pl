@@ -186,7 +186,9 @@ error:has_type(domus_cloud, X) :-
 %
 %     - fx(+F), fy(+F): focal lengths [pixels], 1 to 1e6.  Default 525.
 %     - cx(+F), cy(+F): principal point [pixels], within 1e6.  Default 319.5
-%       and 239.5.
+%       and 239.5.  The defaults are a 640 x 480 Kinect's: a principal point
+%       more than a quarter of the image's width (height) from its centre is
+%       domain_error(cx, Path) (cy): intrinsics of another image size.
 %     - depth_encoding(+Enc): how the 16-bit values map to metres: `tum`
 %       (value/5000, TUM RGB-D), `mm` (value/1000, Kinect v2, Redwood,
 %       ICL-NUIM), `sun` (SUN RGB-D: rotate right by 3 bits, then /1000) or

@@ -629,7 +629,7 @@ TEST(DepthPng, InterlacedPngIsDecodedLikeAPlainOne) {
   domus::test::write_gray_png(dir.file("plain.png"), w, h, vals, 16, false);
   domus::test::write_gray_png(dir.file("adam7.png"), w, h, vals, 16, true);
   ASSERT_NE(domus::test::read_bytes(dir.file("plain.png")), domus::test::read_bytes(dir.file("adam7.png")));
-  const auto p = params(DepthEncoding::millimetres);
+  const auto p = params(DepthEncoding::millimetres, 500, 400, 18, 11);  // the image's centre
   const Cloud c = load_depth_png(dir.file("adam7.png"), p);
   ASSERT_EQ(c.width, w);
   ASSERT_EQ(c.height, h);
@@ -650,6 +650,21 @@ TEST(DepthPng, SingleRowImageGivesUnorganizedValidPoints) {
   EXPECT_NEAR(c.xyz[0].x(), (1 - 2.0) * 1.0 / 500.0, 1e-7);
   EXPECT_NEAR(c.xyz[2].z(), 3.0, 1e-7);
   EXPECT_NEAR(c.xyz[2].x(), (4 - 2.0) * 3.0 / 500.0, 1e-7);
+}
+
+TEST(DepthPng, IntrinsicsOfAnotherImageSizeAreADomainError) {
+  TempDir dir;
+  const std::string path = write_depth(dir, "small.png", [](int, int) { return 1000; });
+  // the defaults (cx 319.5, cy 239.5: a 640 x 480 Kinect's) on a 5 x 4 image
+  Error e = expect_error([&] { (void)load_depth_png(path, DepthImageParams{}); }, ErrorKind::domain);
+  EXPECT_EQ(e.culprit(), "cx");
+  EXPECT_TRUE(contains(e.what(), "5 x 4 image")) << e.what();
+  EXPECT_TRUE(contains(e.what(), "640 x 480")) << e.what();
+  // cy alone off: its own culprit; within a quarter of the size of the centre (2, 1.5): read
+  e = expect_error([&] { (void)load_depth_png(path, params(DepthEncoding::millimetres, 500, 400, 2.0, 3.0)); },
+                   ErrorKind::domain);
+  EXPECT_EQ(e.culprit(), "cy");
+  EXPECT_EQ(load_depth_png(path, params(DepthEncoding::millimetres, 500, 400, 3.2, 0.6)).count_valid(), 20u);
 }
 
 TEST(DepthPng, EightBitIsFormatErrorSayingSixteen) {
@@ -726,7 +741,7 @@ TEST(DepthPng, BadParametersAreDomainErrorsNamingTheParameter) {
     EXPECT_TRUE(contains(e.what(), b.name)) << e.what();
   }
   // A zero scale is fine when the encoding does not use it.
-  DepthImageParams p;
+  DepthImageParams p = params(DepthEncoding::millimetres);
   p.depth_scale_m = 0;
   EXPECT_EQ(load_depth_png(path, p).count_valid(), 20u);
 }

@@ -196,6 +196,12 @@ test(depth_png_max_depth, N == 84025) :-          % 0 < value <= 1500
     domus_load_cloud(P, C, [fx(525), fy(525.0), cx(319.5), cy(239.5), max_depth(1.5005)]),
     domus_cloud_property(C, valid_points(N)).
 
+% The defaults are a 640 x 480 Kinect's: with the principal point moved to (100, 100), this
+% 640 x 480 image's centre (319.5, 239.5) is more than a quarter of its width away from it.
+test(depth_png_intrinsics_of_another_size, throws(error(domain_error(cx, _), _))) :-
+    depth_path(P),
+    domus_load_cloud(P, _, [cx(100), cy(100)]).
+
 test(depth_png_encodings, [Mm, Tum, Scale] == [4828, 84025, 5185]) :-
     depth_path(P),
     domus_load_cloud(P, C1, [depth_encoding(mm), max_depth(0.9995)]),   % value < 1000

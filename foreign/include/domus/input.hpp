@@ -32,7 +32,9 @@ Cloud load_cloud(const std::string& path);
 // Reads a 16-bit single-channel depth PNG and back-projects it with a pinhole model into an
 // organized cloud in the camera optical frame (x right, y down, z forward). Zero depth and
 // readings beyond max_depth_m become NaN points.
-// Throws domus::Error: domain (bad params; culprit = the parameter's name, e.g. "fx"),
+// Throws domus::Error: domain (bad params; culprit = the parameter's name, e.g. "fx"; also
+// "cx"/"cy" when the principal point lies more than a quarter of the image's width/height
+// from its centre: intrinsics of another image size, such as the defaults on a non-640x480 image),
 // existence, permission, format (not a 16-bit grayscale PNG), empty (no valid pixel).
 Cloud load_depth_png(const std::string& path, const DepthImageParams& params);
 

@@ -186,8 +186,8 @@ Cloud load_depth_png(const std::string& path, const DepthImageParams& params) {
   if (!err.empty()) bad_format(path, err);
   if (img.width == 0 || img.height == 0) bad_format(path, "image has no pixels");
 
-  const std::vector<float> table = depth_table(params);
   const std::size_t w = img.width, h = img.height;
+  const std::vector<float> table = depth_table(params);
   std::vector<float> ku(w), kv(h);
   for (std::size_t u = 0; u < w; ++u) ku[u] = static_cast<float>((u - params.cx) / params.fx);
   for (std::size_t v = 0; v < h; ++v) kv[v] = static_cast<float>((v - params.cy) / params.fy);
@@ -215,6 +215,20 @@ Cloud load_depth_png(const std::string& path, const DepthImageParams& params) {
                 path + ": no valid depth (every pixel is 0 or beyond " +
                     std::to_string(params.max_depth_m) + " m)",
                 path);
+  // Intrinsics of another image size: the defaults are a Kinect's at 640 x 480, and a
+  // 1440 x 1080 frame read with them came out sheared, with "no floor found" as the only
+  // sign. A principal point more than a quarter of the image away from its centre is no
+  // camera's.
+  const double mx = (static_cast<double>(w) - 1) / 2, my = (static_cast<double>(h) - 1) / 2;
+  if (std::abs(params.cx - mx) > static_cast<double>(w) / 4 || (h > 1 && std::abs(params.cy - my) > static_cast<double>(h) / 4)) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  ": the principal point (cx, cy) = (%g, %g) pixels lies far from the centre (%g, %g) of this "
+                  "%zu x %zu image; give the image's own intrinsics (fx, fy, cx, cy; the defaults 525, 525, "
+                  "319.5, 239.5 are a Kinect's at 640 x 480)",
+                  params.cx, params.cy, mx, my, w, h);
+    throw Error(ErrorKind::domain, path + buf, std::abs(params.cx - mx) > static_cast<double>(w) / 4 ? "cx" : "cy");
+  }
   if (h > 1) {
     c.width = img.width;
     c.height = img.height;
