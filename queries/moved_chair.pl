@@ -10,12 +10,12 @@
 
 main :-
     office_map,
-    map_pose(chair_1, P1, _),
-    format("chair_1 at ~q~n", [P1]),
+    map_pose(chair_2, P1, _),
+    format("chair_2 at ~q~n", [P1]),
     office_move_chair(0.3, 0.0),
     map_last_observation(N),
     map_updates(N, Ups),
     format("observation ~d: ~q~n", [N, Ups]),
-    map_pose_history(chair_1, H),
-    format("chair_1 history: ~q~n", [H]),
+    map_pose_history(chair_2, H),
+    format("chair_2 history: ~q~n", [H]),
     forall(can_sit(person, F, P), format("a person can sit on ~w at ~q~n", [F, P])).

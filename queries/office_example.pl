@@ -8,12 +8,14 @@
     the measurements, the occupancy above the desk - comes from the frame.
 
     office_map/0 clears the map and perceives the frame; office_move_chair(+DX, +DY)
-    perceives it again with the first chair's detection moved by (DX, DY) [m]: a stand-in
+    perceives it again with the best-scoring chair's detection (the office chair, chair_2 in
+    the map; chair_1 is a low plane also taken for a chair) moved by (DX, DY) [m]: a stand-in
     for a second frame after someone moved that chair (the shipped data has one frame).
 */
 :- module(office_example, [office_map/0, office_move_chair/2, office_cloud/1]).
 :- use_module(library(lists)).
 :- use_module(library(apply)).
+:- use_module(library(aggregate)).
 :- use_module(library(domus)).
 :- use_module(library(domus_map)).
 
@@ -40,8 +42,9 @@ office_map :-
 
 office_move_chair(DX, DY) :-
     office_recognition(C, recognition(Scene, Fs0)),
-    (   append(Before, [furniture(Id, chair, S, Ps)|After], Fs0)
-    ->  move_furniture(DX, DY, furniture(Id, chair, S, Ps), Moved),
+    (   aggregate_all(max(S, F), (member(F, Fs0), F = furniture(_, chair, S, _)), max(_, Best)),
+        append(Before, [Best|After], Fs0)
+    ->  move_furniture(DX, DY, Best, Moved),
         append(Before, [Moved|After], Fs)
     ;   Fs = Fs0                                    % no chair recognised: nothing to move
     ),

@@ -644,7 +644,7 @@ expected_output('place_for_glass.pl', "glass on dining_table_1 at point(").
 expected_output('sit_and_lie.pl', "person can sit on chair_1").
 expected_output('surfaces.pl', "supporting surface dining_table_1").
 expected_output('near_and_region.pl', "dining_table_1 is in the region").
-expected_output('moved_chair.pl', "updated(chair_1,0.29").
+expected_output('moved_chair.pl', "updated(chair_2,0.29").
 expected_output('ontology.pl', "centre_table is a table").
 
 test(runs, [forall(example(F))]) :-
