@@ -119,6 +119,9 @@ TEST(EvalCli, FirstSceneOfTheSeed1Dataset) {
   EXPECT_EQ(w["per_class"]["chair"]["truth"], 3);
   EXPECT_DOUBLE_EQ(w["per_class"]["chair"]["precision"].get<double>(), 1.0);
   EXPECT_NEAR(w["per_class"]["chair"]["recall"].get<double>(), 1.0, 1e-9);
+  // no couch in the scene and none detected: its scores are undefined (null), not 0
+  for (const char* k : {"precision", "recall", "f1"}) EXPECT_TRUE(w["per_class"]["couch"][k].is_null()) << k;
+  EXPECT_EQ(w["per_class"]["couch"]["position_err_m"]["n"], 0);
   EXPECT_EQ(w["position_err_m"]["n"], 4);
   EXPECT_LT(w["position_err_m"]["median"].get<double>(), 0.05);
   // every row of the confusion matrix sums to the class's pieces
@@ -128,6 +131,13 @@ TEST(EvalCli, FirstSceneOfTheSeed1Dataset) {
     for (const auto& [col, v] : row.items()) n += v.get<std::size_t>();
     EXPECT_EQ(n, w["per_class"][cls]["truth"].get<std::size_t>()) << cls;
   }
+  // the text form: undefined scores as n/a, empty --errors lists as "none"
+  const CliRun t = run("eval " + dir.string() + " --errors -q");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("  couch                 0      0      0    n/a    n/a    n/a       n/a"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("pieces not recognised (occlusion <= 0.50):\n  none\nextra detections:\n  none\n"),
+            std::string::npos)
+      << t.out;
   EXPECT_EQ(run("eval /no/such/dir").code, 1);
   EXPECT_EQ(run("eval " + dir.string() + " --max-occlusion 2").code, 2);
   const fs::path empty = temp_dir("eval_empty");

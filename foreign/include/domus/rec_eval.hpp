@@ -72,14 +72,16 @@ using ErrStat = Stat;  // of absolute errors (sim_eval.hpp)
 struct ClassScores {
   std::string cls;
   std::size_t truth = 0, predicted = 0, correct = 0;  // pieces, labelled detections, true positives
+  // NaN where undefined (null in JSON, n/a in `domus eval`): precision with no detection of the
+  // class, recall with no piece of it, F1 with neither (with one of them only, F1 is 0).
   double precision = 0, recall = 0, f1 = 0;
-  ErrStat position_err_m, yaw_err_deg;
+  ErrStat position_err_m, yaw_err_deg;  // over the correct ones (n = 0: none)
 };
 
 struct OcclusionBin {
   double lo = 0, hi = 0;
   std::size_t pieces = 0, correct = 0;
-  double accuracy = 0;  // correct / pieces
+  double accuracy = 0;  // correct / pieces; NaN with no piece (null in JSON)
 };
 
 struct RecognitionSummary {

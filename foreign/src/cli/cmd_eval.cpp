@@ -4,6 +4,7 @@
 // (docs/evaluation.md, "Recognition").
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -109,28 +110,44 @@ class EvalCommand : public Command {
     print(all);
     std::printf("accuracy against the main plane's occlusion (every evaluable piece):\n");
     for (const auto& b : all.by_occlusion)
-      std::printf("  %3.0f-%3.0f %%  %5.3f  (%zu of %zu)\n", 100 * b.lo, 100 * b.hi, b.accuracy, b.correct, b.pieces);
+      std::printf("  %3.0f-%3.0f %%  %5s  (%zu of %zu)\n", 100 * b.lo, 100 * b.hi,
+                  std::isnan(b.accuracy) ? "n/a" : fmt("%.3f", b.accuracy).c_str(), b.correct, b.pieces);
     if (errors_) {
+      // each list says "none" rather than leaving its heading empty
+      std::size_t listed = 0;
+      auto end_list = [&listed] {
+        if (listed == 0) std::printf("  none\n");
+        listed = 0;
+      };
       std::printf("pieces not recognised (occlusion <= %.2f):\n", max_occlusion_);
       for (const auto& e : evals)
-        for (const auto& p : e.pieces)
-          if (p.evaluable && p.occlusion <= max_occlusion_ && p.predicted != p.cls)
-            std::printf("  %s #%u %s -> %s (score %.3f, occlusion %.2f, %.1f m%s)%s%s\n", e.scene.c_str(), p.instance,
-                        p.cls.c_str(), p.predicted.c_str(), p.score, p.occlusion, p.distance_m,
-                        p.extracted ? "" : ", main plane not extracted", p.detail.empty() ? "" : "\n      ",
-                        p.detail.c_str());
+        for (const auto& p : e.pieces) {
+          if (!p.evaluable || p.occlusion > max_occlusion_ || p.predicted == p.cls) continue;
+          ++listed;
+          std::printf("  %s #%u %s -> %s (score %.3f, occlusion %.2f, %.1f m%s)%s%s\n", e.scene.c_str(), p.instance,
+                      p.cls.c_str(), p.predicted.c_str(), p.score, p.occlusion, p.distance_m,
+                      p.extracted ? "" : ", main plane not extracted", p.detail.empty() ? "" : "\n      ",
+                      p.detail.c_str());
+        }
+      end_list();
       std::printf("extra detections:\n");
       for (const auto& e : evals)
-        for (const auto& x : e.extras)
+        for (const auto& x : e.extras) {
+          ++listed;
           std::printf("  %s %s on %s %s (score %.3f, occlusion %.2f)\n", e.scene.c_str(), x.predicted.c_str(),
                       x.on.c_str(), x.part.c_str(), x.score, x.occlusion);
+        }
+      end_list();
       std::printf("correct pieces with position error > 5 cm or yaw error > 20 deg:\n");
       for (const auto& e : evals)
-        for (const auto& p : e.pieces)
-          if (p.predicted == p.cls && (p.position_err_m > 0.05 || p.yaw_err_deg > 20))
-            std::printf("  %s #%u %s position %.1f cm, yaw %.1f deg%s (occlusion %.2f)\n", e.scene.c_str(), p.instance,
-                        p.cls.c_str(), 100 * p.position_err_m, p.yaw_err_deg,
-                        p.yaw_from_vertices ? "" : " (from the plane)", p.occlusion);
+        for (const auto& p : e.pieces) {
+          if (p.predicted != p.cls || (p.position_err_m <= 0.05 && p.yaw_err_deg <= 20)) continue;
+          ++listed;
+          std::printf("  %s #%u %s position %.1f cm, yaw %.1f deg%s (occlusion %.2f)\n", e.scene.c_str(), p.instance,
+                      p.cls.c_str(), 100 * p.position_err_m, p.yaw_err_deg,
+                      p.yaw_from_vertices ? "" : " (from the plane)", p.occlusion);
+        }
+      end_list();
     }
     return 0;
   }
@@ -152,10 +169,17 @@ class EvalCommand : public Command {
     }
     std::printf("  %-16s %6s %6s %6s %6s %6s %6s %9s %9s %8s %8s\n", "class", "truth", "found", "right", "prec",
                 "recall", "F1", "pos.med", "pos.p90", "yaw.med", "yaw.p90");
-    for (const auto& c : s.per_class)
-      std::printf("  %-16s %6zu %6zu %6zu %6.3f %6.3f %6.3f %7.1fcm %7.1fcm %6.1fdg %6.1fdg\n", c.cls.c_str(), c.truth,
-                  c.predicted, c.correct, c.precision, c.recall, c.f1, 100 * c.position_err_m.median,
-                  100 * c.position_err_m.p90, c.yaw_err_deg.median, c.yaw_err_deg.p90);
+    // undefined scores (no piece or no detection of the class) and errors of no correct piece: n/a
+    auto num = [](double v, const char* f) { return std::isnan(v) ? std::string("n/a") : fmt(f, v); };
+    for (const auto& c : s.per_class) {
+      const bool any = c.position_err_m.n > 0;
+      std::printf("  %-16s %6zu %6zu %6zu %6s %6s %6s %9s %9s %8s %8s\n", c.cls.c_str(), c.truth, c.predicted,
+                  c.correct, num(c.precision, "%.3f").c_str(), num(c.recall, "%.3f").c_str(), num(c.f1, "%.3f").c_str(),
+                  any ? fmt("%.1fcm", 100 * c.position_err_m.median).c_str() : "n/a",
+                  any ? fmt("%.1fcm", 100 * c.position_err_m.p90).c_str() : "n/a",
+                  any ? fmt("%.1fdg", c.yaw_err_deg.median).c_str() : "n/a",
+                  any ? fmt("%.1fdg", c.yaw_err_deg.p90).c_str() : "n/a");
+    }
     std::printf("  all: position error median %.1f cm, p90 %.1f cm; yaw error median %.1f deg, p90 %.1f deg "
                 "(%.0f %% of yaws from matched vertices)\n",
                 100 * s.position_err_m.median, 100 * s.position_err_m.p90, s.yaw_err_deg.median, s.yaw_err_deg.p90,

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "domus/error.hpp"
@@ -258,7 +259,8 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
       ++s.confusion[x.on == "other part" ? nc : nc + 1][col(x.predicted)];
     }
   }
-  for (auto& b : s.by_occlusion) b.accuracy = b.pieces ? double(b.correct) / double(b.pieces) : 0;
+  for (auto& b : s.by_occlusion)
+    b.accuracy = b.pieces ? double(b.correct) / double(b.pieces) : std::numeric_limits<double>::quiet_NaN();
   for (std::size_t c = 0; c < s.columns.size() - 2; ++c) {
     ClassScores cs;
     cs.cls = s.columns[c];
@@ -268,9 +270,12 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
       for (std::size_t k = 0; k < s.columns.size(); ++k) cs.truth += s.confusion[r][k];
       cs.correct = s.confusion[r][c];
     }
-    cs.precision = cs.predicted ? double(cs.correct) / double(cs.predicted) : 0;
-    cs.recall = cs.truth ? double(cs.correct) / double(cs.truth) : 0;
-    cs.f1 = cs.precision + cs.recall > 0 ? 2 * cs.precision * cs.recall / (cs.precision + cs.recall) : 0;
+    const double undefined = std::numeric_limits<double>::quiet_NaN();
+    cs.precision = cs.predicted ? double(cs.correct) / double(cs.predicted) : undefined;
+    cs.recall = cs.truth ? double(cs.correct) / double(cs.truth) : undefined;
+    if (!cs.predicted && !cs.truth) cs.f1 = undefined;  // nothing to score
+    else if (!cs.predicted || !cs.truth || cs.correct == 0) cs.f1 = 0;
+    else cs.f1 = 2 * cs.precision * cs.recall / (cs.precision + cs.recall);
     cs.position_err_m = stat(pos_c[cs.cls]);
     cs.yaw_err_deg = stat(yaw_c[cs.cls]);
     s.per_class.push_back(cs);
