@@ -162,6 +162,8 @@ domus_load_models(Dir) :-
 %       main node may bound its width);
 %     - bad_vertex_name(V), duplicate_vertex(V), unknown_type(V, Type),
 %       bad_role(V, Role);
+%     - unknown_feature(V, Term): a feature other than height/2,
+%       height_dev/2, area/2, center/4 and max_width/1 (a misspelt name);
 %     - missing_feature(V, Name), bad_feature(V, Term) (a value that is not a
 %       finite number within 1e6, or a negative epsilon, deviation or area),
 %       duplicate_feature(V, Name), duplicate_placement(V, Name) (a feature
@@ -239,6 +241,8 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
     ),
     (   atom(Name)
     ->  true
+    ;   var(Name)                                        % model(Stool, ...)
+    ->  fault(File, '?', bad_model_name(Name), PI)
     ;   fault(File, Name, bad_model_name(Name), PI)
     ),
     (   is_list(Props), \+ ( member(P, Props), var(P) )
@@ -394,6 +398,8 @@ repeated_name(Terms, Name) :-
 check_feature(File, Name, V, F, PI) :-
     (   var(F)
     ->  fault(File, Name, bad_feature(V, F), PI)
+    ;   \+ ( callable(F), functor(F, FN0, _), memberchk(FN0, [height, height_dev, area, center, max_width]) )
+    ->  fault(File, Name, unknown_feature(V, F), PI)      % a misspelt name: heigth(0.5, 0.1)
     ;   F =.. [FN, Val, Eps],
         memberchk(FN, [height, height_dev, area]),
         finite(Val), finite(Eps), Eps >= 0,
@@ -925,6 +931,9 @@ fault_text(no_model, "the file defines no model(Name, Properties) fact").
 fault_text(derived_property(P), T) :- format(string(T), "model property ~q is derived from the model (file, main, vertices, edges, views): it cannot be given", [P]).
 fault_text(defined_in_two_files(F1), T) :- format(string(T), "the model is defined in ~w too (one file per model in a directory)", [F1]).
 fault_text(several_models(Ns), T) :- format(string(T), "the file defines several models ~w (one per file)", [Ns]).
+fault_text(bad_model_name(N), T) :-
+    var(N), !,
+    T = "the model name is a variable: a name starting with a capital letter (Stool) is a Prolog variable; write it in lower case (stool) or quote it ('Stool')".
 fault_text(bad_model_name(N), T) :- format(string(T), "the model name ~q is not an atom", [N]).
 fault_text(bad_model_properties(P), T) :- format(string(T), "model properties ~q are not a list (of bound terms)", [P]).
 fault_text(unknown_kind(K), T) :- format(string(T), "kind(~q) is not a kind of model (category or instance)", [K]).
@@ -948,6 +957,7 @@ fault_text(bad_role(V, R), T) :- format(string(T), "vertex ~q has role ~q, not a
 fault_text(duplicate_feature(V, F), T) :- format(string(T), "vertex ~q gives feature ~w twice (only the first would be used)", [V, F]).
 fault_text(duplicate_placement(V, P), T) :- format(string(T), "vertex ~q gives placement ~w twice (only the first would be used)", [V, P]).
 fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks feature ~w(Value, Epsilon)", [V, F]).
+fault_text(unknown_feature(V, F), T) :- format(string(T), "vertex ~q has unknown feature ~q (the features are height(Value, Eps), height_dev(Value, Eps), area(Value, Eps), center(X, Y, Z, Eps) and max_width(W))", [V, F]).
 fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers within 1e6, epsilon >= 0, height_dev and area >= 0, max_width > 0)", [V, F]).
 fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), front(long_side|short_side|any), opposites(List))", [V, P]).
 fault_text(unknown_opposite(V, O), T) :- format(string(T), "vertex ~q lists opposite ~q, which is not a vertex", [V, O]).

@@ -93,7 +93,19 @@ TEST(DetectCli, UsageErrors) {
   EXPECT_EQ(run("detect " + office1() + " --no-default-models").code, 2);
   EXPECT_EQ(run("detect " + office1() + " --method magic").code, 2);
   EXPECT_EQ(run("detect /no/such/file.pcd").code, 1);
-  EXPECT_EQ(run("detect " + office1() + " --models /no/such/dir").code, 1);
+  const CliRun missing = run("detect " + office1() + " --models /no/such/dir");
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.err.find("no such model directory: /no/such/dir"), std::string::npos) << missing.err;
+  // a model file given instead of its directory: said so, for detect and eval alike
+  const fs::path dir = temp_dir("model_file");
+  const std::string file = (dir / "stool.pl").string();
+  std::ofstream(file) << "model(stool, []).\n";
+  for (const std::string& cmd : {"detect " + office1(), "eval " + dir.string()}) {
+    const CliRun r = run(cmd + " --models " + file);
+    EXPECT_EQ(r.code, 1) << cmd;
+    EXPECT_NE(r.err.find("--models " + file + " is not a directory: models are read by directory"), std::string::npos)
+        << r.err;
+  }
 }
 
 }  // namespace

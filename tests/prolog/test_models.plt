@@ -173,6 +173,16 @@ test(weights_given_twice) :-
     good_text(T),
     string_concat(T, "weights(stool, full, [top-0.5, leg1-0.5]).\nweights(stool, full, [top-0.6, leg1-0.4]).\n", B),
     fault_of(B, several_weights(full)).
+test(misspelt_feature) :-
+    good_text(T), replace(T, "[height(0.3, 0.05),", "[heigth(0.3, 0.05),", B),
+    fault_of(B, unknown_feature(leg1, heigth(0.3, 0.05))).
+test(model_name_a_variable) :-        % model(Stool, ...): a capitalised name is a variable
+    good_text(T), replace(T, "model(stool,", "model(Stool,", B),
+    write_model('varname.pl', B, Path),
+    catch(domus_load_model_file(Path), error(domain_error(domus_model, model_fault(_, M, bad_model_name(N))), context(_, Msg)), true),
+    assertion(M == '?'),
+    assertion(var(N)),
+    assertion(sub_string(Msg, _, _, _, "starting with a capital letter")).
 test(unbound_feature) :-
     good_text(T), replace(T, "[height(0.3, 0.05),", "[height(0.3, 0.05), _,", B),
     fault_of(B, bad_feature(leg1, F)),

@@ -63,8 +63,7 @@ class DetectCommand : public Command {
     Prepared p = prepare(args_, opts_);
     check_outputs({{"CLOUD", args_.cloud}, {"--transform", args_.transform_file}}, {{"--render", render_}});
     if (no_defaults_ && model_dirs_.empty()) throw UsageError("--no-default-models needs --models DIR");
-    for (const std::string& d : model_dirs_)
-      if (!fs::is_directory(d)) throw Error(ErrorKind::existence, "no such model directory: " + d, d);
+    check_model_dirs(model_dirs_);
     rp_.similarity.method = method_ == "earlier_paper" ? SimilarityMethod::earlier_paper : SimilarityMethod::graph_paper;
     validate(rp_);
     if (!render_.empty()) p.pipeline.extraction.keep_indices = true;

@@ -48,6 +48,7 @@ class EvalCommand : public Command {
     PipelineOptions base;
     set_params(base.extraction, base.levelling, params_);
     base.extraction.keep_indices = true;
+    check_model_dirs(model_dirs_);  // before the dataset is listed: both are arguments to check
     const std::vector<std::string> stems = sim::dataset_stems(dir_, limit_ > 0 ? std::size_t(limit_) : 0);
 
     std::vector<sim::RecognitionSceneEval> evals;

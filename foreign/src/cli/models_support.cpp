@@ -8,9 +8,21 @@
 
 namespace domus::cli {
 
+void check_model_dirs(const std::vector<std::string>& dirs) {
+  for (const std::string& d : dirs) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(d, ec)) continue;
+    if (std::filesystem::exists(d, ec))
+      throw Error(ErrorKind::existence,
+                  "--models " + d + " is not a directory: models are read by directory (every .pl file in it); "
+                                    "give the directory that holds the model file",
+                  d);
+    throw Error(ErrorKind::existence, "no such model directory: " + d, d);
+  }
+}
+
 std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaults) {
-  for (const std::string& d : dirs)
-    if (!std::filesystem::is_directory(d)) throw Error(ErrorKind::existence, "no such model directory: " + d, d);
+  check_model_dirs(dirs);
   std::string goal = "use_module(library(domus_models)),";
   if (!defaults) goal += "forall(domus_models:domus_model(M),domus_models:domus_unload_model(M)),";
   for (const std::string& d : dirs) goal += "domus_models:domus_load_models(" + quoted(d) + "),";

@@ -19,6 +19,11 @@ namespace domus::cli {
 // Prolog's message (naming the file, the model and the fault) for a bad model.
 std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaults);
 
+// Throws domus::Error(existence) unless every one of `dirs` is a directory: "no such model
+// directory", or, for a file (a model file given instead of its directory), a message saying
+// that models are read by directory.
+void check_model_dirs(const std::vector<std::string>& dirs);
+
 // Draws the scene (render_png) with one colour per recognised piece: the points of all the
 // components its best hypothesis matched, labelled "f0 chair"; components of no labelled piece
 // are left grey. Needs the components' point indices. Returns the number of pieces drawn.
