@@ -210,7 +210,8 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
       // and one with x and z swapped is no rotation at all (a reflection)
       {"ask 'true' --scene " + q(kOffice) + " --pose 0,0,1,0,0,1,0,0,-1,0,0,0,0,0,0,1", 1, "must keep z up"},
       {"ask 'true' --scene " + q(kOffice) + " --pose 0,0,1,0,0,1,0,0,1,0,0,0,0,0,0,1", 1, "rigid_transform"},
-      {"ask 'true' --scene " + q(dir_.file("missing.pcd")), 1, "does not exist"},
+      // as `domus extract` says it, not SWI-Prolog's "file `'/x/missing.pcd'' does not exist"
+      {"ask 'true' --scene " + q(dir_.file("missing.pcd")), 1, "domus: error: " + dir_.file("missing.pcd") + ": no such file\n"},
       {"ask 'true' --scene " + q(bad), 1, "not a PCD file"},
       {"ask 'bar(X)' --load " + q(rules), 1, "1 error(s) while loading it"},
   };

@@ -212,14 +212,18 @@ class AskCommand : public Command {
             transform = perceive_scene(kb, p, pose);
           } catch (const kb::PrologError& e) {
             // The scene's own error, as `domus extract` gives it: SWI-Prolog's message showed the
-            // cloud blob as the culprit (`<domus_cloud>(0x...)`).
+            // cloud blob as the culprit (`<domus_cloud>(0x...)`), or the file's path in doubled
+            // quotes (file `'/x.pcd'' does not exist).
             const kb::Value& t = e.term();
             if (t.is_compound() && t.name() == "error" && t.arity() == 2 && t.args()[0].is_compound() &&
                 t.args()[1].is_compound() && t.args()[1].name() == "context" && t.args()[1].arity() == 2) {
               const kb::Value& msg = t.args()[1].args()[1];
               const std::string text = msg.is_string() ? msg.as_string() : msg.is_atom() ? msg.as_atom() : "";
-              const std::string kind = t.args()[0].name();
-              if (!text.empty() && e.term_text().find("<domus_cloud>") != std::string::npos)
+              const kb::Value& formal = t.args()[0];
+              const std::string kind = formal.name();
+              const kb::Value& culprit = formal.args().back();
+              const bool about_file = culprit.is_atom() && culprit.as_atom() == args_.cloud;
+              if (!text.empty() && (about_file || e.term_text().find("<domus_cloud>") != std::string::npos))
                 throw Error(kind == "existence_error" ? ErrorKind::existence : ErrorKind::domain, text);
             }
             throw;
