@@ -334,6 +334,14 @@ TEST(LearnCli, ChairWithoutPosesIsRecognisedWithOnlyItsModel) {
   const std::string out = (dir / "m" / "my_chair.pl").string();
   const CliRun r = run("learn my_chair --views" + views + " -o " + out);
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("domus learn: view 1/4"), std::string::npos) << r.err;  // progress on stderr
+  EXPECT_EQ(r.out, out + "\n");
+  // -q: the same model, nothing on stderr
+  const std::string quiet_out = (dir / "q" / "my_chair.pl").string();
+  const CliRun q = run("learn my_chair --views" + views + " -o " + quiet_out + " -q");
+  ASSERT_EQ(q.code, 0) << q.err;
+  EXPECT_EQ(q.err, "");
+  EXPECT_EQ(domus::test::read_bytes(quiet_out), domus::test::read_bytes(out));
   const std::string pcd = write_view(view_scene(sim::FurnitureClass::chair, kChair, 110, 1.7, 77), dir, "fresh");
   EXPECT_GE(score_of(pcd, dir / "m", "my_chair", true), 0.9);
 }

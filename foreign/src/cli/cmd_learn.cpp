@@ -91,6 +91,7 @@ class LearnCommand : public Command {
     for (auto* o : {mv, ms, mh, md, seed}) o->needs(mesh);
     my->needs(mesh);
     mesh->excludes(tr);
+    sub->add_flag("-q,--quiet", quiet_, "No progress on stderr (warnings and errors only)");
     sub->add_option("--save-merged", merged_out_, "Also write the merged, downsampled cloud (PCD, merged frame)");
     sub->add_option("--render", render_out_,
                     "Also write a PNG of the merged cloud (top and side view), each learned vertex in its colour "
@@ -127,7 +128,9 @@ class LearnCommand : public Command {
     if (camera_height_m_ && !pitch_deg_) lp_.pipeline.camera_pitch_deg = 0.0;
     validate(lp_);
 
-    auto progress = [](const std::string& s) { std::cerr << "domus learn: " << s << std::endl; };
+    auto progress = [this](const std::string& s) {
+      if (!quiet_) std::cerr << "domus learn: " << s << std::endl;
+    };
     std::vector<LearnView> views;
     std::vector<std::string> sources;
     if (!mesh_.empty()) {
@@ -229,7 +232,7 @@ class LearnCommand : public Command {
   std::string frame_ = "auto";
   std::optional<double> camera_height_m_, pitch_deg_;
   std::vector<std::string> params_;
-  bool y_up_ = false;
+  bool y_up_ = false, quiet_ = false;
   std::string merged_out_;
   std::string render_out_;
   LearnParams lp_;
