@@ -242,6 +242,20 @@ TEST_F(Cli, ReadableSummaryWithoutJson) {
   EXPECT_NE(r.out.find("0.750"), std::string::npos) << r.out;
 }
 
+// A mesh's vertices are no scan: read, but with a warning pointing to `learn --mesh`.
+TEST_F(Cli, AMeshIsReadAsItsVerticesWithAWarning) {
+  const std::string mesh = std::string(DOMUS_SOURCE_DIR) + "/data/meshes/coffee_table.ply";
+  const Outcome r = run_domus(dir_, "extract " + q(mesh) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("domus: warning: " + mesh + " is a mesh (1484 faces): only its 782 vertices are read"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(json::parse(r.out)["input"]["points"], 782);
+  // a point cloud: no warning
+  const Outcome t = run_domus(dir_, "extract " + q(table_) + " --frame base --json");
+  EXPECT_EQ(t.err, "");
+}
+
 TEST_F(Cli, ParamOverridesChangeTheResult) {
   const Outcome defaults = run_domus(dir_, "extract " + q(table_) + " --frame base --json");
   ASSERT_EQ(defaults.code, 0) << defaults.err;

@@ -450,6 +450,7 @@ TEST_P(PlyRoundTrip, VerticesAndColoursComeBack) {
   const Cloud c = load_cloud(path);
   EXPECT_FALSE(c.organized());
   EXPECT_EQ(c.source, path);
+  EXPECT_EQ(c.mesh_faces, pc.faces ? 1u : 0u);  // write_ply's mesh has one face
   expect_same_points(c, pts, pc.color, false);
 }
 

@@ -19,6 +19,7 @@ struct Cloud {
   std::uint32_t width = 0;           // columns (organized) or number of points (unorganized)
   std::uint32_t height = 1;          // rows; 1 for an unorganized cloud
   std::string source;                // path it was read from, for messages
+  std::uint64_t mesh_faces = 0;      // a PLY mesh's faces (its vertices are the points); 0 otherwise
 
   bool organized() const { return height > 1; }
   std::size_t size() const { return xyz.size(); }

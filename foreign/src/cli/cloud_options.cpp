@@ -177,6 +177,10 @@ SceneResult run_pipeline(const CloudArgs& c, Prepared& p) {
   if (!c.transform_file.empty()) p.pipeline.transform = domus::read_transform_file(c.transform_file);
   const domus::Cloud cloud =
       p.depth_png ? domus::load_depth_png(c.cloud, p.depth) : domus::load_cloud(c.cloud);
+  if (cloud.mesh_faces > 0)  // a sparse set of vertices, not a scan: most thresholds fail on it
+    warn(c.cloud + " is a mesh (" + std::to_string(cloud.mesh_faces) + " faces): only its " +
+         std::to_string(cloud.size()) + " vertices are read, as points; `domus learn NAME --mesh " + c.cloud +
+         "` renders views of a mesh");
   return domus::process(cloud, p.pipeline);
 }
 

@@ -825,7 +825,10 @@ Cloud load_ply(const std::string& path, std::uintmax_t file_size) {
   if (h.format == "ascii") check_ply_ascii_body(path, h);
   const pcl::PCLPointCloud2 blob =
       read_with_pcl<pcl::PLYReader>(path, "PLY", "corrupt or truncated file");
-  return cloud_from_blob(blob, path);
+  Cloud c = cloud_from_blob(blob, path);
+  for (const PlyElement& e : h.elements)
+    if (e.name == "face") c.mesh_faces += e.count;
+  return c;
 }
 
 }  // namespace
