@@ -132,10 +132,14 @@ TEST_F(AskCli, PlaceForGlassOnOfficeFrameTextJsonAndMapAcrossInvocations) {
 
 TEST_F(AskCli, GoalsWithoutScene) {
   struct Answer {
-    std::string args, out;
+    std::string args, out, err = "";
   };
+  const std::string empty_map = "domus: warning: no solution: the world map is empty (no --scene, --map or --load gave it furniture)\n";
   const Answer answers[] = {
-      {"ask 'place_for(glass, S, P)'", "false.\n"},  // an empty map: no answer
+      // an empty map: no answer, and a hint for a query about the world (not for plain Prolog)
+      {"ask 'place_for(glass, S, P)'", "false.\n", empty_map},
+      {"ask '(X = 1, can_sit(person, F, P))'", "false.\n", empty_map},
+      {"ask 'member(X, [])'", "false.\n"},
       {"ask 'kb_is_a(centre_table, table).'", "true.\n"},  // a final '.' is fine
       {"ask 'X = point(1.0, -2.5, 0.123456), Y = [1-2, a-(-0.5)], Z = \"s\"'",
        "X = point(1.0, -2.5, 0.1235), Y = [1-2, a- -0.5], Z = \"s\"\n"},
@@ -150,6 +154,7 @@ TEST_F(AskCli, GoalsWithoutScene) {
     const Outcome r = run_domus(dir_, a.args);
     ASSERT_EQ(r.code, 0) << a.args << "\n" << r.err;
     EXPECT_EQ(r.out, a.out) << a.args;
+    EXPECT_EQ(r.err, a.err) << a.args;
   }
   // text that closes a bracket it did not open is a syntax error
   Outcome r = run_domus(dir_, "ask 'true), (fail'");
