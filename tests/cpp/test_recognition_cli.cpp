@@ -40,6 +40,15 @@ TEST(DetectCli, JsonOnOffice1) {
   const auto j = nlohmann::json::parse(r.out);  // exactly one object
   ASSERT_TRUE(j.contains("components"));
   ASSERT_TRUE(j["furniture"].is_array());
+  // the keys in `domus extract --json`'s order, "furniture" last (they came out sorted)
+  const auto o = nlohmann::ordered_json::parse(r.out);
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : o.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"input", "transform", "levelling", "timing_ms", "components", "furniture"}));
+  std::vector<std::string> ckeys;
+  for (const auto& [k, v] : o["components"][0].items()) ckeys.push_back(k);
+  ASSERT_GE(ckeys.size(), 3u);
+  EXPECT_EQ(std::vector<std::string>(ckeys.begin(), ckeys.begin() + 3), (std::vector<std::string>{"id", "type", "points"}));
   bool chair = false, desk_as_table = false;
   for (const auto& f : j["furniture"]) {
     for (const char* k : {"id", "class", "score", "view", "main", "matches", "position", "yaw", "candidates"})

@@ -98,20 +98,22 @@ class DetectCommand : public Command {
     return ms[static_cast<std::size_t>(pc.h->model)].views[static_cast<std::size_t>(pc.h->view)].name;
   }
 
+  // The extraction's JSON (in its key order, as `domus extract --json` prints it) with
+  // "furniture" added last.
   std::string to_json_text(const SceneResult& r, const Recognition& rec, const std::vector<Model>& ms) const {
-    nlohmann::json j = nlohmann::json::parse(to_json(r));
-    nlohmann::json fs = nlohmann::json::array();
+    nlohmann::ordered_json j = nlohmann::ordered_json::parse(to_json(r));
+    nlohmann::ordered_json fs = nlohmann::ordered_json::array();
     const auto& cs = r.extraction.components;
     for (const Piece& pc : pieces(rec)) {
       const Detection& d = *pc.d;
-      nlohmann::json f;
+      nlohmann::ordered_json f;
       f["id"] = pc.id;
       f["class"] = d.label;
       f["score"] = d.score;
       f["view"] = view_name(pc, ms);
       f["main"] = cs[static_cast<std::size_t>(d.main_component)].id;
       f["main_seen"] = d.main_seen;
-      nlohmann::json matches = nlohmann::json::array();
+      nlohmann::ordered_json matches = nlohmann::ordered_json::array();
       if (pc.h) {
         const Model& m = ms[static_cast<std::size_t>(pc.h->model)];
         for (const VertexMatch& vm : pc.h->matches) {
@@ -124,13 +126,13 @@ class DetectCommand : public Command {
       f["matches"] = matches;
       f["position"] = {d.position.x(), d.position.y(), d.position.z()};
       f["yaw"] = d.yaw;
-      nlohmann::json cands = nlohmann::json::array();
+      nlohmann::ordered_json cands = nlohmann::ordered_json::array();
       for (const Candidate& c : d.candidates)
         cands.push_back({{"class", ms[static_cast<std::size_t>(c.model)].name},
                          {"score", c.score},
                          {"main_similarity", c.main_similarity}});
       f["candidates"] = cands;
-      nlohmann::json adj = nlohmann::json::array();
+      nlohmann::ordered_json adj = nlohmann::ordered_json::array();
       for (int a : d.adjacent) adj.push_back(cs[static_cast<std::size_t>(a)].id);
       f["adjacent"] = adj;
       if (d.part_of >= 0) f["part_of"] = "f" + std::to_string(d.part_of);
