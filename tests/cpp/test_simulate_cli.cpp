@@ -36,6 +36,22 @@ class SimCli : public ::testing::Test {
 
 }  // namespace
 
+// A dataset whose only piece is a box (clutter): no furniture part of any type to find, so
+// every share is undefined, n/a in the text and null in the JSON, not a 0.000 that reads as a
+// failure.
+TEST_F(SimCli, EvalExtractSaysNaWhereThereIsNothingToCount) {
+  const Outcome s = run_domus(dir_, "simulate " + q(fixture("box_on_floor.json")) + " -o " + q(dir_.file("box/scene_0000.pcd")));
+  ASSERT_EQ(s.code, 0) << s.err;
+  const Outcome t = run_domus(dir_, "eval-extract " + q(dir_.file("box")) + " --levelling given -q");
+  ASSERT_EQ(t.code, 0) << t.err;
+  EXPECT_NE(t.out.find("  leg             0    n/a    n/a    n/a    n/a      0      0"), std::string::npos) << t.out;
+  const Outcome j = run_domus(dir_, "eval-extract " + q(dir_.file("box")) + " --levelling given --json -q");
+  ASSERT_EQ(j.code, 0) << j.err;
+  const json leg = json::parse(j.out).at("results")[0].at("types").at("leg");
+  EXPECT_EQ(leg.at("detectable"), 0);
+  EXPECT_TRUE(leg.at("recall").is_null()) << leg;
+}
+
 TEST_F(SimCli, SceneToLabelledCloudTruthAndPicture) {
   const std::string stem = dir_.file("out/box");
   const Outcome r = run_domus(dir_, "simulate " + q(fixture("box_on_floor.json")) + " -o " + q(stem + ".pcd") +

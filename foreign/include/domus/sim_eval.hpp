@@ -75,6 +75,7 @@ struct TypeSummary {
   std::string type;  // horizontal, vertical, leg
   std::size_t components = 0, correct = 0, duplicate = 0, floor = 0, wrong_type = 0, mixed = 0, clutter = 0;
   std::size_t detectable = 0, found = 0;
+  // The shares below are NaN when there is nothing to count (null in JSON).
   double precision = 0;  // correct / (components - clutter)
   double purity = 0;     // (correct + duplicate) / (components - clutter): lying on a right part
   double recall = 0;     // found / detectable

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <set>
 
 #include "domus/error.hpp"
@@ -11,6 +12,10 @@
 
 namespace domus::sim {
 namespace {
+
+// A share with nothing to count (no component, no detectable part of a type; an empty bin):
+// NaN, null in JSON, n/a in `domus eval-extract`, rather than a 0 that reads as a failure.
+const double kUndefined = std::numeric_limits<double>::quiet_NaN();
 
 // May a component of `type` lying on a part of `kind` be called correct? A part's expected
 // type always; also the other faces real parts have: the top of a couch arm or backrest and
@@ -46,7 +51,7 @@ std::vector<Bin> bins(const std::vector<const PartOutcome*>& parts, const std::v
         if (p->true_area_m2 > 0) aerr.push_back(std::abs(p->found_area_m2 - p->true_area_m2) / p->true_area_m2);
       }
     }
-    bin.recall = bin.detectable ? double(bin.found) / double(bin.detectable) : 0;
+    bin.recall = bin.detectable ? double(bin.found) / double(bin.detectable) : kUndefined;
     bin.height_err_m = stat(err);
     bin.area_rel_err = stat(aerr);
     out.push_back(bin);
@@ -223,11 +228,11 @@ EvalSummary summarise(const std::vector<SceneEvaluation>& scenes, const std::str
       }
     }
     const std::size_t counted = t.components - t.clutter;
-    t.precision = counted ? double(t.correct) / double(counted) : 0;
-    t.purity = counted ? double(t.correct + t.duplicate) / double(counted) : 0;
-    t.recall = t.detectable ? double(t.found) / double(t.detectable) : 0;
+    t.precision = counted ? double(t.correct) / double(counted) : kUndefined;
+    t.purity = counted ? double(t.correct + t.duplicate) / double(counted) : kUndefined;
+    t.recall = t.detectable ? double(t.found) / double(t.detectable) : kUndefined;
     const std::size_t furniture = counted - t.on_room;
-    t.precision_furniture = furniture ? double(t.correct_on_furniture) / double(furniture) : 0;
+    t.precision_furniture = furniture ? double(t.correct_on_furniture) / double(furniture) : kUndefined;
     t.height_err_m = stat(herr);
     t.area_rel_err = stat(aerr);
     t.by_distance = bins(det, kDistanceEdges, true);
@@ -262,7 +267,7 @@ std::string to_json(const EvalSummary& s, int indent) {
   j["recall_by_part"] = json::object();
   for (const auto& [k, v] : s.recall_by_kind)
     j["recall_by_part"][k] = {{"found", v.first}, {"detectable", v.second},
-                              {"recall", v.second ? double(v.first) / double(v.second) : 0.0}};
+                              {"recall", v.second ? double(v.first) / double(v.second) : kUndefined}};
   return j.dump(indent);
 }
 
