@@ -128,7 +128,11 @@ domus_serve(Options) :-
             ),
             % timeout: a connection that sends nothing (or stops mid-body) for that long is closed,
     % so that as many idle connections as workers cannot hold the service (60 s by default)
-    http_server(http_dispatch, [port(Host:Port), workers(Workers), timeout(10)]),
+    % with SIGPIPE blocked while the server's threads are made, so that they inherit it: a
+    % client resetting its connection ended the process (see '$domus_block_sigpipe'/1)
+    setup_call_cleanup(domus:'$domus_block_sigpipe'(Blocked),
+                       http_server(http_dispatch, [port(Host:Port), workers(Workers), timeout(10)]),
+                       domus:'$domus_restore_sigpipe'(Blocked)),
             assertz(serving_port(Port)) ),
           E,
           ( retractall(setting_(_, _)),
@@ -151,6 +155,17 @@ http:status_reply(Term, body(application/json, utf8, Content), _Options) :-
                      nl )).
 
 :- dynamic serving_port/1.      % serving_port(Port): a service started by domus_serve/1
+
+% A client that resets its connection or goes away before the reply is written is no error of
+% the service: SWI-Prolog's HTTP layer printed "ERROR: ... Socket error: Connection reset by
+% peer" for each one. On the workers of a domus service these messages are not printed.
+:- multifile user:message_hook/3.
+user:message_hook(error(E, _), error, _) :-
+    client_gone(E),
+    domus_worker.
+
+client_gone(socket_error(Code, _)) :- memberchk(Code, [econnreset, epipe, econnaborted]).
+client_gone(io_error(write, _)).        % the reply's write to the closed socket (EPIPE)
 
 domus_worker :-
     thread_self(Me),
@@ -348,7 +363,8 @@ body_length(Request, Max, Len) :-
     ->  format(string(Msg), "the body has ~D bytes; at most ~D are accepted", [Len, Max]),
         % A client that sends all before reading gets the reply if the body is not huge;
         % the connection is closed after it (error replies always are).
-        (   Len =< 8 * 1048576, memberchk(input(In), Request)
+        % (A client waiting for 100 Continue has sent nothing: the reply goes at once.)
+        (   Len =< 8 * 1048576, \+ expects_continue(Request), memberchk(input(In), Request)
         ->  catch(( set_stream(In, encoding(octet)),
                     setup_call_cleanup(open_null_stream(Null), copy_stream_data(In, Null, Len),
                                        close(Null)) ),
@@ -356,14 +372,36 @@ body_length(Request, Max, Len) :-
         ;   true
         ),
         http_error(413, too_large, Msg)
+    ;   continue_if_expected(Request)
+    ).
+
+% continue_if_expected(+Request): a client that waits to be told to send its body (Expect:
+% 100-continue, which curl sends for bodies over 1 MB) is told so once its length is accepted.
+% SWI-Prolog's HTTP layer does not answer it, so every upload waited curl's full second first.
+continue_if_expected(Request) :-
+    (   expects_continue(Request),
+        memberchk(pool(client(_, _, _, Out)), Request)
+    ->  catch(( format(Out, "HTTP/1.1 100 Continue\r\n\r\n", []), flush_output(Out) ), _, true)
     ;   true
     ).
+
+% body_read(:Goal): Goal reads the request's body; a client that stops sending it for the
+% connection's timeout (10 s) gets 408, not a 500 naming the socket's stream.
+body_read(Goal) :-
+    catch(Goal, error(timeout_error(read, _), _),
+          http_error(408, request_timeout,
+                     "the request's body stopped coming: nothing arrived for 10 s before its Content-Length was reached")).
+
+expects_continue(Request) :-
+    memberchk(expect(E), Request),
+    atom(E),
+    downcase_atom(E, '100-continue').
 
 read_body(Request, Max, Text) :-
     body_length(Request, Max, Len),
     memberchk(input(In), Request),
     set_stream(In, encoding(octet)),
-    read_string(In, Len, Bytes),
+    body_read(read_string(In, Len, Bytes)),
     string_codes(Bytes, ByteCodes),
     (   phrase(utf8_codes(Codes), ByteCodes)
     ->  string_codes(Text, Codes)
@@ -577,7 +615,7 @@ perceive_handler(Request) :-
               setup_call_cleanup(
                   tmp_file_stream(File, Out, [extension(Ext), encoding(binary)]),
                   ( set_stream(In, encoding(octet)),
-                    copy_stream_data(In, Out, Len),
+                    body_read(copy_stream_data(In, Out, Len)),
                     close(Out),
                     (   nonvar(E0) -> throw(E0) ; true ),
                     perceive_file(Search, File)

@@ -264,6 +264,42 @@ test(requests_that_are_not_http_get_json_errors) :-
     reply_body(R2, 400, J2),
     assertion(J2.error == "bad_request").
 
+% Expect: 100-continue (curl's way for bodies over 1 MB): told to go on before the body is sent
+% (curl waited a second otherwise), or refused at once when the body is too large.
+test(expect_100_continue) :-
+    port(P),
+    Query = "{\"query\": \"test_square(7, S)\"}",
+    string_length(Query, Len),
+    setup_call_cleanup(
+        tcp_connect(localhost:P, Stream, []),
+        ( set_stream(Stream, encoding(octet)),
+          format(Stream, "POST /ask HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Length: ~d\r\nExpect: 100-continue\r\n\r\n", [Len]),
+          flush_output(Stream),
+          read_line_to_string(Stream, Interim),
+          read_line_to_string(Stream, Blank),
+          format(Stream, "~s", [Query]), flush_output(Stream),
+          read_string(Stream, _, Reply) ),
+        close(Stream, [force(true)])),
+    split_string(Interim, "", "\r", [I]),
+    split_string(Blank, "", "\r", [B]),
+    assertion(I == "HTTP/1.1 100 Continue"),
+    assertion(B == ""),
+    reply_body(Reply, 200, J),
+    J.solutions = [S49],
+    assertion(S49.'S' == 49),
+    % too large (max_body 4096): the 413 comes without the body being sent, and no 100 first
+    raw_exchange("POST /ask HTTP/1.1\r\nHost: x\r\nContent-Length: 5000\r\nExpect: 100-continue\r\n\r\n", R2),
+    reply_body(R2, 413, J2),
+    assertion(J2.error == "too_large").
+
+% A body that stops before its Content-Length: 408 after the connection's 10 s, not a 500
+% naming the socket's stream.
+test(body_that_stops) :-
+    raw_exchange("POST /ask HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n{\"query\":", R),
+    reply_body(R, 408, J),
+    assertion(J.error == "request_timeout"),
+    assertion(\+ sub_string(J.message, _, _, _, "<stream>")).
+
 test(head_of_a_get_path) :-
     raw_exchange("HEAD /health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", R1),
     reply_body(R1, 200, B1),

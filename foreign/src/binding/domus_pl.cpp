@@ -14,6 +14,9 @@
 // error(Formal, context(Pred, Message)) (see map_error()), std::bad_alloc becomes
 // resource_error(memory), any other C++ exception becomes system_error. No C++ exception
 // crosses into Prolog.
+#include <pthread.h>
+#include <signal.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -690,6 +693,30 @@ NAMED_PREDICATE("$domus_load_cloud", domus_load_cloud, 4) {
     box.release();  // now owned by the atom; freed by release_cloud
     return PL_unify(A4.C_, blob);
   });
+}
+
+// '$domus_block_sigpipe'(-WasBlocked): blocks SIGPIPE in the calling thread (and so in the
+// threads it creates from now on, which inherit its mask); WasBlocked is 1 when it already was.
+// The HTTP service's threads write to sockets that a client may reset: with the embedded
+// Prolog started without signal handling (--no-signals, the host's signals are its own),
+// that write raised SIGPIPE and its default action ended the whole process. Blocked, the
+// write returns EPIPE, which the HTTP layer handles as a closed connection.
+NAMED_PREDICATE("$domus_block_sigpipe", domus_block_sigpipe, 1) {
+  sigset_t pipe, old;
+  sigemptyset(&pipe);
+  sigaddset(&pipe, SIGPIPE);
+  if (pthread_sigmask(SIG_BLOCK, &pipe, &old) != 0) return false;
+  return A1.unify_integer(sigismember(&old, SIGPIPE) == 1 ? 1 : 0);
+}
+
+// '$domus_restore_sigpipe'(+WasBlocked): unblocks SIGPIPE in the calling thread unless it
+// was blocked before '$domus_block_sigpipe'/1 (the threads created meanwhile keep it blocked).
+NAMED_PREDICATE("$domus_restore_sigpipe", domus_restore_sigpipe, 1) {
+  if (A1.as_int64_t() == 1) return true;
+  sigset_t pipe;
+  sigemptyset(&pipe);
+  sigaddset(&pipe, SIGPIPE);
+  return pthread_sigmask(SIG_UNBLOCK, &pipe, nullptr) == 0;
 }
 
 // '$domus_is_cloud'(@Term)
