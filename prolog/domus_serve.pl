@@ -581,19 +581,30 @@ message_text(E, Msg) :-
 %   anything else (blobs such as clouds, dicts) as its written form.
 
 domus_serve_json(V, J) :-
+    (   cyclic_term(V)                              % as the C++ to_json; it would never end
+    ->  J = "<cyclic term>"
+    ;   value_json(0, V, J)
+    ).
+
+% value_json(+Depth, +V, -J): V at nesting Depth.  Deeper than 1000 levels a value is the
+% string "<term nested more than 1000 deep>", as in the C++ API's answers: a 100,000-deep
+% answer took a worker a minute (its cyclic test ran again at every level), past the time
+% limit, which covers the query, not its reply.
+value_json(D, V, J) :-
     (   var(V) -> J = @(null)                       % json_write/3's JSON null (an atom null is "null")
-    ;   cyclic_term(V) -> J = "<cyclic term>"      % as the C++ to_json; it would never end
+    ;   D > 1000 -> J = "<term nested more than 1000 deep>"
     ;   integer(V) -> J = V
     ;   float(V) -> ( V =:= V, abs(V) =\= inf -> J = V ; J = @(null) )
     ;   number(V) -> J is float(V)
     ;   atom(V) -> atom_string(V, J)
     ;   string(V) -> J = V
-    ;   V = point(X, Y, Z), number(X), number(Y), number(Z) -> maplist(domus_serve_json, [X, Y, Z], J)
-    ;   is_list(V) -> maplist(domus_serve_json, V, J)
+    ;   V = point(X, Y, Z), number(X), number(Y), number(Z) -> maplist(value_json(D), [X, Y, Z], J)
+    ;   is_list(V) -> D1 is D + 1, maplist(value_json(D1), V, J)
     ;   compound(V), \+ is_dict(V)
     ->  compound_name_arguments(V, Name, Args),
         atom_string(Name, NameS),
-        maplist(domus_serve_json, Args, JArgs),
+        D1 is D + 1,
+        maplist(value_json(D1), Args, JArgs),
         J = json([name=NameS, args=JArgs])
     ;   format(string(J), "~q", [V])
     ).

@@ -19,6 +19,7 @@ domus_serve:question(test_square(_, _)).
 domus_serve:question(test_slow(_)).
 domus_serve:question(test_many(_)).
 domus_serve:question(test_error(_)).
+domus_serve:question(test_deep(_, _)).
 domus_serve:question(test_point(only_this, _)).
 
 test_point(a, point(1.0, 2.0, 3.5)).
@@ -27,6 +28,8 @@ test_square(N, S) :- S is N * N.
 test_slow(done) :- sleep(5).
 test_many(X) :- between(1, 1000, X).
 test_error(X) :- atom_length(X, _).
+test_deep(0, leaf) :- !.
+test_deep(N, f(T)) :- N1 is N - 1, test_deep(N1, T).
 
 :- dynamic perceived/2.
 domus_serve:perceive(File, Pose) :-
@@ -299,6 +302,24 @@ test(body_that_stops) :-
     reply_body(R, 408, J),
     assertion(J.error == "request_timeout"),
     assertion(\+ sub_string(J.message, _, _, _, "<stream>")).
+
+% An answer nested deeper than 1000 levels is cut there with a marker, as the C++ API's are; a
+% 100,000-deep one took a minute to write before (its cyclic test ran again at every level).
+test(deep_answer_cut_at_1000_levels, [true(T < 3.0)]) :-
+    get_time(T0),
+    ask("test_deep(100000, T)", 200, J),
+    get_time(T1),
+    T is T1 - T0,
+    J.solutions = [S],
+    depth_of(S.'T', 0, D, Leaf),
+    assertion(D == 1001),
+    assertion(Leaf == "<term nested more than 1000 deep>").
+
+depth_of(J, D0, D, Leaf) :-
+    (   is_dict(J), get_dict(args, J, [A])
+    ->  D1 is D0 + 1, depth_of(A, D1, D, Leaf)
+    ;   D = D0, Leaf = J
+    ).
 
 test(head_of_a_get_path) :-
     raw_exchange("HEAD /health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n", R1),
