@@ -13,9 +13,23 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# Built by SWI-Prolog's pack_install (its build sets SWIPL_PACK_VERSION in the environment and
+# passes as CMAKE_INSTALL_PREFIX the prefix it would install programs into, such as /usr/local):
+# only the foreign library is built, no tests or benchmarks are run, and it is installed into
+# the pack's own lib/<arch> (where prolog/domus.pl looks), nothing outside the pack.
+if(DEFINED ENV{SWIPL_PACK_VERSION})
+  set(DOMUS_PACK_BUILD ON)
+else()
+  set(DOMUS_PACK_BUILD OFF)
+endif()
+if(DOMUS_PACK_BUILD)
+  set(DOMUS_DEFAULT_EXTRAS OFF)
+else()
+  set(DOMUS_DEFAULT_EXTRAS ON)
+endif()
 option(DOMUS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(DOMUS_BUILD_TESTS "Build the tests" ON)
-option(DOMUS_BUILD_BENCH "Build the benchmarks" ON)
+option(DOMUS_BUILD_TESTS "Build the tests" ${DOMUS_DEFAULT_EXTRAS})
+option(DOMUS_BUILD_BENCH "Build the benchmarks" ${DOMUS_DEFAULT_EXTRAS})
 if(DOMUS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
@@ -115,6 +129,12 @@ endif()
 # <prefix>/lib/<arch> (the Prolog flag `arch`), next to <prefix>/prolog.
 execute_process(COMMAND ${SWIPL_PROGRAM} -q -g "current_prolog_flag(arch,A),write(A)" -t halt
                 OUTPUT_VARIABLE SWIPL_ARCH OUTPUT_STRIP_TRAILING_WHITESPACE)
+if(DOMUS_PACK_BUILD)
+  # the pack is this source tree: the library goes to its lib/<arch>, and only it is built
+  set_target_properties(domus domus_kb put_glass PROPERTIES EXCLUDE_FROM_ALL TRUE)
+  install(TARGETS domus_pl LIBRARY DESTINATION ${CMAKE_SOURCE_DIR}/lib/${SWIPL_ARCH})
+  return()
+endif()
 install(TARGETS domus RUNTIME DESTINATION bin)
 # libdomus_kb for C++ programs: find_package(domus) (lib/cmake/domus) and pkg-config (domus.pc).
 include(CMakePackageConfigHelpers)
