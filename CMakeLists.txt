@@ -99,6 +99,8 @@ target_include_directories(domus_kb PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/foreign/include> $<INSTALL_INTERFACE:include>)
 target_include_directories(domus_kb SYSTEM PRIVATE ${SWIPL_INCLUDE_DIR})
 target_link_libraries(domus_kb PRIVATE ${SWIPL_LIBRARY})
+# kb.hpp is C++17 (std::variant, inline variables): programs linking domus::domus_kb get it
+target_compile_features(domus_kb PUBLIC cxx_std_17)
 target_compile_definitions(domus_kb PRIVATE
   DOMUS_KB_SOURCE_PROLOG_DIR="${CMAKE_SOURCE_DIR}/prolog"
   DOMUS_KB_BUILD_LIB_DIR="${CMAKE_BINARY_DIR}/lib"

@@ -18,6 +18,9 @@
 //
 // This header is plain C++17: it does not include the SWI-Prolog headers.
 #pragma once
+#if __cplusplus < 201703L
+#error "domus/kb.hpp needs C++17 or later (-std=c++17; find_package(domus) sets it)"
+#endif
 #include <cstdint>
 #include <initializer_list>
 #include <map>
