@@ -265,7 +265,8 @@ kb_is_a(Class, Super) :-
         rdf_reachable(C, rdfs:subClassOf, S),
         \+ rdf_is_bnode(C),
         rdf_global_id(domus:Class, C)
-    ;   instantiation_error(kb_is_a(Class, Super))
+    ;   throw(error(instantiation_error,
+                    context(kb_is_a/2, "bind Class or Super (or both) to a class: kb_is_a(chair, S) or kb_is_a(C, table)")))
     ).
 
 % restriction(+ClassIRI, +PropertyIRI, -ValueIRI): an owl:someValuesFrom restriction on

@@ -29,6 +29,13 @@ test(is_a_is_not_symmetric_or_loose) :-
     assertion(\+ kb_is_a(chair, table)),
     assertion(\+ kb_is_a(bed, seating)).
 
+% both classes unbound: an instantiation error whose message says what to bind
+test(is_a_needs_one_class) :-
+    catch(kb_is_a(_, _), error(E, context(PI, Msg)), true),
+    assertion(E == instantiation_error),
+    assertion(PI == kb_is_a/2),
+    assertion(sub_string(Msg, _, _, _, "bind Class or Super")).
+
 test(affordances_come_from_main_part_roles) :-
     findall(C, kb_class_affords(C, sitting), Sit), msort(Sit, S1),
     assertion(S1 == [bed, chair, couch]),
