@@ -126,8 +126,9 @@ domus_serve(Options) :-
             ->  load_map(File)
             ;   true
             ),
-            % timeout: a connection that sends nothing (or stops mid-body) for that long is closed,
-    % so that as many idle connections as workers cannot hold the service (60 s by default)
+            % timeout: a connection that sends nothing for that long is closed (one that stops
+    % mid-body after a 408, body_read/1), so that as many idle connections as workers cannot
+    % hold the service (60 s by default)
     % with SIGPIPE blocked while the server's threads are made, so that they inherit it: a
     % client resetting its connection ended the process (see '$domus_block_sigpipe'/1)
     setup_call_cleanup(domus:'$domus_block_sigpipe'(Blocked),

@@ -90,7 +90,7 @@ Progress::~Progress() {
 }
 
 void Progress::step(std::size_t done) {
-  if (quiet_ || total_ == 0) return;
+  if (quiet_ || total_ == 0 || done == 0) return;
   const std::string line = what_ + ": " + std::to_string(done) + "/" + std::to_string(total_) + " scenes";
   if (tty_) {
     std::cerr << "\r" << line << std::flush;
