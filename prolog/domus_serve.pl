@@ -650,8 +650,13 @@ perceive_file(Search, File) :-
 % server's temporary file), and a cloud that could not be levelled (no floor found) a 422: the
 % request was sound, the map could not take it.
 perceive_error(E, File, Limit) :-
-    (   E = error(Formal, _), Formal \= existence_error(procedure, _)
-    ->  message_text(E, Msg0),
+    (   E = error(Formal, Context), Formal \= existence_error(procedure, _)
+    ->  % the core's own message when the error carries one ("the upload: not a PCD file ..."),
+        % not SWI-Prolog's, which quoted the culprit twice (found `'the upload'')
+        (   Context = context(_, Msg1), string(Msg1), Msg1 \== ""
+        ->  Msg0 = Msg1
+        ;   message_text(E, Msg0)
+        ),
         atomic_list_concat(Parts, File, Msg0),
         atomic_list_concat(Parts, 'the upload', MsgA),
         atom_string(MsgA, Msg),

@@ -356,9 +356,9 @@ test(perceive_bad_requests) :-
     assertion(sub_string(J2.message, _, _, _, "unknown parameter pose")),
     request(post, '/perceive?format=pcd', "not a cloud", Status, J3),     % corrupt file
     assertion(Status == 400),
-    assertion(sub_string(J3.message, _, _, _, "cloud_file")
-             ; sub_string(J3.message, _, _, _, "cloud")),
-    assertion(sub_string(J3.message, _, _, _, "the upload")),        % not the server's temp file
+    % the core's message, the upload named as such (not the server's temp file, and not in
+    % SWI-Prolog's doubled quotes: found `'the upload'')
+    assertion(J3.message == "the upload: not a PCD file (header line 1: 'not a cloud')"),
     assertion(\+ sub_string(J3.message, _, _, _, "/tmp")).
 
 test(oversized_upload) :-
