@@ -627,10 +627,10 @@ domus_default_options(Kind, Options) :-
 %   domain_error(Name, Value).  Written here are only the options that are not core
 %   parameters.
 
-option_spec(load, fx,             float, gt(0), "pixels").
-option_spec(load, fy,             float, gt(0), "pixels").
-option_spec(load, cx,             float, any,   "pixels").
-option_spec(load, cy,             float, any,   "pixels").
+option_spec(load, fx,             float, range(incl, 1, 1.0e6, incl), "pixels").   % the core's bounds
+option_spec(load, fy,             float, range(incl, 1, 1.0e6, incl), "pixels").
+option_spec(load, cx,             float, range(incl, -1.0e6, 1.0e6, incl), "pixels").
+option_spec(load, cy,             float, range(incl, -1.0e6, 1.0e6, incl), "pixels").
 option_spec(load, depth_encoding, oneof([tum, mm, millimetres, millimeters, sun, scale]), any, "").
 option_spec(load, depth_scale,    float, gt(0), "m per unit").
 option_spec(load, max_depth,      float, gt(0), "m").

@@ -1155,6 +1155,7 @@ map_generation(G) :-
 
 map_changes_since(G0, Instances) :-
     must_be(integer, G0),
+    G0 >= 0,                            % generations count from 0: a negative one never was
     map_generation(G),
     G0 =< G,
     (   st_reset(R) -> R =< G0 ; true ),

@@ -88,7 +88,7 @@ supporting_surface(S) :-
     supporting_surface(S, []).
 
 supporting_surface(S, Options) :-
-    query_options(Options, supporting_surface/2, Q),
+    in_context(supporting_surface/2, [], query_options(Options, supporting_surface/2, Q)),
     supporting_why(S, Q, _).
 
 supporting_why(S, Q, Why) :-
@@ -184,8 +184,8 @@ place_for(Object, Surface, Point) :-
     place_for(Object, Surface, Point, []).
 
 place_for(Object, Surface, Point, Options) :-
-    query_options(Options, place_for/4, Q),
-    object_radius(Object, R),
+    in_context(place_for/4, [object_radius/2],
+               ( query_options(Options, place_for/4, Q), object_radius(Object, R) )),
     ranked_places(R, Q, Ranked),
     member(_-(Surface-Point), Ranked).
 
@@ -403,11 +403,11 @@ can_lie(Agent, Furniture, Point) :-
     posture_answers(Agent, lying, Furniture, Point).
 
 posture_answers(Agent, Posture, Furniture, Point) :-
-    must_be(atom, Agent),
+    posture_query(Posture, PI),
+    in_context(PI, [], must_be(atom, Agent)),
     (   agent_posture(Agent, Posture, _)
     ->  true
-    ;   posture_query(Posture, PI),
-        throw(error(existence_error(agent_posture, Agent-Posture),
+    ;   throw(error(existence_error(agent_posture, Agent-Posture),
                     context(PI, "no agent_posture/3 for this agent")))
     ),
     forall(agent_posture(Agent, Posture, Req), check_posture(Agent, Posture, Req)),
@@ -538,8 +538,8 @@ stands_why(S, clutter(point(X, Y, Z), Area), Why) :-
 %   not finite.
 
 furniture_near(Point, Radius, Instance, Dist) :-
-    point_xy(Point, X, Y, furniture_near/4),
-    check_radius(Radius, furniture_near/4),
+    in_context(furniture_near/4, [],
+               ( point_xy(Point, X, Y, furniture_near/4), check_radius(Radius, furniture_near/4) )),
     findall(D-I, ( map_pose(I, point(IX, IY, _), _),
                    D is sqrt((IX-X)**2 + (IY-Y)**2),
                    D =< Radius ), L0),
@@ -597,7 +597,7 @@ check_radius(R, PI) :-
 %   beyond 1e6 m of the origin.
 
 furniture_in_region(Region, Instance) :-
-    region_check(Region),
+    in_context(furniture_in_region/2, [], region_check(Region)),
     map_pose(Instance, point(X, Y, _), _),
     in_region(Region, X, Y).
 
@@ -768,6 +768,20 @@ query_option(_, unrecognised(_)).
 % query_options(+Options, -Q): the defaults (the settings).
 query_options(Options, Q) :-
     query_options(Options, place_for/4, Q).
+
+% in_context(+PI, +Inner, :Goal): Goal (a check of the caller's arguments), its errors given PI,
+% the predicate the user called, as their context when they have none (must_be/2's) or name
+% one of the helpers Inner (object_radius/2 for place_for/4): messages then name PI.
+in_context(PI, Inner, Goal) :-
+    catch(Goal, error(E, C), relabel_error(PI, Inner, E, C)).
+
+relabel_error(PI, Inner, E, C) :-
+    (   var(C)
+    ->  throw(error(E, context(PI, _)))
+    ;   C = context(P, Msg), ( var(P) ; memberchk(P, Inner) )
+    ->  throw(error(E, context(PI, Msg)))
+    ;   throw(error(E, C))
+    ).
 
 % query_options(+Options, +PI, -Q): Q a list Name-Value with every query parameter; errors
 % name PI, the predicate asked.

@@ -341,6 +341,11 @@ test(load_option_unbound, throws(error(instantiation_error, _))) :-
     depth_path(P),
     domus_load_cloud(P, _, [fx(_)]).
 
+% the depth options' ranges hold for every file, as documented (a PCD took fx(1e7))
+test(fx_out_of_range_for_a_pcd, throws(error(domain_error(fx, _), context(domus_load_cloud/3, _)))) :-
+    office_path(P),
+    domus_load_cloud(P, _, [fx(1.0e7)]).
+
 test(fx_not_number, throws(error(type_error(float, abc), _))) :-
     depth_path(P),
     domus_load_cloud(P, _, [fx(abc)]).

@@ -220,6 +220,7 @@ test(a_reset_cannot_be_told_apart, [setup(fresh)]) :-
     assertion(E0 = error(type_error(integer, G2 + 1), _)),
     G3 is G2 + 1,
     assertion(\+ map_changes_since(G3, _)),          % a generation still to come
+    assertion(\+ map_changes_since(-5, _)),          % one that never was (it gave everything)
     catch(map_changes_since(_, _), E, true),
     assertion(E = error(instantiation_error, _)).
 

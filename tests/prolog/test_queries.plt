@@ -103,7 +103,7 @@ test(an_empty_table_is_free_and_takes_a_laptop, [setup(fresh)]) :-
     assertion(place_for(laptop, dining_table_1, _)),
     assertion(place_for(plate, dining_table_1, _)),
     catch(place_for(piano, _, _), E, true),
-    assertion(E = error(existence_error(object_footprint, piano), _)),
+    assertion(E = error(existence_error(object_footprint, piano), context(place_for/4, _))),
     catch(place_for(glass, _, _, [max_tilt_deg(200)]), E2, true),
     assertion(E2 = error(domain_error(max_tilt_deg, 200), context(place_for/4, _))),   % the caller, not kb_check_setting/2
     catch(place_for(glass, _, _, [reach(-1, 0.5)]), E2b, true),
@@ -111,7 +111,13 @@ test(an_empty_table_is_free_and_takes_a_laptop, [setup(fresh)]) :-
     catch(place_for(glass, _, _, [reach(0.3, high)]), E3, true),
     assertion(E3 = error(type_error(number, high), _)),
     catch(place_for(glass, _, _, [_]), E4, true),
-    assertion(E4 = error(instantiation_error, _)).
+    assertion(E4 = error(instantiation_error, context(place_for/4, _))),
+    % must_be/2's errors carry no context: the query's own is given, so messages name it
+    forall(member(G-PI, [place_for(42, _, _)-place_for/4, place_for(glass, _, _, foo)-place_for/4,
+                         supporting_surface(_, foo)-supporting_surface/2, can_sit(42, _, _)-can_sit/3,
+                         furniture_near(point(a, 0, 0), 1, _, _)-furniture_near/4,
+                         furniture_in_region(polygon(foo), _)-furniture_in_region/2]),
+           ( catch(G, error(_, C), true), assertion(C = context(PI, _)) )).
 
 :- end_tests(cluttered_table).
 
