@@ -365,7 +365,10 @@ plane_z(Props, X, Y, Z) :-
 %   heights [m] and the least area [m^2], as heights(Min, Max) and
 %   min_area(A).  Extensible (multifile, dynamic): a fact added is checked
 %   when can_sit/3 or can_lie/3 uses it (Min =< Max finite numbers, A a
-%   finite number >= 0).
+%   finite number >= 0).  Not exported, so that a program may have an
+%   agent_posture/3 of its own: ask and add facts with the module, as
+%   `domus_queries:agent_posture(A, P, R)` and
+%   `assertz(domus_queries:agent_posture(child, sitting, [heights(0.2, 0.6), min_area(0.03)]))`.
 
 :- multifile agent_posture/3.
 :- dynamic agent_posture/3.
