@@ -206,6 +206,10 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
+std::string fmt_or_na(const char* f, double v, bool defined) {
+  return defined && !std::isnan(v) ? fmt(f, v) : std::string("n/a");
+}
+
 void print_summary(std::ostream& os, const domus::SceneResult& r) {
   const auto& lev = r.levelling;
   os << "input       " << r.path << "\n"

@@ -4,7 +4,6 @@
 // (docs/evaluation.md, "Recognition").
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -111,8 +110,8 @@ class EvalCommand : public Command {
     print(all);
     std::printf("accuracy against the main plane's occlusion (every evaluable piece):\n");
     for (const auto& b : all.by_occlusion)
-      std::printf("  %3.0f-%3.0f %%  %5s  (%zu of %zu)\n", 100 * b.lo, 100 * b.hi,
-                  std::isnan(b.accuracy) ? "n/a" : fmt("%.3f", b.accuracy).c_str(), b.correct, b.pieces);
+      std::printf("  %3.0f-%3.0f %%  %5s  (%zu of %zu)\n", 100 * b.lo, 100 * b.hi, fmt_or_na("%.3f", b.accuracy).c_str(),
+                  b.correct, b.pieces);
     if (errors_) {
       // each list says "none" rather than leaving its heading empty
       std::size_t listed = 0;
@@ -171,15 +170,14 @@ class EvalCommand : public Command {
     std::printf("  %-16s %6s %6s %6s %6s %6s %6s %9s %9s %8s %8s\n", "class", "truth", "found", "right", "prec",
                 "recall", "F1", "pos.med", "pos.p90", "yaw.med", "yaw.p90");
     // undefined scores (no piece or no detection of the class) and errors of no correct piece: n/a
-    auto num = [](double v, const char* f) { return std::isnan(v) ? std::string("n/a") : fmt(f, v); };
     for (const auto& c : s.per_class) {
       const bool any = c.position_err_m.n > 0;
       std::printf("  %-16s %6zu %6zu %6zu %6s %6s %6s %9s %9s %8s %8s\n", c.cls.c_str(), c.truth, c.predicted,
-                  c.correct, num(c.precision, "%.3f").c_str(), num(c.recall, "%.3f").c_str(), num(c.f1, "%.3f").c_str(),
-                  any ? fmt("%.1fcm", 100 * c.position_err_m.median).c_str() : "n/a",
-                  any ? fmt("%.1fcm", 100 * c.position_err_m.p90).c_str() : "n/a",
-                  any ? fmt("%.1fdg", c.yaw_err_deg.median).c_str() : "n/a",
-                  any ? fmt("%.1fdg", c.yaw_err_deg.p90).c_str() : "n/a");
+                  c.correct, fmt_or_na("%.3f", c.precision).c_str(), fmt_or_na("%.3f", c.recall).c_str(),
+                  fmt_or_na("%.3f", c.f1).c_str(), fmt_or_na("%.1fcm", 100 * c.position_err_m.median, any).c_str(),
+                  fmt_or_na("%.1fcm", 100 * c.position_err_m.p90, any).c_str(),
+                  fmt_or_na("%.1fdg", c.yaw_err_deg.median, any).c_str(),
+                  fmt_or_na("%.1fdg", c.yaw_err_deg.p90, any).c_str());
     }
     std::printf("  all: position error median %.1f cm, p90 %.1f cm; yaw error median %.1f deg, p90 %.1f deg "
                 "(%.0f %% of yaws from matched vertices)\n",

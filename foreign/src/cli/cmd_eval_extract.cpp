@@ -2,7 +2,6 @@
 // `domus simulate --random`) against its ground truth: per component type precision, recall,
 // height and area errors, and recall against distance and occlusion (docs/evaluation.md).
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -108,16 +107,16 @@ class EvalExtractCommand : public Command {
     std::printf("  %-10s %6s %6s %6s %6s %6s %6s %6s %6s %6s %9s %9s %8s %8s\n", "type", "comps", "prec", "p.furn",
                 "purity", "recall", "found", "detect", "dup", "wrong", "h.med[cm]", "h.p90[cm]", "a.med", "a.p90");
     // nothing to count: n/a (a share), or no found part to measure (an error)
-    auto share = [](double v) { return std::isnan(v) ? std::string("n/a") : fmt("%.3f", v); };
     for (const auto& t : s.types) {
-      const bool any = t.height_err_m.n > 0;
+      const bool heights = t.height_err_m.n > 0, areas = t.area_rel_err.n > 0;
       std::printf("  %-10s %6zu %6s %6s %6s %6s %6zu %6zu %6zu %6zu %9s %9s %8s %8s\n", t.type.c_str(), t.components,
-                  share(t.precision).c_str(), share(t.precision_furniture).c_str(), share(t.purity).c_str(),
-                  share(t.recall).c_str(), t.found, t.detectable, t.duplicate, t.wrong_type + t.floor + t.mixed,
-                  any ? fmt("%.2f", 100 * t.height_err_m.median).c_str() : "n/a",
-                  any ? fmt("%.2f", 100 * t.height_err_m.p90).c_str() : "n/a",
-                  t.area_rel_err.n ? fmt("%.3f", t.area_rel_err.median).c_str() : "n/a",
-                  t.area_rel_err.n ? fmt("%.3f", t.area_rel_err.p90).c_str() : "n/a");
+                  fmt_or_na("%.3f", t.precision).c_str(), fmt_or_na("%.3f", t.precision_furniture).c_str(),
+                  fmt_or_na("%.3f", t.purity).c_str(), fmt_or_na("%.3f", t.recall).c_str(), t.found, t.detectable,
+                  t.duplicate, t.wrong_type + t.floor + t.mixed,
+                  fmt_or_na("%.2f", 100 * t.height_err_m.median, heights).c_str(),
+                  fmt_or_na("%.2f", 100 * t.height_err_m.p90, heights).c_str(),
+                  fmt_or_na("%.3f", t.area_rel_err.median, areas).c_str(),
+                  fmt_or_na("%.3f", t.area_rel_err.p90, areas).c_str());
     }
     std::printf("  not correct:");
     for (const auto& t : s.types) {

@@ -120,6 +120,9 @@ class Progress {
 void warn(const std::string& msg);           // "domus: warning: ..." on stderr
 int fail(const std::string& msg, int code);  // "domus: error: ..." on stderr, returns code
 std::string fmt(const char* printf_format, double v);
+// fmt, or "n/a" for a value that is undefined (NaN) or, with defined = false, has nothing to
+// measure (`domus eval`'s scores of a class with no piece, its errors with no correct piece).
+std::string fmt_or_na(const char* printf_format, double v, bool defined = true);
 std::string lower_extension(const std::string& path);
 // Creates the parent directory of an output file when it is missing (errors surface later).
 void make_parent_dir(const std::string& path);

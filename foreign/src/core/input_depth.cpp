@@ -220,14 +220,16 @@ Cloud load_depth_png(const std::string& path, const DepthImageParams& params) {
   // sign. A principal point more than a quarter of the image away from its centre is no
   // camera's.
   const double mx = (static_cast<double>(w) - 1) / 2, my = (static_cast<double>(h) - 1) / 2;
-  if (std::abs(params.cx - mx) > static_cast<double>(w) / 4 || (h > 1 && std::abs(params.cy - my) > static_cast<double>(h) / 4)) {
+  const bool cx_off = std::abs(params.cx - mx) > static_cast<double>(w) / 4;
+  if (cx_off || (h > 1 && std::abs(params.cy - my) > static_cast<double>(h) / 4)) {
+    const DepthImageParams d;  // the defaults, as the message names them
     char buf[400];
     std::snprintf(buf, sizeof buf,
                   ": the principal point (cx, cy) = (%g, %g) pixels lies far from the centre (%g, %g) of this "
-                  "%zu x %zu image; give the image's own intrinsics (fx, fy, cx, cy; the defaults 525, 525, "
-                  "319.5, 239.5 are a Kinect's at 640 x 480)",
-                  params.cx, params.cy, mx, my, w, h);
-    throw Error(ErrorKind::domain, path + buf, std::abs(params.cx - mx) > static_cast<double>(w) / 4 ? "cx" : "cy");
+                  "%zu x %zu image; give the image's own intrinsics (fx, fy, cx, cy; the defaults %g, %g, "
+                  "%g, %g are a Kinect's at 640 x 480)",
+                  params.cx, params.cy, mx, my, w, h, d.fx, d.fy, d.cx, d.cy);
+    throw Error(ErrorKind::domain, path + buf, cx_off ? "cx" : "cy");
   }
   if (h > 1) {
     c.width = img.width;
