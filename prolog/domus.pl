@@ -627,13 +627,15 @@ domus_default_options(Kind, Options) :-
 %   domain_error(Name, Value).  Written here are only the options that are not core
 %   parameters.
 
-option_spec(load, fx,             float, range(incl, 1, 1.0e6, incl), "pixels").   % the core's bounds
-option_spec(load, fy,             float, range(incl, 1, 1.0e6, incl), "pixels").
-option_spec(load, cx,             float, range(incl, -1.0e6, 1.0e6, incl), "pixels").
-option_spec(load, cy,             float, range(incl, -1.0e6, 1.0e6, incl), "pixels").
+% The depth image's numbers: their ranges are the core's (domus::validate(DepthImageParams),
+% checked for every file).
+option_spec(load, fx,             float, any, "pixels").
+option_spec(load, fy,             float, any, "pixels").
+option_spec(load, cx,             float, any, "pixels").
+option_spec(load, cy,             float, any, "pixels").
 option_spec(load, depth_encoding, oneof([tum, mm, millimetres, millimeters, sun, scale]), any, "").
-option_spec(load, depth_scale,    float, gt(0), "m per unit").
-option_spec(load, max_depth,      float, gt(0), "m").
+option_spec(load, depth_scale,    float, any, "m per unit").
+option_spec(load, max_depth,      float, any, "m").
 
 option_spec(extract, frame,              oneof([auto, optical, zup, base]), any, "").
 option_spec(extract, transform,          transform, any, "").

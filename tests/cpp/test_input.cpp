@@ -740,10 +740,17 @@ TEST(DepthPng, BadParametersAreDomainErrorsNamingTheParameter) {
     Error e = expect_error([&] { (void)load_depth_png(path, p); }, ErrorKind::domain);
     EXPECT_EQ(e.culprit(), b.name);
     EXPECT_TRUE(contains(e.what(), b.name)) << e.what();
+    // validate() is the check load_depth_png makes (the front-ends call it before reading)
+    EXPECT_EQ(expect_error([&] { validate(p); }, ErrorKind::domain).culprit(), b.name);
   }
-  // A zero scale is fine when the encoding does not use it.
+  // A bad scale is refused even where the encoding does not use it (a mistake all the same),
+  // as the CLI and Prolog options always did; an infinite max_depth_m means no cut.
   DepthImageParams p = params(DepthEncoding::millimetres);
   p.depth_scale_m = 0;
+  EXPECT_EQ(expect_error([&] { (void)load_depth_png(path, p); }, ErrorKind::domain).culprit(), "depth_scale_m");
+  p.depth_scale_m = 0.001;
+  p.max_depth_m = inf;
+  validate(p);
   EXPECT_EQ(load_depth_png(path, p).count_valid(), 20u);
 }
 

@@ -24,6 +24,13 @@ struct DepthImageParams {
   double max_depth_m = 10.0;     // farther readings are treated as invalid [m]
 };
 
+// Checks every depth-image parameter (whatever the encoding): focal lengths in [1, 1e6] pixels,
+// principal point within 1e6 pixels, max_depth_m > 0 (infinity: no cut), depth_scale_m finite
+// and > 0. Throws domus::Error(domain) whose culprit is the field's name ("fx", ...,
+// "depth_scale_m", "max_depth_m"). load_depth_png calls it; front-ends call it to check their
+// options before any file is read.
+void validate(const DepthImageParams& params);
+
 // Reads a PCD (ascii, binary, binary_compressed; organized or not; x y z with optional
 // rgb/rgba/label) or a PLY point cloud, chosen by the file's extension.
 // Throws domus::Error (existence, permission, format, empty).

@@ -683,6 +683,7 @@ NAMED_PREDICATE("$domus_load_cloud", domus_load_cloud, 4) {
     if (depth.encoding == domus::DepthEncoding::scale && !scale_given)
       throw_domain_error("domus_load_option", encoding_pair, A3.C_,
                          "depth_encoding(scale) needs depth_scale(M) [m per unit]");
+    domus::validate(depth);  // for every file, not only the PNGs that use them
     auto box = std::make_unique<CloudBox>(ends_with_png(*path) ? domus::load_depth_png(*path, depth)
                                                                : domus::load_cloud(*path));
     CloudBox* raw = box.get();

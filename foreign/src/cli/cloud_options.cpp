@@ -148,27 +148,25 @@ Prepared prepare(const CloudArgs& c, const CloudOptions& o) {
   for (auto* d : o.depth) depth_given = depth_given || d->count() > 0;
   if (depth_given && !p.depth_png) warn("the depth image options are ignored for a ." + ext + " file");
   if (p.depth_png) {
-    // the core's bounds (input_depth.cpp, validate), as usage errors
-    auto focal = [](double f) { return f >= 1 && f <= 1e6; };
-    if (!focal(c.fx) || !focal(c.fy)) throw UsageError("--fx and --fy must be focal lengths in [1, 1e6] pixels");
-    if (!(std::abs(c.cx) <= 1e6) || !(std::abs(c.cy) <= 1e6)) throw UsageError("--cx and --cy must be within 1e6 pixels");
     p.depth.fx = c.fx;
     p.depth.fy = c.fy;
     p.depth.cx = c.cx;
     p.depth.cy = c.cy;
     p.depth.encoding = domus::parse_depth_encoding(c.depth_encoding);
-    if (c.depth_scale_m) {
-      if (!finite_positive(*c.depth_scale_m)) throw UsageError("--depth-scale must be > 0 m per unit");
-      if (p.depth.encoding != domus::DepthEncoding::scale)
-        warn("--depth-scale is ignored without --depth-encoding scale");
-      p.depth.depth_scale_m = *c.depth_scale_m;
-    } else if (p.depth.encoding == domus::DepthEncoding::scale) {
+    if (c.depth_scale_m) p.depth.depth_scale_m = *c.depth_scale_m;
+    if (c.max_depth_m) p.depth.max_depth_m = *c.max_depth_m;
+    // the core's bounds, as usage errors naming the option
+    try {
+      domus::validate(p.depth);
+    } catch (const domus::Error& e) {
+      const std::string& f = e.culprit();
+      const std::string flag = f == "depth_scale_m" ? "--depth-scale" : f == "max_depth_m" ? "--max-depth" : "--" + f;
+      throw UsageError(flag + ": " + e.what());
+    }
+    if (p.depth.encoding == domus::DepthEncoding::scale && !c.depth_scale_m)
       throw UsageError("--depth-encoding scale needs --depth-scale");
-    }
-    if (c.max_depth_m) {
-      if (!finite_positive(*c.max_depth_m)) throw UsageError("--max-depth must be > 0 m");
-      p.depth.max_depth_m = *c.max_depth_m;
-    }
+    if (p.depth.encoding != domus::DepthEncoding::scale && c.depth_scale_m)
+      warn("--depth-scale is ignored without --depth-encoding scale");
   }
   return p;
 }

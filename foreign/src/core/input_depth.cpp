@@ -126,23 +126,6 @@ void require(bool ok, const std::string& name, const std::string& what, double v
   }
 }
 
-void validate(const DepthImageParams& p) {
-  // A focal length below a pixel or beyond 1e6 pixels, or a principal point farther than
-  // 1e6 pixels, is no camera: the rays' directions overflow or lose every digit, and every
-  // point comes out invalid (the simulator's camera has the same bounds).
-  require(std::isfinite(p.fx) && p.fx >= 1.0 && p.fx <= 1e6, "fx", "must be a focal length in [1, 1e6] [pixels]",
-          p.fx);
-  require(std::isfinite(p.fy) && p.fy >= 1.0 && p.fy <= 1e6, "fy", "must be a focal length in [1, 1e6] [pixels]",
-          p.fy);
-  require(std::abs(p.cx) <= 1e6, "cx", "must be a principal point within 1e6 [pixels]", p.cx);
-  require(std::abs(p.cy) <= 1e6, "cy", "must be a principal point within 1e6 [pixels]", p.cy);
-  require(!std::isnan(p.max_depth_m) && p.max_depth_m > 0.0, "max_depth_m",
-          "must be > 0 [m]", p.max_depth_m);
-  if (p.encoding == DepthEncoding::scale)
-    require(std::isfinite(p.depth_scale_m) && p.depth_scale_m > 0.0, "depth_scale_m",
-            "must be a finite scale > 0 [m per unit]", p.depth_scale_m);
-}
-
 // Metres for every possible 16-bit value (NaN = invalid).
 std::vector<float> depth_table(const DepthImageParams& p) {
   std::vector<float> t(65536);
@@ -167,6 +150,23 @@ std::vector<float> depth_table(const DepthImageParams& p) {
 }
 
 }  // namespace
+
+void validate(const DepthImageParams& p) {
+  // A focal length below a pixel or beyond 1e6 pixels, or a principal point farther than
+  // 1e6 pixels, is no camera: the rays' directions overflow or lose every digit, and every
+  // point comes out invalid (the simulator's camera has the same bounds).
+  require(std::isfinite(p.fx) && p.fx >= 1.0 && p.fx <= 1e6, "fx", "must be a focal length in [1, 1e6] [pixels]",
+          p.fx);
+  require(std::isfinite(p.fy) && p.fy >= 1.0 && p.fy <= 1e6, "fy", "must be a focal length in [1, 1e6] [pixels]",
+          p.fy);
+  require(std::abs(p.cx) <= 1e6, "cx", "must be a principal point within 1e6 [pixels]", p.cx);
+  require(std::abs(p.cy) <= 1e6, "cy", "must be a principal point within 1e6 [pixels]", p.cy);
+  require(!std::isnan(p.max_depth_m) && p.max_depth_m > 0.0, "max_depth_m",
+          "must be > 0 [m]", p.max_depth_m);
+  // (checked whatever the encoding: a bad scale is a mistake even where it is not used)
+  require(std::isfinite(p.depth_scale_m) && p.depth_scale_m > 0.0, "depth_scale_m",
+          "must be a finite scale > 0 [m per unit]", p.depth_scale_m);
+}
 
 Cloud load_depth_png(const std::string& path, const DepthImageParams& params) {
   validate(params);
