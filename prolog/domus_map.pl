@@ -757,21 +757,20 @@ detach_if_attached(Keep) :-
     ;   true
     ).
 
-% lock_journal(+Abs, +PI): this process holds Abs.lock (pid(P)), or an error when a live other
-% process does.  The lock of a process that is gone (a crash) is taken over.
+% lock_journal(+Abs, +PI): this process holds Abs.lock (pid(P, Start)), or an error when a live
+% other process does.  The lock of a process that is gone (a crash, a kill) is taken over.
 lock_journal(Abs, PI) :-
     atom_concat(Abs, '.lock', Lock),
     current_prolog_flag(pid, Me),
-    (   lock_holder(Lock, P),
-        P =\= Me,
-        process_alive(P)
+    (   held_by_other(Abs, P)
     ->  format(string(Msg), "the map file ~w is attached by the running process ~w (lock ~w): \c
                              a journal is one process's", [Abs, P, Lock]),
         throw(error(permission_error(attach, map_journal, Abs), context(PI, Msg)))
-    ;   lock_holder(Lock, Me)
+    ;   lock_holder(Lock, Me, _)
     ->  true
-    ;   catch(setup_call_cleanup(open(Lock, write, S),
-                                 format(S, "pid(~d).~n", [Me]),
+    ;   process_start(Me, Start),
+        catch(setup_call_cleanup(open(Lock, write, S),
+                                 format(S, "~q.~n", [pid(Me, Start)]),
                                  close(S)),
               E,
               ( format(string(Msg), "cannot write the lock ~w of the map file ~w", [Lock, Abs]),
@@ -779,20 +778,54 @@ lock_journal(Abs, PI) :-
                 throw(error(permission_error(open, source_sink, Lock), context(PI, Msg))) ))
     ).
 
-lock_holder(Lock, P) :-
-    exists_file(Lock),
-    catch(read_file_to_terms(Lock, [pid(P)], []), _, fail),
-    integer(P).
+% held_by_other(+Abs, -P): another process, still running, holds the lock of journal Abs.
+held_by_other(Abs, P) :-
+    atom_concat(Abs, '.lock', Lock),
+    current_prolog_flag(pid, Me),
+    lock_holder(Lock, P, Start),
+    P =\= Me,
+    process_alive(P, Start).
 
-% process_alive(+P): process P exists (Linux: /proc/P; process_kill/2 refuses signal 0).
-process_alive(P) :-
+% lock_holder(+Lock, ?P, -Start): Lock names process P, started at Start (clock ticks after
+% boot, /proc/P/stat; `unknown` in a lock written before the start was recorded).
+lock_holder(Lock, P, Start) :-
+    exists_file(Lock),
+    catch(read_file_to_terms(Lock, [Term], []), _, fail),
+    (   Term = pid(P0, Start) -> true ; Term = pid(P0), Start = unknown ),
+    integer(P0),
+    P = P0.
+
+% process_alive(+P, +Start): process P exists (Linux: /proc/P; process_kill/2 refuses signal 0)
+% and is the one that wrote the lock: a process started at another time has reused the pid
+% (after a reboot, or a kill long ago) and holds nothing.
+process_alive(P, Start) :-
     format(atom(Dir), '/proc/~d', [P]),
-    exists_directory(Dir).
+    exists_directory(Dir),
+    process_start(P, Now),
+    (   ( Start == unknown ; Now == unknown ) -> true
+    ;   Now == Start
+    ).
+
+% process_start(+P, -Start): the start time of process P (field 22 of /proc/P/stat, after the
+% command in parentheses, which may itself hold spaces and parentheses); `unknown` without /proc.
+process_start(P, Start) :-
+    format(atom(Stat), '/proc/~d/stat', [P]),
+    (   catch(read_file_to_string(Stat, Text, []), _, fail),
+        sub_string(Text, B, 1, _, ")"),
+        \+ ( sub_string(Text, B1, 1, _, ")"), B1 > B ),
+        B2 is B + 2,
+        sub_string(Text, B2, _, 0, Rest),
+        split_string(Rest, " ", "", Fields),
+        nth1(20, Fields, F),         % field 22 of the whole line; Rest starts at field 3
+        number_string(Start0, F)
+    ->  Start = Start0
+    ;   Start = unknown
+    ).
 
 unlock_journal(Abs) :-
     atom_concat(Abs, '.lock', Lock),
     current_prolog_flag(pid, Me),
-    (   lock_holder(Lock, Me)
+    (   lock_holder(Lock, Me, _)
     ->  catch(delete_file(Lock), _, true)
     ;   true
     ).
@@ -999,10 +1032,23 @@ map_compact :-
 %   exist.
 %   @error domain_error(map_file, Abs) if File exists, is not empty and is
 %   not a map journal: a snapshot replaces only a journal.
+%   @error permission_error(replace, map_journal, Abs) if File is a journal
+%   attached, by this process (map_compact/0 rewrites that one) or by another
+%   running one: replacing it would lose the events written to it after.
 
 map_snapshot(File) :-
     must_be(text, File),
     absolute_file_name(File, Abs),
+    (   db_attached(Abs)
+    ->  format(string(Msg), "~w is the journal this process has attached: map_compact/0 rewrites \c
+                             it, a snapshot goes to another file", [Abs]),
+        throw(error(permission_error(replace, map_journal, Abs), context(map_snapshot/1, Msg)))
+    ;   held_by_other(Abs, P)
+    ->  format(string(Msg), "~w is attached by the running process ~w: replacing it would lose \c
+                             what that process writes", [Abs, P]),
+        throw(error(permission_error(replace, map_journal, Abs), context(map_snapshot/1, Msg)))
+    ;   true
+    ),
     check_map_file(Abs, map_snapshot/1),
     check_writable(Abs, map_snapshot/1),
     check_journal(Abs, map_snapshot/1),

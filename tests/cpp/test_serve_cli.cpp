@@ -14,15 +14,17 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <thread>
 
 namespace {
 
-// A `domus serve --port 0` child with SIGPIPE at SIG_DFL; its port from its first line.
+// A `domus serve --port 0` child with SIGPIPE at SIG_DFL (and `--map map` when given); its port
+// from its first line.
 class Server {
  public:
-  Server() {
+  explicit Server(const std::string& map = "") {
     int out[2];
     if (::pipe(out) != 0) return;
     pid_ = ::fork();
@@ -31,7 +33,10 @@ class Server {
       ::dup2(out[1], 1);
       ::close(out[0]);
       ::close(out[1]);
-      ::execl(DOMUS_CLI, DOMUS_CLI, "serve", "--port", "0", static_cast<char*>(nullptr));
+      if (map.empty())
+        ::execl(DOMUS_CLI, DOMUS_CLI, "serve", "--port", "0", static_cast<char*>(nullptr));
+      else
+        ::execl(DOMUS_CLI, DOMUS_CLI, "serve", "--port", "0", "--map", map.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
     }
     ::close(out[1]);
@@ -49,6 +54,15 @@ class Server {
     }
   }
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }
+  // Waits for the child's end: how it ended.
+  std::string wait() {
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    exited_ = true;
+    return WIFSIGNALED(status) ? "killed by signal " + std::to_string(WTERMSIG(status))
+                               : "exited with " + std::to_string(WEXITSTATUS(status));
+  }
   // Whether the child still runs; if it ended, how (for the message).
   bool running(std::string& how) {
     int status = 0;
@@ -119,4 +133,24 @@ TEST(ServeCli, ClientsThatResetTheirConnectionLeaveTheServiceRunning) {
   const std::string reply = exchange(server.port(), "GET /health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
   EXPECT_EQ(reply.rfind("HTTP/1.1 200", 0), 0u) << reply;
   EXPECT_NE(reply.find("\"status\":\"ok\""), std::string::npos) << reply;
+}
+
+// Stopped as a service manager or a terminal stops it, the service detaches its map: the
+// journal's lock is removed (it stayed after a SIGTERM, naming a pid a later process could get).
+TEST(ServeCli, SigtermAndSigintDetachTheMapAndExitZero) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("domus_serve_stop_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (int sig : {SIGTERM, SIGINT}) {
+    const std::string map = (dir / ("m" + std::to_string(sig) + ".map")).string();
+    Server server(map);
+    ASSERT_GT(server.port(), 0) << "no port on domus serve's first line";
+    EXPECT_TRUE(fs::exists(map + ".lock"));
+    const std::string reply = exchange(server.port(), "GET /map HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+    EXPECT_EQ(reply.rfind("HTTP/1.1 200", 0), 0u) << reply;
+    ::kill(server.pid(), sig);
+    EXPECT_EQ(server.wait(), "exited with 0") << "signal " << sig;
+    EXPECT_FALSE(fs::exists(map + ".lock")) << "signal " << sig;
+  }
+  fs::remove_all(dir);
 }

@@ -271,12 +271,52 @@ test(journal_lock, [setup(fresh)]) :-
     process_wait(Pid, _),                                  % a process that is gone
     setup_call_cleanup(open(Lock, write, S2), format(S2, "pid(~d).~n", [Pid]), close(S2)),
     map_attach(F),
-    read_file_to_terms(Lock, [pid(Holder)], []),
+    read_file_to_terms(Lock, [pid(Holder, _)], []),
     current_prolog_flag(pid, Me),
     assertion(Holder == Me),
     map_attach(F),                                         % again, by the holder: fine
     map_detach,
     assertion(\+ exists_file(Lock)).
+
+% The lock records its process's start time: a live process of that pid started at another
+% time reused the pid (a lock left by a kill, then a reboot) and holds nothing.
+test(journal_lock_of_a_reused_pid_is_taken_over, [setup(fresh)]) :-
+    journal('reused.db', F),
+    atom_concat(F, '.lock', Lock),
+    domus_map:process_start(1, Start1),
+    assertion(integer(Start1)),
+    setup_call_cleanup(open(Lock, write, S1), format(S1, "~q.~n", [pid(1, Start1)]), close(S1)),
+    catch(map_attach(F), E, true),                         % init, as it started: alive
+    assertion(subsumes_term(error(permission_error(attach, map_journal, _), _), E)),
+    Other is Start1 + 12345,
+    setup_call_cleanup(open(Lock, write, S2), format(S2, "~q.~n", [pid(1, Other)]), close(S2)),
+    map_attach(F),                                         % pid 1, but another process
+    current_prolog_flag(pid, Me),
+    domus_map:process_start(Me, MyStart),
+    read_file_to_terms(Lock, [Written], []),
+    assertion(Written == pid(Me, MyStart)),
+    map_detach.
+
+% A snapshot never replaces a journal that is attached: this process's own (the events written
+% after it would be lost: map_compact/0 is for that) or a running other process's.
+test(snapshot_refuses_an_attached_journal, [setup(fresh)]) :-
+    journal('own.db', F),
+    map_attach(F),
+    hand_recognition(chair, 1.0, 0.0, 0.45, R1), perceive(R1, identity, []),
+    size_file(F, Size),
+    catch(map_snapshot(F), E1, true),
+    assertion(subsumes_term(error(permission_error(replace, map_journal, _), context(map_snapshot/1, _)), E1)),
+    assertion(size_file(F, Size)),
+    map_detach,
+    journal('theirs.db', G),
+    map_snapshot(G),                                       % a journal of one checkpoint
+    size_file(G, SizeG),
+    atom_concat(G, '.lock', Lock),
+    setup_call_cleanup(open(Lock, write, S), format(S, "pid(1).~n", []), close(S)),  % init holds it
+    catch(map_snapshot(G), E2, true),
+    assertion(subsumes_term(error(permission_error(replace, map_journal, _), context(map_snapshot/1, _)), E2)),
+    assertion(size_file(G, SizeG)),
+    delete_file(Lock).
 
 test(snapshot_and_compact, [setup(fresh)]) :-
     journal('compact.db', F),

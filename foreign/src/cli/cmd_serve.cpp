@@ -3,11 +3,13 @@
 // SWI-Prolog that `domus` starts, so the service sees exactly the KB the other commands load.
 // The knowledge base's service hooks (prolog/domus_kb_serve.pl: the world map, the queries, the
 // whitelist of questions, /map and /perceive) are loaded before any --load file.
+#include <pthread.h>
+#include <signal.h>
+
 #include <cstdlib>
-#include <chrono>
+#include <cstring>
 #include <iostream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "command.hpp"
@@ -15,6 +17,8 @@
 
 namespace domus::cli {
 namespace {
+
+const char* sigabbrev(int sig) { return sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "SIGHUP"; }
 
 using domus::kb::Value;
 
@@ -58,6 +62,13 @@ class ServeCommand : public Command {
   }
 
   int run() override {
+    // SIGTERM, SIGINT and SIGHUP are taken by this thread (sigwait below), blocked in every
+    // thread before the first one is created (they inherit the mask): a stop detaches the map
+    // (its journal synced, its lock removed) instead of ending the process where it stands.
+    sigset_t stop;
+    sigemptyset(&stop);
+    for (int sig : {SIGTERM, SIGINT, SIGHUP}) sigaddset(&stop, sig);
+    pthread_sigmask(SIG_BLOCK, &stop, nullptr);
     auto& kb = cli_knowledge_base({});
     kb.load_file(kb.prolog_dir() + "/domus_serve.pl");
     kb.load_file(kb.prolog_dir() + "/domus_kb_serve.pl");
@@ -75,7 +86,15 @@ class ServeCommand : public Command {
     if (!started) return fail("the service did not start", 1);
     const long port = port_ == 0 ? static_cast<long>((*started)["Port"].as_integer()) : port_;
     std::cout << "domus serve: listening on http://" << host_ << ":" << port << "/" << std::endl;
-    for (;;) std::this_thread::sleep_for(std::chrono::hours(24));  // the server runs in Prolog threads
+    int sig = 0;
+    while (sigwait(&stop, &sig) != 0) {
+    }  // the server runs in Prolog threads meanwhile
+    std::cerr << "domus serve: stopping (" << sigabbrev(sig) << ")" << std::endl;
+    if (!map_.empty()) kb.once("domus_map:map_detach");
+    std::cout.flush();
+    // Not a return: the knowledge base's teardown would wait for the HTTP threads, which may be
+    // in the middle of a request; the sockets close with the process.
+    std::_Exit(0);
   }
 
  private:
