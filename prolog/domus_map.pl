@@ -101,7 +101,8 @@ empties it.  Without map_attach/1 the map lives in memory only.
 %   (docs/recognition.md §5: Scene the scene/4 term of domus_scene/3, Furniture
 %   a list of furniture(Id, Class, Score, Props)).  MapFromBase is the
 %   robot's pose, `identity` or 16 numbers (row-major 4x4, p_map = T *
-%   p_base); it must keep z up.  When perceive returns the observation is
+%   p_base); it must keep z up and the floor at z = 0 (a z translation
+%   within 0.05 m is drift, taken as 0).  When perceive returns the observation is
 %   in the journal (if a map file is attached).  Options:
 %
 %     - cloud(+Cloud): the scene's cloud (sensor frame, as given to
@@ -129,7 +130,9 @@ empties it.  Without map_attach/1 the map lives in memory only.
 %   @error type_error(list, T) if MapFromBase is neither `identity` nor a
 %   list; type_error(number, X) for an element X that is not a number.
 %   @error domain_error(map_from_base, T) for a transform that is another
-%   atom than `identity`, not 16 numbers, or does not keep z up.
+%   atom than `identity`, not 16 numbers, or does not keep z up, or whose
+%   z translation is more than 0.05 m (a pose of a frame above the floor,
+%   such as base_link: every height would move with it).
 %   @error domain_error(rigid_transform, T) for a transform (MapFromBase or
 %   the scene's) with a non-finite number or that is not a rigid motion: its
 %   3x3 part not a rotation (orthonormal within 1e-3, determinant +1), its
@@ -1235,19 +1238,36 @@ domus_serve:perceive(File, MapFromBase) :-
                  *******************************/
 
 % map_from_base_matrix(+MapFromBase, +PI, -Rows): the robot's pose map <- base, checked
-% (check_pose/3, and it keeps z up), as a 4x4 list of rows.
+% (check_pose/3, it keeps z up and the floor at z = 0), as a 4x4 list of rows.  Both frames
+% have the floor at z = 0, so the z translation is no more than drift (a 3D SLAM's, at most
+% max_floor_offset metres), taken as 0: heights are the heights above the floor that the
+% scene measured.  More is a pose of another frame (base_link above the floor), which moved
+% every height of the map with it and lost every table and seat to the queries' height tests.
 map_from_base_matrix(T, PI, M) :-
     check_pose(map_from_base, T, PI),
     (   T == identity
     ->  identity(M)
-    ;   matrix_list(M, T),
-        column(M, 3, [_, _, Zz]),
+    ;   matrix_list(M0, T),
+        column(M0, 3, [_, _, Zz]),
         (   Zz > 0.999
         ->  true
         ;   throw(error(domain_error(map_from_base, T),
                         context(PI, "the map <- base transform must keep z up")))
+        ),
+        M0 = [R1, R2, [R31, R32, R33, Tz], R4],
+        max_floor_offset(Max),
+        (   abs(Tz) =< Max
+        ->  M = [R1, R2, [R31, R32, R33, 0.0], R4]
+        ;   format(string(Msg), "the map <- base transform must keep the floor at z = 0 (both \c
+                                 frames have it there): its z translation is ~4f m, more than \c
+                                 ~w m; give the pose of the robot's footprint on the floor \c
+                                 (base_footprint), not of a frame above it", [Tz, Max]),
+            throw(error(domain_error(map_from_base, T), context(PI, Msg)))
         )
     ).
+
+% The largest z translation of a map <- base pose taken as drift of the floor's height [m].
+max_floor_offset(0.05).
 
 % check_pose(+What, +T, +PI): T is a pose the map may use: a rigid motion given as 16
 % numbers, row-major (or `identity`, for What = map_from_base).  What is map_from_base

@@ -144,6 +144,19 @@ test(map_from_base_moves_detections, [setup(fresh)]) :-
     assertion(abs(Yaw - pi/2) < 1e-9),
     map_robot_position(P), assertion(P == point(5.0, 2.0, 0.0)).
 
+% Both frames have the floor at z = 0: a pose's z translation within 5 cm is drift, taken as 0
+% (heights stay those the scene measured); a larger one is the pose of a frame above the floor
+% (base_link), refused: it moved every height and lost the tables and seats to the queries.
+test(map_from_base_keeps_the_floor, [setup(fresh)]) :-
+    hand_recognition(chair, 1.0, 0.0, 0.45, R),
+    perceive(R, [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.03, 0.0,0.0,0.0,1.0], []),
+    map_pose(chair_1, point(_, _, Z), _), assertion(abs(Z - 0.45) < 1e-9),
+    map_robot_position(P), assertion(P == point(0.0, 0.0, 0.0)),
+    High = [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,1.0, 0.0,0.0,0.0,1.0],
+    catch(perceive(R, High, []), E, true),
+    assertion(subsumes_term(error(domain_error(map_from_base, High), context(perceive/3, _)), E)),
+    map_last_observation(N), assertion(N == 1).
+
 test(bad_input, [setup(fresh)]) :-
     hand_recognition(chair, 1.0, 0.0, 0.45, R),
     catch(perceive(R, [1,2,3], []), E1, true),
