@@ -460,11 +460,12 @@ TEST(LearnCli, BadInput) {
       {mesh_file("oob.ply", head + "0 0 0\n1 0 0\n0 1 0.5\n3 0 1 99999999\n"), "out of range"},
       {mesh_file("nan.ply", head + "0 0 0\n1 0 nan\n0 1 0.5\n3 0 1 2\n"), "not a finite point"},
   };
-  {  // the shipped mesh cut after 20,000 bytes (assimp's triangulation asserted on it)
+  {  // the shipped mesh cut after 20,000 bytes (assimp's triangulation asserted on it; then it
+     // read the rest as zeros, and learned a wrong model): the PLY body's check names the vertex
     std::ifstream in(std::string(DOMUS_SOURCE_DIR) + "/data/meshes/coffee_table.ply", std::ios::binary);
     std::string bytes(20000, '\0');
     in.read(&bytes[0], static_cast<std::streamsize>(bytes.size()));
-    broken.emplace_back(mesh_file("cut.ply", bytes), "domus: error: mesh");
+    broken.emplace_back(mesh_file("cut.ply", bytes), "cut.ply: PLY vertex 765 holds '-'");
   }
   for (const auto& [path, message] : broken) {
     SCOPED_TRACE(path);

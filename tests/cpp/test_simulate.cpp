@@ -614,6 +614,87 @@ TEST(Simulate, MeshPoseAndScaleInObjAndStl) {
   }
 }
 
+namespace {
+
+// The box of write_box_mesh (1 m cube) as a PLY mesh (ascii, or binary little endian with
+// its faces as uchar-length lists of ints) or a binary STL, as bytes.
+std::string box_mesh_bytes(const std::string& format) {
+  std::vector<Eigen::Vector3f> c;
+  for (int i = 0; i < 8; ++i) c.emplace_back((i & 1) ? 1.f : 0.f, (i & 2) ? 1.f : 0.f, (i & 4) ? 1.f : 0.f);
+  const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  std::string b;
+  auto raw = [&b](const auto& v) { b.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  if (format == "stl") {
+    b.assign(80, ' ');
+    raw(std::uint32_t{12});
+    for (const auto& f : q)
+      for (const auto& t : {std::array<int, 3>{f[0], f[1], f[2]}, std::array<int, 3>{f[0], f[2], f[3]}}) {
+        const Eigen::Vector3f n = (c[t[1]] - c[t[0]]).cross(c[t[2]] - c[t[0]]).normalized();
+        for (float x : {n.x(), n.y(), n.z()}) raw(x);
+        for (int k : t)
+          for (float x : {c[k].x(), c[k].y(), c[k].z()}) raw(x);
+        raw(std::uint16_t{0});
+      }
+    return b;
+  }
+  b = "ply\nformat " + std::string(format == "ascii" ? "ascii" : "binary_little_endian") +
+      " 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
+  for (const auto& v : c) {
+    if (format == "ascii")
+      b += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
+    else
+      for (float x : {v.x(), v.y(), v.z()}) raw(x);
+  }
+  for (const auto& f : q) {
+    if (format == "ascii") {
+      b += "4 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + " " + std::to_string(f[3]) + "\n";
+    } else {
+      raw(std::uint8_t{4});
+      for (int k = 0; k < 4; ++k) raw(std::int32_t{f[k]});
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
+// assimp reads a truncated mesh without complaint (the missing vertices at the origin, the
+// missing faces degenerate: a mesh cut in half was learned as a half table). The formats that
+// declare their sizes are checked first: a cut file is a format error naming where it ends;
+// the whole file is read as before.
+TEST(Simulate, TruncatedMeshesAreFormatErrors) {
+  domus::test::TempDir tmp;
+  for (const std::string format : {"ascii", "binary", "stl"}) {
+    SCOPED_TRACE(format);
+    const std::string bytes = box_mesh_bytes(format);
+    const std::string ext = format == "stl" ? ".stl" : ".ply";
+    SceneDescription s;
+    FurnitureSpec f;
+    f.cls = FurnitureClass::mesh;
+    f.position_m = {2.0, 0.0};
+    f.mesh_scale = 0.5;
+    s.furniture.push_back(f);
+    s.sensor.enabled = false;
+    s.furniture[0].mesh_path = tmp.file("whole" + ext);
+    domus::test::write_bytes(s.furniture[0].mesh_path, bytes);
+    EXPECT_GT(simulate(s).cloud.count_valid(), 1000u);
+    s.furniture[0].mesh_path = tmp.file("cut" + ext);
+    domus::test::write_bytes(s.furniture[0].mesh_path, bytes.substr(0, bytes.size() - 30));
+    try {
+      simulate(s);
+      ADD_FAILURE() << "a truncated mesh was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::format);
+      const std::string w = e.what();
+      EXPECT_NE(w.find("cut" + ext), std::string::npos) << w;
+      EXPECT_NE(w.find(format == "ascii" ? "ends at PLY face 3 of 6" : format == "binary" ? "ends in face 4 of 6" : "ends at triangle 11 of 12"),
+                std::string::npos)
+          << w;
+    }
+  }
+}
+
 // The figures stated in docs/evaluation.md ("Extraction", the test's floor): on 40 random
 // scenes with the true transform, per type.
 TEST(SimulateEval, ExtractionReachesTheDocumentedFigures) {

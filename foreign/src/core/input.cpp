@@ -477,6 +477,12 @@ struct PlyElement {
   std::uint64_t row_bytes = 0;  // bytes per element in binary; valid only if !has_list
   bool has_list = false;
   std::vector<std::pair<std::string, std::string>> props;  // (name, type or "list")
+  // per property, its bytes in binary: a fixed size, or for a list the sizes of its length
+  // and of its items (size 0)
+  struct Layout {
+    std::uint8_t size = 0, count = 0, item = 0;
+  };
+  std::vector<Layout> layout;
 };
 
 struct PlyHeader {
@@ -528,11 +534,13 @@ PlyHeader check_ply_header(const std::string& path, std::uintmax_t file_size) {
           bad_format(path, "unknown PLY list type in " + where + ": '" + excerpt(line) + "'");
         e.has_list = true;
         e.props.emplace_back(tok[4], "list");
+        e.layout.push_back({0, static_cast<std::uint8_t>(ply_type_size(tok[2])), static_cast<std::uint8_t>(ply_type_size(tok[3]))});
       } else if (tok.size() == 3) {
         const std::uint64_t s = ply_type_size(tok[1]);
         if (s == 0) bad_format(path, "unknown PLY property type '" + excerpt(tok[1]) + "'");
         e.row_bytes += s;
         e.props.emplace_back(tok[2], tok[1]);
+        e.layout.push_back({static_cast<std::uint8_t>(s), 0, 0});
       } else {
         bad_format(path, "malformed PLY " + where + ": '" + excerpt(line) + "'");
       }
@@ -591,14 +599,14 @@ PlyHeader check_ply_header(const std::string& path, std::uintmax_t file_size) {
   return hdr;
 }
 
-// Checks an ascii PLY body up to the end of the vertex element: one line per element, each
+// Checks an ascii PLY body up to the end of element `last`: one line per element, each
 // property a number (a list: its length, then that many numbers). PCL's parser accepts
 // non-numbers and short files.
-void check_ply_ascii_body(const std::string& path, const PlyHeader& h) {
+void check_ply_ascii_body(const std::string& path, const PlyHeader& h, std::size_t last) {
   std::ifstream in(path, std::ios::binary);
   in.seekg(static_cast<std::streamoff>(h.body_offset));
   std::string line;
-  for (std::size_t ei = 0; ei <= h.vertex; ++ei) {
+  for (std::size_t ei = 0; ei <= last; ++ei) {
     const PlyElement& el = h.elements[ei];
     for (std::uint64_t k = 0; k < el.count; ++k) {
       const std::string what = "PLY " + el.name + " " + std::to_string(k);
@@ -633,6 +641,44 @@ void check_ply_ascii_body(const std::string& path, const PlyHeader& h) {
       }
       if (number(v)) bad_format(path, what + " has too many values");
     }
+  }
+}
+
+// Checks that a binary PLY body holds every element the header declares: the fixed-size ones
+// by their size, those with lists element by element (each list's length read in the file's
+// byte order). A truncated file is a format error naming the element it ends in.
+void check_ply_binary_body(const std::string& path, const PlyHeader& h, std::uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(static_cast<std::streamoff>(h.body_offset));
+  const bool big = h.format == "binary_big_endian";
+  std::uint64_t at = h.body_offset;
+  auto ends = [&](const PlyElement& el, std::uint64_t k) {
+    bad_format(path, "binary PLY data ends in " + el.name + " " + std::to_string(k) + " of " + std::to_string(el.count) +
+                         " (truncated file?)");
+  };
+  for (const PlyElement& el : h.elements) {
+    if (!el.has_list) {
+      const std::uint64_t need = el.count * el.row_bytes;
+      if (file_size - at < need) ends(el, (file_size - at) / std::max<std::uint64_t>(1, el.row_bytes));
+      at += need;
+      in.seekg(static_cast<std::streamoff>(at));
+      continue;
+    }
+    for (std::uint64_t k = 0; k < el.count; ++k)
+      for (const PlyElement::Layout& l : el.layout) {
+        if (l.size > 0) {
+          at += l.size;
+          if (at > file_size) ends(el, k);
+          continue;
+        }
+        unsigned char b[4] = {0, 0, 0, 0};
+        in.seekg(static_cast<std::streamoff>(at));
+        if (!in.read(reinterpret_cast<char*>(b), l.count)) ends(el, k);
+        std::uint64_t n = 0;
+        for (int i = 0; i < l.count; ++i) n = (n << 8) | b[big ? i : l.count - 1 - i];
+        at += l.count + n * l.item;
+        if (at > file_size) ends(el, k);
+      }
   }
 }
 
@@ -822,7 +868,7 @@ Cloud load_pcd(const std::string& path, std::uintmax_t file_size) {
 
 Cloud load_ply(const std::string& path, std::uintmax_t file_size) {
   const PlyHeader h = check_ply_header(path, file_size);
-  if (h.format == "ascii") check_ply_ascii_body(path, h);
+  if (h.format == "ascii") check_ply_ascii_body(path, h, h.vertex);
   const pcl::PCLPointCloud2 blob =
       read_with_pcl<pcl::PLYReader>(path, "PLY", "corrupt or truncated file");
   Cloud c = cloud_from_blob(blob, path);
@@ -832,6 +878,27 @@ Cloud load_ply(const std::string& path, std::uintmax_t file_size) {
 }
 
 }  // namespace
+
+void input_detail::check_mesh_file(const std::string& path) {
+  const std::uintmax_t size = require_readable_file(path);
+  const std::string ext = lower_extension(path);
+  if (ext == ".ply") {
+    const PlyHeader h = check_ply_header(path, size);
+    if (h.format == "ascii")
+      check_ply_ascii_body(path, h, h.elements.size() - 1);
+    else
+      check_ply_binary_body(path, h, size);
+  } else if (ext == ".stl" && read_prefix(path, 5) != "solid") {
+    // binary STL: an 80-byte header, the triangle count, 50 bytes a triangle
+    const std::string head = read_prefix(path, 84);
+    if (head.size() < 84) bad_format(path, "binary STL shorter than its 84-byte header (truncated file?)");
+    std::uint64_t n = 0;
+    for (int i = 3; i >= 0; --i) n = (n << 8) | static_cast<unsigned char>(head[80 + i]);
+    if (size < 84 + 50 * n)
+      bad_format(path, "binary STL data ends at triangle " + std::to_string((size - 84) / 50) + " of " +
+                           std::to_string(n) + " (truncated file?)");
+  }
+}
 
 Cloud load_cloud(const std::string& path) {
   const std::uintmax_t size = input_detail::require_readable_file(path);

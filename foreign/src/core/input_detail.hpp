@@ -18,4 +18,11 @@ std::string lower_extension(const std::string& path);
 // at most `max_len` characters).
 std::string excerpt(const std::string& text, std::size_t max_len = 40);
 
+// Throws domus::Error unless the mesh file `path` is readable and, for the formats that
+// declare their sizes (PLY: every element of its header; binary STL: its triangle count),
+// complete: assimp reads a truncated file without complaint, its missing vertices at the
+// origin and its missing faces degenerate (a mesh cut in half was learned as a half table).
+// Format errors name the element where the data ends.
+void check_mesh_file(const std::string& path);
+
 }  // namespace domus::input_detail

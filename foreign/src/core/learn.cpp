@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "domus/error.hpp"
+#include "input_detail.hpp"
 #include "polygon2d.hpp"
 #include "domus/levelling.hpp"
 #include "domus/simulate.hpp"
@@ -659,6 +660,7 @@ std::vector<LearnView> simulate_mesh_views(const MeshViewParams& mp, const Learn
     throw Error(ErrorKind::domain, "mesh views: distance must be >= 0", "distance_m");
   if (!std::filesystem::exists(mp.mesh_path))
     throw Error(ErrorKind::existence, "mesh file '" + mp.mesh_path + "' does not exist", mp.mesh_path);
+  input_detail::check_mesh_file(mp.mesh_path);  // assimp takes a truncated file without a word
   // the mesh's extent, as the simulator will place it (scaled, z up)
   // Only the vertices are read here. ValidateDataStructure runs first: it rejects out-of-range
   // face indices, which the other steps would read past the vertex array with; no

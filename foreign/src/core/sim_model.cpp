@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "domus/error.hpp"
+#include "input_detail.hpp"
 #include "sim_model.hpp"
 
 namespace domus::sim {
@@ -407,6 +408,7 @@ void build_chest(Builder& b, const std::map<std::string, double>& d) {
 void build_mesh(Builder& b, const FurnitureSpec& s) {
   if (!std::filesystem::exists(s.mesh_path))
     throw Error(ErrorKind::existence, "mesh file '" + s.mesh_path + "' does not exist", s.mesh_path);
+  input_detail::check_mesh_file(s.mesh_path);  // assimp takes a truncated file without a word
   // assimp turns COLLADA files to y up from whatever their <up_axis> says; keep the file's own
   // axes instead, so that `z_up` means the same for every format (a Z_UP .dae is z up)
   aiPropertyStore* props = aiCreatePropertyStore();
