@@ -727,10 +727,13 @@ export_json(File) :-
 %   loaded one and stored (kind(instance), category(Category)).
 %
 %   Options:
-%     - tolerance(+F): epsilon of a measured feature = F * value, with a floor
-%       of min_epsilon (default 0.15, the measurement spread of one piece
-%       across views reported in §5.2 is of that order);
-%     - min_epsilon(+M): default 0.01 [m or m^2];
+%     - tolerance(+F), min_epsilon(+M): epsilon of every measured feature
+%       = max(M, F * |value|) [m or m^2].  Without either, a measured feature
+%       gets the epsilon floors of a learned model (docs/learning.md §4, the
+%       defaults of domus::LearnParams), those of one piece measured in one
+%       frame: height 0.02 m, height_dev 0.01 m, area max(0.01 m^2, 15 %), so
+%       that the instance is tighter than its category.  Given one, the
+%       other defaults to F = 0.15, M = 0.01.
 %     - file(+File): also write the model to File (domus_write_model/2).
 %
 %   Everything is checked before the model is stored:
@@ -752,7 +755,9 @@ export_json(File) :-
 %   domain_error(tolerance, F), domain_error(min_epsilon, M) for a value
 %   that is not a finite number >= 0.
 %   @error existence_error(directory, Dir), permission_error(open,
-%   source_sink, Abs) if file(File) cannot be written.
+%   source_sink, Abs) if file(File) cannot be written;
+%   permission_error(replace, model_file, Abs) if it exists and is not a
+%   model file of Name alone (domus_write_model/2).
 
 domus_instance_model(Category, Name, Measured, Options) :-
     must_be(atom, Category),
@@ -760,8 +765,12 @@ domus_instance_model(Category, Name, Measured, Options) :-
     must_be(list, Measured),
     must_be(list, Options),
     forall(member(O, Options), check_instance_option(O)),
-    option_value(Options, tolerance, 0.15, Tol),
-    option_value(Options, min_epsilon, 0.01, MinE),
+    (   ( memberchk(tolerance(_), Options) ; memberchk(min_epsilon(_), Options) )
+    ->  option_value(Options, tolerance, 0.15, Tol0),
+        option_value(Options, min_epsilon, 0.01, MinE0),
+        Eps = given(Tol0, MinE0)
+    ;   Eps = learned
+    ),
     (   domus_model_term(Category, model(_, Props0, Main, Vs0, Edges, _))
     ->  true
     ;   existence_error(domus_model, Category)
@@ -775,10 +784,10 @@ domus_instance_model(Category, Name, Measured, Options) :-
     forall(member(M, Measured), check_measured(Category, Vs0, M)),
     check_measured_once(Measured),
     (   memberchk(file(Out), Options)
-    ->  check_model_output(Out, domus_instance_model/4)
+    ->  check_model_output(Out, Name, domus_instance_model/4)
     ;   true
     ),
-    maplist(instance_vertex(Measured, Tol, MinE), Vs0, Vs),
+    maplist(instance_vertex(Measured, Eps), Vs0, Vs),
     exclude([P]>>(P = kind(_) ; P = category(_) ; P = description(_)), Props0, Props1),
     format(string(D), "instance of ~w", [Category]),
     Props = [kind(instance), category(Category), description(D)|Props1],
@@ -879,29 +888,79 @@ check_model_output(File, PI) :-
     ;   throw(error(permission_error(open, source_sink, Abs), context(PI, "the model file cannot be written")))
     ).
 
+% check_model_output(+File, +Name, +PI): File can take model Name: it can be written, and if it
+% exists it is a model file of Name and nothing else (a new version of the model it holds).
+% Anything else (another model, hand-written or learned, a file that is no model) is not
+% replaced: permission_error(replace, model_file, Abs).
+check_model_output(File, Name, PI) :-
+    check_model_output(File, PI),
+    absolute_file_name(File, Abs),
+    (   \+ exists_file(Abs)
+    ->  true
+    ;   file_models(Abs, Names), Names == [Name]
+    ->  true
+    ;   (   file_models(Abs, Names), Names \== []
+        ->  atomic_list_concat(Names, ', ', Held),
+            format(string(What), "holds model ~w", [Held])
+        ;   What = "is not a model file"
+        ),
+        format(string(Msg), "~w exists and ~s: a model file is replaced only by a new version of \c
+                             the model it holds (~q); choose another file", [Abs, What, Name]),
+        throw(error(permission_error(replace, model_file, Abs), context(PI, Msg)))
+    ).
+
+% file_models(+File, -Names): the names (atoms) of the model/2 facts of File (read, not
+% loaded); [] for a file that cannot be read as Prolog terms.
+file_models(File, Names) :-
+    catch(setup_call_cleanup(open(File, read, S),
+                             findall(N, ( repeat,
+                                          read_term(S, T, []),
+                                          ( T == end_of_file -> !, fail ; true ),
+                                          T = model(N, _), atom(N) ),
+                                     Names),
+                             close(S)),
+          _, Names = []).
+
 option_value(Options, Name, Default, Value) :-
     Opt =.. [Name, V],
     (   memberchk(Opt, Options) -> Value = V ; Value = Default ).
 
-instance_vertex(Measured, Tol, MinE, vertex(V, T, R, F0, P), vertex(V, T, R, F, P)) :-
+instance_vertex(Measured, Eps, vertex(V, T, R, F0, P), vertex(V, T, R, F, P)) :-
     (   memberchk(V-MF, Measured)
-    ->  maplist(instance_feature(MF, Tol, MinE), F0, F)
+    ->  maplist(instance_feature(MF, Eps), F0, F)
     ;   F = F0
     ).
 
-instance_feature(MF, Tol, MinE, F0, F) :-
+instance_feature(MF, Eps, F0, F) :-
     F0 =.. [N, _, _],
     M =.. [N, X],
     memberchk(M, MF),
     !,
-    E is max(MinE, Tol * abs(X)),
+    instance_epsilon(Eps, N, X, E),
     F =.. [N, X, E].
-instance_feature(_, _, _, F, F).
+instance_feature(_, _, F, F).
+
+% instance_epsilon(+Eps, +Feature, +Value, -E): given(Tol, Min): max(Min, Tol |Value|);
+% learned: the floors of domus::LearnParams (min_height_eps_m, min_height_dev_eps_m,
+% min_area_eps_m2 and min_area_eps_frac).
+instance_epsilon(given(Tol, Min), _, X, E) :-
+    E is max(Min, Tol * abs(X)).
+instance_epsilon(learned, N, X, E) :-
+    (   N == height -> E = 0.02
+    ;   N == height_dev -> E = 0.01
+    ;   E is max(0.01, 0.15 * abs(X))                 % area
+    ).
 
 %!  domus_write_model(+Name, +File) is det.
 %
 %   Writes loaded model Name to File in the model file format (so that it is
-%   loaded again by domus_load_models/1).
+%   loaded again by domus_load_models/1).  A File that exists is replaced
+%   only when it is a model file of Name alone (a new version of it).
+%
+%   @error permission_error(replace, model_file, Abs) if File exists and is
+%   not a model file of Name alone (another model's, or no model file).
+%   @error existence_error(directory, Dir), permission_error(open,
+%   source_sink, Abs) if File cannot be written.
 
 domus_write_model(Name, File) :-
     must_be(atom, Name),
@@ -910,7 +969,7 @@ domus_write_model(Name, File) :-
     ->  true
     ;   existence_error(domus_model, Name)
     ),
-    check_model_output(File, domus_write_model/2),
+    check_model_output(File, Name, domus_write_model/2),
     setup_call_cleanup(
         open(File, write, S),
         ( format(S, "% Model ~q, written by domus_write_model/2.~n~n", [Name]),

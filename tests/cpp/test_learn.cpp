@@ -393,6 +393,28 @@ TEST(LearnCli, FromAMesh) {
   for (const auto& fu : j["furniture"])
     if (fu["class"] == "coffee" && fu["score"].get<double>() >= 0.9) found = true;
   EXPECT_TRUE(found) << j.dump();
+
+  // -o replaces a model file of the same model (a new version), not another model's file nor a
+  // file that is no model (both were replaced without a word), unless --force; refused before
+  // the learning
+  const std::string text_before = domus::test::read_bytes(out);
+  CliRun again = run("learn other --mesh " + mesh + " --mesh-views 2 -o " + out + " -q");
+  EXPECT_EQ(again.code, 2) << again.err;
+  EXPECT_NE(again.err.find("exists and holds model coffee"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+  EXPECT_EQ(domus::test::read_bytes(out), text_before);
+  const std::string notes = (dir / "notes.pl").string();
+  std::ofstream(notes) << "% my notes\n";
+  again = run("learn notes --mesh " + mesh + " --mesh-views 2 -o " + notes + " -q");
+  EXPECT_EQ(again.code, 2) << again.err;
+  EXPECT_NE(again.err.find("exists and is not a model file"), std::string::npos) << again.err;
+  EXPECT_EQ(domus::test::read_bytes(notes), "% my notes\n");
+  again = run("learn notes --mesh " + mesh + " --mesh-views 2 -o " + notes + " -q --force");
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(domus::test::read_bytes(notes).find("main(notes, top)."), std::string::npos);
+  again = run("learn coffee --mesh " + mesh + " --mesh-views 2 -o " + out + " -q");
+  EXPECT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(domus::test::read_bytes(out), text_before);  // 2 views instead of 6
 }
 
 TEST(LearnCli, BadInput) {

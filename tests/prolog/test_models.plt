@@ -287,13 +287,31 @@ test(instance_model, [nondet]) :-
     domus_instance_model(chair, my_chair, [seat-[height(0.47), area(0.20)]], []),
     domus_model_property(my_chair, kind(instance)),
     domus_model_vertex(my_chair, seat, horizontal, seat, F, _),
-    memberchk(height(0.47, E), F), abs(E - 0.0705) < 1e-9,
-    memberchk(area(0.2, EA), F), abs(EA - 0.03) < 1e-9,
+    memberchk(height(0.47, E), F), abs(E - 0.02) < 1e-9,      % a learned model's floors:
+    memberchk(area(0.2, EA), F), abs(EA - 0.03) < 1e-9,       % tighter than chair's 0.04, 0.10
+    memberchk(height_dev(0.01, 0.01), F),                     % not measured: the category's
     tmp_path('my_chair.pl', Out),
     domus_write_model(my_chair, Out),
     domus_unload_model(my_chair),
     domus_load_model_file(Out),
     domus_model_vertex(my_chair, seat, _, _, F2, _), F2 == F,
+    % a new version of it replaces the file; another model does not, nor does it replace a
+    % file that is no model file
+    domus_instance_model(chair, my_chair, [seat-[height(0.48)]], [tolerance(0.1), file(Out)]),
+    domus_unload_model(my_chair),
+    domus_load_model_file(Out),
+    domus_model_vertex(my_chair, seat, _, _, F3, _),
+    assertion(memberchk(height(0.48, 0.048), F3)),
+    size_file(Out, Size),
+    catch(domus_instance_model(chair, other_chair, [], [file(Out)]), E1, true),
+    assertion(subsumes_term(error(permission_error(replace, model_file, _), context(domus_instance_model/4, _)), E1)),
+    assertion(\+ domus_model(other_chair)),
+    assertion(size_file(Out, Size)),
+    tmp_path('notes.txt', Notes),
+    setup_call_cleanup(open(Notes, write, S), format(S, "my notes~n", []), close(S)),
+    catch(domus_write_model(my_chair, Notes), E2, true),
+    assertion(subsumes_term(error(permission_error(replace, model_file, _), context(domus_write_model/2, _)), E2)),
+    read_file_to_string(Notes, Text, []), assertion(Text == "my notes\n"),
     domus_unload_model(my_chair).
 % Everything is checked before the instance is stored: nothing is stored after an error, and a
 % category model is never replaced.

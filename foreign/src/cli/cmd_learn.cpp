@@ -91,6 +91,9 @@ class LearnCommand : public Command {
     for (auto* o : {mv, ms, mh, md, seed}) o->needs(mesh);
     my->needs(mesh);
     mesh->excludes(tr);
+    sub->add_flag("--force", force_,
+                  "Replace OUT even when it holds another model than NAME or is no model file (by default "
+                  "only a model file of NAME alone is replaced)");
     sub->add_flag("-q,--quiet", quiet_, "No progress on stderr (warnings and errors only)");
     sub->add_option("--save-merged", merged_out_, "Also write the merged, downsampled cloud (PCD, merged frame)");
     sub->add_option("--render", render_out_,
@@ -127,6 +130,7 @@ class LearnCommand : public Command {
     lp_.pipeline.camera_pitch_deg = pitch_deg_;
     if (camera_height_m_ && !pitch_deg_) lp_.pipeline.camera_pitch_deg = 0.0;
     validate(lp_);
+    check_before_learning();
 
     auto progress = [this](const std::string& s) {
       if (!quiet_) std::cerr << "domus learn: " << s << std::endl;
@@ -201,6 +205,38 @@ class LearnCommand : public Command {
   }
 
  private:
+  // What can be refused before the (seconds-long) learning: an unknown --category, and an OUT
+  // that is not a model file of NAME alone (a hand-written model, another learned one: it
+  // was replaced without a word) unless --force.
+  void check_before_learning() const {
+    kb::KnowledgeBase& kb = cli_knowledge_base();
+    {
+      StdoutToStderr guard;
+      kb.once("use_module(library(domus_models))");
+    }
+    if (!category_.empty() &&
+        !kb.once("domus_models:domus_model_property(" + quoted(category_) + ", kind(category))"))
+      throw Error(ErrorKind::domain,
+                  "--category " + category_ + ": no such category model (the shipped ones are dining_table, chair, "
+                  "couch, centre_table, bed, chest_of_drawers)",
+                  category_);
+    if (fs::path(output_).extension() != ".pl")
+      warn("-o " + output_ + " does not end in .pl: `detect --models DIR` reads only the .pl files of DIR");
+    if (force_ || !fs::exists(output_)) return;
+    const auto held = kb.once("domus_models:file_models(" + quoted(output_) + ", Names)");
+    std::vector<std::string> names;
+    if (held)
+      for (const kb::Value& v : (*held)["Names"].as_list()) names.push_back(v.as_atom());
+    if (names.size() == 1 && names[0] == name_) return;  // a new version of the model it holds
+    std::string what = "is not a model file";
+    if (!names.empty()) {
+      what = "holds model";
+      for (std::size_t i = 0; i < names.size(); ++i) what += (i ? ", " : " ") + names[i];
+    }
+    throw UsageError("-o " + output_ + " exists and " + what + ": learn replaces only a model file of " + name_ +
+                     " alone (a new version of it); choose another file, or --force to replace it");
+  }
+
   // Loads FILE through library(domus_models) (the model checker) in this process's knowledge
   // base; a fault is a domus::Error(format) with the checker's message.
   void check_model_file(const std::string& file) const {
@@ -208,12 +244,6 @@ class LearnCommand : public Command {
     kb::KnowledgeBase& kb = cli_knowledge_base();
     try {
       kb.once("use_module(library(domus_models))");
-      if (!category_.empty() &&
-          !kb.once("domus_models:domus_model_property(" + quoted(category_) + ", kind(category))"))
-        throw Error(ErrorKind::domain,
-                    "--category " + category_ + ": no such category model (the shipped ones are dining_table, chair, "
-                    "couch, centre_table, bed, chest_of_drawers)",
-                    category_);
       if (kb.once("domus_models:domus_model(" + quoted(name_) + ")"))
         warn("a model named " + name_ + " is already loaded (shipped in models/?): loading " + output_ +
              " beside it replaces it");
@@ -232,7 +262,7 @@ class LearnCommand : public Command {
   std::string frame_ = "auto";
   std::optional<double> camera_height_m_, pitch_deg_;
   std::vector<std::string> params_;
-  bool y_up_ = false, quiet_ = false;
+  bool y_up_ = false, quiet_ = false, force_ = false;
   std::string merged_out_;
   std::string render_out_;
   LearnParams lp_;
