@@ -82,6 +82,25 @@ edge(desk, top, side).
     for (const auto& c : f["candidates"])
       if (c["class"] == "desk") desk = true;
   EXPECT_TRUE(desk) << r.out;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;  // a new name replaces nothing
+}
+
+// A --models file that replaces a shipped model (same name) says so: a one-leg `chair` there
+// made both of office1's chairs unknown without a word. So does a directory with no model file.
+TEST(DetectCli, ReplacedModelsAndEmptyDirectoriesAreWarnedAbout) {
+  const fs::path dir = temp_dir("replace");
+  std::ofstream(dir / "my_chair.pl") << R"(model(chair, [kind(category)]).
+main(chair, seat).
+vertex(chair, seat, horizontal, seat, [height(0.46, 0.04), height_dev(0.01, 0.01), area(0.18, 0.10)], [faces(up)]).
+)";
+  const fs::path empty = temp_dir("nomodels");
+  const CliRun r = run("detect " + office1() + " --json --models " + dir.string() + " --models " + empty.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("domus: warning: model chair of " + (dir / "my_chair.pl").string() + " replaces the one of "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("models/chair.pl"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--models " + empty.string() + " holds no .pl model file"), std::string::npos) << r.err;
 }
 
 TEST(DetectCli, BadModelFile) {
