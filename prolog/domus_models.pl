@@ -166,7 +166,8 @@ domus_load_models(Dir) :-
 %       height_dev/2, area/2, center/4 and max_width/1 (a misspelt name);
 %     - missing_feature(V, Name), bad_feature(V, Term) (a value that is not a
 %       finite number within 1e6, or a negative epsilon, deviation or area),
-%       duplicate_feature(V, Name), duplicate_placement(V, Name) (a feature
+%       height_not_metres(V, H) (a height outside 0-3 m: in cm, or below the
+%       floor), duplicate_feature(V, Name), duplicate_placement(V, Name) (a feature
 %       or placement given twice: only the first would be used);
 %     - bad_placement(V, Term), unknown_opposite(V, O),
 %       asymmetric_opposites(V, O) (V lists O but O does not list V),
@@ -285,7 +286,9 @@ check_model_terms(File, Terms, PI, model(Name, Props, Main, Vertices, Edges, Wei
     check_edges(File, Name, Vertices, Edges, PI),
     check_connected(File, Name, Main, Vertices, Edges, PI),
     check_opposites(File, Name, Vertices, PI),
-    check_weights(File, Name, model(Name, Props, Main, Vertices, Edges, []), Weights, PI).
+    check_weights(File, Name, model(Name, Props, Main, Vertices, Edges, []), Weights, PI),
+    forall(( member(vertex(V, horizontal, _, _, _), Vertices), V \== Main ),
+           print_message(warning, domus_model_warning(File, Name, second_horizontal(V)))).
 
 % check_kind(+File, +Name, +Props, +PI): at most one kind(K), K category or instance, and at
 % most one category(C), C an atom, only in an instance model and not the model itself.  A
@@ -400,6 +403,8 @@ check_feature(File, Name, V, F, PI) :-
     ->  fault(File, Name, bad_feature(V, F), PI)
     ;   \+ ( callable(F), functor(F, FN0, _), memberchk(FN0, [height, height_dev, area, center, max_width]) )
     ->  fault(File, Name, unknown_feature(V, F), PI)      % a misspelt name: heigth(0.5, 0.1)
+    ;   F = height(Val, _), number(Val), Val =:= Val, \+ ( Val >= 0, Val =< 3.0 )
+    ->  fault(File, Name, height_not_metres(V, Val), PI)  % height(80, 10): centimetres
     ;   F =.. [FN, Val, Eps],
         memberchk(FN, [height, height_dev, area]),
         finite(Val), finite(Eps), Eps >= 0,
@@ -1017,6 +1022,7 @@ fault_text(duplicate_feature(V, F), T) :- format(string(T), "vertex ~q gives fea
 fault_text(duplicate_placement(V, P), T) :- format(string(T), "vertex ~q gives placement ~w twice (only the first would be used)", [V, P]).
 fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks feature ~w(Value, Epsilon)", [V, F]).
 fault_text(unknown_feature(V, F), T) :- format(string(T), "vertex ~q has unknown feature ~q (the features are height(Value, Eps), height_dev(Value, Eps), area(Value, Eps), center(X, Y, Z, Eps) and max_width(W))", [V, F]).
+fault_text(height_not_metres(V, H), T) :- format(string(T), "vertex ~q has height ~w, not a height above the floor in metres (0 to 3 m; was it in cm?)", [V, H]).
 fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers within 1e6, epsilon >= 0, height_dev and area >= 0, max_width > 0)", [V, F]).
 fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), front(long_side|short_side|any), opposites(List))", [V, P]).
 fault_text(unknown_opposite(V, O), T) :- format(string(T), "vertex ~q lists opposite ~q, which is not a vertex", [V, O]).
@@ -1037,6 +1043,10 @@ fault_text(weights_vertices(View, Vs), T) :- format(string(T), "weights of view 
 prolog:message(error(domain_error(domus_model, model_fault(File, Model, Fault)), _)) -->
     { fault_text(Fault, Text) },
     [ 'domus model ~w in ~w: ~w'-[Model, File, Text] ].
+prolog:message(domus_model_warning(File, Model, second_horizontal(V))) -->
+    [ 'domus model ~w in ~w: vertex ~q is a second horizontal plane; the recognition''s scene \c
+       graph holds no horizontal component but the main plane (docs/models.md §3), so it is \c
+       never matched, and its weight lowers every score of the views that show it'-[Model, File, V] ].
 
                  /*******************************
                  *        DEFAULT MODELS        *

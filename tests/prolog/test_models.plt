@@ -147,7 +147,32 @@ test(negative_epsilon) :-
     fault_of(B, bad_feature(top, height(0.6, -0.05))).
 test(huge_height) :-                      % finite, but no measurement
     good_text(T), replace(T, "height(0.6, 0.05)", "height(1.0e29, 0.05)", B),
-    fault_of(B, bad_feature(top, height(1.0e29, 0.05))).
+    fault_of(B, height_not_metres(top, 1.0e29)).
+% Heights are metres above the floor (areas may be in other units): a height in cm, or below the
+% floor, loaded and could never match anything.
+test(height_in_centimetres) :-
+    good_text(T), replace(T, "height(0.6, 0.05)", "height(60, 5)", B),
+    fault_of(B, height_not_metres(top, 60)).
+test(height_below_the_floor) :-
+    good_text(T), replace(T, "height(0.6, 0.05)", "height(-0.6, 0.05)", B),
+    fault_of(B, height_not_metres(top, -0.6)).
+test(nan_height) :-
+    good_text(T), replace(T, "height(0.6, 0.05)", "height(nan, 0.05)", B),
+    fault_of(B, bad_feature(top, height(nan, 0.05))).
+% A second horizontal vertex loads, with a warning: it is never matched.
+test(second_horizontal_vertex_is_warned_about) :-
+    good_text(T),
+    string_concat(T, "vertex(stool, shelf, horizontal, shelf, [height(0.3, 0.05), height_dev(0.01, 0.01), area(0.1, 0.05)], []).\nedge(stool, top, shelf).\n", B),
+    write_model('shelf.pl', B, Path),
+    setup_call_cleanup(
+        asserta((user:thread_message_hook(domus_model_warning(_, M, W), warning, _) :- assertz(seen_warning(M, W))), Ref),
+        domus_load_model_file(Path),
+        erase(Ref)),
+    assertion(seen_warning(stool, second_horizontal(shelf))),
+    assertion(domus_model_vertex(stool, shelf, horizontal, _, _, _)),
+    domus_unload_model(stool).
+
+:- dynamic seen_warning/2.
 test(no_model) :-
     fault_of("main(stool, top).\n", no_model).
 test(unknown_fact) :-
