@@ -108,7 +108,8 @@ domus_load_models(Dir) :-
     (   exists_directory(Dir)
     ->  true
     ;   (   access_file(Dir, exist)
-        ->  format(string(Msg), "~w is not a directory of models", [Dir])
+        ->  format(string(Msg), "~w is a file, not a directory of models: \c
+                                 domus_load_model_file/1 loads one model file", [Dir])
         ;   format(string(Msg), "no such model directory: ~w", [Dir])
         ),
         throw(error(existence_error(directory, Dir), context(domus_load_models/1, Msg)))
@@ -169,7 +170,8 @@ domus_load_models(Dir) :-
 %       height_not_metres(V, H) (a height outside 0-3 m: in cm, or below the
 %       floor), duplicate_feature(V, Name), duplicate_placement(V, Name) (a feature
 %       or placement given twice: only the first would be used);
-%     - bad_placement(V, Term), unknown_opposite(V, O),
+%     - bad_placement(V, Term), placement_not_list(V, Term),
+%       unknown_opposite(V, O),
 %       asymmetric_opposites(V, O) (V lists O but O does not list V),
 %       opposites_same_side(V, O), opposites_seen_together(V, O) (one of
 %       them faces up or any side, so a view would show both);
@@ -380,7 +382,7 @@ check_vertex(File, Name, V, Type, Role, Features, Placement, PI) :-
            )),
     (   is_list(Placement)
     ->  true
-    ;   fault(File, Name, bad_placement(V, Placement), PI)
+    ;   fault(File, Name, placement_not_list(V, Placement), PI)
     ),
     forall(member(P, Placement), check_placement(File, Name, V, P, PI)),
     (   repeated_name(Features, FN)
@@ -778,7 +780,8 @@ domus_instance_model(Category, Name, Measured, Options) :-
     ),
     (   domus_model_term(Category, model(_, Props0, Main, Vs0, Edges, _))
     ->  true
-    ;   existence_error(domus_model, Category)
+    ;   format(string(MsgC), "no model ~q is loaded (domus_model(M) lists them)", [Category]),
+        throw(error(existence_error(domus_model, Category), context(domus_instance_model/4, MsgC)))
     ),
     (   m_model(Name, NameProps, _),
         \+ memberchk(kind(instance), NameProps)
@@ -854,7 +857,8 @@ check_measured(Category, Vertices, Entry) :-
            ->  (   var(X)
                ->  instantiation_error(X)
                ;   \+ number(X)
-               ->  throw(error(type_error(number, X), context(PI, N)))
+               ->  format(string(Msg), "~w of vertex ~q is a number [m or m^2]", [N, V]),
+                   throw(error(type_error(number, X), context(PI, Msg)))
                ;   finite(X), ( N == height -> true ; X >= 0 )
                ->  true
                ;   format(string(Msg), "~w of ~q is a finite number within 1e6, not negative but for a height",
@@ -1024,6 +1028,7 @@ fault_text(missing_feature(V, F), T) :- format(string(T), "vertex ~q lacks featu
 fault_text(unknown_feature(V, F), T) :- format(string(T), "vertex ~q has unknown feature ~q (the features are height(Value, Eps), height_dev(Value, Eps), area(Value, Eps), center(X, Y, Z, Eps) and max_width(W))", [V, F]).
 fault_text(height_not_metres(V, H), T) :- format(string(T), "vertex ~q has height ~w, not a height above the floor in metres (0 to 3 m; was it in cm?)", [V, H]).
 fault_text(bad_feature(V, F), T) :- format(string(T), "vertex ~q has bad feature ~q (finite numbers within 1e6, epsilon >= 0, height_dev and area >= 0, max_width > 0)", [V, F]).
+fault_text(placement_not_list(V, P), T) :- format(string(T), "vertex ~q has placement ~q, which is not a list (e.g. [~q])", [V, P, P]).
 fault_text(bad_placement(V, P), T) :- format(string(T), "vertex ~q has bad placement ~q (faces(front|back|left|right|up|any), at(front|back|left|right|centre), relation(above|below|across|rising|under|touching), front(long_side|short_side|any), opposites(List))", [V, P]).
 fault_text(unknown_opposite(V, O), T) :- format(string(T), "vertex ~q lists opposite ~q, which is not a vertex", [V, O]).
 fault_text(asymmetric_opposites(V, O), T) :- format(string(T), "vertex ~q lists ~q as opposite but ~q does not list ~q", [V, O, O, V]).

@@ -388,7 +388,8 @@ agent_posture(robot,  sitting, [heights(0.30, 0.60), min_area(0.10)]).
 %
 %   @error instantiation_error if Agent is unbound; type_error(atom, Agent).
 %   @error existence_error(agent_posture, Agent-Posture) when no
-%   agent_posture/3 fact is about Agent.
+%   agent_posture/3 fact is about Agent.  An Agent with facts for other
+%   postures only has no answer (can_lie(robot, F, P) fails).
 %   @error domain_error(agent_posture, agent_posture(Agent, Posture, Req))
 %   for a fact whose requirements are not [heights(Min, Max), min_area(A)]
 %   as agent_posture/3 describes.
@@ -408,12 +409,15 @@ can_lie(Agent, Furniture, Point) :-
 posture_answers(Agent, Posture, Furniture, Point) :-
     posture_query(Posture, PI),
     in_context(PI, [], must_be(atom, Agent)),
-    (   agent_posture(Agent, Posture, _)
+    (   agent_posture(Agent, _, _)
     ->  true
-    ;   throw(error(existence_error(agent_posture, Agent-Posture),
-                    context(PI, "no agent_posture/3 for this agent")))
+    ;   findall(A, agent_posture(A, _, _), As0), sort(As0, As),
+        atomic_list_concat(As, ', ', Known),
+        format(string(Msg), "no agent_posture/3 fact is about agent ~q (known: ~w)", [Agent, Known]),
+        throw(error(existence_error(agent_posture, Agent-Posture), context(PI, Msg)))
     ),
     forall(agent_posture(Agent, Posture, Req), check_posture(Agent, Posture, Req)),
+    agent_posture(Agent, Posture, _),     % an agent without this posture (a robot lying): no answer
     findall(D-(F-P), ( posture_why(Agent, Posture, F, P, _), robot_distance(P, D) ), L0),
     keysort(L0, L),
     member(_-(Furniture-Point), L).

@@ -381,7 +381,12 @@ domus_instance_from_furniture(Furniture, Name, Options) :-
     check_furniture(Furniture, domus_instance_from_furniture/3),
     Furniture = furniture(_, Class, _, Props),
     must_be(atom, Class),
-    (   Class == unknown -> domain_error(recognised_furniture, unknown) ; true ),
+    (   Class == unknown
+    ->  throw(error(domain_error(recognised_furniture, Furniture),
+                    context(domus_instance_from_furniture/3,
+                            "the furniture was not recognised (class unknown): an instance model needs its class")))
+    ;   true
+    ),
     (   memberchk(matches(Ms), Props), is_list(Ms),
         memberchk(components(Cs), Props), is_list(Cs)
     ->  true

@@ -682,6 +682,9 @@ cloud_format(Search, Ext) :-
     (   member(K=_, Search), \+ memberchk(K, [format, map_from_base])
     ->  format(string(MsgK), "unknown parameter ~w (known: format, map_from_base)", [K]),
         http_error(400, bad_request, MsgK)
+    ;   select(K=_, Search, Rest), memberchk(K=_, Rest)   % which one counts would be a guess
+    ->  format(string(MsgK), "parameter ~w is given twice", [K]),
+        http_error(400, bad_request, MsgK)
     ;   true
     ),
     (   memberchk(format=F0, Search)
@@ -697,14 +700,21 @@ cloud_format(Search, Ext) :-
 pose_param(Search, Pose) :-
     (   memberchk(map_from_base=Text, Search)
     ->  split_string(Text, ",", " ", Parts),
-        (   length(Parts, 16),
-            catch(maplist(string_number, Parts, Pose), _, fail)
-        ->  true
-        ;   http_error(400, bad_request,
-                       "map_from_base must be 16 comma-separated numbers (row-major 4x4)")
+        length(Parts, Count),
+        (   Count =\= 16
+        ->  format(string(Msg), "map_from_base has ~d values, not 16 comma-separated numbers (row-major 4x4)",
+                   [Count]),
+            http_error(400, bad_request, Msg)
+        ;   nth1(I, Parts, P), \+ finite_number_string(P)
+        ->  format(string(Msg), "map_from_base value ~d ('~s') is not a finite number", [I, P]),
+            http_error(400, bad_request, Msg)
+        ;   maplist([S, N]>>number_string(N, S), Parts, Pose)
         )
     ;   Pose = identity
     ).
 
-string_number(S, N) :-
-    number_string(N, S).
+% finite_number_string(+S): S is the text of a finite number (not nan, inf, 1e400).
+finite_number_string(S) :-
+    catch(number_string(N, S), _, fail),
+    float(N) =:= float(N),
+    abs(N) < inf.

@@ -156,6 +156,15 @@ TEST_F(AskCli, GoalsWithoutScene) {
     EXPECT_EQ(r.out, a.out) << a.args;
     EXPECT_EQ(r.err, a.err) << a.args;
   }
+  {  // a --scene that gave no furniture (the tutorial frame's chair and chest are not
+     // recognised): the hint says so, where it said nothing
+    const std::string tutorial = std::string(DOMUS_SOURCE_DIR) + "/data/pcl/region_growing_rgb_tutorial.pcd";
+    const Outcome r = run_domus(dir_, "ask 'place_for(glass, S, P)' --scene " + tutorial);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(r.out, "false.\n");
+    EXPECT_EQ(r.err, "domus: warning: no solution: the world map is empty (the --scene frame " + tutorial +
+                         " gave no recognised furniture)\n");
+  }
   // text that closes a bracket it did not open is a syntax error
   Outcome r = run_domus(dir_, "ask 'true), (fail'");
   EXPECT_EQ(r.code, 2) << r.err;

@@ -753,9 +753,12 @@ test(explain_unbound_goal, [setup(table_map)]) :-
     R = reach(0.8, 0.8),                                        % as the settings: Min < Max
     raises(place_for(glass, _, _, [R]), error(domain_error(reach, R), _)).
 
+% An unknown agent is an error naming the query; a known agent without the posture (the robot
+% does not lie down) has no answer: it was an existence error saying "robot-lying does not exist".
 test(can_lie_names_itself, [setup(table_map)]) :-
-    raises(can_lie(robot, _, _),
-           error(existence_error(agent_posture, robot-lying), context(can_lie/3, _))).
+    raises(can_lie(dog, _, _),
+           error(existence_error(agent_posture, dog-lying), context(can_lie/3, _))),
+    assertion(\+ can_lie(robot, _, _)).
 
 % An agent_posture/3 fact added by a user is checked when used (it gave type_error(evaluable,
 % a/0) from >=/2, or no answer at all for a missing min_area).

@@ -351,7 +351,14 @@ test(perceive_bad_requests) :-
     directory_file_path(Root, 'data/pcl/office1.pcd', Cloud),
     request(post, '/perceive', file(Cloud), 400, J1),                     % no format
     assertion(sub_string(J1.message, _, _, _, "format")),
-    request(post, '/perceive?format=pcd&map_from_base=1,2,3', file(Cloud), 400, _),
+    request(post, '/perceive?format=pcd&map_from_base=1,2,3', file(Cloud), 400, J0),
+    assertion(J0.message == "map_from_base has 3 values, not 16 comma-separated numbers (row-major 4x4)"),
+    request(post, '/perceive?format=pcd&map_from_base=1,0,0,nan,0,1,0,0,0,0,1,0,0,0,0,1', file(Cloud), 400, J4),
+    assertion(J4.message == "map_from_base value 4 ('nan') is not a finite number"),
+    request(post, '/perceive?format=pcd&map_from_base=1,0,0,1e400,0,1,0,0,0,0,1,0,0,0,0,1', file(Cloud), 400, J5),
+    assertion(J5.message == "map_from_base value 4 ('1e400') is not a finite number"),
+    request(post, '/perceive?format=pcd&format=ply', file(Cloud), 400, J6),  % which one counts?
+    assertion(J6.message == "parameter format is given twice"),
     request(post, '/perceive?format=pcd&pose=1,2,0', file(Cloud), 400, J2),   % was ignored
     assertion(sub_string(J2.message, _, _, _, "unknown parameter pose")),
     request(post, '/perceive?format=pcd', "not a cloud", Status, J3),     % corrupt file

@@ -237,13 +237,16 @@ class AskCommand : public Command {
                                        ask_for)
                               : kb.ask(goal, ask_for);
         // A query about the world (a predicate of library(domus_queries) or library(domus_map)
-        // in the goal) without an answer, on a map that nothing could have filled: said, as a
-        // hint, on stderr.
-        if (solutions.empty() && !have_scene && map_.empty() && files_.empty() &&
+        // in the goal) without an answer, on an empty map: said, as a hint, on stderr, with
+        // why the map is empty.
+        if (solutions.empty() &&
             kb.once("term_string(T, " + quoted(goal) + "), sub_term(S, T), callable(S), functor(S, N, A), " +
                     "member(M, [domus_queries, domus_map]), module_property(M, exports(E)), memberchk(N/A, E), " +
                     "\\+ domus_map:map_instance(_, _, _)"))
-          warn("no solution: the world map is empty (no --scene, --map or --load gave it furniture)");
+          warn("no solution: the world map is empty (" +
+               (have_scene ? "the --scene frame " + args_.cloud + " gave no recognised furniture"
+                           : std::string("no --scene, --map or --load gave it furniture")) +
+               ")");
         // closes the journal and releases its lock (the embedded Prolog runs no at_halt hooks)
         if (!map_.empty()) kb.once("domus_map:map_detach");
       } catch (const kb::PrologError& e) {

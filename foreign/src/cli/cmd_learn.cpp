@@ -244,9 +244,11 @@ class LearnCommand : public Command {
     kb::KnowledgeBase& kb = cli_knowledge_base();
     try {
       kb.once("use_module(library(domus_models))");
-      if (kb.once("domus_models:domus_model(" + quoted(name_) + ")"))
-        warn("a model named " + name_ + " is already loaded (shipped in models/?): loading " + output_ +
-             " beside it replaces it");
+      if (const auto loaded = kb.once("domus_models:domus_model_property(" + quoted(name_) + ", file(F))")) {
+        const kb::Value& f = (*loaded)["F"];
+        warn("a model named " + name_ + " is already loaded (from " + (f.is_atom() ? f.as_atom() : f.to_text()) +
+             "): loading " + output_ + " beside it replaces it");
+      }
       kb.once("domus_models:domus_load_model_file(" + quoted(file) + ")");
     } catch (const kb::PrologError& e) {
       throw Error(ErrorKind::format, std::string("the learned model does not pass the model checker: ") + e.what(), file);
