@@ -57,18 +57,24 @@ domus_serve:map_json(JSON) :-
 %   The world map as a JSON term (library(http/json) classic form):
 %
 %   ```
-%   {"observations": N, "robot": [x, y, z] | null,
+%   {"observations": N, "robot": [x, y, z] | null, "robot_yaw": rad | null,
 %    "instances": [{"id", "class", "status", "position": [x, y, z], "yaw",
 %                   "observations", "surfaces": [{"id", "role", "height", "area",
 %                                                 "flat_dev", "supporting", "free_area"}]}]}
 %   ```
 %
-%   Positions in the map frame [m], yaw [rad], areas [m^2]; free_area is
+%   Positions in the map frame [m], yaw [rad] (robot_yaw: of its base's x
+%   axis, at the latest observation), areas [m^2]; free_area is
 %   null for a surface perceived without its cloud.
 
-kb_map_json(json([observations=N, robot=Robot, instances=Is])) :-
+kb_map_json(json([observations=N, robot=Robot, robot_yaw=RobotYaw, instances=Is])) :-
     (   map_last_observation(N0) -> N = N0 ; N = 0 ),
     (   map_robot_position(point(X, Y, Z)) -> Robot = [X, Y, Z] ; Robot = @(null) ),
+    (   map_observation(N, Props),
+        memberchk(map_from_base([R11, _, _, _, R21|_]), Props)
+    ->  RobotYaw is atan2(R21, R11)          % base x in the map frame
+    ;   RobotYaw = @(null)
+    ),
     findall(I, map_instance(I, _, _), Ids0),
     sort(Ids0, Ids),
     maplist(instance_json, Ids, Is).

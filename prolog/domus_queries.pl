@@ -590,9 +590,10 @@ check_radius(R, PI) :-
 
 %!  furniture_in_region(+Region, -Instance) is nondet.
 %
-%   Instance's position lies in Region, `box(X0, Y0, X1, Y1)` or
-%   `polygon([X-Y, ...])` (at least three vertices) on the floor plane of
-%   the map frame [m].
+%   Instance (present or missing, as for furniture_near/4) has its position
+%   in Region, `box(X0, Y0, X1, Y1)` (two opposite corners, in either
+%   order) or `polygon([X-Y, ...])` (at least three vertices) on the floor
+%   plane of the map frame [m].
 %
 %   @error instantiation_error if Region, a vertex or a coordinate is
 %   unbound.

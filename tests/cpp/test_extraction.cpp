@@ -379,7 +379,8 @@ TEST(TwoTables, EqualAreasAreNumberedByPosition) {
 // A bare wall 4.6 m away, seen by the simulated Kinect (depth steps of about 6 cm there): each
 // step moves the wall's points along their rays, so some floor cells hold a few centimetres of
 // the wall's height and nothing just above or below, and a band of the height histogram takes
-// them for a "horizontal plane" along the wall: 13 of them above 0.2 m without the test. With
+// them for a "horizontal plane" along the wall: 10 of them above 0.2 m without the test (13 when
+// it was written). With
 // steep_min_share such clusters, whose cells and their neighbours along the line of sight hold
 // the wall's other heights, are no planes. (The strip at the floor cut, the wall's foot, has no
 // points below it and stays: docs/extraction.md §2.)

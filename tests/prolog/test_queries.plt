@@ -534,6 +534,7 @@ test(map_json_and_service_questions, [setup((fresh, office_session))]) :-
     memberchk(instances=Is, Pairs),
     findall(Id-Class, ( member(json(I), Is), memberchk(id=Id, I), memberchk(class=Class, I) ), L),
     assertion(L == [chair_1-chair, dining_table_1-dining_table]),
+    memberchk(robot_yaw=Yaw, Pairs), assertion(Yaw =:= 0),       % the office frame's identity pose
     assertion(domus_serve:question(place_for(_, _, _))),
     assertion(\+ domus_serve:question(perceive(_, _, _))),
     assertion(domus_serve:place_for(glass, dining_table_1, _)).

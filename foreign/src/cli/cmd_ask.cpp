@@ -146,7 +146,8 @@ class AskCommand : public Command {
         ->excludes(sub->get_option("--cloud"));
     sub->add_option("--pose", pose_, "Robot pose map <- base: X,Y,YAW [m, m, rad] or 16 numbers row-major")
         ->delimiter(',')
-        ->expected(1, 16);
+        ->expected(1, 16)
+        ->type_name("X,Y,YAW|16 NUMBERS");
     sub->add_option("--map", map_, "World map journal to attach (created if missing; updated by --scene)");
     sub->add_option("--load", files_, "Extra Prolog file to load first (repeatable)");
     sub->add_option("--ontology", ontologies_, "Extra ontology file (Turtle/RDF) to load (repeatable)");

@@ -36,7 +36,7 @@ class EvalCommand : public Command {
     sub->add_flag("--json", json_, "Print one JSON object (and nothing else) on stdout");
     sub->add_flag("--errors", errors_, "Also list every piece not recognised and every extra detection");
     sub->add_flag("-q,--quiet", quiet_, "No progress on stderr");
-    sub->add_option("--param", params_, "Extraction parameter name=value (repeatable)")
+    sub->add_option("--param", params_, "Extraction or levelling parameter name=value (repeatable)")
         ->expected(1)
         ->allow_extra_args(false)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

@@ -57,7 +57,9 @@ class ServeCommand : public Command {
         "Example:\n  domus serve --port 8080 &\n"
         "  curl -s --data-binary @data/pcl/office1.pcd 'http://127.0.0.1:8080/perceive?format=pcd'\n"
         "  curl -s -d '{\"query\": \"place_for(glass, S, P)\"}' http://127.0.0.1:8080/ask\n"
-        "Only goals of the questions declared with domus_serve:question/1 are answered (others: 403).");
+        "Only goals of the questions declared with domus_serve:question/1 are answered (others: 403).\n"
+        "Exit codes: 0 stopped by SIGTERM, SIGINT or SIGHUP (the map detached), 1 the service did not start\n"
+        "(the port taken, a bad --map or --load file), 2 usage error.");
     return sub;
   }
 
