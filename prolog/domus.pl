@@ -757,7 +757,8 @@ check_value(oneof(Values), _, _, Name, Value, PI) :-
     ),
     (   memberchk(Value, Values)
     ->  true
-    ;   format(string(Msg), "option ~w needs one of ~w", [Name, Values]),
+    ;   atomic_list_concat(Values, ', ', Known),
+        format(string(Msg), "option ~w needs one of ~w, not ~q", [Name, Known, Value]),
         throw(error(domain_error(Name, Value), context(PI, Msg)))
     ).
 check_value(transform, _, _, Name, Value, PI) :-

@@ -1226,12 +1226,18 @@ map_changes_since(G0, Instances) :-
 domus_embed:load_map(File) :-
     map_attach(File).
 
-:- multifile domus_serve:perceive/2.
-:- dynamic domus_serve:perceive/2.
+:- multifile domus_serve:perceive/2, domus_serve:perceive/3.
+:- dynamic domus_serve:perceive/2, domus_serve:perceive/3.
 domus_serve:perceive(File, MapFromBase) :-
+    domus_serve:perceive(File, MapFromBase, [load([]), scene([])]).
+% Options: load(LoadOptions) of domus_load_cloud/3 (a depth PNG's intrinsics and encoding),
+% scene(SceneOptions) of domus_scene/3 (camera_height, pitch, frame).
+domus_serve:perceive(File, MapFromBase, Options) :-
     map_from_base_matrix(MapFromBase, perceive_cloud/3, _),    % before reading the cloud
-    domus_load_cloud(File, Cloud),
-    perceive_cloud(Cloud, MapFromBase, []).
+    memberchk(load(LoadOptions), Options),
+    memberchk(scene(SceneOptions), Options),
+    domus_load_cloud(File, Cloud, LoadOptions),
+    perceive_cloud(Cloud, MapFromBase, [scene(SceneOptions)]).
 
                  /*******************************
                  *           GEOMETRY           *

@@ -48,7 +48,12 @@ with an HTTP status code):
     optional map_from_base the robot's pose as 16 comma-separated numbers,
     row-major (p_map = T * p_base; default identity).  The file is handed to
     the hook perceive/2; 501 when no loaded file defines it.  Answers
-    `{"perceived": true}`.
+    `{"perceived": true}`.  Optional cloud options, as domus_load_cloud/3's
+    and domus_scene/3's: `depth_encoding`, `depth_scale`, `max_depth`,
+    `fx`, `fy`, `cx`, `cy` (how a depth PNG is read), `frame`,
+    `camera_height`, `pitch` (how the cloud is levelled); given any, the
+    file goes to the hook perceive/3 instead, with [load(LoadOptions),
+    scene(SceneOptions)].
 
 Anything else is 404 (unknown path) or 405 (wrong method; HEAD is answered
 for the GET paths).  Every error is JSON, `{"error": Kind, "message": Text}`,
@@ -68,11 +73,13 @@ for a request line or header that is not HTTP).
   - map_json(-JSON): the world map as a JSON term (a dict or json([...])).
   - perceive(+File, +MapFromBase): perceive a cloud file; MapFromBase is a
     list of 16 numbers or the atom `identity`.  Calls are serialised.
+  - perceive(+File, +MapFromBase, +Options): the same with the cloud
+    options of the request, [load(LoadOptions), scene(SceneOptions)].
   - domus_embed:load_map(+File): used for the option map(File) (as by the C++
     embedding's Options::map_file).
 */
 
-:- multifile question/1, map_json/1, perceive/2, domus_embed:load_map/1.
+:- multifile question/1, map_json/1, perceive/2, perceive/3, domus_embed:load_map/1.
 :- dynamic question/1, domus_embed:load_map/1.   % question/1 may also be asserted at run time
 
 question(domus_default_options(_, _)).
@@ -642,8 +649,16 @@ perceive_file(Search, File) :-
                    "this knowledge base has no world map: no loaded file defines the hook domus_serve:perceive/2")
     ),
     pose_param(Search, Pose),
+    cloud_options(Search, Options),
+    (   Options == []
+    ->  true
+    ;   hook_defined(perceive(_, _, _))
+    ->  true
+    ;   http_error(501, not_implemented,
+                   "this knowledge base takes no cloud options: no loaded file defines the hook domus_serve:perceive/3")
+    ),
     setting(perceive_time_limit, Limit),
-    catch(call_with_time_limit(Limit, with_mutex(domus_serve_perceive, perceive_once(File, Pose))),
+    catch(call_with_time_limit(Limit, with_mutex(domus_serve_perceive, perceive_once(File, Pose, Options))),
           E, perceive_error(E, File, Limit)).
 
 % perceive_error(+E, +TmpFile, +Limit): as goal_error/2, with the upload named as such (not the
@@ -671,16 +686,57 @@ perceive_error(E, File, Limit) :-
     ;   goal_error(E, Limit)
     ).
 
-perceive_once(File, Pose) :-
-    (   perceive(File, Pose)
+perceive_once(File, Pose, Options) :-
+    (   (   Options == []
+        ->  perceive(File, Pose)
+        ;   perceive(File, Pose, Options)
+        )
     ->  true
     ;   http_error(422, not_perceived, "the world map did not take the cloud (perceive/2 failed)")
     ).
 
+% cloud_param(?Name, ?Kind, ?Type): a cloud option of POST /perceive, of domus_load_cloud/3
+% (Kind load) or domus_scene/3 (Kind scene); Type number or atom.
+cloud_param(depth_encoding, load, atom).
+cloud_param(depth_scale,    load, number).
+cloud_param(max_depth,      load, number).
+cloud_param(fx,             load, number).
+cloud_param(fy,             load, number).
+cloud_param(cx,             load, number).
+cloud_param(cy,             load, number).
+cloud_param(frame,          scene, atom).
+cloud_param(camera_height,  scene, number).
+cloud_param(pitch,          scene, number).
+
+% cloud_options(+Search, -Options): [load(L), scene(S)] of the request's cloud parameters, []
+% when it has none.  Their ranges are checked where they are used (400 with their message).
+cloud_options(Search, Options) :-
+    findall(Kind-Opt,
+            ( member(K=V, Search), cloud_param(K, Kind, Type),
+              param_value(Type, K, V, Value), Opt =.. [K, Value] ),
+            Pairs),
+    (   Pairs == []
+    ->  Options = []
+    ;   findall(O, member(load-O, Pairs), L),
+        findall(O, member(scene-O, Pairs), S),
+        Options = [load(L), scene(S)]
+    ).
+
+param_value(atom, _, V, A) :-
+    atom_string(A0, V), downcase_atom(A0, A).
+param_value(number, K, V, N) :-
+    (   text_to_string(V, S), finite_number_string(S)
+    ->  number_string(N, S)
+    ;   format(string(Msg), "~w=~w is not a finite number", [K, V]),
+        http_error(400, bad_request, Msg)
+    ).
+
 cloud_format(Search, Ext) :-
     % an unknown parameter (pose=... for map_from_base=...) was ignored: the identity pose used
-    (   member(K=_, Search), \+ memberchk(K, [format, map_from_base])
-    ->  format(string(MsgK), "unknown parameter ~w (known: format, map_from_base)", [K]),
+    (   member(K=_, Search), \+ memberchk(K, [format, map_from_base]), \+ cloud_param(K, _, _)
+    ->  findall(C, cloud_param(C, _, _), Cs),
+        atomic_list_concat([format, map_from_base|Cs], ', ', Known),
+        format(string(MsgK), "unknown parameter ~w (known: ~w)", [K, Known]),
         http_error(400, bad_request, MsgK)
     ;   select(K=_, Search, Rest), memberchk(K=_, Rest)   % which one counts would be a guess
     ->  format(string(MsgK), "parameter ~w is given twice", [K]),

@@ -13,7 +13,7 @@
 :- use_module(library(domus_serve)).
 
 % Questions and hooks of a test knowledge base.
-:- multifile domus_serve:question/1, domus_serve:perceive/2, domus_serve:map_json/1.
+:- multifile domus_serve:question/1, domus_serve:perceive/2, domus_serve:perceive/3, domus_serve:map_json/1.
 domus_serve:question(test_point(_, _)).
 domus_serve:question(test_square(_, _)).
 domus_serve:question(test_slow(_)).
@@ -36,6 +36,12 @@ domus_serve:perceive(File, Pose) :-
     domus_load_cloud(File, Cloud),
     domus_cloud_property(Cloud, valid_points(N)),
     assertz(user:perceived(N, Pose)).
+:- dynamic perceived_with/2.
+domus_serve:perceive(File, _Pose, Options) :-
+    memberchk(load(L), Options),
+    domus_load_cloud(File, Cloud, L),
+    domus_cloud_property(Cloud, valid_points(N)),
+    assertz(user:perceived_with(N, Options)).
 domus_serve:map_json(json([furniture=Fs])) :-
     findall(json([valid_points=N]), user:perceived(N, _), Fs).
 
@@ -367,6 +373,28 @@ test(perceive_bad_requests) :-
     % SWI-Prolog's doubled quotes: found `'the upload'')
     assertion(J3.message == "the upload: not a PCD file (header line 1: 'not a cloud')"),
     assertion(\+ sub_string(J3.message, _, _, _, "/tmp")).
+
+% The cloud options of domus_load_cloud/3 and domus_scene/3 as query parameters (a TUM depth PNG
+% was read in millimetres, 5 times too deep, without a word): handed to the hook perceive/3;
+% their values are checked where they are used, with those checks' messages.
+test(perceive_with_cloud_options) :-
+    root_dir(Root),
+    directory_file_path(Root, 'data/open3d/icl_livingroom_depth_00000.png', Png),
+    retractall(user:perceived_with(_, _)),
+    request(post, '/perceive?format=png&depth_encoding=TUM&fx=525&max_depth=2&camera_height=1.2&pitch=20',
+            file(Png), St, J0),
+    assertion(St-J0.get(perceived) == 200-true),
+    user:perceived_with(N, Options),
+    assertion(Options == [load([depth_encoding(tum), fx(525), max_depth(2)]), scene([camera_height(1.2), pitch(20)])]),
+    domus_load_cloud(Png, C, [depth_encoding(tum), max_depth(2)]),
+    domus_cloud_property(C, valid_points(N0)),
+    assertion(N == N0),
+    request(post, '/perceive?format=png&fx=0', file(Png), 400, J1),
+    assertion(J1.message == "depth image parameter fx must be a focal length in [1, 1e6] [pixels], got 0"),
+    request(post, '/perceive?format=png&fx=wide', file(Png), 400, J2),
+    assertion(J2.message == "fx=wide is not a finite number"),
+    request(post, '/perceive?format=png&depth_encoding=kinect', file(Png), 400, J3),
+    assertion(J3.message == "option depth_encoding needs one of tum, mm, millimetres, millimeters, sun, scale, not kinect").
 
 test(oversized_upload) :-
     root_dir(Root),
