@@ -582,7 +582,9 @@ domus_model(Name) :-
 
 %!  domus_model_property(?Name, ?Property) is nondet.
 %
-%   Property of a loaded model: file(File), kind(Kind) (category or
+%   Property of a loaded model: file(File) (the file it was loaded from or
+%   written to; instance(Category) for an instance model made in memory
+%   by domus_instance_model/4 without file(F)), kind(Kind) (category or
 %   instance), description(Text), main(Vertex), vertices(N), edges(N),
 %   views(ViewNames) or any other property of its model/2 fact.
 
@@ -807,7 +809,9 @@ domus_instance_model(Category, Name, Measured, Options) :-
     check_model_terms(File, Terms, domus_instance_model/4, Model),
     store_model(Model, File),
     (   memberchk(file(Out), Options)
-    ->  domus_write_model(Name, Out)
+    ->  domus_write_model(Name, Out),
+        absolute_file_name(Out, Abs),
+        store_model(Model, Abs)             % file(Abs): where it is now, as a loaded one
     ;   true
     ).
 

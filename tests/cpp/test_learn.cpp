@@ -453,6 +453,21 @@ TEST(LearnCli, BadInput) {
   // an output that is an input, or another output, is refused before anything is written (the
   // view was replaced by the model text); -o a directory is refused before learning
   const std::string before = domus::test::read_bytes(good);
+  r = run("learn t --views " + good + " " + good + " -o " + (dir / "t.pl").string());  // one view, not two
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("is given twice (as views 1 and 2)"), std::string::npos) << r.err;
+  // a category of the user's, from --models, before anything is learned
+  r = run("learn t --views " + good + " --category stool -o " + (dir / "t.pl").string());
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("--category stool: no such category model (loaded: bed, centre_table"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("domus learn: view"), std::string::npos) << r.err;  // nothing learned first
+  fs::create_directories(dir / "cats");
+  std::ofstream(dir / "cats" / "stool.pl") << "model(stool, [kind(category)]).\nmain(stool, top).\n"
+      "vertex(stool, top, horizontal, seat, [height(0.6, 0.05), height_dev(0.01, 0.01), area(0.1, 0.05)], [faces(up)]).\n";
+  r = run("learn t --views " + good + " --category stool --models " + (dir / "cats").string() + " -o " +
+          (dir / "cat" / "t.pl").string() + " -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(domus::test::read_bytes((dir / "cat" / "t.pl").string()).find("category(stool)"), std::string::npos);
   r = run("learn t --views " + good + " -o " + good);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("is the input --views"), std::string::npos) << r.err;

@@ -323,6 +323,8 @@ test(instance_model, [nondet]) :-
     % a new version of it replaces the file; another model does not, nor does it replace a
     % file that is no model file
     domus_instance_model(chair, my_chair, [seat-[height(0.48)]], [tolerance(0.1), file(Out)]),
+    absolute_file_name(Out, AbsOut),
+    assertion(domus_model_property(my_chair, file(AbsOut))),   % where it is now
     domus_unload_model(my_chair),
     domus_load_model_file(Out),
     domus_model_vertex(my_chair, seat, _, _, F3, _),

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "command.hpp"
+#include "models_support.hpp"
 #include "domus/error.hpp"
 #include "domus/input.hpp"
 #include "domus/kb.hpp"
@@ -44,6 +45,9 @@ class LearnCommand : public Command {
     sub->add_option("-o,--output", output_, "The model file to write (e.g. models/NAME.pl)")->required();
     sub->add_option("--category", category_,
                     "The category model (a loaded model of kind category, e.g. chair) this piece is an instance of");
+    sub->add_option("--models", model_dirs_,
+                    "Also load the model files (*.pl) of this directory (repeatable): --category may name one of "
+                    "them");
     auto* tr = sub->add_option("--transform", transforms_,
                                "Pose of a view: file with the 16 numbers (row-major) of its sensor -> world "
                                "transform, world z up with the floor at z = 0; give one per view, in order "
@@ -113,6 +117,14 @@ class LearnCommand : public Command {
       for (const std::string& t : transforms_) in.emplace_back("--transform", t);
       in.emplace_back("--mesh", mesh_);
       check_outputs(in, {{"-o", output_}, {"--save-merged", merged_out_}, {"--render", render_out_}});
+      // the same view twice would count as two views of the piece (learned_views, epsilon)
+      for (std::size_t i = 0; i < views_.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j) {
+          std::error_code ec;
+          if (views_[i] == views_[j] || fs::equivalent(views_[i], views_[j], ec))
+            throw UsageError("--views: " + views_[i] + " is given twice (as views " + std::to_string(j + 1) + " and " +
+                             std::to_string(i + 1) + ")");
+        }
       if (std::filesystem::is_directory(output_))
         throw UsageError("-o " + output_ + " is a directory: give the model file to write (e.g. " + output_ + "/" +
                          name_ + ".pl)");
@@ -210,16 +222,25 @@ class LearnCommand : public Command {
   // was replaced without a word) unless --force.
   void check_before_learning() const {
     kb::KnowledgeBase& kb = cli_knowledge_base();
-    {
+    check_model_dirs(model_dirs_);
+    try {
       StdoutToStderr guard;
       kb.once("use_module(library(domus_models))");
+      for (const std::string& d : model_dirs_) kb.once("domus_models:domus_load_models(" + quoted(d) + ")");
+    } catch (const kb::PrologError& e) {
+      throw Error(ErrorKind::format, std::string("loading the models failed: ") + e.what());
     }
     if (!category_.empty() &&
-        !kb.once("domus_models:domus_model_property(" + quoted(category_) + ", kind(category))"))
+        !kb.once("domus_models:domus_model_property(" + quoted(category_) + ", kind(category))")) {
+      const auto cats = kb.once("findall(M, domus_models:domus_model_property(M, kind(category)), Ms)");
+      std::string known;
+      if (cats)
+        for (const kb::Value& v : (*cats)["Ms"].as_list()) known += (known.empty() ? "" : ", ") + v.as_atom();
       throw Error(ErrorKind::domain,
-                  "--category " + category_ + ": no such category model (the shipped ones are dining_table, chair, "
-                  "couch, centre_table, bed, chest_of_drawers)",
+                  "--category " + category_ + ": no such category model (loaded: " + known +
+                      "; --models DIR loads more)",
                   category_);
+    }
     if (fs::path(output_).extension() != ".pl")
       warn("-o " + output_ + " does not end in .pl: `detect --models DIR` reads only the .pl files of DIR");
     if (force_ || !fs::exists(output_)) return;
@@ -265,6 +286,7 @@ class LearnCommand : public Command {
   std::optional<double> camera_height_m_, pitch_deg_;
   std::vector<std::string> params_;
   bool y_up_ = false, quiet_ = false, force_ = false;
+  std::vector<std::string> model_dirs_;
   std::string merged_out_;
   std::string render_out_;
   LearnParams lp_;
