@@ -532,6 +532,8 @@ PlyHeader check_ply_header(const std::string& path, std::uintmax_t file_size) {
       if (tok.size() == 5 && tok[1] == "list") {
         if (ply_type_size(tok[2]) == 0 || ply_type_size(tok[3]) == 0)
           bad_format(path, "unknown PLY list type in " + where + ": '" + excerpt(line) + "'");
+        if (tok[2].find("float") != std::string::npos || tok[2] == "double")
+          bad_format(path, "PLY list length type is " + tok[2] + ", not an integer type, in " + where);
         e.has_list = true;
         e.props.emplace_back(tok[4], "list");
         e.layout.push_back({0, static_cast<std::uint8_t>(ply_type_size(tok[2])), static_cast<std::uint8_t>(ply_type_size(tok[3]))});
@@ -651,33 +653,34 @@ void check_ply_binary_body(const std::string& path, const PlyHeader& h, std::uin
   std::ifstream in(path, std::ios::binary);
   in.seekg(static_cast<std::streamoff>(h.body_offset));
   const bool big = h.format == "binary_big_endian";
-  std::uint64_t at = h.body_offset;
+  std::uint64_t at = h.body_offset;  // bytes from the file's start, checked against file_size
   auto ends = [&](const PlyElement& el, std::uint64_t k) {
     bad_format(path, "binary PLY data ends in " + el.name + " " + std::to_string(k) + " of " + std::to_string(el.count) +
                          " (truncated file?)");
   };
   for (const PlyElement& el : h.elements) {
     if (!el.has_list) {
-      const std::uint64_t need = el.count * el.row_bytes;
-      if (file_size - at < need) ends(el, (file_size - at) / std::max<std::uint64_t>(1, el.row_bytes));
-      at += need;
+      const std::uint64_t left = file_size - at;  // at <= file_size throughout
+      if (el.row_bytes > 0 && el.count > left / el.row_bytes) ends(el, left / el.row_bytes);
+      at += el.count * el.row_bytes;
       in.seekg(static_cast<std::streamoff>(at));
       continue;
     }
+    // element by element, read in order (a seek per element would drop the stream's buffer)
     for (std::uint64_t k = 0; k < el.count; ++k)
       for (const PlyElement::Layout& l : el.layout) {
-        if (l.size > 0) {
-          at += l.size;
-          if (at > file_size) ends(el, k);
-          continue;
+        std::uint64_t skip = l.size;
+        if (l.size == 0) {
+          unsigned char b[8] = {};
+          if (file_size - at < l.count || !in.read(reinterpret_cast<char*>(b), l.count)) ends(el, k);
+          at += l.count;
+          std::uint64_t n = 0;
+          for (int i = 0; i < l.count; ++i) n = (n << 8) | b[big ? i : l.count - 1 - i];
+          skip = n * l.item;  // n < 2^32 (a count is at most 4 bytes), an item at most 8
         }
-        unsigned char b[4] = {0, 0, 0, 0};
-        in.seekg(static_cast<std::streamoff>(at));
-        if (!in.read(reinterpret_cast<char*>(b), l.count)) ends(el, k);
-        std::uint64_t n = 0;
-        for (int i = 0; i < l.count; ++i) n = (n << 8) | b[big ? i : l.count - 1 - i];
-        at += l.count + n * l.item;
-        if (at > file_size) ends(el, k);
+        if (file_size - at < skip) ends(el, k);
+        at += skip;
+        in.ignore(static_cast<std::streamsize>(skip));
       }
   }
 }
