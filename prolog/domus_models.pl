@@ -901,38 +901,57 @@ check_model_output(File, PI) :-
     ;   throw(error(permission_error(open, source_sink, Abs), context(PI, "the model file cannot be written")))
     ).
 
-% check_model_output(+File, +Name, +PI): File can take model Name: it can be written, and if it
-% exists it is a model file of Name and nothing else (a new version of the model it holds).
-% Anything else (another model, hand-written or learned, a file that is no model) is not
-% replaced: permission_error(replace, model_file, Abs).
+% check_model_output(+File, +Name, +PI): File can take model Name: it can be written, and
+% model_file_replaceable/3 says it may be replaced; else permission_error(replace,
+% model_file, Abs).
 check_model_output(File, Name, PI) :-
     check_model_output(File, PI),
     absolute_file_name(File, Abs),
-    (   \+ exists_file(Abs)
+    model_file_replaceable(Abs, Name, Why),
+    (   Why == ok
     ->  true
-    ;   file_models(Abs, Names), Names == [Name]
-    ->  true
-    ;   (   file_models(Abs, Names), Names \== []
-        ->  atomic_list_concat(Names, ', ', Held),
-            format(string(What), "holds model ~w", [Held])
-        ;   What = "is not a model file"
-        ),
-        format(string(Msg), "~w exists and ~s: a model file is replaced only by a new version of \c
-                             the model it holds (~q); choose another file", [Abs, What, Name]),
+    ;   format(string(Msg), "~w exists and ~s: a model file is replaced only by a new version of \c
+                             the model it holds (~q); choose another file", [Abs, Why, Name]),
         throw(error(permission_error(replace, model_file, Abs), context(PI, Msg)))
     ).
 
-% file_models(+File, -Names): the names (atoms) of the model/2 facts of File (read, not
-% loaded); [] for a file that cannot be read as Prolog terms.
-file_models(File, Names) :-
-    catch(setup_call_cleanup(open(File, read, S),
-                             findall(N, ( repeat,
-                                          read_term(S, T, []),
-                                          ( T == end_of_file -> !, fail ; true ),
-                                          T = model(N, _), atom(N) ),
-                                     Names),
-                             close(S)),
-          _, Names = []).
+% model_file_replaceable(+File, +Name, -Why): Why is `ok` when File may take model Name: it does
+% not exist, is empty, or is a model file of Name and no other model (a new version of it, even
+% one with a syntax error further on).  Else Why says what it is ("holds model desk", "is not a
+% model file").  The one rule of domus_write_model/2 and `domus learn -o`.
+model_file_replaceable(File, Name, Why) :-
+    (   \+ exists_file(File)
+    ->  Why = ok
+    ;   size_file(File, 0)
+    ->  Why = ok
+    ;   file_models(File, Names, Complete),
+        (   Names == [Name]
+        ->  Why = ok
+        ;   Names \== []
+        ->  atomic_list_concat(Names, ', ', Held),
+            format(string(Why), "holds model ~w", [Held])
+        ;   Complete == false
+        ->  Why = "is not readable as Prolog terms (not a model file)"
+        ;   Why = "is not a model file"
+        )
+    ).
+
+% file_models(+File, -Names, -Complete): the names (atoms) of the model/2 facts of File, read,
+% not loaded, up to its end (Complete = true) or to the first term that cannot be read (false).
+file_models(File, Names, Complete) :-
+    catch(setup_call_cleanup(open(File, read, S), read_model_names(S, Names, Complete), close(S)),
+          _, ( Names = [], Complete = false )).
+
+read_model_names(S, Names, Complete) :-
+    catch(read_term(S, T, []), _, T = '$unreadable'),
+    (   T == end_of_file
+    ->  Names = [], Complete = true
+    ;   T == '$unreadable'
+    ->  Names = [], Complete = false
+    ;   T = model(N, _), atom(N)
+    ->  Names = [N|Ns], read_model_names(S, Ns, Complete)
+    ;   read_model_names(S, Names, Complete)
+    ).
 
 option_value(Options, Name, Default, Value) :-
     Opt =.. [Name, V],

@@ -417,8 +417,11 @@ posture_answers(Agent, Posture, Furniture, Point) :-
         throw(error(existence_error(agent_posture, Agent-Posture), context(PI, Msg)))
     ),
     forall(agent_posture(Agent, Posture, Req), check_posture(Agent, Posture, Req)),
-    agent_posture(Agent, Posture, _),     % an agent without this posture (a robot lying): no answer
-    findall(D-(F-P), ( posture_why(Agent, Posture, F, P, _), robot_distance(P, D) ), L0),
+    \+ \+ agent_posture(Agent, Posture, _),  % an agent without this posture (a robot lying): no answer
+    % each piece once, whichever fact of the agent's (any one suffices) or ontology path fits
+    findall(D-(F-P), ( map_instance(F, _, present),
+                       once(posture_why(Agent, Posture, F, P, _)),
+                       robot_distance(P, D) ), L0),
     keysort(L0, L),
     member(_-(Furniture-Point), L).
 

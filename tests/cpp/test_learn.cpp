@@ -458,7 +458,7 @@ TEST(LearnCli, BadInput) {
   EXPECT_NE(r.err.find("is given twice (as views 1 and 2)"), std::string::npos) << r.err;
   // a category of the user's, from --models, before anything is learned
   r = run("learn t --views " + good + " --category stool -o " + (dir / "t.pl").string());
-  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("--category stool: no such category model (loaded: bed, centre_table"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("domus learn: view"), std::string::npos) << r.err;  // nothing learned first
   fs::create_directories(dir / "cats");
@@ -468,6 +468,15 @@ TEST(LearnCli, BadInput) {
           (dir / "cat" / "t.pl").string() + " -q");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(domus::test::read_bytes((dir / "cat" / "t.pl").string()).find("category(stool)"), std::string::npos);
+  // re-learning a model of a --models directory into its own file: no warning that it replaces itself
+  r = run("learn t --views " + good + " --models " + (dir / "cat").string() + " -o " + (dir / "cat" / "t.pl").string() +
+          " -q");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  // an empty -o file (touch, mktemp) is no model to keep
+  std::ofstream(dir / "empty.pl").close();
+  r = run("learn t --views " + good + " -o " + (dir / "empty.pl").string() + " -q");
+  EXPECT_EQ(r.code, 0) << r.err;
   r = run("learn t --views " + good + " -o " + good);
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("is the input --views"), std::string::npos) << r.err;

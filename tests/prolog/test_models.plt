@@ -339,6 +339,16 @@ test(instance_model, [nondet]) :-
     catch(domus_write_model(my_chair, Notes), E2, true),
     assertion(subsumes_term(error(permission_error(replace, model_file, _), context(domus_write_model/2, _)), E2)),
     read_file_to_string(Notes, Text, []), assertion(Text == "my notes\n"),
+    % an empty file (made by touch, mktemp) takes any model; so does a file of the same model
+    % with a syntax error further on (a broken version of it)
+    tmp_path('empty.pl', Empty),
+    setup_call_cleanup(open(Empty, write, S0), true, close(S0)),
+    domus_write_model(my_chair, Empty),
+    assertion(( read_file_to_terms(Empty, Ts, []), memberchk(model(my_chair, _), Ts) )),
+    tmp_path('broken.pl', Broken),
+    setup_call_cleanup(open(Broken, write, S1), format(S1, "model(my_chair, []).~nvertex(my_chair, (.~n", []), close(S1)),
+    domus_write_model(my_chair, Broken),
+    assertion(( read_file_to_terms(Broken, Ts2, []), memberchk(main(my_chair, seat), Ts2) )),
     domus_unload_model(my_chair).
 % Everything is checked before the instance is stored: nothing is stored after an error, and a
 % category model is never replaced.

@@ -278,6 +278,12 @@ test(glass_on_the_table_person_on_the_bed, [setup((fresh, bed_table_scene))]) :-
     assertion(Ls == [bed_1]),
     findall(F, can_sit(person, F, _), Sits),
     assertion(Sits == [bed_1]),
+    % two facts for one agent and posture: each piece is still answered once
+    setup_call_cleanup(
+        assertz(domus_queries:agent_posture(person, sitting, [heights(0.35, 0.70), min_area(0.04)]), Ref),
+        findall(F, can_sit(person, F, _), Sits2),
+        erase(Ref)),
+    assertion(Sits2 == [bed_1]),
     assertion(\+ supporting_surface(bed_1)),
     explain(place_for(glass, dining_table_1, _), Why),
     assertion(memberchk(ontology(affords(dining_table, supporting, role(top))), Why)),

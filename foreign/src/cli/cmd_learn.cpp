@@ -236,25 +236,18 @@ class LearnCommand : public Command {
       std::string known;
       if (cats)
         for (const kb::Value& v : (*cats)["Ms"].as_list()) known += (known.empty() ? "" : ", ") + v.as_atom();
-      throw Error(ErrorKind::domain,
-                  "--category " + category_ + ": no such category model (loaded: " + known +
-                      "; --models DIR loads more)",
-                  category_);
+      throw UsageError("--category " + category_ + ": no such category model (loaded: " + known +
+                       "; --models DIR loads more)");
     }
     if (fs::path(output_).extension() != ".pl")
       warn("-o " + output_ + " does not end in .pl: `detect --models DIR` reads only the .pl files of DIR");
-    if (force_ || !fs::exists(output_)) return;
-    const auto held = kb.once("domus_models:file_models(" + quoted(output_) + ", Names)");
-    std::vector<std::string> names;
-    if (held)
-      for (const kb::Value& v : (*held)["Names"].as_list()) names.push_back(v.as_atom());
-    if (names.size() == 1 && names[0] == name_) return;  // a new version of the model it holds
-    std::string what = "is not a model file";
-    if (!names.empty()) {
-      what = "holds model";
-      for (std::size_t i = 0; i < names.size(); ++i) what += (i ? ", " : " ") + names[i];
-    }
-    throw UsageError("-o " + output_ + " exists and " + what + ": learn replaces only a model file of " + name_ +
+    if (force_) return;
+    const auto r = kb.once("domus_models:model_file_replaceable(" + quoted(fs::absolute(output_).string()) + ", " +
+                           quoted(name_) + ", Why)");
+    const kb::Value* why = r ? &(*r)["Why"] : nullptr;
+    if (why && why->is_atom() && why->as_atom() == "ok") return;
+    throw UsageError("-o " + output_ + " exists and " + (why && why->is_string() ? why->as_string() : "cannot be read") +
+                     ": learn replaces only a model file of " + name_ +
                      " alone (a new version of it); choose another file, or --force to replace it");
   }
 
@@ -267,8 +260,11 @@ class LearnCommand : public Command {
       kb.once("use_module(library(domus_models))");
       if (const auto loaded = kb.once("domus_models:domus_model_property(" + quoted(name_) + ", file(F))")) {
         const kb::Value& f = (*loaded)["F"];
-        warn("a model named " + name_ + " is already loaded (from " + (f.is_atom() ? f.as_atom() : f.to_text()) +
-             "): loading " + output_ + " beside it replaces it");
+        const std::string from = f.is_atom() ? f.as_atom() : f.to_text();
+        std::error_code ec;
+        if (!fs::equivalent(from, output_, ec))  // not the file being re-learned (--models DIR)
+          warn("a model named " + name_ + " is already loaded (from " + from + "): loading " + output_ +
+               " beside it replaces it");
       }
       kb.once("domus_models:domus_load_model_file(" + quoted(file) + ")");
     } catch (const kb::PrologError& e) {
