@@ -637,18 +637,34 @@ std::string box_mesh_bytes(const std::string& format) {
       }
     return b;
   }
-  b = "ply\nformat " + std::string(format == "ascii" ? "ascii" : "binary_little_endian") +
+  if (format == "ascii_int") {  // integer coordinates (in cm), which assimp reads and PCL does not
+    b = "ply\nformat ascii 1.0\nelement vertex 8\nproperty int x\nproperty int y\nproperty int z\n"
+        "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
+    for (const auto& v : c) b += std::to_string(int(v.x())) + " " + std::to_string(int(v.y())) + " " + std::to_string(int(v.z())) + "\n";
+    for (const auto& f : q) b += "4 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + " " + std::to_string(f[3]) + "\n";
+    return b;
+  }
+  // binary_be: big endian, the faces' lengths as ushort
+  const bool be = format == "binary_be";
+  auto raw_be = [&b](auto v) {
+    const auto* p = reinterpret_cast<const unsigned char*>(&v);
+    for (std::size_t i = sizeof v; i-- > 0;) b.push_back(static_cast<char>(p[i]));
+  };
+  b = "ply\nformat " + std::string(format == "ascii" ? "ascii" : be ? "binary_big_endian" : "binary_little_endian") +
       " 1.0\nelement vertex 8\nproperty float x\nproperty float y\nproperty float z\n"
-      "element face 6\nproperty list uchar int vertex_indices\nend_header\n";
+      "element face 6\nproperty list " + std::string(be ? "ushort" : "uchar") + " int vertex_indices\nend_header\n";
   for (const auto& v : c) {
     if (format == "ascii")
       b += std::to_string(v.x()) + " " + std::to_string(v.y()) + " " + std::to_string(v.z()) + "\n";
     else
-      for (float x : {v.x(), v.y(), v.z()}) raw(x);
+      for (float x : {v.x(), v.y(), v.z()}) be ? raw_be(x) : raw(x);
   }
   for (const auto& f : q) {
     if (format == "ascii") {
       b += "4 " + std::to_string(f[0]) + " " + std::to_string(f[1]) + " " + std::to_string(f[2]) + " " + std::to_string(f[3]) + "\n";
+    } else if (be) {
+      raw_be(std::uint16_t{4});
+      for (int k = 0; k < 4; ++k) raw_be(std::int32_t{f[k]});
     } else {
       raw(std::uint8_t{4});
       for (int k = 0; k < 4; ++k) raw(std::int32_t{f[k]});
@@ -665,7 +681,7 @@ std::string box_mesh_bytes(const std::string& format) {
 // the whole file is read as before.
 TEST(Simulate, TruncatedMeshesAreFormatErrors) {
   domus::test::TempDir tmp;
-  for (const std::string format : {"ascii", "binary", "stl"}) {
+  for (const std::string format : {"ascii", "binary", "binary_be", "stl"}) {
     SCOPED_TRACE(format);
     const std::string bytes = box_mesh_bytes(format);
     const std::string ext = format == "stl" ? ".stl" : ".ply";
@@ -688,10 +704,62 @@ TEST(Simulate, TruncatedMeshesAreFormatErrors) {
       EXPECT_EQ(e.kind(), ErrorKind::format);
       const std::string w = e.what();
       EXPECT_NE(w.find("cut" + ext), std::string::npos) << w;
-      EXPECT_NE(w.find(format == "ascii" ? "ends at PLY face 3 of 6" : format == "binary" ? "ends in face 4 of 6" : "ends at triangle 11 of 12"),
+      EXPECT_NE(w.find(format == "ascii"    ? "ends at PLY face 3 of 6"
+                       : format == "binary" ? "ends in face 4 of 6"
+                       : format == "binary_be" ? "ends in face 4 of 6"  // 18 bytes a face: 30 cut into two
+                                               : "ends at triangle 11 of 12"),
                 std::string::npos)
           << w;
     }
+  }
+  // What the check does not refuse: integer coordinates (a point cloud's reader would), an
+  // ascii STL with blanks before "solid", a binary STL whose header starts with "solid"
+  auto accepted = [&](const std::string& name, const std::string& bytes, double scale) {
+    SCOPED_TRACE(name);
+    SceneDescription s;
+    FurnitureSpec f;
+    f.cls = FurnitureClass::mesh;
+    f.position_m = {2.0, 0.0};
+    f.mesh_scale = scale;
+    f.mesh_path = tmp.file(name);
+    domus::test::write_bytes(f.mesh_path, bytes);
+    s.furniture.push_back(f);
+    s.sensor.enabled = false;
+    EXPECT_GT(simulate(s).cloud.count_valid(), 1000u);
+  };
+  accepted("int.ply", box_mesh_bytes("ascii_int"), 0.5);
+  std::string stl = box_mesh_bytes("stl");
+  stl.replace(0, 5, "solid");
+  accepted("solid_header.stl", stl, 0.5);
+  {  // an ascii STL with blanks before "solid": assimp's own message (it reads no such file), not
+     // "binary STL data ends at triangle 20 of 807416096"
+    write_box_mesh(tmp.file("a.stl"), 1, 1, 1, true);
+    domus::test::write_bytes(tmp.file("blanks.stl"), "  \n" + domus::test::read_bytes(tmp.file("a.stl")));
+    SceneDescription s;
+    FurnitureSpec f;
+    f.cls = FurnitureClass::mesh;
+    f.mesh_path = tmp.file("blanks.stl");
+    s.furniture.push_back(f);
+    try {
+      simulate(s);
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).find("binary STL"), std::string::npos) << e.what();
+    }
+  }
+  // a face count no file could hold: an error at its first face, not an overflow
+  std::string huge = box_mesh_bytes("binary");
+  huge.replace(huge.find("element face 6"), 14, "element face 1844674407370955161");
+  domus::test::write_bytes(tmp.file("huge.ply"), huge);
+  SceneDescription s;
+  FurnitureSpec f;
+  f.cls = FurnitureClass::mesh;
+  f.mesh_path = tmp.file("huge.ply");
+  s.furniture.push_back(f);
+  try {
+    simulate(s);
+    ADD_FAILURE() << "a face count past the file's end was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("ends in face 6 of 1844674407370955161"), std::string::npos) << e.what();
   }
 }
 

@@ -492,7 +492,9 @@ struct PlyHeader {
   std::uint64_t body_offset = 0;  // first byte after end_header [bytes from file start]
 };
 
-PlyHeader check_ply_header(const std::string& path, std::uintmax_t file_size) {
+// for_cloud: also what a point cloud needs (float or double x, y, z; no per-vertex list; at
+// least one vertex); a mesh's header is checked for its structure and sizes only.
+PlyHeader check_ply_header(const std::string& path, std::uintmax_t file_size, bool for_cloud = true) {
   std::string buf = read_prefix(path, kSmallHeaderBytes);
   if (buf.size() == kSmallHeaderBytes && buf.find("end_header") == std::string::npos)
     buf = read_prefix(path, kMaxHeaderBytes);
@@ -557,23 +559,26 @@ PlyHeader check_ply_header(const std::string& path, std::uintmax_t file_size) {
   auto vit = std::find_if(elements.begin(), elements.end(),
                           [](const PlyElement& e) { return e.name == "vertex"; });
   if (vit == elements.end()) bad_format(path, "PLY file has no vertex element");
-  // PCL's PLY reader aborts the process on a per-vertex list whose lengths vary, and a point
-  // cloud has no use for one: refuse them all.
-  for (const auto& prop : vit->props)
-    if (prop.second == "list")
-      bad_format(path, "PLY vertex element has a list property ('" + excerpt(prop.first) +
-                           "'): per-vertex lists are not supported in point clouds");
-  for (const char* axis : {"x", "y", "z"}) {
-    auto pit = std::find_if(vit->props.begin(), vit->props.end(),
-                            [&](const auto& p) { return p.first == axis; });
-    if (pit == vit->props.end()) bad_format(path, std::string("PLY vertex has no '") + axis + "'");
-    const std::string& t = pit->second;
-    if (t != "float" && t != "float32" && t != "double" && t != "float64")
-      bad_format(path, std::string("PLY vertex property '") + axis + "' is " + t +
-                           " (expected float or double)");
+  // What PCL's point-cloud reader needs (a mesh goes to assimp, which takes integer
+  // coordinates and per-vertex lists): PCL aborts the process on a per-vertex list whose
+  // lengths vary, and a point cloud has no use for one, so all are refused.
+  if (for_cloud) {
+    for (const auto& prop : vit->props)
+      if (prop.second == "list")
+        bad_format(path, "PLY vertex element has a list property ('" + excerpt(prop.first) +
+                             "'): per-vertex lists are not supported in point clouds");
+    for (const char* axis : {"x", "y", "z"}) {
+      auto pit = std::find_if(vit->props.begin(), vit->props.end(),
+                              [&](const auto& p) { return p.first == axis; });
+      if (pit == vit->props.end()) bad_format(path, std::string("PLY vertex has no '") + axis + "'");
+      const std::string& t = pit->second;
+      if (t != "float" && t != "float32" && t != "double" && t != "float64")
+        bad_format(path, std::string("PLY vertex property '") + axis + "' is " + t +
+                             " (expected float or double)");
+    }
+    if (vit->count == 0)
+      throw Error(ErrorKind::empty, path + ": the cloud is empty (the PLY file declares zero vertices)", path);
   }
-  if (vit->count == 0)
-    throw Error(ErrorKind::empty, path + ": the cloud is empty (the PLY file declares zero vertices)", path);
   if (vit->count > (std::uint64_t{1} << 34)) bad_format(path, "PLY vertex count implausibly large");
   const std::uint64_t body = file_size > cur.pos ? file_size - cur.pos : 0;
   if (format == "ascii") {
@@ -886,17 +891,24 @@ void input_detail::check_mesh_file(const std::string& path) {
   const std::uintmax_t size = require_readable_file(path);
   const std::string ext = lower_extension(path);
   if (ext == ".ply") {
-    const PlyHeader h = check_ply_header(path, size);
+    const PlyHeader h = check_ply_header(path, size, false);
     if (h.format == "ascii")
       check_ply_ascii_body(path, h, h.elements.size() - 1);
     else
       check_ply_binary_body(path, h, size);
-  } else if (ext == ".stl" && read_prefix(path, 5) != "solid") {
-    // binary STL: an 80-byte header, the triangle count, 50 bytes a triangle
+  } else if (ext == ".stl") {
+    // binary STL: an 80-byte header, the triangle count, 50 bytes a triangle. A file of exactly
+    // that size is binary (even when its header starts with "solid", as some exporters write);
+    // else one that starts with "solid" (after blanks) is ascii, which declares no size;
+    // anything else is a binary one cut short.
     const std::string head = read_prefix(path, 84);
-    if (head.size() < 84) bad_format(path, "binary STL shorter than its 84-byte header (truncated file?)");
     std::uint64_t n = 0;
-    for (int i = 3; i >= 0; --i) n = (n << 8) | static_cast<unsigned char>(head[80 + i]);
+    if (head.size() == 84)
+      for (int i = 3; i >= 0; --i) n = (n << 8) | static_cast<unsigned char>(head[80 + i]);
+    if (head.size() == 84 && size == 84 + 50 * n) return;
+    const std::size_t text = head.find_first_not_of(" \t\r\n");
+    if (text != std::string::npos && head.compare(text, 5, "solid") == 0) return;
+    if (head.size() < 84) bad_format(path, "binary STL shorter than its 84-byte header (truncated file?)");
     if (size < 84 + 50 * n)
       bad_format(path, "binary STL data ends at triangle " + std::to_string((size - 84) / 50) + " of " +
                            std::to_string(n) + " (truncated file?)");
