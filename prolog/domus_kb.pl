@@ -497,6 +497,8 @@ setting_spec(missing_after,      int_range(1, 1000),  2,
              "unseen while expected in view this many times: missing [observations]").
 setting_spec(remove_after,       int_range(1, 1000),  4,
              "unseen while expected in view this many times: removed [observations]").
+setting_spec(max_floor_offset,   float_range(0, 10),  0.05,
+             "a map <- base pose's z translation up to this is drift of the floor's height, taken as 0; more is refused [m]").
 setting_spec(fov_h_deg,          float_range(1, 180), 57.0,
              "horizontal field of view of the sensor [deg]").
 setting_spec(fov_v_deg,          float_range(1, 180), 43.0,

@@ -102,7 +102,8 @@ empties it.  Without map_attach/1 the map lives in memory only.
 %   a list of furniture(Id, Class, Score, Props)).  MapFromBase is the
 %   robot's pose, `identity` or 16 numbers (row-major 4x4, p_map = T *
 %   p_base); it must keep z up and the floor at z = 0 (a z translation
-%   within 0.05 m is drift, taken as 0).  When perceive returns the observation is
+%   within the setting max_floor_offset, 0.05 m, is drift, taken as 0).
+%   When perceive returns the observation is
 %   in the journal (if a map file is attached).  Options:
 %
 %     - cloud(+Cloud): the scene's cloud (sensor frame, as given to
@@ -131,8 +132,8 @@ empties it.  Without map_attach/1 the map lives in memory only.
 %   list; type_error(number, X) for an element X that is not a number.
 %   @error domain_error(map_from_base, T) for a transform that is another
 %   atom than `identity`, not 16 numbers, or does not keep z up, or whose
-%   z translation is more than 0.05 m (a pose of a frame above the floor,
-%   such as base_link: every height would move with it).
+%   z translation is more than max_floor_offset (a pose of a frame above
+%   the floor, such as base_link: every height would move with it).
 %   @error domain_error(rigid_transform, T) for a transform (MapFromBase or
 %   the scene's) with a non-finite number or that is not a rigid motion: its
 %   3x3 part not a rotation (orthonormal within 1e-3, determinant +1), its
@@ -1246,8 +1247,8 @@ domus_serve:perceive(File, MapFromBase, Options) :-
 % map_from_base_matrix(+MapFromBase, +PI, -Rows): the robot's pose map <- base, checked
 % (check_pose/3, it keeps z up and the floor at z = 0), as a 4x4 list of rows.  Both frames
 % have the floor at z = 0, so the z translation is no more than drift (a 3D SLAM's, at most
-% max_floor_offset metres), taken as 0: heights are the heights above the floor that the
-% scene measured.  More is a pose of another frame (base_link above the floor), which moved
+% the setting max_floor_offset, 0.05 m), taken as 0: heights are the heights above the floor
+% that the scene measured.  More is a pose of another frame (base_link above the floor), which moved
 % every height of the map with it and lost every table and seat to the queries' height tests.
 map_from_base_matrix(T, PI, M) :-
     check_pose(map_from_base, T, PI),
@@ -1261,7 +1262,7 @@ map_from_base_matrix(T, PI, M) :-
                         context(PI, "the map <- base transform must keep z up")))
         ),
         M0 = [R1, R2, [R31, R32, R33, Tz], R4],
-        max_floor_offset(Max),
+        kb_setting(max_floor_offset, Max),
         (   abs(Tz) =< Max
         ->  M = [R1, R2, [R31, R32, R33, 0.0], R4]
         ;   format(string(Msg), "the map <- base transform must keep the floor at z = 0 (both \c
@@ -1272,8 +1273,6 @@ map_from_base_matrix(T, PI, M) :-
         )
     ).
 
-% The largest z translation of a map <- base pose taken as drift of the floor's height [m].
-max_floor_offset(0.05).
 
 % check_pose(+What, +T, +PI): T is a pose the map may use: a rigid motion given as 16
 % numbers, row-major (or `identity`, for What = map_from_base).  What is map_from_base

@@ -130,7 +130,18 @@ domus_load_models(Dir) :-
     ->  fault(F2, N, defined_in_two_files(F1), domus_load_models/1)  % the later would win
     ;   true
     ),
-    forall(member(File-Model, Checked), store_model(Model, File)).
+    forall(member(File-Model, Checked), store_loaded_model(Model, File)).
+
+% store_loaded_model(+Model, +File): stores Model of File, with a warning when it replaces a
+% model of the same name from another file (a user's `chair` over the shipped one made the real
+% chairs unknown without a word).
+store_loaded_model(Model, File) :-
+    Model = model(Name, _, _, _, _, _),
+    (   m_model(Name, _, Old), Old \== File
+    ->  print_message(warning, domus_model_warning(File, Name, replaces(Old)))
+    ;   true
+    ),
+    store_model(Model, File).
 
 %!  domus_load_model_file(+File) is det.
 %
@@ -190,7 +201,7 @@ domus_load_model_file(File) :-
 load_model_file(File0, PI) :-
     checked_model_file(File0, PI, Model),
     absolute_file_name(File0, File),
-    store_model(Model, File).
+    store_loaded_model(Model, File).
 
 % checked_model_file(+File, +PI, -Model): the sound model of File (nothing stored).
 checked_model_file(File0, PI, Model) :-
@@ -582,9 +593,10 @@ domus_model(Name) :-
 
 %!  domus_model_property(?Name, ?Property) is nondet.
 %
-%   Property of a loaded model: file(File) (the file it was loaded from or
-%   written to; instance(Category) for an instance model made in memory
-%   by domus_instance_model/4 without file(F)), kind(Kind) (category or
+%   Property of a loaded model: file(File) (the file it was loaded from, or
+%   the file(F) domus_instance_model/4 wrote it to; instance(Category) for
+%   an instance model made in memory; domus_write_model/2 does not change
+%   it), kind(Kind) (category or
 %   instance), description(Text), main(Vertex), vertices(N), edges(N),
 %   views(ViewNames) or any other property of its model/2 fact.
 
@@ -754,8 +766,8 @@ export_json(File) :-
 %   loaded category model (an instance replaces only an instance).
 %   @error type_error(pair, E), domain_error(measured_feature, F),
 %   type_error(number, X), domain_error(Feature, X) for a bad entry of
-%   Measured (a value not finite, beyond 1e6, or a negative height_dev or
-%   area); domain_error(measured_once, V) or domain_error(measured_once,
+%   Measured (a height outside 0-3 m; a height_dev or area not finite,
+%   beyond 1e6 or negative); domain_error(measured_once, V) or domain_error(measured_once,
 %   V-Feature) for a vertex or a feature of it given twice.
 %   @error domain_error(domus_model, model_fault(instance(Category), Name,
 %   Fault)) when the new model fails the checks of a loaded one (e.g.
@@ -863,10 +875,14 @@ check_measured(Category, Vertices, Entry) :-
                ;   \+ number(X)
                ->  format(string(Msg), "~w of vertex ~q is a number [m or m^2]", [N, V]),
                    throw(error(type_error(number, X), context(PI, Msg)))
-               ;   finite(X), ( N == height -> true ; X >= 0 )
+               ;   N == height, X >= 0, X =< 3.0
                ->  true
-               ;   format(string(Msg), "~w of ~q is a finite number within 1e6, not negative but for a height",
-                          [N, V]),
+               ;   N \== height, finite(X), X >= 0
+               ->  true
+               ;   N == height
+               ->  format(string(Msg), "the height of ~q is a height above the floor in metres, 0 to 3 m", [V]),
+                   throw(error(domain_error(N, X), context(PI, Msg)))
+               ;   format(string(Msg), "~w of ~q is a finite number within 1e6, not negative", [N, V]),
                    throw(error(domain_error(N, X), context(PI, Msg)))
                )
            ;   throw(error(domain_error(measured_feature, F),
@@ -974,7 +990,7 @@ instance_feature(_, _, F, F).
 
 % instance_epsilon(+Eps, +Feature, +Value, -E): given(Tol, Min): max(Min, Tol |Value|);
 % learned: the floors of domus::LearnParams (min_height_eps_m, min_height_dev_eps_m,
-% min_area_eps_m2 and min_area_eps_frac).
+% min_area_eps_m2 and min_area_eps_frac; tests/cpp/test_kb.cpp checks them against it).
 instance_epsilon(given(Tol, Min), _, X, E) :-
     E is max(Min, Tol * abs(X)).
 instance_epsilon(learned, N, X, E) :-
@@ -1067,10 +1083,17 @@ fault_text(unknown_view(View), T) :- format(string(T), "weights for view ~q, whi
 fault_text(weights_not_summing_to_one(View, S), T) :- format(string(T), "weights of view ~q sum to ~4f, not 1 (tolerance 0.005)", [View, S]).
 fault_text(weights_vertices(View, Vs), T) :- format(string(T), "weights of view ~q name ~w, not exactly the view's vertices", [View, Vs]).
 
+% instance_source(+File, -Text): a model's file, or what made an instance model in memory.
+instance_source(instance(C), T) :- !, format(string(T), "an instance of ~w made in memory", [C]).
+instance_source(F, F).
+
 :- multifile prolog:message//1.
 prolog:message(error(domain_error(domus_model, model_fault(File, Model, Fault)), _)) -->
     { fault_text(Fault, Text) },
     [ 'domus model ~w in ~w: ~w'-[Model, File, Text] ].
+prolog:message(domus_model_warning(File, Model, replaces(Old))) -->
+    { instance_source(Old, OldText) },
+    [ 'domus model ~w in ~w replaces the one of ~w'-[Model, File, OldText] ].
 prolog:message(domus_model_warning(File, Model, second_horizontal(V))) -->
     [ 'domus model ~w in ~w: vertex ~q is a second horizontal plane; the recognition''s scene \c
        graph holds no horizontal component but the main plane (docs/models.md §3), so it is \c

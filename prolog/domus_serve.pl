@@ -695,18 +695,21 @@ perceive_once(File, Pose, Options) :-
     ;   http_error(422, not_perceived, "the world map did not take the cloud (perceive/2 failed)")
     ).
 
-% cloud_param(?Name, ?Kind, ?Type): a cloud option of POST /perceive, of domus_load_cloud/3
-% (Kind load) or domus_scene/3 (Kind scene); Type number or atom.
-cloud_param(depth_encoding, load, atom).
-cloud_param(depth_scale,    load, number).
-cloud_param(max_depth,      load, number).
-cloud_param(fx,             load, number).
-cloud_param(fy,             load, number).
-cloud_param(cx,             load, number).
-cloud_param(cy,             load, number).
-cloud_param(frame,          scene, atom).
-cloud_param(camera_height,  scene, number).
-cloud_param(pitch,          scene, number).
+% cloud_param(?Name, ?Kind, ?Type): a cloud option of POST /perceive: an option of
+% domus_load_cloud/3 (Kind load: a depth PNG's encoding and intrinsics) or of domus_scene/3
+% (Kind scene: frame, camera_height, pitch and the core's parameters, e.g. cell_m), as
+% library(domus) declares them; Type number or atom.  Not transform (16 numbers: use
+% map_from_base's form if it is ever needed) nor indices.
+cloud_param(Name, Kind, Type) :-
+    member(Kind-Spec, [load-load, scene-extract]),
+    domus:option_spec(Spec, Name, OType, _, _),
+    \+ memberchk(Name, [transform, indices]),
+    param_type(OType, Type).
+
+param_type(float, number).
+param_type(integer, number).
+param_type(bool, atom).
+param_type(oneof(_), atom).
 
 % cloud_options(+Search, -Options): [load(L), scene(S)] of the request's cloud parameters, []
 % when it has none.  Their ranges are checked where they are used (400 with their message).
@@ -734,9 +737,9 @@ param_value(number, K, V, N) :-
 cloud_format(Search, Ext) :-
     % an unknown parameter (pose=... for map_from_base=...) was ignored: the identity pose used
     (   member(K=_, Search), \+ memberchk(K, [format, map_from_base]), \+ cloud_param(K, _, _)
-    ->  findall(C, cloud_param(C, _, _), Cs),
-        atomic_list_concat([format, map_from_base|Cs], ', ', Known),
-        format(string(MsgK), "unknown parameter ~w (known: ~w)", [K, Known]),
+    ->  format(string(MsgK), "unknown parameter ~w (known: format, map_from_base and the options \c
+                                of domus_load_cloud/3 and domus_scene/3, such as depth_encoding, fx, \c
+                                camera_height, pitch, cell_m)", [K]),
         http_error(400, bad_request, MsgK)
     ;   select(K=_, Search, Rest), memberchk(K=_, Rest)   % which one counts would be a guess
     ->  format(string(MsgK), "parameter ~w is given twice", [K]),
@@ -771,6 +774,8 @@ pose_param(Search, Pose) :-
 
 % finite_number_string(+S): S is the text of a finite number (not nan, inf, 1e400).
 finite_number_string(S) :-
-    catch(number_string(N, S), _, fail),
-    float(N) =:= float(N),
-    abs(N) < inf.
+    catch(( number_string(N, S),
+            F is float(N),                  % a 400-digit integer overflows here
+            F =:= F,
+            abs(F) < inf ),
+          _, fail).

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "domus/kb.hpp"
+#include "domus/learn.hpp"
 
 using domus::kb::KnowledgeBase;
 using domus::kb::Point;
@@ -331,6 +332,23 @@ TEST(KnowledgeBase, ModelDirectoriesAndOntologies) {
   domus::kb::Options bad;
   bad.ontologies = {"/nonexistent/extra.ttl"};
   EXPECT_THROW(KnowledgeBase k(bad), PrologError);
+}
+
+// An instance model made in Prolog (domus_instance_model/4) gets the epsilon floors of a
+// learned one (docs/models.md §6): the numbers written in prolog/domus_models.pl are
+// domus::LearnParams' defaults.
+TEST(KnowledgeBase, InstanceModelEpsilonsAreTheLearnedFloors) {
+  const domus::LearnParams lp;
+  auto eps = [](const std::string& feature, double value) {
+    const auto s = kb().once("use_module(library(domus_models)), domus_models:instance_epsilon(learned, " + feature +
+                             ", " + std::to_string(value) + ", E)");
+    EXPECT_TRUE(s) << feature;
+    return s ? (*s)["E"].as_number() : -1.0;
+  };
+  EXPECT_DOUBLE_EQ(eps("height", 0.5), lp.min_height_eps_m);
+  EXPECT_DOUBLE_EQ(eps("height_dev", 0.01), lp.min_height_dev_eps_m);
+  EXPECT_DOUBLE_EQ(eps("area", 0.01), lp.min_area_eps_m2);
+  EXPECT_DOUBLE_EQ(eps("area", 2.0), lp.min_area_eps_frac * 2.0);
 }
 
 TEST(KnowledgeBase, JsonInTheFormOfDomusAsk) {

@@ -96,7 +96,7 @@ vertex(chair, seat, horizontal, seat, [height(0.46, 0.04), height_dev(0.01, 0.01
   const fs::path empty = temp_dir("nomodels");
   const CliRun r = run("detect " + office1() + " --json --models " + dir.string() + " --models " + empty.string());
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("domus: warning: model chair of " + (dir / "my_chair.pl").string() + " replaces the one of "),
+  EXPECT_NE(r.err.find("domus: warning: domus model chair in " + (dir / "my_chair.pl").string() + " replaces the one of "),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("models/chair.pl"), std::string::npos) << r.err;

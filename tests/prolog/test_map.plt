@@ -152,10 +152,18 @@ test(map_from_base_keeps_the_floor, [setup(fresh)]) :-
     perceive(R, [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.03, 0.0,0.0,0.0,1.0], []),
     map_pose(chair_1, point(_, _, Z), _), assertion(abs(Z - 0.45) < 1e-9),
     map_robot_position(P), assertion(P == point(0.0, 0.0, 0.0)),
-    High = [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,1.0, 0.0,0.0,0.0,1.0],
+    Low = [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,-0.05, 0.0,0.0,0.0,1.0],   % the bound itself
+    perceive(R, Low, []),
+    map_pose(chair_1, point(_, _, Z2), _), assertion(abs(Z2 - 0.45) < 1e-9),
+    High = [1.0,0.0,0.0,0.0, 0.0,1.0,0.0,0.0, 0.0,0.0,1.0,0.051, 0.0,0.0,0.0,1.0],
     catch(perceive(R, High, []), E, true),
     assertion(subsumes_term(error(domain_error(map_from_base, High), context(perceive/3, _)), E)),
-    map_last_observation(N), assertion(N == 1).
+    map_last_observation(N), assertion(N == 2),
+    % a SLAM that drifts more: the setting
+    setup_call_cleanup(kb_set_setting(max_floor_offset, 0.2),
+                       perceive(R, High, []),
+                       kb_set_setting(max_floor_offset, 0.05)),
+    map_pose(chair_1, point(_, _, Z3), _), assertion(abs(Z3 - 0.45) < 1e-9).
 
 test(bad_input, [setup(fresh)]) :-
     hand_recognition(chair, 1.0, 0.0, 0.45, R),

@@ -172,6 +172,26 @@ test(second_horizontal_vertex_is_warned_about) :-
     assertion(domus_model_vertex(stool, shelf, horizontal, _, _, _)),
     domus_unload_model(stool).
 
+% A model of another file with the name of a loaded one replaces it, with a warning naming both
+% (a user's `chair` over the shipped one made the real chairs unknown without a word); loading
+% the same file again says nothing.
+test(replacing_a_model_of_another_file_is_warned_about) :-
+    retractall(seen_warning(_, _)),
+    good_text(T),
+    write_model('stool_a.pl', T, A),
+    write_model('stool_b.pl', T, B),
+    setup_call_cleanup(
+        asserta((user:thread_message_hook(domus_model_warning(_, M, W), warning, _) :- assertz(seen_warning(M, W))), Ref),
+        ( domus_unload_model(stool),
+          domus_load_model_file(A),
+          domus_load_model_file(A),
+          domus_load_model_file(B) ),
+        erase(Ref)),
+    absolute_file_name(A, AbsA),
+    findall(M-W, seen_warning(M, W), Ws),
+    assertion(Ws == [stool-replaces(AbsA)]),
+    domus_unload_model(stool).
+
 :- dynamic seen_warning/2.
 test(no_model) :-
     fault_of("main(stool, top).\n", no_model).
@@ -358,6 +378,8 @@ test(instance_model_errors) :-
     catch(domus_instance_model(chair, n1, [nosuchvertex-[height(0.5)]], []), E2, true),
     catch(domus_instance_model(chair, n1, [seat-[height(a)]], []), E3, true),
     catch(domus_instance_model(chair, n1, [seat-[area(-1.0)]], []), E4, true),
+    catch(domus_instance_model(chair, n1, [seat-[height(46)]], []), E4b, true),   % in cm
+    assertion(subsumes_term(error(domain_error(height, 46), context(domus_instance_model/4, _)), E4b)),
     catch(domus_instance_model(chair, n1, [seat-foo], []), E5, true),
     catch(domus_instance_model(chair, n1, [], [tolerance(a)]), E6, true),
     catch(domus_instance_model(chair, n1, [], [file('/nonexistent_dir/n1.pl')]), E7, true),

@@ -496,6 +496,16 @@ write_test_file(Name, Format, Path) :-
 
 :- begin_tests(office_frame, [setup(fresh), cleanup(fresh)]).
 
+% One more observation of the office frame's scene with the robot turned by 90 degrees.
+hand_recognition_quarter_turn :-
+    map_last_observation(N),
+    map_observation(N, _),
+    kb_test_root(Root),
+    atomic_list_concat([Root, 'data/pcl/office1.pcd'], /, P),
+    domus_load_cloud(P, C),
+    domus_scene(C, Scene, []),
+    perceive(recognition(Scene, []), [0.0,-1.0,0.0,5.0, 1.0,0.0,0.0,2.0, 0.0,0.0,1.0,0.0, 0.0,0.0,0.0,1.0], [view(none)]).
+
 office_session :-
     kb_test_root(Root),
     atomic_list_concat([Root, 'data/pcl/office1.pcd'], /, P),
@@ -541,9 +551,25 @@ test(map_json_and_service_questions, [setup((fresh, office_session))]) :-
     findall(Id-Class, ( member(json(I), Is), memberchk(id=Id, I), memberchk(class=Class, I) ), L),
     assertion(L == [chair_1-chair, dining_table_1-dining_table]),
     memberchk(robot_yaw=Yaw, Pairs), assertion(Yaw =:= 0),       % the office frame's identity pose
+    % robot_yaw is the yaw of the base's x axis: a quarter turn (base x is map y)
+    hand_recognition_quarter_turn,
+    domus_kb_serve:kb_map_json(json(Pairs2)),
+    memberchk(robot_yaw=Yaw2, Pairs2), assertion(abs(Yaw2 - pi/2) < 1e-9),
     assertion(domus_serve:question(place_for(_, _, _))),
     assertion(\+ domus_serve:question(perceive(_, _, _))),
     assertion(domus_serve:place_for(glass, dining_table_1, _)).
+
+% The service's hook with the cloud options of POST /perceive: read with the load options,
+% levelled with the scene options (here the camera's height and pitch instead of estimating).
+test(perceive_hook_with_cloud_options, [setup(fresh)]) :-
+    kb_test_root(Root),
+    atomic_list_concat([Root, 'data/pcl/office1.pcd'], /, P),
+    domus_serve:perceive(P, identity, [load([]), scene([camera_height(1.35), pitch(32)])]),
+    map_last_observation(N), assertion(N == 1),
+    assertion(map_instance(_, _, present)),
+    catch(domus_serve:perceive(P, identity, [load([fx(0)]), scene([])]), E, true),
+    assertion(subsumes_term(error(domain_error(fx, 0), _), E)),
+    map_last_observation(N2), assertion(N2 == 1).
 
 :- end_tests(office_frame).
 

@@ -393,6 +393,10 @@ test(perceive_with_cloud_options) :-
     assertion(J1.message == "depth image parameter fx must be a focal length in [1, 1e6] [pixels], got 0"),
     request(post, '/perceive?format=png&fx=wide', file(Png), 400, J2),
     assertion(J2.message == "fx=wide is not a finite number"),
+    length(Zeros, 400), maplist(=(0'0), Zeros), atom_codes(Big, [0'1|Zeros]),   % no float holds it
+    atom_concat('/perceive?format=png&fx=', Big, BigPath),
+    request(post, BigPath, file(Png), 400, J2b),
+    assertion(sub_string(J2b.message, _, _, _, "is not a finite number")),
     request(post, '/perceive?format=png&depth_encoding=kinect', file(Png), 400, J3),
     assertion(J3.message == "option depth_encoding needs one of tum, mm, millimetres, millimeters, sun, scale, not kinect").
 

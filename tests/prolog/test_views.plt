@@ -48,8 +48,11 @@ edge(paper_table, top, l3).
 edge(paper_table, top, l4).
 ").
 
+% (each test writes its model to a fresh file: the one loaded before is unloaded first, so
+% that the loader has no other file's model to warn about replacing)
 load_text(Name, Text) :-
     write_model(Name, Text, Path),
+    forall(member(M, [paper_chest, paper_table]), domus_unload_model(M)),
     domus_load_model_file(Path).
 
 % percent(+Weights, -Percent)

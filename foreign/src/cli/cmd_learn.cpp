@@ -266,6 +266,8 @@ class LearnCommand : public Command {
           warn("a model named " + name_ + " is already loaded (from " + from + "): loading " + output_ +
                " beside it replaces it");
       }
+      // (said above in learn's words: the checker's own warning would name the temporary file)
+      kb.once("domus_models:domus_unload_model(" + quoted(name_) + ")");
       kb.once("domus_models:domus_load_model_file(" + quoted(file) + ")");
     } catch (const kb::PrologError& e) {
       throw Error(ErrorKind::format, std::string("the learned model does not pass the model checker: ") + e.what(), file);

@@ -59,7 +59,7 @@ class ServeCommand : public Command {
         "  curl -s -d '{\"query\": \"place_for(glass, S, P)\"}' http://127.0.0.1:8080/ask\n"
         "Only goals of the questions declared with domus_serve:question/1 are answered (others: 403).\n"
         "Exit codes: 0 stopped by SIGTERM, SIGINT or SIGHUP (the map detached), 1 the service did not start\n"
-        "(the port taken, a bad --map or --load file), 2 usage error.");
+        "(the port taken, a bad --map or --load file) or the map could not be detached, 2 usage error.");
     return sub;
   }
 
@@ -92,11 +92,19 @@ class ServeCommand : public Command {
     while (sigwait(&stop, &sig) != 0) {
     }  // the server runs in Prolog threads meanwhile
     std::cerr << "domus serve: stopping (" << sigabbrev(sig) << ")" << std::endl;
-    if (!map_.empty()) kb.once("domus_map:map_detach");
+    int code = 0;
+    if (!map_.empty()) {
+      try {
+        kb.once("domus_map:map_detach");
+      } catch (const std::exception& e) {  // a full disk, an I/O error: said, and exit 1
+        std::cerr << "domus: error: detaching the map " << map_ << ": " << e.what() << std::endl;
+        code = 1;
+      }
+    }
     std::cout.flush();
     // Not a return: the knowledge base's teardown would wait for the HTTP threads, which may be
     // in the middle of a request; the sockets close with the process.
-    std::_Exit(0);
+    std::_Exit(code);
   }
 
  private:

@@ -11,6 +11,10 @@ domus::kb::KnowledgeBase& cli_knowledge_base(const domus::kb::Options& options) 
   std::lock_guard<std::mutex> lock(mutex);
   if (!kb) {
     kb = std::make_unique<domus::kb::KnowledgeBase>(options);
+    // The model checker's warnings in the command's own form ("domus: warning: ..."), not as
+    // SWI-Prolog's "Warning: ..." (only those: other hooks, such as the service's, stay first).
+    kb->once("asserta((user:message_hook(domus_model_warning(F, M, W), warning, Lines) :- "
+             "print_message_lines(user_error, 'domus: warning: ', Lines)))");
     return *kb;
   }
   // Already open: a second set of options adds what it names (files load once).

@@ -32,10 +32,8 @@ std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaul
   }
   std::string goal = "use_module(library(domus_models)),";
   if (!defaults) goal += "forall(domus_models:domus_model(M),domus_models:domus_unload_model(M)),";
-  // the models a --models file replaces (a model of the same name), to say so
-  goal += "findall(M-F,domus_models:domus_model_property(M,file(F)),Before),";
+  // (a model replacing one of the same name is warned about by domus_load_models/1)
   for (const std::string& d : dirs) goal += "domus_models:domus_load_models(" + quoted(d) + "),";
-  goal += "findall([M,F,G],(member(M-F,Before),domus_models:domus_model_property(M,file(G)),G\\==F),Replaced),";
   goal += "domus_models:domus_models_json(all,JSON)";
   std::string json;
   try {
@@ -43,11 +41,6 @@ std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaul
     if (!s) throw Error(ErrorKind::internal, "loading the models failed (domus_models_json/2 failed)");
     const kb::Value& v = s->at("JSON");
     json = v.is_string() ? v.as_string() : v.is_atom() ? v.as_atom() : v.to_text();
-    for (const kb::Value& r : s->at("Replaced").as_list()) {
-      const auto& mfg = r.as_list();
-      auto text = [](const kb::Value& t) { return t.is_atom() ? t.as_atom() : t.to_text(); };
-      warn("model " + text(mfg[0]) + " of " + text(mfg[2]) + " replaces the one of " + text(mfg[1]));
-    }
   } catch (const kb::PrologError& e) {
     throw Error(ErrorKind::format, std::string("loading the models failed: ") + e.what());
   }

@@ -351,7 +351,9 @@ Levelling estimate_levelling(const Cloud& cloud, const LevellingParams& P) {
     }
     throw Error(ErrorKind::domain,
                 (cloud.source.empty() ? std::string("cloud") : cloud.source) + why +
-                    "; give the transform (--transform, --camera-height/--pitch) or declare the frame",
+                    "; give the sensor -> base transform or the camera's height and pitch, or declare the frame "
+                    "(options transform, camera_height and pitch, frame; domus: --transform, "
+                    "--camera-height/--pitch, --frame)",
                 "floor");
   }
 
