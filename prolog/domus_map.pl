@@ -1248,8 +1248,9 @@ domus_serve:perceive(File, MapFromBase, Options) :-
 % (check_pose/3, it keeps z up and the floor at z = 0), as a 4x4 list of rows.  Both frames
 % have the floor at z = 0, so the z translation is no more than drift (a 3D SLAM's, at most
 % the setting max_floor_offset, 0.05 m), taken as 0: heights are the heights above the floor
-% that the scene measured.  More is a pose of another frame (base_link above the floor), which moved
-% every height of the map with it and lost every table and seat to the queries' height tests.
+% that the scene measured.  More is a pose of another frame (base_link above the floor),
+% which moved every height of the map with it and lost every table and seat to the queries'
+% height tests.
 map_from_base_matrix(T, PI, M) :-
     check_pose(map_from_base, T, PI),
     (   T == identity
@@ -1272,7 +1273,6 @@ map_from_base_matrix(T, PI, M) :-
             throw(error(domain_error(map_from_base, T), context(PI, Msg)))
         )
     ).
-
 
 % check_pose(+What, +T, +PI): T is a pose the map may use: a rigid motion given as 16
 % numbers, row-major (or `identity`, for What = map_from_base).  What is map_from_base

@@ -51,7 +51,8 @@ with an HTTP status code):
     `{"perceived": true}`.  Optional cloud options, as domus_load_cloud/3's
     and domus_scene/3's: `depth_encoding`, `depth_scale`, `max_depth`,
     `fx`, `fy`, `cx`, `cy` (how a depth PNG is read), `frame`,
-    `camera_height`, `pitch` (how the cloud is levelled); given any, the
+    `camera_height`, `pitch` (how the cloud is levelled) and the core's
+    parameters (`cell_m`, ...: domus_default_options/2); given any, the
     file goes to the hook perceive/3 instead, with [load(LoadOptions),
     scene(SceneOptions)].
 
