@@ -50,6 +50,35 @@ TEST_F(SimCli, EvalExtractSaysNaWhereThereIsNothingToCount) {
   const json leg = json::parse(j.out).at("results")[0].at("types").at("leg");
   EXPECT_EQ(leg.at("detectable"), 0);
   EXPECT_TRUE(leg.at("recall").is_null()) << leg;
+  // errors of nothing found are null too (they were 0.0, a perfect score), in eval-extract ...
+  EXPECT_TRUE(leg.at("height_err_m").at("median").is_null()) << leg;
+  EXPECT_EQ(leg.at("height_err_m").at("n"), 0) << leg;
+  // ... and in eval: no piece, no accuracy; no correct piece, no position error
+  const Outcome e = run_domus(dir_, "eval " + q(dir_.file("box")) + " --json -q");
+  ASSERT_EQ(e.code, 0) << e.err;
+  const json ej = json::parse(e.out).at("within");
+  EXPECT_EQ(ej.at("pieces"), 0) << ej;
+  EXPECT_TRUE(ej.at("accuracy").is_null()) << ej;
+  EXPECT_TRUE(ej.at("position_err_m").at("median").is_null()) << ej;
+  const Outcome et = run_domus(dir_, "eval " + q(dir_.file("box")) + " -q");
+  ASSERT_EQ(et.code, 0) << et.err;
+  EXPECT_NE(et.out.find(": 0, correct 0 (n/a)"), std::string::npos) << et.out;
+  EXPECT_NE(et.out.find("all: position error median n/a, p90 n/a; yaw error median n/a"), std::string::npos) << et.out;
+}
+
+// A scene whose .pcd or .json is lost is an error naming it: it was left out without a word
+// (199 of 200 scenes scored, "failed": 0).
+TEST_F(SimCli, ADatasetWithAnUnpairedSceneFileIsAnError) {
+  const Outcome s = run_domus(dir_, "simulate --random 2 --seed 3 --out " + q(dir_.file("ds")) + " -q");
+  ASSERT_EQ(s.code, 0) << s.err;
+  std::remove(dir_.file("ds/scene_0001.json").c_str());
+  for (const char* cmd : {"eval", "eval-extract"}) {
+    const Outcome r = run_domus(dir_, std::string(cmd) + " " + q(dir_.file("ds")) + " -q");
+    EXPECT_EQ(r.code, 1) << cmd << r.err;
+    EXPECT_NE(r.err.find("1 scene file(s) without their pair (scene_0001.pcd has no scene_0001.json)"),
+              std::string::npos)
+        << cmd << r.err;
+  }
 }
 
 TEST_F(SimCli, SceneToLabelledCloudTruthAndPicture) {

@@ -154,8 +154,8 @@ class EvalCommand : public Command {
 
  private:
   static void print(const sim::RecognitionSummary& s) {
-    std::printf("\npieces with main-plane occlusion <= %.0f %%: %zu, correct %zu (%.3f)\n", 100 * s.max_occlusion,
-                s.pieces, s.correct, s.pieces ? double(s.correct) / double(s.pieces) : 0.0);
+    std::printf("\npieces with main-plane occlusion <= %.0f %%: %zu, correct %zu (%s)\n", 100 * s.max_occlusion,
+                s.pieces, s.correct, fmt_or_na("%.3f", double(s.correct) / double(s.pieces), s.pieces > 0).c_str());
     std::printf("  confusion (rows: truth, columns: answer)\n  %-16s", "");
     for (const auto& c : s.columns) std::printf(" %8.8s", c.c_str());
     std::printf("\n");
@@ -179,10 +179,14 @@ class EvalCommand : public Command {
                   fmt_or_na("%.1fdg", c.yaw_err_deg.median, any).c_str(),
                   fmt_or_na("%.1fdg", c.yaw_err_deg.p90, any).c_str());
     }
-    std::printf("  all: position error median %.1f cm, p90 %.1f cm; yaw error median %.1f deg, p90 %.1f deg "
-                "(%.0f %% of yaws from matched vertices)\n",
-                100 * s.position_err_m.median, 100 * s.position_err_m.p90, s.yaw_err_deg.median, s.yaw_err_deg.p90,
-                100 * s.yaw_from_vertices_share);
+    const bool any = s.position_err_m.n > 0;
+    std::printf("  all: position error median %s, p90 %s; yaw error median %s, p90 %s "
+                "(%s of yaws from matched vertices)\n",
+                fmt_or_na("%.1f cm", 100 * s.position_err_m.median, any).c_str(),
+                fmt_or_na("%.1f cm", 100 * s.position_err_m.p90, any).c_str(),
+                fmt_or_na("%.1f deg", s.yaw_err_deg.median, any).c_str(),
+                fmt_or_na("%.1f deg", s.yaw_err_deg.p90, any).c_str(),
+                fmt_or_na("%.0f %%", 100 * s.yaw_from_vertices_share, any).c_str());
   }
 
   std::string dir_;

@@ -290,9 +290,13 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
 
 std::string to_json(const RecognitionSummary& s, int indent) {
   using nlohmann::json;
-  auto st = [](const ErrStat& x) { return json{{"n", x.n}, {"median", x.median}, {"p90", x.p90}}; };
+  // errors of nothing counted, and the accuracy of no piece, are null (docs/evaluation.md), not 0
+  auto st = [](const ErrStat& x) {
+    return x.n ? json{{"n", x.n}, {"median", x.median}, {"p90", x.p90}} : json{{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
+  };
   json j{{"max_occlusion", s.max_occlusion}, {"scenes", s.scenes},   {"failed", s.failed},
-         {"pieces", s.pieces},               {"correct", s.correct}, {"accuracy", s.pieces ? double(s.correct) / double(s.pieces) : 0.0}};
+         {"pieces", s.pieces},               {"correct", s.correct},
+         {"accuracy", s.pieces ? json(double(s.correct) / double(s.pieces)) : json(nullptr)}};
   j["columns"] = s.columns;
   json rows = json::object();
   std::vector<std::string> rn = s.classes;

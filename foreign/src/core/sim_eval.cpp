@@ -244,7 +244,10 @@ EvalSummary summarise(const std::vector<SceneEvaluation>& scenes, const std::str
 
 std::string to_json(const EvalSummary& s, int indent) {
   using nlohmann::json;
-  auto st = [](const Stat& x) { return json{{"n", x.n}, {"median", x.median}, {"p90", x.p90}}; };
+  // errors of nothing counted are null (docs/evaluation.md), not 0
+  auto st = [](const Stat& x) {
+    return x.n ? json{{"n", x.n}, {"median", x.median}, {"p90", x.p90}} : json{{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
+  };
   auto bs = [&](const std::vector<Bin>& v) {
     json a = json::array();
     for (const auto& b : v)

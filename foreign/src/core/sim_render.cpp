@@ -499,11 +499,27 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
 std::vector<std::string> dataset_stems(const std::string& dir, std::size_t limit) {
   namespace fs = std::filesystem;
   if (!fs::is_directory(dir)) throw Error(ErrorKind::existence, "'" + dir + "' is not a directory", dir);
-  std::vector<std::string> stems;
+  std::vector<std::string> stems, unpaired;
   for (const auto& e : fs::directory_iterator(dir)) {
     const fs::path p = e.path();
-    if (p.extension() == ".json" && p.stem().extension() != ".scene" && fs::exists(fs::path(p).replace_extension(".pcd")))
+    const bool truth = p.extension() == ".json" && p.stem().extension() != ".scene";
+    if (!truth && p.extension() != ".pcd") continue;
+    const fs::path other = fs::path(p).replace_extension(truth ? ".pcd" : ".json");
+    if (!fs::exists(other))
+      unpaired.push_back(p.filename().string() + " has no " + other.filename().string());
+    else if (truth)
       stems.push_back(fs::path(p).replace_extension("").string());
+  }
+  // A scene with a lost file was left out without a word (199 of 200 scored, "failed": 0).
+  if (!unpaired.empty()) {
+    std::sort(unpaired.begin(), unpaired.end());
+    std::string list;
+    for (std::size_t i = 0; i < std::min<std::size_t>(3, unpaired.size()); ++i) list += (i ? ", " : "") + unpaired[i];
+    if (unpaired.size() > 3) list += ", ...";
+    throw Error(ErrorKind::format,
+                "'" + dir + "': " + std::to_string(unpaired.size()) + " scene file(s) without their pair (" + list +
+                    "): a dataset is STEM.pcd + STEM.json pairs; restore or remove them",
+                dir);
   }
   std::sort(stems.begin(), stems.end());
   if (limit > 0 && stems.size() > limit) stems.resize(limit);
