@@ -407,7 +407,8 @@ TEST(Simulate, DescriptionFormat) {
 
 // A corrupt ground-truth file is a format error naming the file and the fault, never scores:
 // a non-rigid sensor_to_base, a number that is not finite, a fraction outside [0, 1], an
-// instance or a part label given twice, an empty class.
+// instance or a part label given twice, a class the simulator does not write, a part label of
+// another instance, a point count that is not a count.
 TEST(Simulate, TruthFormatRefusesCorruptFiles) {
   GroundTruth g;
   g.name = "scene_x";
@@ -451,7 +452,17 @@ TEST(Simulate, TruthFormatRefusesCorruptFiles) {
               j["instances"][1]["instance"] = 2;
             }),
             "t.json: part label " + std::to_string(top.label) + " is given twice");
-  EXPECT_EQ(fault([](nlohmann::json& j) { j["instances"][0]["class"] = ""; }), "t.json: instance 1 has an empty class");
+  // values that dropped a piece or a part from every count, or wrapped around
+  const std::string not_written = "', which the simulator does not write (furniture classes, mesh, room, cup, book, box)";
+  EXPECT_EQ(fault([](nlohmann::json& j) { j["instances"][0]["class"] = ""; }), "t.json: instance 1 has class '" + not_written);
+  EXPECT_EQ(fault([](nlohmann::json& j) { j["instances"][0]["class"] = "wardrobe"; }),
+            "t.json: instance 1 has class 'wardrobe" + not_written);
+  const std::uint32_t other = make_label(2, 0, PartKind::top);
+  EXPECT_EQ(fault([&](nlohmann::json& j) { j["instances"][0]["parts"][0]["label"] = other; }),
+            "t.json: instance 1 part label " + std::to_string(other) + " is of instance 2");
+  for (const nlohmann::json bad : {nlohmann::json(-5), nlohmann::json(2.7)})
+    EXPECT_EQ(fault([&](nlohmann::json& j) { j["instances"][0]["parts"][0]["points"] = bad; }),
+              "t.json: instance 1 part " + std::to_string(top.label) + " points is not a count (an integer >= 0)");
 }
 
 TEST(Simulate, RandomScenesStayInTheirRanges) {

@@ -455,7 +455,14 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
       const std::string who = "instance " + std::to_string(in.instance);
       if (!instances.insert(in.instance).second) throw Error(ErrorKind::format, src + ": " + who + " is given twice", src);
       in.cls = ji.at("class").get<std::string>();
-      if (in.cls.empty()) throw Error(ErrorKind::format, src + ": " + who + " has an empty class", src);
+      // a class the simulator does not write (a typo, "wardrobe") dropped the piece from every count
+      bool known = in.cls == "room" || in.cls == "cup" || in.cls == "book" || in.cls == "box";
+      for (int c = 0; c <= int(FurnitureClass::mesh) && !known; ++c) known = in.cls == to_string(FurnitureClass(c));
+      if (!known)
+        throw Error(ErrorKind::format,
+                    src + ": " + who + " has class '" + in.cls +
+                        "', which the simulator does not write (furniture classes, mesh, room, cup, book, box)",
+                    src);
       // at(): an array shorter than expected is a json::out_of_range, not a read past its end
       in.position_m = {bounded(ji.at("position_m").at(0), who + " position_m"),
                        bounded(ji.at("position_m").at(1), who + " position_m")};
@@ -467,6 +474,11 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
         p.label = jp.at("label").get<std::uint32_t>();
         if (!labels.insert(p.label).second)
           throw Error(ErrorKind::format, src + ": part label " + std::to_string(p.label) + " is given twice", src);
+        if (label_instance(p.label) != in.instance)  // its points would count for no piece
+          throw Error(ErrorKind::format,
+                      src + ": " + who + " part label " + std::to_string(p.label) + " is of instance " +
+                          std::to_string(label_instance(p.label)),
+                      src);
         const std::string part = who + " part " + std::to_string(p.label);
         p.name = jp.at("name").get<std::string>();
         p.kind = parse_part_kind(jp.at("kind").get<std::string>());
@@ -480,6 +492,8 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
         p.observed_fraction = jp.contains("observed_fraction") ? fraction(jp["observed_fraction"], part + " observed_fraction")
                                                                 : p.visible_fraction;
         p.height_m = bounded(jp.at("height_m"), part + " height_m");
+        if (!jp.at("points").is_number_unsigned())  // get<size_t> wrapped -5 and cut 2.7
+          throw Error(ErrorKind::format, src + ": " + part + " points is not a count (an integer >= 0)", src);
         p.points = jp.at("points").get<std::size_t>();
         p.distance_m = bounded(jp.at("distance_m"), part + " distance_m");
         const auto& c = jp.at("center_m");
