@@ -1,4 +1,5 @@
 // Writing clouds as PCD (PCL's writer; binary, so that a cloud round-trips bit for bit).
+#include <cstdio>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -27,7 +28,7 @@ void fill_and_save(const Cloud& c, const std::string& path) {
     }
   }
   if (pcl::io::savePCDFileBinary(path, pc) != 0)
-    throw Error(ErrorKind::permission, "cannot write '" + path + "'", path);
+    throw Error(ErrorKind::permission, "cannot write '" + path + "' (a full disk, or not writable)", path);
 }
 
 }  // namespace
@@ -36,13 +37,20 @@ void save_pcd(const Cloud& c, const std::string& path) {
   if (c.size() == 0) throw Error(ErrorKind::empty, "cannot write an empty cloud to '" + path + "'", path);
   if (std::size_t(c.width) * c.height != c.size())
     throw Error(ErrorKind::domain, "cloud width x height does not match its size", path);
+  // A failed write (a full disk) leaves no partial file behind: it would pass for a scene.
   try {
     if (c.has_label() && c.has_rgb()) fill_and_save<pcl::PointXYZRGBL>(c, path);
     else if (c.has_label()) fill_and_save<pcl::PointXYZL>(c, path);
     else if (c.has_rgb()) fill_and_save<pcl::PointXYZRGB>(c, path);
     else fill_and_save<pcl::PointXYZ>(c, path);
   } catch (const pcl::IOException& e) {
-    throw Error(ErrorKind::permission, "cannot write '" + path + "': " + e.what(), path);
+    std::remove(path.c_str());
+    std::string why = e.detailedMessage();
+    if (const auto at = why.find('['); at != std::string::npos) why.erase(0, at);  // PCL's ": : [...]"
+    throw Error(ErrorKind::permission, "cannot write '" + path + "' (a full disk, or not writable): " + why, path);
+  } catch (const Error&) {
+    std::remove(path.c_str());
+    throw;
   }
 }
 

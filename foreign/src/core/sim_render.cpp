@@ -5,6 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <atomic>
 #include <exception>
 #include <chrono>
@@ -563,10 +566,20 @@ GroundTruth load_truth(const std::string& path) {
 
 void write_outputs(const SimResult& r, const std::string& stem) {
   save_pcd(r.cloud, stem + ".pcd");
-  std::ofstream out(stem + ".json");
-  if (!out) throw Error(ErrorKind::permission, "cannot write '" + stem + ".json'", stem + ".json");
-  out << to_json(r.truth) << "\n";
-  if (!out) throw Error(ErrorKind::permission, "cannot write '" + stem + ".json'", stem + ".json");
+  // A truth file cut short by a full disk, beside its complete cloud, made a corrupt pair that a
+  // later eval stopped on: neither is left.
+  const std::string json_path = stem + ".json";
+  std::ofstream out(json_path);
+  if (out) {
+    out << to_json(r.truth) << "\n";
+    out.close();
+  }
+  if (!out) {
+    const std::string why = std::strerror(errno ? errno : EIO);
+    std::remove(json_path.c_str());
+    std::remove((stem + ".pcd").c_str());
+    throw Error(ErrorKind::permission, "cannot write '" + json_path + "': " + why, json_path);
+  }
 }
 
 }  // namespace domus::sim
