@@ -174,6 +174,11 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
   domus::test::write_bytes(dir_.file("junkmesh.json"), R"({"furniture": [{"class": "mesh", "mesh": "junkmesh.obj", "position_m": [2, 0]}]})");
   domus::test::write_bytes(dir_.file("range.json"), R"({"furniture": [{"class": "chair", "dims": {"seat_height": 2}}]})");
   domus::test::write_bytes(dir_.file("key.json"), R"({"camera": {"hieght_m": 1.2}})");
+  // built as 4 drawers, recorded as 3.5; dims a mesh ignored
+  domus::test::write_bytes(dir_.file("drawers.json"),
+                           R"({"furniture": [{"class": "chest_of_drawers", "position_m": [2, 0], "dims": {"drawers": 3.5}}]})");
+  domus::test::write_bytes(dir_.file("meshdims.json"),
+                           R"({"furniture": [{"class": "mesh", "mesh": "junkmesh.obj", "position_m": [2, 0], "dims": {"width": 1}}]})");
   domus::test::write_bytes(dir_.file("shape.json"), R"({"clutter": [{"shape": 3}]})");
   // values Embree would assert on (a ray from 1e20 m, through a 1e-20 px focal length, a scaled
   // pose): errors before any ray is cast
@@ -213,6 +218,8 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
       {"simulate " + q(dir_.file("nomesh.json")) + o, "no_such_mesh.ply"},
       {"simulate " + q(dir_.file("junkmesh.json")) + o, "junkmesh.obj"},
       {"simulate " + q(dir_.file("range.json")) + o, "range.json: chair seat_height"},
+      {"simulate " + q(dir_.file("drawers.json")) + o, "drawers.json: dimension 'drawers' must be a whole number"},
+      {"simulate " + q(dir_.file("meshdims.json")) + o, "meshdims.json: 'dims' are for the furniture classes"},
       {"simulate " + q(dir_.file("key.json")) + o, "hieght_m"},
       {"simulate " + q(dir_.file("shape.json")) + o, "shape"},
       {"simulate " + q(dir_.file("far.json")) + o, "'height_m' must be a finite number within +-1e6"},

@@ -139,6 +139,9 @@ SceneDescription parse_scene_checked(const std::string& text, const std::string&
         for (auto it = f["dims"].begin(); it != f["dims"].end(); ++it) {
           if (!it->is_number()) bad(src, "dimension '" + it.key() + "' must be a number");
           fs.dims[it.key()] = it->get<double>();
+          // (3.5 was built as 4 drawers and recorded as 3.5 in the truth)
+          if (it.key() == "drawers" && fs.dims["drawers"] != std::floor(fs.dims["drawers"]))
+            bad(src, "dimension 'drawers' must be a whole number");
         }
       }
       if (fs.cls == FurnitureClass::mesh) {
@@ -151,6 +154,7 @@ SceneDescription parse_scene_checked(const std::string& text, const std::string&
         fs.mesh_scale = num(f, "scale", 1.0, src);
         fs.mesh_z_up = flag(f, "z_up", true, src);
         positive(fs.mesh_scale, "scale");
+        if (!fs.dims.empty()) bad(src, "'dims' are for the furniture classes; a mesh has its own (use 'scale')");
       } else {
         if (f.contains("mesh") || f.contains("scale") || f.contains("z_up"))
           bad(src, "'mesh', 'scale' and 'z_up' are for class mesh only");
