@@ -265,6 +265,25 @@ TEST_F(SimCli, EvalOfScenesThatAllFailSaysWhyAndExitsOne) {
   EXPECT_NE(g.out.find("1 scenes (0 failed)"), std::string::npos) << g.out;
 }
 
+// A camera that sees nothing (looking straight down past the floor's edge, here the sky): simulate
+// warns, and eval and eval-extract count the scene as failed, as one that cannot be levelled,
+// instead of stopping the whole evaluation on it.
+TEST_F(SimCli, AScenePixelsAllInvalidIsWarnedAboutAndCountedAsFailed) {
+  ASSERT_EQ(run_domus(dir_, "simulate --random 1 --seed 4 --out " + q(dir_.file("mx")) + " -q").code, 0);
+  domus::test::write_bytes(dir_.file("sky.json"), R"({"camera": {"pitch_deg": -90},
+                               "furniture": [{"class": "chair", "position_m": [2, 0]}]})");
+  const Outcome s = run_domus(dir_, "simulate " + q(dir_.file("sky.json")) + " -o " + q(dir_.file("mx/scene_0001")));
+  ASSERT_EQ(s.code, 0) << s.err;
+  EXPECT_NE(s.err.find("the camera sees nothing"), std::string::npos) << s.err;
+  const Outcome e = run_domus(dir_, "eval " + q(dir_.file("mx")) + " -q");
+  EXPECT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.out.find("2 scenes (1 failed)"), std::string::npos) << e.out;
+  EXPECT_NE(e.err.find("failed: "), std::string::npos) << e.err;
+  const Outcome x = run_domus(dir_, "eval-extract " + q(dir_.file("mx")) + " --levelling given -q");
+  EXPECT_EQ(x.code, 0) << x.err;
+  EXPECT_NE(x.out.find("2 scenes (1 failed)"), std::string::npos) << x.out;
+}
+
 // A --random run into a directory holding more scenes of an earlier run says so (eval would
 // count them).
 TEST_F(SimCli, StaleScenesOfAnEarlierRunAreReported) {

@@ -59,14 +59,25 @@ class EvalCommand : public Command {
       Progress progress("domus eval", stems.size(), quiet_);
       for (std::size_t i = 0; i < stems.size(); ++i) {
         const sim::GroundTruth truth = sim::load_truth(stems[i] + ".json");
-        const Cloud cloud = load_cloud(stems[i] + ".pcd");
+        Cloud cloud;
+        sim::RecognitionSceneEval ev;
+        try {
+          cloud = load_cloud(stems[i] + ".pcd");
+        } catch (const Error& e) {
+          if (e.kind() != ErrorKind::empty) throw;  // a corrupt file stops the evaluation
+          ev.scene = truth.name;  // a camera that saw nothing: a failed scene, like one not levelled
+          ev.failed = true;
+          ev.error = e.what();
+          evals.push_back(ev);
+          progress.step(i + 1);
+          continue;
+        }
         // The true transform: positions and yaws are compared in the simulator's world frame,
         // which is the base frame only when the levelling is the true one.
         PipelineOptions o = base;
         o.transform = truth.sensor_to_base;
         const auto t0 = std::chrono::steady_clock::now();
         SceneResult r;
-        sim::RecognitionSceneEval ev;
         try {
           r = process(cloud, o);
         } catch (const Error& e) {

@@ -61,7 +61,22 @@ class EvalExtractCommand : public Command {
       Progress progress("domus eval-extract", stems.size(), quiet_);
       for (std::size_t i = 0; i < stems.size(); ++i) {
         const sim::GroundTruth truth = sim::load_truth(stems[i] + ".json");
-        const Cloud cloud = load_cloud(stems[i] + ".pcd");
+        Cloud cloud;
+        try {
+          cloud = load_cloud(stems[i] + ".pcd");
+        } catch (const Error& e) {
+          if (e.kind() != ErrorKind::empty) throw;  // a corrupt file stops the evaluation
+          for (std::size_t m = 0; m < modes.size(); ++m) {  // a camera that saw nothing: failed
+            sim::SceneEvaluation ev;
+            ev.scene = truth.name;
+            ev.failed = true;
+            ev.error = e.what();
+            ev.levelling = modes[m];
+            evals[m].push_back(ev);
+          }
+          progress.step(i + 1);
+          continue;
+        }
         for (std::size_t m = 0; m < modes.size(); ++m) {
           PipelineOptions o = base;
           if (modes[m] == "given") o.transform = truth.sensor_to_base;

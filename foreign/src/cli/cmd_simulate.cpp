@@ -61,6 +61,9 @@ class SimulateCommand : public Command {
       sim::SceneDescription s = sim::load_scene(scene_);
       if (no_noise_) s.sensor.enabled = false;
       const auto r = sim::simulate(s);
+      if (r.cloud.count_valid() == 0)  // the camera looks past everything (pitch, pose, principal point)
+        warn(scene_ + ": the camera sees nothing: every pixel of " + stem + ".pcd is invalid (check its pose, pitch "
+             "and intrinsics); eval counts such a scene as failed");
       make_parent_dir(stem + ".pcd");
       sim::write_outputs(r, stem);
       if (write_scene_) write_text(stem + ".scene.json", sim::to_json(s));
