@@ -736,10 +736,11 @@ map_attach(File, Options) :-
         )
     ;   Sync = flush
     ),
-    absolute_file_name(File, Abs),
+    journal_path(File, Abs),
     check_map_file(Abs, map_attach/2),
     check_writable(Abs, map_attach/2),
     check_journal(Abs, map_attach/2),
+    check_not_flocked(Abs, map_attach/2),
     with_mutex(domus_map,
                ( lock_journal(Abs, map_attach/2),
                  detach_if_attached(Abs),
@@ -770,7 +771,8 @@ lock_journal(Abs, PI) :-
     ->  format(string(Msg), "the map file ~w is attached by the running process ~w (lock ~w): \c
                              a journal is one process's", [Abs, P, Lock]),
         throw(error(permission_error(attach, map_journal, Abs), context(PI, Msg)))
-    ;   lock_holder(Lock, Me, _)
+    ;   process_start(Me, Start),
+        lock_holder(Lock, Me, Start0), Start0 == Start   % ours already (not a stale lock of our pid)
     ->  true
     ;   process_start(Me, Start),
         catch(setup_call_cleanup(open(Lock, write, S),
@@ -780,6 +782,31 @@ lock_journal(Abs, PI) :-
               ( format(string(Msg), "cannot write the lock ~w of the map file ~w", [Lock, Abs]),
                 E = error(_, _),
                 throw(error(permission_error(open, source_sink, Lock), context(PI, Msg))) ))
+    ).
+
+% journal_path(+File, -Abs): the absolute path of journal File, a symbolic link resolved to
+% its target: one journal under two names had two locks (File.lock by name), and the second
+% process hung in library(persistency)'s file lock.
+journal_path(File, Abs) :-
+    absolute_file_name(File, Abs0),
+    (   catch(read_link(Abs0, _, Target), _, fail)
+    ->  absolute_file_name(Target, Abs, [relative_to(Abs0)])
+    ;   Abs = Abs0
+    ).
+
+% check_not_flocked(+Abs, +PI): no process holds library(persistency)'s write lock on journal
+% Abs (a hard link, another mount namespace: a lock file by name cannot see those); the attach
+% would wait for it for ever.
+check_not_flocked(Abs, PI) :-
+    (   exists_file(Abs),
+        catch(setup_call_cleanup(open(Abs, append, S, [lock(write), wait(false)]), true, close(S)),
+              error(permission_error(lock, _, _), _), fail)
+    ->  true
+    ;   exists_file(Abs)
+    ->  format(string(Msg), "the map file ~w is locked by another process (library(persistency)'s \c
+                             lock): a journal is one process's", [Abs]),
+        throw(error(permission_error(attach, map_journal, Abs), context(PI, Msg)))
+    ;   true
     ).
 
 % held_by_other(+Abs, -P): another process, still running, holds the lock of journal Abs.
@@ -1267,8 +1294,8 @@ map_from_base_matrix(T, PI, M) :-
         (   abs(Tz) =< Max
         ->  M = [R1, R2, [R31, R32, R33, 0.0], R4]
         ;   format(string(Msg), "the map <- base transform must keep the floor at z = 0 (both \c
-                                 frames have it there): its z translation is ~4f m, more than \c
-                                 ~w m; give the pose of the robot's footprint on the floor \c
+                                 frames have it there): its z translation is ~w m, beyond \c
+                                 +-~w m; give the pose of the robot's footprint on the floor \c
                                  (base_footprint), not of a frame above it", [Tz, Max]),
             throw(error(domain_error(map_from_base, T), context(PI, Msg)))
         )

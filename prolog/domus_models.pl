@@ -910,6 +910,9 @@ check_model_output(File, PI) :-
     file_directory_name(Abs, Dir),
     (   exists_directory(Abs)
     ->  throw(error(permission_error(open, source_sink, Abs), context(PI, "the model file is a directory")))
+    ;   access_file(Abs, exist), \+ exists_file(Abs)      % a device, a FIFO (open/3 waits on it)
+    ->  throw(error(permission_error(open, source_sink, Abs),
+                    context(PI, "the model file exists and is not a regular file (a device or a FIFO)")))
     ;   \+ exists_directory(Dir)
     ->  throw(error(existence_error(directory, Dir), context(PI, "the model file's directory does not exist")))
     ;   access_file(Abs, write)

@@ -52,7 +52,8 @@ with an HTTP status code):
     and domus_scene/3's: `depth_encoding`, `depth_scale`, `max_depth`,
     `fx`, `fy`, `cx`, `cy` (how a depth PNG is read), `frame`,
     `camera_height`, `pitch` (how the cloud is levelled) and the core's
-    parameters (`cell_m`, ...: domus_default_options/2); given any, the
+    parameters by their Prolog names (`cell`, ...: domus_default_options/2);
+    given any, the
     file goes to the hook perceive/3 instead, with [load(LoadOptions),
     scene(SceneOptions)].
 
@@ -698,7 +699,7 @@ perceive_once(File, Pose, Options) :-
 
 % cloud_param(?Name, ?Kind, ?Type): a cloud option of POST /perceive: an option of
 % domus_load_cloud/3 (Kind load: a depth PNG's encoding and intrinsics) or of domus_scene/3
-% (Kind scene: frame, camera_height, pitch and the core's parameters, e.g. cell_m), as
+% (Kind scene: frame, camera_height, pitch and the core's parameters, e.g. cell), as
 % library(domus) declares them; Type number or atom.  Not transform (16 numbers: use
 % map_from_base's form if it is ever needed) nor indices.
 cloud_param(Name, Kind, Type) :-
@@ -730,17 +731,33 @@ param_value(atom, _, V, A) :-
     atom_string(A0, V), downcase_atom(A0, A).
 param_value(number, K, V, N) :-
     (   text_to_string(V, S), finite_number_string(S)
-    ->  number_string(N, S)
-    ;   format(string(Msg), "~w=~w is not a finite number", [K, V]),
+    ->  decimal_number(S, N)
+    ;   text_to_string(V, S0), string_length(S0, L),
+        (   L > 40 -> sub_string(S0, 0, 40, _, Cut), string_concat(Cut, "...", Shown) ; Shown = S0 ),
+        format(string(Msg), "~w=~w is not a finite number", [K, Shown]),
         http_error(400, bad_request, Msg)
     ).
+
+% decimal_number(+S, -N): the number of a finite_number_string/1 (number_string/2 reads "+5"
+% and ".5" as no number: they are given the digits it wants).
+decimal_number(S, N) :-
+    (   sub_string(S, 0, 1, _, "+") -> sub_string(S, 1, _, 0, S1) ; S1 = S ),
+    (   sub_string(S1, 0, 1, _, ".") -> string_concat("0", S1, S2)
+    ;   sub_string(S1, 0, 2, _, "-.") -> sub_string(S1, 1, _, 0, T), string_concat("-0", T, S2)
+    ;   S2 = S1
+    ),
+    (   sub_string(S2, B, 1, _, "."), B1 is B + 1, \+ ( sub_string(S2, B1, 1, _, D), sub_string("0123456789", _, 1, _, D) )
+    ->  sub_string(S2, 0, B1, _, H), sub_string(S2, B1, _, 0, R), atomics_to_string([H, "0", R], S3)
+    ;   S3 = S2
+    ),
+    number_string(N, S3).
 
 cloud_format(Search, Ext) :-
     % an unknown parameter (pose=... for map_from_base=...) was ignored: the identity pose used
     (   member(K=_, Search), \+ memberchk(K, [format, map_from_base]), \+ cloud_param(K, _, _)
     ->  format(string(MsgK), "unknown parameter ~w (known: format, map_from_base and the options \c
                                 of domus_load_cloud/3 and domus_scene/3, such as depth_encoding, fx, \c
-                                camera_height, pitch, cell_m)", [K]),
+                                camera_height, pitch, cell)", [K]),
         http_error(400, bad_request, MsgK)
     ;   select(K=_, Search, Rest), memberchk(K=_, Rest)   % which one counts would be a guess
     ->  format(string(MsgK), "parameter ~w is given twice", [K]),
@@ -768,15 +785,32 @@ pose_param(Search, Pose) :-
         ;   nth1(I, Parts, P), \+ finite_number_string(P)
         ->  format(string(Msg), "map_from_base value ~d ('~s') is not a finite number", [I, P]),
             http_error(400, bad_request, Msg)
-        ;   maplist([S, N]>>number_string(N, S), Parts, Pose)
+        ;   maplist(decimal_number, Parts, Pose)
         )
     ;   Pose = identity
     ).
 
-% finite_number_string(+S): S is the text of a finite number (not nan, inf, 1e400).
+% finite_number_string(+S): S is the text of a finite decimal number: an optional sign,
+% digits with an optional fraction, an optional exponent, at most 40 characters (not nan, inf,
+% 1e400, nor Prolog's own syntax: "1 2" was 12, 0x10 16, 0'a 97; and a megabyte of digits took
+% the bignum parser 22 s).
 finite_number_string(S) :-
-    catch(( number_string(N, S),
-            F is float(N),                  % a 400-digit integer overflows here
+    string_length(S, L), L =< 40,
+    string_codes(S, Cs),
+    phrase(decimal, Cs),
+    catch(( decimal_number(S, N),
+            F is float(N),
             F =:= F,
             abs(F) < inf ),
           _, fail).
+
+decimal --> sign, digits(D), fraction(F), { D + F > 0 }, exponent.
+sign --> "-", !.
+sign --> "+", !.
+sign --> [].
+digits(N) --> [C], { code_type(C, digit) }, !, digits(N0), { N is N0 + 1 }.
+digits(0) --> [].
+fraction(N) --> ".", !, digits(N).
+fraction(0) --> [].
+exponent --> [E], { memberchk(E, `eE`) }, !, sign, digits(N), { N > 0 }.
+exponent --> [].

@@ -130,6 +130,17 @@ TEST_F(AskCli, PlaceForGlassOnOfficeFrameTextJsonAndMapAcrossInvocations) {
   EXPECT_EQ(r.out.find("because"), std::string::npos) << r.out;
 }
 
+// A --load file extends the queries as documented (domus_queries:agent_posture/3 facts): loaded
+// before library(domus_queries), its facts were abolished when the module was loaded.
+TEST_F(AskCli, LoadedFilesExtendTheQueries) {
+  const std::string post = dir_.file("post.pl");
+  std::ofstream(post) << "domus_queries:agent_posture(child, sitting, [heights(0.20, 0.90), min_area(0.01)]).\n";
+  const Outcome r = run_domus(dir_, "ask 'can_sit(child, F, _)' --scene " + kOffice + " --load " + q(post));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("F = chair_"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("abolished"), std::string::npos) << r.err;
+}
+
 TEST_F(AskCli, GoalsWithoutScene) {
   struct Answer {
     std::string args, out, err = "";
@@ -210,6 +221,7 @@ TEST_F(AskCli, ErrorsAreMessagesWithExitCodes) {
       {"ask true --camera-height 1.2", 2, "--camera-height needs --scene"},
       {"ask true --param cell_m=0.05", 2, "--param needs --scene"},
       {"ask true --cloud a.pcd --scene b.pcd", 2, "excludes"},
+      {"ask true --scene " + kOffice + " --pose 0,0,1e400", 2, "--pose: inf is not a finite number"},
       {"ask true --load /tmp", 1, "--load /tmp: a directory or a device, not a Prolog file"},
       // the scene's own message, not SWI-Prolog's with the cloud blob as its culprit
       {"ask true --scene " + q(wall), 1, "wall.pcd: no floor found to level the cloud"},

@@ -473,6 +473,11 @@ TEST(LearnCli, BadInput) {
           " -q");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(r.err, "");
+  // a device is no model file: as root, `-o /dev/null` replaced the device with a regular file
+  r = run("learn t --views " + good + " -o /dev/null -q --force");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("-o /dev/null exists and is not a regular file"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::is_regular_file("/dev/null"));
   // an empty -o file (touch, mktemp) is no model to keep
   std::ofstream(dir / "empty.pl").close();
   r = run("learn t --views " + good + " -o " + (dir / "empty.pl").string() + " -q");

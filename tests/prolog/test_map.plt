@@ -318,6 +318,26 @@ test(journal_lock_of_a_reused_pid_is_taken_over, [setup(fresh)]) :-
     assertion(Written == pid(Me, MyStart)),
     map_detach.
 
+% A stale lock naming this process's pid (a container restarted after a kill -9 gives the same
+% pid) with another start time is rewritten, not adopted (a second process could then take the
+% journal over); a journal under a second name (a symbolic link) is the same journal.
+test(journal_lock_of_our_pid_from_before_is_rewritten, [setup(fresh)]) :-
+    journal('own_pid.db', F),
+    atom_concat(F, '.lock', Lock),
+    current_prolog_flag(pid, Me),
+    setup_call_cleanup(open(Lock, write, S), format(S, "~q.~n", [pid(Me, 12345)]), close(S)),
+    map_attach(F),
+    domus_map:process_start(Me, MyStart),
+    read_file_to_terms(Lock, [Written], []),
+    assertion(Written == pid(Me, MyStart)),
+    map_detach,
+    atom_concat(F, '.link', Link),
+    catch(delete_file(Link), _, true),
+    format(atom(Cmd), "ln -s ~w ~w", [F, Link]), shell(Cmd),
+    domus_map:journal_path(Link, Resolved),
+    assertion(Resolved == F),
+    delete_file(Link).
+
 % A snapshot never replaces a journal that is attached: this process's own (the events written
 % after it would be lost: map_compact/0 is for that) or a running other process's.
 test(snapshot_refuses_an_attached_journal, [setup(fresh)]) :-

@@ -368,6 +368,8 @@ test(instance_model, [nondet]) :-
     tmp_path('broken.pl', Broken),
     setup_call_cleanup(open(Broken, write, S1), format(S1, "model(my_chair, []).~nvertex(my_chair, (.~n", []), close(S1)),
     domus_write_model(my_chair, Broken),
+    catch(domus_write_model(my_chair, '/dev/null'), E3, true),           % a device: refused
+    assertion(subsumes_term(error(permission_error(open, source_sink, '/dev/null'), _), E3)),
     assertion(( read_file_to_terms(Broken, Ts2, []), memberchk(main(my_chair, seat), Ts2) )),
     domus_unload_model(my_chair).
 % Everything is checked before the instance is stored: nothing is stored after an error, and a

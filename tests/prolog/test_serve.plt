@@ -393,6 +393,14 @@ test(perceive_with_cloud_options) :-
     assertion(J1.message == "depth image parameter fx must be a focal length in [1, 1e6] [pixels], got 0"),
     request(post, '/perceive?format=png&fx=wide', file(Png), 400, J2),
     assertion(J2.message == "fx=wide is not a finite number"),
+    % decimal numbers only, not Prolog's syntax ("1 2" was 12, 0x10 16, 0'a 97)
+    forall(member(Bad, ['1%202', '0x10', '0%27a', '1_000']),
+           ( atom_concat('/perceive?format=png&fx=', Bad, BadPath),
+             request(post, BadPath, file(Png), 400, _) )),
+    retractall(user:perceived_with(_, _)),
+    request(post, '/perceive?format=png&fx=%2B525.&cy=2.395e2', file(Png), 200, _),
+    user:perceived_with(_, [load(GoodLoad)|_]),
+    assertion(GoodLoad =@= [fx(525.0), cy(239.5)]),
     length(Zeros, 400), maplist(=(0'0), Zeros), atom_codes(Big, [0'1|Zeros]),   % no float holds it
     atom_concat('/perceive?format=png&fx=', Big, BigPath),
     request(post, BigPath, file(Png), 400, J2b),

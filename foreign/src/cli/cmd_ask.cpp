@@ -167,6 +167,8 @@ class AskCommand : public Command {
   int run() override {
     const bool have_scene = !args_.cloud.empty();
     if (!have_scene && !pose_.empty()) throw UsageError("--pose needs --scene");
+    for (double v : pose_)  // (pasted into the goal, inf and nan were Prolog terms of their own)
+      if (!std::isfinite(v)) throw UsageError("--pose: " + number_text(v) + " is not a finite number");
     if (!have_scene) {  // the cloud's options were ignored without a word
       std::vector<CLI::Option*> cloud_opts = {opts_.transform, opts_.height, opts_.pitch, opts_.frame};
       cloud_opts.insert(cloud_opts.end(), opts_.depth.begin(), opts_.depth.end());
@@ -191,10 +193,12 @@ class AskCommand : public Command {
       for (const std::string& f : files_)  // (Prolog said "does not exist (is a directory)")
         if (std::filesystem::exists(f) && !std::filesystem::is_regular_file(f))
           throw Error(ErrorKind::permission, "--load " + f + ": a directory or a device, not a Prolog file", f);
-      ko.files = files_;
       kb::KnowledgeBase& kb = cli_knowledge_base(ko);
       try {
         kb.once("use_module(library(domus_kb)), use_module(library(domus_map)), use_module(library(domus_queries))");
+        // --load files after the libraries they extend: loaded first, a file's
+        // domus_queries:agent_posture/3 facts were abolished when the module was loaded
+        for (const std::string& f : files_) kb.load_file(f);
         // The goal is parsed (and its syntax checked) on its own, before anything is perceived:
         // pasted into a wrapper, a comment in it swallowed the wrapper's brackets and
         // 'true), (fail' called the wrapper with two arguments.

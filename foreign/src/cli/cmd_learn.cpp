@@ -241,6 +241,11 @@ class LearnCommand : public Command {
     }
     if (fs::path(output_).extension() != ".pl")
       warn("-o " + output_ + " does not end in .pl: `detect --models DIR` reads only the .pl files of DIR");
+    {  // a device or a FIFO was replaced by a regular file (-o /dev/null, as root)
+      std::error_code ec;
+      if (fs::exists(output_, ec) && !fs::is_regular_file(output_, ec))
+        throw UsageError("-o " + output_ + " exists and is not a regular file (a device, a FIFO, a socket)");
+    }
     if (force_) return;
     const auto r = kb.once("domus_models:model_file_replaceable(" + quoted(fs::absolute(output_).string()) + ", " +
                            quoted(name_) + ", Why)");
