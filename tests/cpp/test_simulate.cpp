@@ -460,7 +460,7 @@ TEST(Simulate, TruthFormatRefusesCorruptFiles) {
   const std::uint32_t other = make_label(2, 0, PartKind::top);
   EXPECT_EQ(fault([&](nlohmann::json& j) { j["instances"][0]["parts"][0]["label"] = other; }),
             "t.json: instance 1 part label " + std::to_string(other) + " is of instance 2");
-  for (const nlohmann::json bad : {nlohmann::json(-5), nlohmann::json(2.7)})
+  for (const nlohmann::json& bad : {nlohmann::json(-5), nlohmann::json(2.7)})
     EXPECT_EQ(fault([&](nlohmann::json& j) { j["instances"][0]["parts"][0]["points"] = bad; }),
               "t.json: instance 1 part " + std::to_string(top.label) + " points is not a count (an integer >= 0)");
 }
@@ -684,6 +684,31 @@ std::string box_mesh_bytes(const std::string& format) {
   return b;
 }
 
+// Simulates one mesh file (0.5 scale, 2 m in front of the camera, no sensor noise): its valid
+// points, or throws what simulate() throws.
+std::size_t mesh_points(const std::string& path) {
+  SceneDescription s;
+  FurnitureSpec f;
+  f.cls = FurnitureClass::mesh;
+  f.position_m = {2.0, 0.0};
+  f.mesh_scale = 0.5;
+  f.mesh_path = path;
+  s.furniture.push_back(f);
+  s.sensor.enabled = false;
+  return simulate(s).cloud.count_valid();
+}
+
+// The message of the format error mesh_points(path) raises, or "accepted".
+std::string mesh_format_error(const std::string& path) {
+  try {
+    (void)mesh_points(path);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::format) << e.what();
+    return e.what();
+  }
+  return "accepted";
+}
+
 }  // namespace
 
 // assimp reads a truncated mesh without complaint (the missing vertices at the origin, the
@@ -696,82 +721,39 @@ TEST(Simulate, TruncatedMeshesAreFormatErrors) {
     SCOPED_TRACE(format);
     const std::string bytes = box_mesh_bytes(format);
     const std::string ext = format == "stl" ? ".stl" : ".ply";
-    SceneDescription s;
-    FurnitureSpec f;
-    f.cls = FurnitureClass::mesh;
-    f.position_m = {2.0, 0.0};
-    f.mesh_scale = 0.5;
-    s.furniture.push_back(f);
-    s.sensor.enabled = false;
-    s.furniture[0].mesh_path = tmp.file("whole" + ext);
-    domus::test::write_bytes(s.furniture[0].mesh_path, bytes);
-    EXPECT_GT(simulate(s).cloud.count_valid(), 1000u);
-    s.furniture[0].mesh_path = tmp.file("cut" + ext);
-    domus::test::write_bytes(s.furniture[0].mesh_path, bytes.substr(0, bytes.size() - 30));
-    try {
-      simulate(s);
-      ADD_FAILURE() << "a truncated mesh was accepted";
-    } catch (const Error& e) {
-      EXPECT_EQ(e.kind(), ErrorKind::format);
-      const std::string w = e.what();
-      EXPECT_NE(w.find("cut" + ext), std::string::npos) << w;
-      EXPECT_NE(w.find(format == "ascii"    ? "ends at PLY face 3 of 6"
-                       : format == "binary" ? "ends in face 4 of 6"
-                       : format == "binary_be" ? "ends in face 4 of 6"  // 18 bytes a face: 30 cut into two
-                                               : "ends at triangle 11 of 12"),
-                std::string::npos)
-          << w;
-    }
+    domus::test::write_bytes(tmp.file("whole" + ext), bytes);
+    EXPECT_GT(mesh_points(tmp.file("whole" + ext)), 1000u);
+    domus::test::write_bytes(tmp.file("cut" + ext), bytes.substr(0, bytes.size() - 30));
+    const std::string w = mesh_format_error(tmp.file("cut" + ext));
+    EXPECT_NE(w.find("cut" + ext), std::string::npos) << w;
+    EXPECT_NE(w.find(format == "ascii"    ? "ends at PLY face 3 of 6"
+                     : format == "binary" ? "ends in face 4 of 6"
+                     : format == "binary_be" ? "ends in face 4 of 6"  // 18 bytes a face: 30 cut into two
+                                             : "ends at triangle 11 of 12"),
+              std::string::npos)
+        << w;
   }
-  // What the check does not refuse: integer coordinates (a point cloud's reader would), an
-  // ascii STL with blanks before "solid", a binary STL whose header starts with "solid"
-  auto accepted = [&](const std::string& name, const std::string& bytes, double scale) {
-    SCOPED_TRACE(name);
-    SceneDescription s;
-    FurnitureSpec f;
-    f.cls = FurnitureClass::mesh;
-    f.position_m = {2.0, 0.0};
-    f.mesh_scale = scale;
-    f.mesh_path = tmp.file(name);
-    domus::test::write_bytes(f.mesh_path, bytes);
-    s.furniture.push_back(f);
-    s.sensor.enabled = false;
-    EXPECT_GT(simulate(s).cloud.count_valid(), 1000u);
-  };
-  accepted("int.ply", box_mesh_bytes("ascii_int"), 0.5);
+  // What the check does not refuse: integer coordinates (a point cloud's reader would), a
+  // binary STL whose header starts with "solid"
+  domus::test::write_bytes(tmp.file("int.ply"), box_mesh_bytes("ascii_int"));
+  EXPECT_GT(mesh_points(tmp.file("int.ply")), 1000u);
   std::string stl = box_mesh_bytes("stl");
   stl.replace(0, 5, "solid");
-  accepted("solid_header.stl", stl, 0.5);
-  {  // an ascii STL with blanks before "solid": assimp's own message (it reads no such file), not
-     // "binary STL data ends at triangle 20 of 807416096"
-    write_box_mesh(tmp.file("a.stl"), 1, 1, 1, true);
-    domus::test::write_bytes(tmp.file("blanks.stl"), "  \n" + domus::test::read_bytes(tmp.file("a.stl")));
-    SceneDescription s;
-    FurnitureSpec f;
-    f.cls = FurnitureClass::mesh;
-    f.mesh_path = tmp.file("blanks.stl");
-    s.furniture.push_back(f);
-    try {
-      simulate(s);
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()).find("binary STL"), std::string::npos) << e.what();
-    }
-  }
+  domus::test::write_bytes(tmp.file("solid_header.stl"), stl);
+  EXPECT_GT(mesh_points(tmp.file("solid_header.stl")), 1000u);
+  // an ascii STL with blanks before "solid": assimp's own refusal (it reads no such file), not
+  // "binary STL data ends at triangle 20 of 807416096"
+  write_box_mesh(tmp.file("a.stl"), 1, 1, 1, true);
+  domus::test::write_bytes(tmp.file("blanks.stl"), "  \n" + domus::test::read_bytes(tmp.file("a.stl")));
+  const std::string blanks = mesh_format_error(tmp.file("blanks.stl"));
+  EXPECT_NE(blanks, "accepted");
+  EXPECT_EQ(blanks.find("binary STL"), std::string::npos) << blanks;
   // a face count no file could hold: an error at its first face, not an overflow
   std::string huge = box_mesh_bytes("binary");
   huge.replace(huge.find("element face 6"), 14, "element face 1844674407370955161");
   domus::test::write_bytes(tmp.file("huge.ply"), huge);
-  SceneDescription s;
-  FurnitureSpec f;
-  f.cls = FurnitureClass::mesh;
-  f.mesh_path = tmp.file("huge.ply");
-  s.furniture.push_back(f);
-  try {
-    simulate(s);
-    ADD_FAILURE() << "a face count past the file's end was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("ends in face 6 of 1844674407370955161"), std::string::npos) << e.what();
-  }
+  const std::string h = mesh_format_error(tmp.file("huge.ply"));
+  EXPECT_NE(h.find("ends in face 6 of 1844674407370955161"), std::string::npos) << h;
 }
 
 // The figures stated in docs/evaluation.md ("Extraction", the test's floor): on 40 random

@@ -222,14 +222,7 @@ class LearnCommand : public Command {
   // was replaced without a word) unless --force.
   void check_before_learning() const {
     kb::KnowledgeBase& kb = cli_knowledge_base();
-    check_model_dirs(model_dirs_);
-    try {
-      StdoutToStderr guard;
-      kb.once("use_module(library(domus_models))");
-      for (const std::string& d : model_dirs_) kb.once("domus_models:domus_load_models(" + quoted(d) + ")");
-    } catch (const kb::PrologError& e) {
-      throw Error(ErrorKind::format, std::string("loading the models failed: ") + e.what());
-    }
+    load_model_dirs(model_dirs_);
     if (!category_.empty() &&
         !kb.once("domus_models:domus_model_property(" + quoted(category_) + ", kind(category))")) {
       const auto cats = kb.once("findall(M, domus_models:domus_model_property(M, kind(category)), Ms)");

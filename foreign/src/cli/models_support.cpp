@@ -21,7 +21,7 @@ void check_model_dirs(const std::vector<std::string>& dirs) {
   }
 }
 
-std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaults) {
+void load_model_dirs(const std::vector<std::string>& dirs, bool defaults) {
   check_model_dirs(dirs);
   for (const std::string& d : dirs) {
     bool any = false;
@@ -30,14 +30,23 @@ std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaul
       any = any || (e.path().extension() == ".pl" && e.path().filename().string()[0] != '.');
     if (!any) warn("--models " + d + " holds no .pl model file");
   }
-  std::string goal = "use_module(library(domus_models)),";
-  if (!defaults) goal += "forall(domus_models:domus_model(M),domus_models:domus_unload_model(M)),";
+  std::string goal = "use_module(library(domus_models))";
+  if (!defaults) goal += ",forall(domus_models:domus_model(M),domus_models:domus_unload_model(M))";
   // (a model replacing one of the same name is warned about by domus_load_models/1)
-  for (const std::string& d : dirs) goal += "domus_models:domus_load_models(" + quoted(d) + "),";
-  goal += "domus_models:domus_models_json(all,JSON)";
+  for (const std::string& d : dirs) goal += ",domus_models:domus_load_models(" + quoted(d) + ")";
+  try {
+    StdoutToStderr guard;
+    if (!cli_knowledge_base().once(goal)) throw Error(ErrorKind::internal, "loading the models failed");
+  } catch (const kb::PrologError& e) {
+    throw Error(ErrorKind::format, std::string("loading the models failed: ") + e.what());
+  }
+}
+
+std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaults) {
+  load_model_dirs(dirs, defaults);
   std::string json;
   try {
-    const auto s = cli_knowledge_base().once(goal);
+    const auto s = cli_knowledge_base().once("domus_models:domus_models_json(all, JSON)");
     if (!s) throw Error(ErrorKind::internal, "loading the models failed (domus_models_json/2 failed)");
     const kb::Value& v = s->at("JSON");
     json = v.is_string() ? v.as_string() : v.is_atom() ? v.as_atom() : v.to_text();

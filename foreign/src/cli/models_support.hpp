@@ -19,6 +19,10 @@ namespace domus::cli {
 // Prolog's message (naming the file, the model and the fault) for a bad model.
 std::vector<Model> load_models(const std::vector<std::string>& dirs, bool defaults);
 
+// The first half of load_models: the directories checked (check_model_dirs; one without any
+// .pl file warned about) and their models loaded into the embedded Prolog, nothing converted.
+void load_model_dirs(const std::vector<std::string>& dirs, bool defaults = true);
+
 // Throws domus::Error(existence) unless every one of `dirs` is a directory: "no such model
 // directory", or, for a file (a model file given instead of its directory), a message saying
 // that models are read by directory.
