@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -99,6 +100,66 @@ TEST(RecEval, APlaneMostlyOfClutterIsTheClutters) {
   EXPECT_FALSE(ev.pieces[0].extracted);
   ASSERT_EQ(ev.extras.size(), 1u);
   EXPECT_EQ(ev.extras[0].on, "background");
+}
+
+// A couch detected on a mesh (an armchair's points, instance 3): the truth does not know what
+// the mesh is, so the detection is listed on the mesh and counts in no precision; the same
+// detection on a wall is a false positive on the background.
+TEST(RecEval, ADetectionOnAMeshIsJudgedNeitherWay) {
+  const std::uint32_t mesh = make_label(3, 0, PartKind::mesh), wall = make_label(0, 1, PartKind::wall);
+  auto summary_on = [](std::uint32_t label, domus::sim::RecognitionSceneEval& ev) {
+    Fixture f(0, 0);
+    domus::Component c = f.result.extraction.components[0];
+    c.id = "h1";
+    c.indices.clear();
+    for (std::uint32_t i = 0; i < 500; ++i) {
+      f.cloud.xyz.emplace_back(1.0f + 0.001f * float(i), 2.0f, 0.45f);
+      f.cloud.label.push_back(label);
+      c.indices.push_back(i);
+    }
+    f.result.base = f.cloud;
+    f.result.extraction.components = {c};
+    domus::sim::InstanceTruth armchair;
+    armchair.instance = 3;
+    armchair.cls = "mesh";
+    domus::sim::PartTruth whole;
+    whole.label = make_label(3, 0, PartKind::mesh);
+    whole.kind = PartKind::mesh;
+    whole.name = "mesh";
+    armchair.parts.push_back(whole);
+    f.truth.instances.push_back(armchair);
+    f.rec.detections[0].label = "couch";
+    ev = f.eval();
+    return domus::sim::summarise_recognition({ev}, 0.5);
+  };
+  auto couch = [](const domus::sim::RecognitionSummary& s) {
+    for (const auto& c : s.per_class)
+      if (c.cls == "couch") return c;
+    ADD_FAILURE() << "no couch column";
+    return domus::sim::ClassScores{};
+  };
+  auto at = [](const domus::sim::RecognitionSummary& s, std::size_t row, const std::string& col) {
+    const auto c = std::find(s.columns.begin(), s.columns.end(), col) - s.columns.begin();
+    return s.confusion.at(row).at(static_cast<std::size_t>(c));
+  };
+  domus::sim::RecognitionSceneEval ev;
+  const auto on_mesh = summary_on(mesh, ev);
+  ASSERT_EQ(ev.extras.size(), 1u);
+  EXPECT_EQ(ev.extras[0].on, "mesh");
+  EXPECT_EQ(ev.extras[0].instance, 3u);
+  const std::size_t nc = on_mesh.classes.size();
+  ASSERT_EQ(on_mesh.confusion.size(), nc + 3);
+  EXPECT_EQ(at(on_mesh, nc + 2, "couch"), 1u);  // the mesh row
+  EXPECT_EQ(at(on_mesh, nc + 1, "couch"), 0u);  // not the background's
+  EXPECT_EQ(couch(on_mesh).predicted, 0u);
+  EXPECT_NE(domus::sim::to_json(on_mesh).find("\"mesh\":{\""), std::string::npos);  // the row in --json
+
+  const auto on_wall = summary_on(wall, ev);
+  ASSERT_EQ(ev.extras.size(), 1u);
+  EXPECT_EQ(ev.extras[0].on, "background");
+  EXPECT_EQ(at(on_wall, nc + 1, "couch"), 1u);
+  EXPECT_EQ(couch(on_wall).predicted, 1u);
+  EXPECT_EQ(couch(on_wall).precision, 0.0);
 }
 
 }  // namespace

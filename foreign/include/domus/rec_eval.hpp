@@ -43,7 +43,8 @@ struct PieceOutcome {
 struct ExtraDetection {
   std::string scene, predicted;
   std::string on;                // "other part" (a second plane of a piece, e.g. a couch
-                                 //   arm), "background" (floor, wall, clutter, a mesh, mixed)
+                                 //   arm), "mesh" (a mesh's points: not judged),
+                                 //   "background" (floor, wall, clutter, mixed)
   std::uint32_t instance = 0;    // the piece it lies on (0: none)
   std::string part;              // the part its main component mostly lies on ("#3.arm_0",
                                  //   "#0.wall_1", "#5.clutter"), "mixed" below half its points
@@ -90,7 +91,8 @@ struct RecognitionSummary {
   std::size_t scenes = 0, failed = 0, pieces = 0, correct = 0;
   std::vector<std::string> classes;  // confusion rows and columns, in this order
   std::vector<std::string> columns;  // classes + "unknown" + "missed"
-  // rows: classes + "other part" + "background"; [row][column] counts
+  // rows: classes + "other part" + "background" + "mesh"; [row][column] counts. The "mesh"
+  // row (detections on a mesh, whose class the truth does not know) counts in no precision.
   std::vector<std::vector<std::size_t>> confusion;
   std::vector<ClassScores> per_class;
   ErrStat position_err_m, yaw_err_deg;  // of all correctly labelled pieces

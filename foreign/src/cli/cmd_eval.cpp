@@ -173,6 +173,7 @@ class EvalCommand : public Command {
     std::vector<std::string> rows = s.classes;
     rows.push_back("other part");
     rows.push_back("background");
+    rows.push_back("mesh");
     for (std::size_t r = 0; r < s.confusion.size(); ++r) {
       std::printf("  %-16s", rows[r].c_str());
       for (std::size_t c = 0; c < s.columns.size(); ++c) std::printf(" %8zu", s.confusion[r][c]);

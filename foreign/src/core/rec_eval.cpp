@@ -182,6 +182,9 @@ RecognitionSceneEval evaluate_recognition(const Cloud& cloud, const GroundTruth&
       e.on = "other part";
       e.instance = inst;
       e.occlusion = 1.0 - m->second.part->observed_fraction;
+    } else if (x.share >= 0.5 && label_kind(x.label) == PartKind::mesh) {
+      e.on = "mesh";  // the truth does not know what the mesh is: judged neither way
+      e.instance = inst;
     } else {
       e.on = "background";
     }
@@ -202,7 +205,7 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
   s.columns.push_back("unknown");
   s.columns.push_back("missed");
   const std::size_t nc = s.classes.size();
-  s.confusion.assign(nc + 2, std::vector<std::size_t>(s.columns.size(), 0));
+  s.confusion.assign(nc + 3, std::vector<std::size_t>(s.columns.size(), 0));
   auto col = [&](const std::string& name) {
     const auto it = std::find(s.columns.begin(), s.columns.end(), name);
     if (it != s.columns.end()) return std::size_t(it - s.columns.begin());
@@ -253,10 +256,11 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
     }
     // a labelled detection on a piece's main part that is not evaluable (too few points) or
     // too hidden counts neither way; on another part of a counted piece, or on the
-    // background, it is a false positive
+    // background, it is a false positive; on a mesh it is listed (row "mesh") and judged
+    // neither way
     for (const auto& x : e.extras) {
       if (x.on == "other part" && x.occlusion > max_occlusion) continue;
-      ++s.confusion[x.on == "other part" ? nc : nc + 1][col(x.predicted)];
+      ++s.confusion[x.on == "other part" ? nc : x.on == "mesh" ? nc + 2 : nc + 1][col(x.predicted)];
     }
   }
   for (auto& b : s.by_occlusion)
@@ -264,7 +268,7 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
   for (std::size_t c = 0; c < s.columns.size() - 2; ++c) {
     ClassScores cs;
     cs.cls = s.columns[c];
-    for (std::size_t r = 0; r < s.confusion.size(); ++r) cs.predicted += s.confusion[r][c];
+    for (std::size_t r = 0; r < nc + 2; ++r) cs.predicted += s.confusion[r][c];  // not the mesh row
     const std::size_t r = row(cs.cls);
     if (r < nc) {
       for (std::size_t k = 0; k < s.columns.size(); ++k) cs.truth += s.confusion[r][k];
@@ -302,6 +306,7 @@ std::string to_json(const RecognitionSummary& s, int indent) {
   std::vector<std::string> rn = s.classes;
   rn.push_back("other part");
   rn.push_back("background");
+  rn.push_back("mesh");
   for (std::size_t r = 0; r < s.confusion.size(); ++r) {
     json row = json::object();
     for (std::size_t c = 0; c < s.columns.size(); ++c) row[s.columns[c]] = s.confusion[r][c];
