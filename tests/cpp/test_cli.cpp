@@ -415,9 +415,9 @@ TEST_F(Cli, UsageErrorsExitWithTwo) {
       {"extract " + t + " --param cell_m=-0.5", "cell_m"},
       {"extract " + t + " --param floor_cut=0.1", "floor_cut"},  // C++ names only
       {"extract " + t + " --param max_samples=-5", "max_samples"},
-      {"extract x.png --fx 0", "--fx: depth image parameter fx must be a focal length in [1, 1e6] [pixels], got 0"},
-      {"extract x.png --max-depth -1", "--max-depth: depth image parameter max_depth_m must be > 0 [m]"},
-      {"extract x.png --depth-scale 0", "--depth-scale: depth image parameter depth_scale_m"},
+      {"extract x.png --fx 0", "depth image parameter --fx must be a focal length in [1, 1e6] [pixels], got 0"},
+      {"extract x.png --max-depth -1", "depth image parameter --max-depth must be > 0 [m]"},
+      {"extract x.png --depth-scale 0", "depth image parameter --depth-scale must be a finite scale"},
       {"extract x.png --depth-encoding furlongs", "furlongs"},
       {"extract x.png --depth-encoding scale", "--depth-scale"},
       {"render " + t, "--output"},

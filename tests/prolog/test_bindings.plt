@@ -901,11 +901,18 @@ test(camera_height_range, throws(error(domain_error(camera_height, 0), _))) :-
     office_cloud(C),
     domus_extract(C, _, [camera_height(0)]).
 
-% The range is checked by the core; its message names the C++ parameter and its unit.
+% The range is checked by the core; its message names the option as written (floor_cut, not
+% the C++ floor_cut_m) and its unit.
 test(error_message_is_string,
-     [Msg-PI == "extraction parameter floor_cut_m must be in [0, 2) m"-(domus_scene/3)]) :-
+     [Msg-PI == "extraction parameter floor_cut must be in [0, 2) m"-(domus_scene/3)]) :-
     office_cloud(C),
     catch(domus_scene(C, _, [floor_cut(-1)]), error(_, context(PI, Msg)), true).
+
+test(depth_message_names_the_option,
+     [Msg == "depth image parameter max_depth must be > 0 [m], got -1"]) :-
+    office_path(P),
+    catch(domus_load_cloud(P, _, [max_depth(-1)]),
+          error(domain_error(max_depth, -1), context(_, Msg)), true).
 
 test(steep_share_range, throws(error(domain_error(steep_min_share, 1.5), context(domus_extract/3, _)))) :-
     office_cloud(C),

@@ -439,7 +439,7 @@ term_t option_value(const std::string& name, const Subject& s) {
 }
 
 [[noreturn]] void map_error(const domus::Error& e, const Subject& s) {
-  const std::string msg = e.what();
+  std::string msg = e.what();
   const term_t formal = new_ref();
   switch (e.kind()) {
     case domus::ErrorKind::existence:
@@ -466,6 +466,7 @@ term_t option_value(const std::string& name, const Subject& s) {
       // found to level the cloud): domain_error(Culprit, PathOrCloud).
       std::string name = prolog_option_name(e.culprit());
       if (name.empty()) name = e.culprit().empty() ? std::string("domus_input") : e.culprit();
+      msg = e.what_naming(name);  // the message names the option the user wrote
       term_t value = option_value(name, s);  // an option of this call (occupancy: min_above, ...)
       // A parameter the call did not set, found out of bounds by another one set (vertical_gap
       // below a cell set to 0.5 m): its value, the default, rather than the cloud.

@@ -161,7 +161,7 @@ Prepared prepare(const CloudArgs& c, const CloudOptions& o) {
     } catch (const domus::Error& e) {
       const std::string& f = e.culprit();
       const std::string flag = f == "depth_scale_m" ? "--depth-scale" : f == "max_depth_m" ? "--max-depth" : "--" + f;
-      throw UsageError(flag + ": " + e.what());
+      throw UsageError(e.what_naming(flag));
     }
     if (p.depth.encoding == domus::DepthEncoding::scale && !c.depth_scale_m)
       throw UsageError("--depth-encoding scale needs --depth-scale");
