@@ -383,8 +383,11 @@ agent_posture(robot,  sitting, [heights(0.30, 0.60), min_area(0.10)]).
 %   Furniture, a present map instance whose class affords `sitting` in the
 %   ontology (through the role of its main part: chair seat, couch
 %   cushion, bed mattress), with the main surface at a height and of an
-%   area that suit Agent.  Point is the centre of that surface.  Nearest
-%   to the robot first.
+%   area that suit Agent.  Point, on that surface, is its free cell
+%   deepest inside the part seen (nearest the surface's centre among
+%   equally deep ones): the centre of a surface's points can lie off it
+%   (an L-shaped couch, a ring).  Without an occupancy grid, or without
+%   a free cell, Point is the centre.  Nearest to the robot first.
 %
 %   @error instantiation_error if Agent is unbound; type_error(atom, Agent).
 %   @error existence_error(agent_posture, Agent-Posture) when no
@@ -453,16 +456,36 @@ posture_why(Agent, Posture, F, Center, Why) :-
     map_surface(F, F, Props),               % the main surface
     memberchk(height(H), Props),
     memberchk(area(A), Props),
-    memberchk(center(Center), Props),
     H >= HMin, H =< HMax,
     A >= AMin,
+    posture_point(F, Props, Center, PointWhy),
     Why = [ rule(posture_answers/4),
             fact(agent_posture(Agent, Posture, Req)),
             fact(map_instance(F, Class, present)),
             ontology(affords(Class, Posture, Via)),
             measured(height(H), within(HMin, HMax)),
-            measured(area(A), at_least(AMin))
+            measured(area(A), at_least(AMin)),
+            PointWhy
           ].
+
+% posture_point(+F, +Props, -Point, -Why): where on surface F to sit or lie: the free cell of
+% its occupancy grid deepest inside the seen surface (nearest the centre among equally deep
+% ones), on the surface's plane.  The centre of the seen points lies off the surface when the
+% surface is not convex (an L-shaped couch, a box's rim); the centre itself when the surface
+% has no grid (perceived without a cloud) or no free cell.
+posture_point(F, Props, Point, Why) :-
+    memberchk(center(C), Props),
+    C = point(CX, CY, _),
+    (   memberchk(occupancy(Grid), Props),
+        surface_free_spot(F, Grid, 0.001, 0.0, 0.0, point(CX, CY),
+                          spot(point(X, Y), CC, EC, _, _))
+    ->  plane_z(Props, X, Y, Z),
+        Point = point(X, Y, Z),
+        Clearance is min(CC, EC),
+        Why = measured(seen_surface_clearance(Clearance), deepest_free_cell)
+    ;   Point = C,
+        Why = derived(point(surface_centre))
+    ).
 
 robot_distance(point(X, Y, _), D) :-
     (   map_robot_position(point(RX, RY, _))

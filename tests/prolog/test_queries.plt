@@ -291,6 +291,23 @@ test(glass_on_the_table_person_on_the_bed, [setup((fresh, bed_table_scene))]) :-
     explain(can_lie(person, bed_1, _), WhyBed),
     assertion(memberchk(ontology(affords(bed, lying, role(mattress))), WhyBed)).
 
+% An L-shaped seat: the centre of its points, (2.05, 0.15), lies in the corner's empty square,
+% off the seat.  The sitting point is on the seat, its cell deepest in the seen surface.
+test(an_l_shaped_seat_is_sat_on_not_beside, [setup(fresh)]) :-
+    floor_part(Fl),
+    perceive_parts([Fl, box_top(1.8, -0.2, 2.6, 0.0, 0.45), box_top(1.8, 0.0, 2.0, 0.8, 0.45)],
+                   [couch-0.45]),
+    map_surface(couch_1, couch_1, Props),
+    memberchk(center(point(CX, CY, _)), Props),
+    assertion((CX > 2.0, CY > 0.0)),            % the centre: off the seat
+    findall(P, can_sit(person, couch_1, P), [point(X, Y, Z)]),
+    assertion(((X =< 2.0, Y >= -0.2, Y =< 0.8) ; (Y =< 0.0, X >= 1.8, X =< 2.6))),
+    assertion(X >= 1.8),
+    assertion(abs(Z - 0.45) < 0.01),
+    explain(can_sit(person, couch_1, _), Why),
+    memberchk(measured(seen_surface_clearance(C), deepest_free_cell), Why),
+    assertion((C > 0.05, C =< 0.15)).           % arms 0.2 m wide: at most their corner's half-diagonal
+
 test(an_unrecognised_bumpy_surface_is_not_flat, [setup(fresh)]) :-
     floor_part(Fl),
     perceive_parts([Fl, bumpy_top(1.0, -0.7, 3.0, 0.7, 0.5, 0.05)], [unknown-0.5]),
