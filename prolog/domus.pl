@@ -598,6 +598,8 @@ component_property_name(indices(_)).
 %   Kind `load` (the options of domus_load_cloud/3) or `extract` (those of
 %   domus_extract/3 and domus_scene/3, without transform/1,
 %   camera_height/1 and pitch/1 which have no default).
+%
+%   @error domain_error(oneof([extract, load]), Kind) for another Kind.
 
 domus_default_options(Kind, Options) :-
     '$domus_defaults'(Extract, Load),
@@ -609,7 +611,8 @@ domus_default_options(Kind, Options) :-
     ->  (   Kind = extract, Options = Extract
         ;   Kind = load, Options = Load
         )
-    ;   must_be(oneof([extract, load]), Kind)
+    ;   throw(error(domain_error(oneof([extract, load]), Kind),
+                    context(domus_default_options/2, "the kind is extract or load")))
     ).
 
                  /*******************************
@@ -850,7 +853,7 @@ range_text(range(LK, L, H, HK), T) :-
 %
 %   @error domain_error(Name, Value) for a bad option or plane.
 %   @error domain_error(domus_occupancy_option, O) for an option that is
-%   not Name(Value).
+%   not Name(Value) or not one of these.
 %   @error domain_error(transform, T) unless Transform is a rigid motion
 %   (a rotation within 1e-3, last row 0 0 0 1).
 
@@ -864,6 +867,15 @@ domus_surface_occupancy(Cloud, Transform, Plane, Grid, Options) :-
            ;   compound(O), compound_name_arity(O, _, 1) -> true
            ;   throw(error(domain_error(domus_occupancy_option, O),
                            context(PI, "an option is Name(Value)")))
+           )),
+    forall(member(O, Options),
+           (   functor(O, N, 1),
+               memberchk(N, [cell, min_above, max_above, plane_dev, noise_factor,
+                             min_clutter_points, closing_cells])
+           ->  true
+           ;   throw(error(domain_error(domus_occupancy_option, O),
+                           context(PI, "known: cell, min_above, max_above, plane_dev, \c
+                                        noise_factor, min_clutter_points, closing_cells")))
            )),
     findall(N-V, ( member(O, Options), O =.. [N, V] ), Pairs),
     '$domus_occupancy'(Cloud, Transform, Plane, Pairs, PI, Grid).

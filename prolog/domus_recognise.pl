@@ -265,6 +265,10 @@ domus_furniture_property(F, P) :-
 %   model Model; 0 when the types differ.  Option terms(-Terms) unifies
 %   Terms with [D_height, D_height_dev, D_area] (graph_paper) or
 %   [P_h, P_sigma, P_a] (earlier_paper).
+%
+%   @error domain_error(method, M) for a method other than graph_paper
+%   and earlier_paper; existence_error(domus_model_vertex, Model:Vertex)
+%   for a vertex no loaded model has.
 
 domus_component_similarity(C, M, V, S) :-
     domus_component_similarity(C, M, V, S, []).
@@ -282,7 +286,13 @@ domus_component_similarity(C, M, V, S, Options) :-
                            context(domus_component_similarity/5, "options: method(M), terms(-T)")))
            )),
     (   memberchk(method(Method), Options) -> true ; Method = graph_paper ),
-    must_be(oneof([graph_paper, earlier_paper]), Method),
+    (   var(Method)
+    ->  instantiation_error(Method)
+    ;   memberchk(Method, [graph_paper, earlier_paper])
+    ->  true
+    ;   throw(error(domain_error(method, Method),
+                    context(domus_component_similarity/5, "method is one of graph_paper, earlier_paper")))
+    ),
     (   domus_model_vertex(M, V, Type, _, F, _)
     ->  true
     ;   existence_error(domus_model_vertex, M:V)

@@ -490,6 +490,10 @@ test(defaults_roundtrip, Cs == Cs0) :-
     domus_default_options(extract, Defaults),
     domus_extract(C, Cs, Defaults).
 
+test(default_options_of_another_kind,
+     throws(error(domain_error(oneof([extract, load]), foo), context(domus_default_options/2, _)))) :-
+    domus_default_options(foo, _).
+
 test(default_option_names) :-
     domus_default_options(extract, Ex),
     domus_default_options(load, Ld),
@@ -989,6 +993,17 @@ test(option_of_two_arguments, throws(error(domain_error(domus_occupancy_option, 
     office_path(P), domus_load_cloud(P, C),
     occupancy_plane(Plane),
     domus_surface_occupancy(C, [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], Plane, _, [cell(0.02, 3)]).
+
+% an unknown option is the culprit as written (it was the internal pair bogus-1)
+test(unknown_occupancy_option, throws(error(domain_error(domus_occupancy_option, bogus(1)), _))) :-
+    office_path(P), domus_load_cloud(P, C),
+    occupancy_plane(Plane),
+    domus_surface_occupancy(C, [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], Plane, _, [bogus(1)]).
+
+% a negative column count is named as such (the message blamed the row strings)
+test(negative_grid_columns, [Msg == "occupancy grid: cols and rows must be >= 0"]) :-
+    catch(domus_free_spot(occupancy_grid(0, 0, 0.02, -2, 2, ["..", ".."], 0.01), 0.01, _, []),
+          error(domain_error(occupancy_grid, _), context(_, Msg)), true).
 
 test(unbound_option, throws(error(instantiation_error, _))) :-
     office_path(P), domus_load_cloud(P, C),

@@ -205,6 +205,8 @@ test(unbound_and_malformed_inputs) :-
            )),
     catch(domus_component_similarity(H, chair, seat, _, [foo]), E1, true),
     assertion(subsumes_term(error(domain_error(domus_similarity_option, foo), _), E1)),
+    catch(domus_component_similarity(H, chair, seat, _, [method(foo)]), E1m, true),
+    assertion(subsumes_term(error(domain_error(method, foo), context(domus_component_similarity/5, _)), E1m)),
     catch(domus_score_graph([H], h0, chair, _, foo), E2, true),
     assertion(subsumes_term(error(type_error(list, foo), _), E2)),
     catch(domus_furniture_property(foo, _), E3, true),

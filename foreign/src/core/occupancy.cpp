@@ -101,7 +101,8 @@ std::size_t OccupancyGrid::count(char code) const {
 void validate_grid(const OccupancyGrid& g) {
   if (!(g.cell_m > 0) || !finite(g.cell_m) || !finite(g.x0_m) || !finite(g.y0_m))
     domain("occupancy grid: cell must be > 0 and the origin finite", "occupancy_grid");
-  if (g.cols < 0 || g.rows < 0 || static_cast<int>(g.cells.size()) != g.rows)
+  if (g.cols < 0 || g.rows < 0) domain("occupancy grid: cols and rows must be >= 0", "occupancy_grid");
+  if (static_cast<int>(g.cells.size()) != g.rows)
     domain("occupancy grid: the number of row strings must equal rows", "occupancy_grid");
   for (const auto& r : g.cells) {
     if (static_cast<int>(r.size()) != g.cols)
