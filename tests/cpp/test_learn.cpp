@@ -510,6 +510,10 @@ TEST(LearnCli, BadInput) {
   std::vector<std::pair<std::string, std::string>> broken = {
       {mesh_file("oob.ply", head + "0 0 0\n1 0 0\n0 1 0.5\n3 0 1 99999999\n"), "out of range"},
       {mesh_file("nan.ply", head + "0 0 0\n1 0 nan\n0 1 0.5\n3 0 1 2\n"), "not a finite point"},
+      // 0.105 m tall: above the 0.1 m size gate, but its top within 2 cm of the floor cut (a
+      // mug; every view failed with "no horizontal plane")
+      {mesh_file("low.ply", head + "0 0 0\n0.5 0 0\n0 0.5 0.105\n3 0 1 2\n"),
+       "its top is not 0.020 m above the extraction's floor cut (floor_cut_m 0.100 m)"},
   };
   {  // the shipped mesh cut after 20,000 bytes (assimp's triangulation asserted on it; then it
      // read the rest as zeros, and learned a wrong model): the PLY body's check names the vertex

@@ -136,7 +136,10 @@ struct MeshViewParams {
   double distance_m = 0;           // camera to piece centre on the floor; 0 = fit the piece in
                                    //   the image [m]
   std::uint64_t seed = 1;          // of the sensor noise
+  double floor_cut_m = 0.10;       // the extraction's floor cut [m]: a piece whose top is not
+                                   //   kMeshTopAboveCutM above it is refused (all of it is floor)
 };
+constexpr double kMeshTopAboveCutM = 0.02;  // a top's noisy points must clear the floor cut [m]
 std::vector<LearnView> simulate_mesh_views(const MeshViewParams& params, const LearnProgress& progress = {});
 
 }  // namespace domus

@@ -152,6 +152,7 @@ class LearnCommand : public Command {
     if (!mesh_.empty()) {
       mesh_params_.mesh_path = mesh_;
       mesh_params_.z_up = !y_up_;
+      mesh_params_.floor_cut_m = lp_.pipeline.extraction.floor_cut_m;
       views = simulate_mesh_views(mesh_params_, progress);
       for (const auto& v : views) sources.push_back(v.name);
     } else {

@@ -203,7 +203,7 @@ PreparedView prepare_view(const LearnView& v, const LearnParams& p) {
   pv.main = largest_horizontal(cs);
   if (pv.main < 0)
     throw Error(ErrorKind::domain,
-                "view " + v.name + ": no horizontal plane found (the piece's main plane must be seen in every view)",
+                v.name + ": no horizontal plane found (the piece's main plane must be seen in every view)",
                 v.name);
   pv.piece.push_back(pv.main);
   for (int a : adjacent_components(cs, pv.main, p.adjacency)) pv.piece.push_back(a);
@@ -688,10 +688,16 @@ std::vector<LearnView> simulate_mesh_views(const MeshViewParams& mp, const Learn
   aiReleaseImport(sc);
   if (bb.isEmpty()) throw Error(ErrorKind::format, "mesh '" + mp.mesh_path + "' has no vertex", mp.mesh_path);
   const Eigen::Vector3d size = bb.sizes();
+  const std::string dims = f3(size.x()) + " x " + f3(size.y()) + " x " + f3(size.z()) + " m after scaling";
   if (size.maxCoeff() > 5.0 || size.z() < 0.1)
     throw Error(ErrorKind::domain,
-                "mesh '" + mp.mesh_path + "' is " + f3(size.x()) + " x " + f3(size.y()) + " x " + f3(size.z()) +
-                    " m after scaling: not a piece of furniture (check --scale and --y-up)",
+                "mesh '" + mp.mesh_path + "' is " + dims + ": not a piece of furniture (check --scale and --y-up)",
+                mp.mesh_path);
+  if (size.z() < mp.floor_cut_m + kMeshTopAboveCutM)
+    throw Error(ErrorKind::domain,
+                "mesh '" + mp.mesh_path + "' is " + dims + ": its top is not " + f3(kMeshTopAboveCutM) +
+                    " m above the extraction's floor cut (floor_cut_m " + f3(mp.floor_cut_m) +
+                    " m), below which every point is floor, so no plane of it can be found (check --scale)",
                 mp.mesh_path);
   const double radius = 0.5 * std::hypot(size.x(), size.y());
   // fit the piece within about 28 deg of the image centre (the Kinect's half FOV is 31 x 24.5 deg)
