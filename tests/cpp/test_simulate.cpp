@@ -377,6 +377,42 @@ TEST(Simulate, ObservedFractionOfATopSeenAtGrazingIncidence) {
   EXPECT_DOUBLE_EQ(parse_truth(to_json(r.truth)).instances[1].parts[0].observed_fraction, top.observed_fraction);
 }
 
+// What a scene file probably gets wrong is warned about: two pieces given overlapping places,
+// the camera inside a piece (a mesh in the wrong units). Pieces that only come near each other
+// (a chair turned 45 deg beside a table: their axis-aligned bounds overlap, their shapes do not)
+// and the shipped living room are not.
+TEST(Simulate, OverlapsAndACameraInsideAPieceAreWarned) {
+  auto piece = [](FurnitureClass c, double x, double y, double yaw) {
+    FurnitureSpec f;
+    f.cls = c;
+    f.position_m = {x, y};
+    f.yaw_deg = yaw;
+    return f;
+  };
+  SceneDescription s;
+  s.furniture = {piece(FurnitureClass::chair, 2.5, 0.0, 0), piece(FurnitureClass::dining_table, 2.6, 0.1, 0)};
+  auto w = simulate(s).warnings;
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("#1 chair and #2 dining_table overlap"), std::string::npos) << w[0];
+
+  // a 1.2 x 0.8 m table and a 0.45 m chair turned 45 deg off its corner (3.6, 0.4), its seat's
+  // edge 5 cm from the corner: the seat's axis-aligned bounds reach 12 cm past the corner
+  const double off = (0.225 + 0.05) * std::sqrt(0.5);
+  s.furniture = {piece(FurnitureClass::dining_table, 3.0, 0.0, 0),
+                 piece(FurnitureClass::chair, 3.6 + off, 0.4 + off, 45)};
+  s.furniture[0].dims = {{"length", 1.2}, {"depth", 0.8}};
+  s.furniture[1].dims = {{"seat_width", 0.45}, {"seat_depth", 0.45}};
+  EXPECT_TRUE(simulate(s).warnings.empty());
+
+  s.furniture = {piece(FurnitureClass::bed, 0.0, 0.0, 0)};
+  s.camera.height_m = 0.4;  // inside the mattress
+  w = simulate(s).warnings;
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("the camera (0.00, 0.00, 0.40) is inside #1 bed"), std::string::npos) << w[0];
+
+  EXPECT_TRUE(simulate(load_scene(fixture("living_room.json"))).warnings.empty());
+}
+
 TEST(Simulate, DescriptionFormat) {
   const SceneDescription s = load_scene(fixture("living_room.json"));
   EXPECT_EQ(s.furniture.size(), 4u);

@@ -212,6 +212,9 @@ struct SimResult {
   Eigen::Matrix4d sensor_to_base;  // p_base = T * p_optical
   GroundTruth truth;
   double render_ms = 0, truth_ms = 0;
+  // What is rendered but probably not meant (scene_warnings()): the camera inside a piece,
+  // two pieces overlapping.
+  std::vector<std::string> warnings;
 };
 
 // Renders the scene. Throws domus::Error (a mesh that cannot be read, bad parameters).

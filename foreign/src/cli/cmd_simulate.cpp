@@ -61,6 +61,7 @@ class SimulateCommand : public Command {
       sim::SceneDescription s = sim::load_scene(scene_);
       if (no_noise_) s.sensor.enabled = false;
       const auto r = sim::simulate(s);
+      for (const auto& w : r.warnings) warn(scene_ + ": " + w);
       if (r.cloud.count_valid() == 0)  // the camera looks past everything (pitch, pose, principal point)
         warn(scene_ + ": the camera sees nothing: every pixel of " + stem + ".pcd is invalid (check its pose, pitch "
              "and intrinsics); eval counts such a scene as failed");
@@ -73,6 +74,7 @@ class SimulateCommand : public Command {
       return 0;
     }
     std::filesystem::create_directories(dir_);
+    std::vector<std::string> warned;  // a random scene's first warning (the generator should give none)
     {
       Progress progress("domus simulate", static_cast<std::size_t>(random_), quiet_);
       for (long i = 0; i < random_; ++i) {
@@ -82,6 +84,7 @@ class SimulateCommand : public Command {
         s.name = name;
         if (no_noise_) s.sensor.enabled = false;
         const auto r = sim::simulate(s);
+        if (!r.warnings.empty()) warned.push_back(std::string(name) + ": " + r.warnings.front());
         const std::string stem = (std::filesystem::path(dir_) / name).string();
         sim::write_outputs(r, stem);
         if (write_scene_) write_text(stem + ".scene.json", sim::to_json(s));
@@ -89,6 +92,9 @@ class SimulateCommand : public Command {
         progress.step(static_cast<std::size_t>(i) + 1);
       }
     }
+    if (!warned.empty())
+      warn(std::to_string(warned.size()) + " of " + std::to_string(random_) + " random scenes may not be what was meant, " +
+           warned.front() + (warned.size() > 1 ? " (and others)" : ""));
     // Scenes of an earlier, larger run left in DIR: `domus eval DIR` would count them too.
     std::size_t stale = 0;
     for (const auto& e : std::filesystem::directory_iterator(dir_)) {

@@ -85,4 +85,20 @@ inline Interval extent_along(const Poly& poly, const Vec2& u) {
   return r;
 }
 
+// How deep two convex polygons (counter-clockwise or clockwise, 3+ vertices) overlap [m]: the
+// least overlap of their extents along the normals of all their edges (separating-axis test),
+// <= 0 when they are apart.
+inline double convex_penetration(const Poly& a, const Poly& b) {
+  double depth = std::numeric_limits<double>::max();
+  for (const Poly* p : {&a, &b})
+    for (std::size_t i = 0; i < p->size(); ++i) {
+      const Vec2 e = (*p)[(i + 1) % p->size()] - (*p)[i];
+      if (e.norm() <= 0) continue;
+      const Vec2 n = Vec2(-e.y(), e.x()).normalized();
+      const Interval ia = extent_along(a, n), ib = extent_along(b, n);
+      depth = std::min(depth, std::min(ia.hi, ib.hi) - std::max(ia.lo, ib.lo));
+    }
+  return depth;
+}
+
 }  // namespace domus::detail

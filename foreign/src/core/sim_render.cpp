@@ -22,6 +22,8 @@
 #include "domus/error.hpp"
 #include "domus/levelling.hpp"
 #include "domus/output.hpp"
+#include "grid2d.hpp"
+#include "polygon2d.hpp"
 #include "sim_model.hpp"
 
 namespace domus::sim {
@@ -180,6 +182,77 @@ const PartTruth* main_horizontal_plane(const InstanceTruth& inst) {
   return nullptr;
 }
 
+namespace {
+
+// A part's floor footprint (the convex hull of its vertices) and height range.
+struct PartShape {
+  domus::detail::Poly hull;
+  double z0 = 0, z1 = 0;
+};
+
+PartShape part_shape(const detail::ModelPart& p) {
+  std::vector<std::pair<double, double>> xy;
+  for (const auto& v : p.mesh.vertices) xy.emplace_back(v.x(), v.y());
+  PartShape s;
+  for (const auto& q : domus::detail::convex_hull(std::move(xy))) s.hull.emplace_back(q.first, q.second);
+  s.z0 = p.bbox.min().z();
+  s.z1 = p.bbox.max().z();
+  return s;
+}
+
+// How deep two parts overlap [m]: the lesser of their footprints' penetration and their height
+// ranges' overlap (<= 0: apart).
+double overlap(const PartShape& a, const PartShape& b) {
+  if (a.hull.size() < 3 || b.hull.size() < 3) return 0;
+  return std::min(std::min(a.z1, b.z1) - std::max(a.z0, b.z0), domus::detail::convex_penetration(a.hull, b.hull));
+}
+
+std::string piece_name(const detail::ModelInstance& m) { return "#" + std::to_string(m.instance) + " " + m.cls; }
+
+// The camera inside a piece (it sees the piece's inside, or nothing) and two pieces (furniture
+// or meshes) with parts that overlap by more than 2 cm (their footprints' convex hulls and
+// their heights): what a scene file gets wrong (a 100 m mesh in the wrong units, two pieces
+// given one position). A mesh is one part, its hull loose around a concave shape; clutter and
+// the room are left out (clutter stands on a piece, touching it).
+std::vector<std::string> scene_warnings(const std::vector<detail::ModelInstance>& model, const Eigen::Vector3d& camera) {
+  constexpr double kOverlapM = 0.02;
+  std::vector<std::string> out;
+  auto is_piece = [](const detail::ModelInstance& m) {
+    return m.instance != 0 && m.cls != "cup" && m.cls != "book" && m.cls != "box";
+  };
+  char at[64];
+  std::snprintf(at, sizeof at, "(%.2f, %.2f, %.2f)", camera.x(), camera.y(), camera.z());
+  std::vector<std::vector<PartShape>> shapes(model.size());
+  for (std::size_t i = 0; i < model.size(); ++i)
+    if (is_piece(model[i]))
+      for (const auto& p : model[i].parts) shapes[i].push_back(part_shape(p));
+  for (std::size_t i = 0; i < model.size(); ++i) {
+    if (!is_piece(model[i])) continue;
+    for (const auto& p : model[i].parts)
+      if (p.bbox.contains(camera)) {
+        out.push_back("the camera " + std::string(at) + " is inside " + piece_name(model[i]) + " (its " + p.name +
+                      "'s bounds): it sees the piece from within (check the piece's size, --scale of a mesh, and "
+                      "the camera's pose)");
+        break;
+      }
+    for (std::size_t j = i + 1; j < model.size(); ++j) {
+      if (!is_piece(model[j])) continue;
+      double worst = 0;
+      for (const auto& a : shapes[i])
+        for (const auto& b : shapes[j]) worst = std::max(worst, overlap(a, b));
+      if (worst > kOverlapM) {
+        char by[32];
+        std::snprintf(by, sizeof by, "%.2f", worst);
+        out.push_back(piece_name(model[i]) + " and " + piece_name(model[j]) + " overlap (parts of them by " + by +
+                      " m): check their positions and sizes");
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 SimResult simulate(const SceneDescription& scene) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto model = detail::build_model(scene);
@@ -235,6 +308,7 @@ SimResult simulate(const SceneDescription& scene) {
 
   // pass 2: the sensor model
   SimResult res;
+  res.warnings = scene_warnings(model, T.block<3, 1>(0, 3));
   Cloud& cl = res.cloud;
   cl.width = std::uint32_t(W);
   cl.height = std::uint32_t(H);
