@@ -209,8 +209,8 @@ double overlap(const PartShape& a, const PartShape& b) {
 
 std::string piece_name(const detail::ModelInstance& m) { return "#" + std::to_string(m.instance) + " " + m.cls; }
 
-// The camera inside a piece (it sees the piece's inside, or nothing) and two pieces (furniture
-// or meshes) with parts that overlap by more than 2 cm (their footprints' convex hulls and
+// The camera inside a piece's part (its footprint's convex hull and heights: it sees the
+// piece's inside, or nothing) and two pieces (furniture or meshes) with parts that overlap by more than 2 cm (their footprints' convex hulls and
 // their heights): what a scene file gets wrong (a 100 m mesh in the wrong units, two pieces
 // given one position). A mesh is one part, its hull loose around a concave shape; clutter and
 // the room are left out (clutter stands on a piece, touching it).
@@ -218,7 +218,7 @@ std::vector<std::string> scene_warnings(const std::vector<detail::ModelInstance>
   constexpr double kOverlapM = 0.02;
   std::vector<std::string> out;
   auto is_piece = [](const detail::ModelInstance& m) {
-    return m.instance != 0 && m.cls != "cup" && m.cls != "book" && m.cls != "box";
+    return m.instance != 0 && !m.parts.empty() && m.parts.front().kind != PartKind::clutter;
   };
   char at[64];
   std::snprintf(at, sizeof at, "(%.2f, %.2f, %.2f)", camera.x(), camera.y(), camera.z());
@@ -228,13 +228,16 @@ std::vector<std::string> scene_warnings(const std::vector<detail::ModelInstance>
       for (const auto& p : model[i].parts) shapes[i].push_back(part_shape(p));
   for (std::size_t i = 0; i < model.size(); ++i) {
     if (!is_piece(model[i])) continue;
-    for (const auto& p : model[i].parts)
-      if (p.bbox.contains(camera)) {
-        out.push_back("the camera " + std::string(at) + " is inside " + piece_name(model[i]) + " (its " + p.name +
-                      "'s bounds): it sees the piece from within (check the piece's size, --scale of a mesh, and "
-                      "the camera's pose)");
+    for (std::size_t k = 0; k < shapes[i].size(); ++k) {
+      const PartShape& sh = shapes[i][k];
+      if (sh.hull.size() >= 3 && camera.z() >= sh.z0 && camera.z() <= sh.z1 &&
+          domus::detail::inside_polygon(camera.head<2>(), sh.hull)) {
+        out.push_back("the camera " + std::string(at) + " is inside " + piece_name(model[i]) + " (its " +
+                      model[i].parts[k].name + "): it sees the piece from within (check the piece's size, a mesh's "
+                      "scale, and the camera's pose)");
         break;
       }
+    }
     for (std::size_t j = i + 1; j < model.size(); ++j) {
       if (!is_piece(model[j])) continue;
       double worst = 0;
