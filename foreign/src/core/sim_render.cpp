@@ -209,11 +209,11 @@ double overlap(const PartShape& a, const PartShape& b) {
 
 std::string piece_name(const detail::ModelInstance& m) { return "#" + std::to_string(m.instance) + " " + m.cls; }
 
-// The camera inside a piece's part (its footprint's convex hull and heights: it sees the
-// piece's inside, or nothing) and two pieces (furniture or meshes) with parts that overlap by more than 2 cm (their footprints' convex hulls and
-// their heights): what a scene file gets wrong (a 100 m mesh in the wrong units, two pieces
-// given one position). A mesh is one part, its hull loose around a concave shape; clutter and
-// the room are left out (clutter stands on a piece, touching it).
+// The camera inside a piece's part (it sees the piece's inside, or nothing) and two pieces
+// (furniture or meshes) with parts that overlap by more than 2 cm; parts are their footprints'
+// convex hulls and their heights. What a scene file gets wrong: a 100 m mesh in the wrong
+// units, two pieces given one position. A mesh is one part, its hull loose around a concave
+// shape; clutter and the room are left out (clutter stands on a piece, touching it).
 std::vector<std::string> scene_warnings(const std::vector<detail::ModelInstance>& model, const Eigen::Vector3d& camera) {
   constexpr double kOverlapM = 0.02;
   std::vector<std::string> out;
