@@ -864,18 +864,14 @@ domus_surface_occupancy(Cloud, Transform, Plane, Grid, Options) :-
     must_be(list, Options),
     forall(member(O, Options),
            (   var(O) -> instantiation_error(O)
-           ;   compound(O), compound_name_arity(O, _, 1) -> true
-           ;   throw(error(domain_error(domus_occupancy_option, O),
-                           context(PI, "an option is Name(Value)")))
-           )),
-    forall(member(O, Options),
-           (   functor(O, N, 1),
+           ;   compound(O), compound_name_arity(O, N, 1),
                memberchk(N, [cell, min_above, max_above, plane_dev, noise_factor,
                              min_clutter_points, closing_cells])
            ->  true
            ;   throw(error(domain_error(domus_occupancy_option, O),
-                           context(PI, "known: cell, min_above, max_above, plane_dev, \c
-                                        noise_factor, min_clutter_points, closing_cells")))
+                           context(PI, "an option is Name(Value), Name one of cell, min_above, \c
+                                        max_above, plane_dev, noise_factor, min_clutter_points, \c
+                                        closing_cells")))
            )),
     findall(N-V, ( member(O, Options), O =.. [N, V] ), Pairs),
     '$domus_occupancy'(Cloud, Transform, Plane, Pairs, PI, Grid).

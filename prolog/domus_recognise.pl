@@ -196,7 +196,7 @@ split_options([O|Os], Rec, Models, Scene) :-
         Models = M, split_options(Os, Rec, _, Scene)
     ;   compound(O), compound_name_arity(O, N, 1), rec_option(N, Type)
     ->  arg(1, O, V),
-        check_rec_value(Type, N, V),
+        check_rec_value(Type, N, V, domus_recognise/3),
         Rec = [N-V|Rec1],
         split_options(Os, Rec1, Models, Scene)
     ;   Scene = [O|Scene1],
@@ -204,18 +204,19 @@ split_options([O|Os], Rec, Models, Scene) :-
     ),
     (   var(Models) -> Models = all ; true ).
 
-check_rec_value(float, N, V) :-
+% check_rec_value(+Type, +Name, +Value, +PI): Value of option Name (rec_option/2) is of Type.
+check_rec_value(float, N, V, PI) :-
     (   number(V) -> true
     ;   var(V) -> instantiation_error(V)
     ;   format(string(Msg), "option ~w needs a number", [N]),
-        throw(error(type_error(float, V), context(domus_recognise/3, Msg)))
+        throw(error(type_error(float, V), context(PI, Msg)))
     ).
-check_rec_value(oneof(L), N, V) :-
+check_rec_value(oneof(L), N, V, PI) :-
     (   atom(V), memberchk(V, L) -> true
     ;   var(V) -> instantiation_error(V)
     ;   atomic_list_concat(L, ', ', Alts),
         format(string(Msg), "option ~w is one of ~w", [N, Alts]),
-        throw(error(domain_error(N, V), context(domus_recognise/3, Msg)))
+        throw(error(domain_error(N, V), context(PI, Msg)))
     ).
 
 numbered_furniture([], _, _, []).
@@ -286,13 +287,8 @@ domus_component_similarity(C, M, V, S, Options) :-
                            context(domus_component_similarity/5, "options: method(M), terms(-T)")))
            )),
     (   memberchk(method(Method), Options) -> true ; Method = graph_paper ),
-    (   var(Method)
-    ->  instantiation_error(Method)
-    ;   memberchk(Method, [graph_paper, earlier_paper])
-    ->  true
-    ;   throw(error(domain_error(method, Method),
-                    context(domus_component_similarity/5, "method is one of graph_paper, earlier_paper")))
-    ),
+    rec_option(method, MethodType),
+    check_rec_value(MethodType, method, Method, domus_component_similarity/5),
     (   domus_model_vertex(M, V, Type, _, F, _)
     ->  true
     ;   existence_error(domus_model_vertex, M:V)
