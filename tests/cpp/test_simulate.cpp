@@ -496,6 +496,8 @@ TEST(Simulate, TruthFormatRefusesCorruptFiles) {
   const std::uint32_t other = make_label(2, 0, PartKind::top);
   EXPECT_EQ(fault([&](nlohmann::json& j) { j["instances"][0]["parts"][0]["label"] = other; }),
             "t.json: instance 1 part label " + std::to_string(other) + " is of instance 2");
+  EXPECT_EQ(fault([](nlohmann::json& j) { j["instances"][0]["parts"][0]["kind"] = "topp"; }),
+            "t.json: instance 1 part " + std::to_string(top.label) + ": unknown part kind 'topp'");  // named no file
   for (const nlohmann::json& bad : {nlohmann::json(-5), nlohmann::json(2.7)})
     EXPECT_EQ(fault([&](nlohmann::json& j) { j["instances"][0]["parts"][0]["points"] = bad; }),
               "t.json: instance 1 part " + std::to_string(top.label) + " points is not a count (an integer >= 0)");

@@ -188,6 +188,7 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
                            R"({"camera": {"pose": [1e10,0,0,0, 0,1e10,0,0, 0,0,1e10,1, 0,0,0,1]}})");
   domus::test::write_bytes(dir_.file("huge.json"), R"({"clutter": [{"shape": "box", "size_m": [1e39, 1, 1]}]})");
   domus::test::write_bytes(dir_.file("pitch.json"), R"({"camera": {"pitch_deg": 120}})");
+  domus::test::write_bytes(dir_.file("wall.json"), R"({"walls": [{"from_m": [1, 1], "to_m": [1, 1]}]})");
   domus::test::write_bytes(dir_.file("nopos.json"), R"({"furniture": [{"class": "chair"}]})");
   domus::test::write_bytes(dir_.file("twice.json"), R"({"camera": {"height_m": 1.2, "height_m": 0.5}})");
   // ground truth whose part centres have one number instead of three (read past the array once)
@@ -226,7 +227,9 @@ TEST_F(SimCli, BadInputIsAMessageAndExitOne) {
       {"simulate " + q(dir_.file("fx.json")) + o, "fx and fy must be at least 1 pixel"},
       {"simulate " + q(dir_.file("pose.json")) + o, "must be a rigid transform"},
       {"simulate " + q(dir_.file("huge.json")) + o, "'size_m' must hold finite numbers"},
-      {"simulate " + q(dir_.file("pitch.json")) + o, "pitch_deg must be in [-90, 90] deg"},
+      // the renderer's checks name the file too (they said only "camera pitch_deg ...")
+      {"simulate " + q(dir_.file("pitch.json")) + o, "pitch.json: camera pitch_deg must be in [-90, 90] deg"},
+      {"simulate " + q(dir_.file("wall.json")) + o, "wall.json: a wall needs distinct ends"},
       {"simulate " + q(dir_.file("nopos.json")) + o, "needs 'position_m'"},
       {"simulate " + q(dir_.file("twice.json")) + o, "key 'height_m' is given twice"},
       {"eval-extract " + q(dir_.file("short")), "bad ground-truth JSON"},

@@ -43,6 +43,16 @@ class SimulateCommand : public Command {
     return sub;
   }
 
+  // simulate(s), its errors naming `what` (the scene file, or a random scene's name): the
+  // renderer's checks (a wall's ends, the camera's pitch) do not know the file.
+  static sim::SimResult simulated(const sim::SceneDescription& s, const std::string& what) {
+    try {
+      return sim::simulate(s);
+    } catch (const Error& e) {
+      throw Error(e.kind(), what + ": " + e.what(), e.culprit());
+    }
+  }
+
   int run() override {
     if (random_opt_->count() == 0) {
       if (scene_.empty()) throw UsageError("simulate needs SCENE (a JSON description) or --random N --out DIR");
@@ -60,7 +70,7 @@ class SimulateCommand : public Command {
                                           {"--png", png_ ? stem + ".png" : ""}});
       sim::SceneDescription s = sim::load_scene(scene_);
       if (no_noise_) s.sensor.enabled = false;
-      const auto r = sim::simulate(s);
+      const auto r = simulated(s, scene_);
       for (const auto& w : r.warnings) warn(scene_ + ": " + w);
       if (r.cloud.count_valid() == 0)  // the camera looks past everything (pitch, pose, principal point)
         warn(scene_ + ": the camera sees nothing: every pixel of " + stem + ".pcd is invalid (check its pose, pitch "
@@ -83,7 +93,7 @@ class SimulateCommand : public Command {
         std::snprintf(name, sizeof name, "scene_%04ld", i);
         s.name = name;
         if (no_noise_) s.sensor.enabled = false;
-        const auto r = sim::simulate(s);
+        const auto r = simulated(s, name);
         if (!r.warnings.empty()) warned.push_back(std::string(name) + ": " + r.warnings.front());
         const std::string stem = (std::filesystem::path(dir_) / name).string();
         sim::write_outputs(r, stem);

@@ -561,7 +561,11 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
                       src);
         const std::string part = who + " part " + std::to_string(p.label);
         p.name = jp.at("name").get<std::string>();
-        p.kind = parse_part_kind(jp.at("kind").get<std::string>());
+        try {
+          p.kind = parse_part_kind(jp.at("kind").get<std::string>());
+        } catch (const Error& e) {  // it does not know the file
+          throw Error(ErrorKind::format, src + ": " + part + ": " + e.what(), src);
+        }
         p.expected_type = jp.at("expected_type").get<std::string>();
         p.surface_area_m2 = bounded(jp.at("surface_area_m2"), part + " surface_area_m2");
         p.visible_fraction = fraction(jp.at("visible_fraction"), part + " visible_fraction");
