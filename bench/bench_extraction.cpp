@@ -164,10 +164,10 @@ void BM_domus_transform(benchmark::State& state, const Frame* f) {
   state.counters["points"] = static_cast<double>(f->sensor.size());
 }
 
-void BM_domus_extract(benchmark::State& state, const Frame* f, bool checkerboard) {
+// `params`: the defaults `domus extract` uses, or those with every pixel read or the range of
+// before 2026-12-22 (docs/benchmarks.md).
+void BM_domus_extract(benchmark::State& state, const Frame* f, domus::ExtractionParams params) {
   if (skip(state, f->domus_error)) return;
-  domus::ExtractionParams params;  // the defaults `domus extract` uses
-  params.checkerboard = checkerboard;  // (the option, docs/extraction.md; off by default)
   std::vector<std::string> stage_order;
   std::map<std::string, double> stage_ms;  // summed over iterations [ms]
   double total_ms = 0;
@@ -271,8 +271,13 @@ void register_frame(const Frame* f) {
   const std::string s = "/" + f->name;
   fast(benchmark::RegisterBenchmark(("domus_levelling" + s).c_str(), BM_domus_levelling, f));
   fast(benchmark::RegisterBenchmark(("domus_transform" + s).c_str(), BM_domus_transform, f));
-  fast(benchmark::RegisterBenchmark(("domus_extract" + s).c_str(), BM_domus_extract, f, false));
-  fast(benchmark::RegisterBenchmark(("domus_extract_checkerboard" + s).c_str(), BM_domus_extract, f, true));
+  domus::ExtractionParams every_pixel, every_pixel_15m;
+  every_pixel.checkerboard = every_pixel_15m.checkerboard = false;
+  every_pixel_15m.max_range_m = 15.0;
+  fast(benchmark::RegisterBenchmark(("domus_extract" + s).c_str(), BM_domus_extract, f, domus::ExtractionParams{}));
+  fast(benchmark::RegisterBenchmark(("domus_extract_every_pixel" + s).c_str(), BM_domus_extract, f, every_pixel));
+  fast(benchmark::RegisterBenchmark(("domus_extract_every_pixel_15m" + s).c_str(), BM_domus_extract, f,
+                                    every_pixel_15m));
   fast(benchmark::RegisterBenchmark(("pcl_normals_cov" + s).c_str(), BM_pcl_normals, f,
                                     NormalMethod::COVARIANCE_MATRIX));
   fast(benchmark::RegisterBenchmark(("pcl_normals_avg3d" + s).c_str(), BM_pcl_normals, f,

@@ -386,7 +386,9 @@ domus_live_clouds(Count) :-
 %     - max_height(+M): points above are ignored [m], above floor_cut and
 %       at most 10.  Default 2.60.
 %     - max_range(+M): points farther than this in x or y are ignored [m],
-%       in (0, 100].  Default 15.
+%       in (0, 100]: a Kinect-class sensor's rated range (and the
+%       knowledge base's view_max_range); raise it for a longer-range
+%       sensor.  Default 4.5.
 %     - height_bin(+M): height-histogram bin [m], in [0.001, 0.2].  Default
 %       0.01.
 %     - thin_cell(+M): the height histogram counts the points of floor
@@ -486,7 +488,7 @@ domus_live_clouds(Count) :-
 %       each row, offset by one from row to row: half of them, every row
 %       kept.  The point-count thresholds are halved and min_cell_points
 %       divided by sqrt(2).  About 1.6 times faster; far small parts are
-%       lost first.  Default `false`.
+%       lost first; `false` reads every pixel.  Default `true`.
 %
 %   *Output*:
 %

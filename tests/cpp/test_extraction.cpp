@@ -125,10 +125,14 @@ TEST_P(TableScene, OneTopAndFourLegs) {
   EXPECT_LT(hs[0]->height_dev, 0.005);
   // The whole top is visible from above: 1.2 x 0.8 = 0.96 m^2.
   EXPECT_NEAR(hs[0]->area, 0.96, 0.096);
-  // It is made of the top surface's pixels: nearly all of them (recall), and little else.
+  // It is made of the top surface's pixels: nearly all of those read (recall; by default a
+  // checkerboard, row + column even), and little else.
+  ASSERT_TRUE(ExtractionParams{}.checkerboard && r.base.organized());
   std::size_t top_px = 0, hits = 0;
   for (std::size_t i = 0; i < r.base.size(); ++i)
-    if (r.base.label[i] == top && Cloud::valid(r.base.xyz[i]) && r.base.xyz[i].z() > 0.745) ++top_px;
+    if ((i / r.base.width + i % r.base.width) % 2 == 0 && r.base.label[i] == top && Cloud::valid(r.base.xyz[i]) &&
+        r.base.xyz[i].z() > 0.745)
+      ++top_px;
   for (std::uint32_t i : hs[0]->indices) hits += r.base.label[i] == top ? 1 : 0;
   EXPECT_GE(static_cast<double>(hs[0]->points), 0.95 * static_cast<double>(top_px))
       << hs[0]->points << " of the top's " << top_px << " visible surface pixels";
@@ -397,12 +401,15 @@ TEST(SteepSurfaces, AFarWallSeenThroughDepthStepsGivesNoHorizontalPlane) {
     for (const Component* h : of_type(x, ComponentType::horizontal)) n += h->center.x() > 4.3 && h->height > 0.2;
     return n;
   };
-  ExtractionParams off;
+  ExtractionParams far;  // the wall lies beyond the default max_range_m (4.5 m); every pixel
+  far.max_range_m = 6.0;  // is read, as when this was written (before the default checkerboard)
+  far.checkerboard = false;
+  ExtractionParams off = far;
   off.steep_min_share = 0;
   const Extraction without = domus::extract(base, off);
   SCOPED_TRACE("without the test: " + describe(without));
   ASSERT_GE(on_wall(without), 10u);  // the artefact this guards against
-  const Extraction x = domus::extract(base);
+  const Extraction x = domus::extract(base, far);
   SCOPED_TRACE("with it: " + describe(x));
   EXPECT_EQ(on_wall(x), 0u);
   // the wall is still there, as vertical planes
@@ -571,16 +578,19 @@ std::size_t kept_pixels(const Cloud& c, const ExtractionParams& P, const std::fu
   return n;
 }
 
-// A checkerboard of an organized frame: exactly the pixels with row + col even are read, about
-// half; the table and its legs come out the same, within the tolerances of a frame with 5 % of
-// its pixels missing (areas are from occupancy, so they do not halve); points about halve.
+// A checkerboard of an organized frame (the default): exactly the pixels with row + col even
+// are read, about half; the table and its legs come out as with every pixel read, within the
+// tolerances of a frame with 5 % of its pixels missing (areas are from occupancy, so they do
+// not halve); points about halve.
 TEST(Sampling, CheckerboardReadsHalfThePixelsAndKeepsTheComponents) {
   const Camera cam = Camera::from_height_pitch_yaw(1.2, 25.0, 0.0);
   const Cloud base = domus::transform_cloud(table_scene().render(cam), cam.sensor_to_world);
   ASSERT_TRUE(base.organized());
-  ExtractionParams cb;
-  cb.checkerboard = true;
-  const Extraction a = domus::extract(base), b = domus::extract(base, cb);
+  const ExtractionParams cb;
+  ASSERT_TRUE(cb.checkerboard);
+  ExtractionParams every;
+  every.checkerboard = false;
+  const Extraction a = domus::extract(base, every), b = domus::extract(base);
   expect_sane(b, base, {});
   const std::size_t all = kept_pixels(base, cb, [](std::size_t, std::size_t) { return true; });
   const std::size_t even = kept_pixels(base, cb, [](std::size_t r, std::size_t c) { return (r + c) % 2 == 0; });
@@ -667,6 +677,7 @@ TEST(InvalidPoints, AFloorGridTooLargeIsAnError) {
   c.xyz = {Eigen::Vector3f(-14, -14, 0.5), Eigen::Vector3f(14, 14, 0.5)};
   ExtractionParams P;
   P.adapt_density = false;
+  P.max_range_m = 20;
   P.cell_m = 0.005;
   expect_error([&] { domus::extract(c, P); }, ErrorKind::domain, "cell_m");
   P.cell_m = 0.02;
@@ -798,7 +809,9 @@ TEST(Params, DensityAdaptation) {
   Cloud organized = sparse;
   organized.width = 300;
   organized.height = 100;
-  const ExtractionParams Q = domus::effective_params(organized, {});
+  ExtractionParams every;  // (the default checkerboard halves the thresholds: Sampling.*)
+  every.checkerboard = false;
+  const ExtractionParams Q = domus::effective_params(organized, every);
   EXPECT_EQ(Q.cell_m, 0.02);
   EXPECT_EQ(Q.min_horizontal_points, 300u);
 }

@@ -552,7 +552,7 @@ test(option_forms_and_first_wins, Cs == Cs0) :-
 
 test(integer_for_float, Cs == Cs0) :-
     office_cloud(C),
-    office_components(Cs0),
+    domus_extract(C, Cs0, [horizontal_dominance(1.0), max_range(15.0)]),
     domus_extract(C, Cs, [horizontal_dominance(1), max_range(15)]).
 
 test(options_change_result) :-
@@ -938,12 +938,13 @@ test(checkerboard_type, throws(error(type_error(bool, half), _))) :-
     office_cloud(C),
     domus_extract(C, _, [checkerboard(half)]).
 
-% checkerboard(true) reads only the pixels with row + column even: every index is one of them,
-% and the desk top (the largest horizontal) keeps about half its points.
+% checkerboard(true), the default, reads only the pixels with row + column even: every index is
+% one of them, and the desk top (the largest horizontal) keeps about half the points it has with
+% checkerboard(false).
 test(checkerboard_pixels) :-
     office_cloud(C),
-    domus_extract(C, [component(_, horizontal, All)|_], []),
-    domus_extract(C, Cs, [checkerboard(true), indices(true)]),
+    domus_extract(C, [component(_, horizontal, All)|_], [checkerboard(false)]),
+    domus_extract(C, Cs, [indices(true)]),
     Cs = [component(_, horizontal, Half)|_],
     memberchk(points(N), All),
     memberchk(points(M), Half),

@@ -14,7 +14,10 @@ struct ExtractionParams {
   // --- floor removal and the height histogram (horizontal planes) ---
   double floor_cut_m = 0.10;        // points below this height are floor and dropped [m]
   double max_height_m = 2.60;       // points above are ignored (ceiling, lamps) [m]
-  double max_range_m = 15.0;        // points farther than this in x or y are ignored [m]
+  double max_range_m = 4.5;         // points farther than this in x or y are ignored [m]: a
+                                    //   Kinect-class sensor's rated range (0.8-4 m; depth steps
+                                    //   of ~6 cm and noise of ~4 cm at 5 m), the knowledge
+                                    //   base's view_max_range; raise it for a longer-range sensor
   double height_bin_m = 0.01;       // height-histogram bin [m]
   double thin_cell_m = 0.08;        // the histogram counts points of floor cells whose z extent
                                     //   is at most this (walls do not raise its baseline) [m]
@@ -80,11 +83,12 @@ struct ExtractionParams {
   int pixel_stride = 1;                     // [pixels]
   // Organized clouds: of the pixels read (all, or those of pixel_stride), only every other one
   // of each row, offset by one from row to row (a checkerboard): half of them, every row kept,
-  // so a surface seen at a grazing angle keeps its row spacing. The point-count thresholds are
-  // halved and min_cell_points divided by sqrt(2). About 1.6 times faster on office1, at a small
-  // cost in recognition (docs/benchmarks.md, docs/evaluation.md, "2026-12-21, later").
+  // so a surface seen at a grazing angle keeps its row spacing (a Kinect's neighbouring depths
+  // are correlated anyway). The point-count thresholds are halved and min_cell_points divided
+  // by sqrt(2). On by default: about 1.6 times faster on office1, at a small cost in
+  // recognition (docs/benchmarks.md; docs/evaluation.md, "2026-12-22"); false reads every pixel.
   // Unorganized clouds are never thinned.
-  bool checkerboard = false;
+  bool checkerboard = true;
   // Sparse (unorganized, subsampled) clouds: the point-count thresholds above are meant for a
   // full 640x480 frame. When adapt_density is on and an unorganized cloud has fewer valid
   // points than reference_points, they are scaled by s = valid / reference_points and cell_m

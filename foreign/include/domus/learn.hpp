@@ -21,8 +21,14 @@
 namespace domus {
 
 struct LearnParams {
-  PipelineOptions pipeline;  // levelling and extraction of each view (the transform field is
-                             //   ignored: a view's pose, when known, is LearnView::pose)
+  // Levelling and extraction of each view (the transform field is ignored: a view's pose, when
+  // known, is LearnView::pose). Learning is offline, so by default each view is read at every
+  // pixel (ExtractionParams::checkerboard off), for the most detail in the model.
+  PipelineOptions pipeline = [] {
+    PipelineOptions o;
+    o.extraction.checkerboard = false;
+    return o;
+  }();
   // --- the piece in each view ---
   double crop_margin_m = 0.35;   // the piece = points above the floor cut whose floor projection
                                  //   lies within this of the view's largest horizontal plane [m]
