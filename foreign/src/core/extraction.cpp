@@ -169,6 +169,15 @@ bool continues_a_plane(const Component& c, const std::vector<Component>& taken, 
   return false;
 }
 
+// The z extent of a floor cell's points [m]; empty: lo > hi.
+struct ZExtent {
+  float lo = std::numeric_limits<float>::max(), hi = -std::numeric_limits<float>::max();
+  void add(float z) {
+    lo = std::min(lo, z);
+    hi = std::max(hi, z);
+  }
+};
+
 // Points kept after the floor cut, in height order (counting sort by height bin).
 struct Kept {
   std::vector<std::uint32_t> idx;   // index in the cloud
@@ -197,7 +206,7 @@ struct Workspace {
   std::vector<std::uint32_t> kept_px, all_hist, fill, lstart, member_k, touched, hcell_id,
       vcell_id, cstart, cpts, seg_ids, gidx, pgidx, pstart, psize;
   std::vector<std::uint8_t> flag, used;
-  std::vector<float> czmin, czmax;
+  std::vector<ZExtent> cz;  // per floor cell, its points' z extent (both bounds in one cache line)
   std::vector<std::uint32_t> n_band, n_near, n_above, residual, left, n_sight, sight_touched, ncells, nsteep;
   std::vector<std::uint8_t> is_steep;
   bool sight_dirty = false;  // n_sight may hold marks (a call threw mid-way)
@@ -698,10 +707,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   const float gx0 = static_cast<float>(G.x0), gy0 = static_cast<float>(G.y0);
   const float inv_cell = static_cast<float>(1.0 / P.cell_m);
   const std::size_t ncell = N ? static_cast<std::size_t>(G.nx) * static_cast<std::size_t>(G.ny) : 0;
-  std::vector<float>& czmin = W.czmin;
-  std::vector<float>& czmax = W.czmax;
-  czmin.assign(ncell, std::numeric_limits<float>::max());
-  czmax.assign(ncell, -std::numeric_limits<float>::max());
+  std::vector<ZExtent>& cz = W.cz;
+  cz.assign(ncell, ZExtent{});
   Kept& K = W.kept;
   K.start.assign(static_cast<std::size_t>(nbins) + 1, 0);
   for (int b = 0; b < nbins; ++b)
@@ -716,8 +723,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     std::uint32_t* kidx = K.idx.data();
     std::uint32_t* kcell = K.cell.data();
     Eigen::Vector3f* kp = K.p.data();
-    float* zlo = czmin.data();
-    float* zhi = czmax.data();
+    ZExtent* ze = cz.data();
     const std::uint32_t nx = static_cast<std::uint32_t>(G.nx);
     for (std::size_t k = 0; k < N; ++k) {
       const std::uint32_t i = kept_px[k];
@@ -730,8 +736,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       if (keep) kidx[r] = i;
       kcell[r] = c;
       kp[r] = p;
-      zlo[c] = std::min(zlo[c], p.z());
-      zhi[c] = std::max(zhi[c], p.z());
+      ze[c].add(p.z());
     }
   }
   // The height histogram counts the points of "thin" cells only, so that walls and other
@@ -739,7 +744,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   const float thin = static_cast<float>(P.thin_cell_m);
   std::vector<std::uint8_t>& thin_cell = W.flag;
   thin_cell.resize(ncell);
-  for (std::size_t c = 0; c < ncell; ++c) thin_cell[c] = czmax[c] - czmin[c] <= thin;
+  for (std::size_t c = 0; c < ncell; ++c) thin_cell[c] = cz[c].hi - cz[c].lo <= thin;
   X.height_histogram.assign(static_cast<std::size_t>(nbins), 0);
   for (int b = 0; b < nbins; ++b) {
     std::uint32_t count = 0;
@@ -963,21 +968,19 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   std::vector<Component> verticals, legs;
   if (N > 0) {
     std::vector<std::uint32_t>& count = n_band;  // reuse (all zero again)
-    std::fill(czmin.begin(), czmin.end(), std::numeric_limits<float>::max());
-    std::fill(czmax.begin(), czmax.end(), -std::numeric_limits<float>::max());
+    std::fill(cz.begin(), cz.end(), ZExtent{});
     for (std::size_t k = 0; k < N; ++k) {
       if (used[k]) continue;
       const std::uint32_t c = K.cell[k];
       const float z = K.p[k].z();
       ++count[c];
-      czmin[c] = std::min(czmin[c], z);
-      czmax[c] = std::max(czmax[c], z);
+      cz[c].add(z);
     }
     // Grey image: point count of cells with a vertical extent; 3x3 smoothing; threshold.
     const int GW = G.nx, GH = G.ny;
     std::vector<std::uint32_t>& grey = n_near;  // reuse (all zero again)
     for (std::size_t c = 0; c < ncell; ++c)
-      if (count[c] >= static_cast<std::uint32_t>(P.min_cell_points) && czmax[c] - czmin[c] >= P.min_vertical_span_m)
+      if (count[c] >= static_cast<std::uint32_t>(P.min_cell_points) && cz[c].hi - cz[c].lo >= P.min_vertical_span_m)
         grey[c] = count[c];
     detail::BitGrid& mkv = W.mask;
     mkv.reset(0, 0, GW, GH);
@@ -1203,7 +1206,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
           const float u = (static_cast<float>(c.x()) - ax) * dx + (static_cast<float>(c.y()) - ay) * dy;
           umin = std::min(umin, u); umax = std::max(umax, u);
           const std::uint32_t id = vcell_id[static_cast<std::size_t>(i)];
-          zlo = std::min(zlo, czmin[id]); zhi = std::max(zhi, czmax[id]);
+          zlo = std::min(zlo, cz[id].lo); zhi = std::max(zhi, cz[id].hi);
         }
         gu0 = static_cast<int>(std::floor(umin * inv)) - 3;
         gw = static_cast<int>(std::floor(umax * inv)) + 3 - gu0 + 1;
