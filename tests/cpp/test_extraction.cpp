@@ -796,6 +796,20 @@ TEST(Params, KeepIndicesOff) {
   }
 }
 
+// The default range is a Kinect-class sensor's, 4.5 m in base x or y: a point beyond it is not
+// read (NaN-free, above the floor cut), and is with a longer range.
+TEST(Params, PointsBeyondTheDefaultRangeAreIgnored) {
+  EXPECT_DOUBLE_EQ(ExtractionParams{}.max_range_m, 4.5);
+  Cloud c;
+  c.xyz = {Eigen::Vector3f(4.4f, 0, 0.5f), Eigen::Vector3f(0, -4.45f, 0.5f), Eigen::Vector3f(4.6f, 0, 0.5f),
+           Eigen::Vector3f(1, 4.6f, 0.5f), Eigen::Vector3f(-4.7f, 0, 0.5f)};
+  c.width = static_cast<std::uint32_t>(c.xyz.size());
+  EXPECT_EQ(domus::extract(c).points_above_floor, 2u);
+  ExtractionParams far;
+  far.max_range_m = 5.0;
+  EXPECT_EQ(domus::extract(c, far).points_above_floor, 5u);
+}
+
 // Unorganized sparse clouds get coarser cells and smaller count thresholds; organized never.
 TEST(Params, DensityAdaptation) {
   Cloud sparse;
