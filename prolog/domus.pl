@@ -864,16 +864,15 @@ domus_surface_occupancy(Cloud, Transform, Plane, Grid, Options) :-
     check_cloud(Cloud, PI),
     must_be(list, Transform),
     must_be(list, Options),
+    Names = [cell, min_above, max_above, plane_dev, noise_factor, min_clutter_points,
+             closing_cells],
     forall(member(O, Options),
            (   var(O) -> instantiation_error(O)
-           ;   compound(O), compound_name_arity(O, N, 1),
-               memberchk(N, [cell, min_above, max_above, plane_dev, noise_factor,
-                             min_clutter_points, closing_cells])
+           ;   compound(O), compound_name_arity(O, N, 1), memberchk(N, Names)
            ->  true
-           ;   throw(error(domain_error(domus_occupancy_option, O),
-                           context(PI, "an option is Name(Value), Name one of cell, min_above, \c
-                                        max_above, plane_dev, noise_factor, min_clutter_points, \c
-                                        closing_cells")))
+           ;   atomic_list_concat(Names, ', ', Known),
+               format(string(Msg), "an option is Name(Value), Name one of ~w", [Known]),
+               throw(error(domain_error(domus_occupancy_option, O), context(PI, Msg)))
            )),
     findall(N-V, ( member(O, Options), O =.. [N, V] ), Pairs),
     '$domus_occupancy'(Cloud, Transform, Plane, Pairs, PI, Grid).

@@ -91,9 +91,11 @@ struct RecognitionSummary {
   std::size_t scenes = 0, failed = 0, pieces = 0, correct = 0;
   std::vector<std::string> classes;  // confusion rows and columns, in this order
   std::vector<std::string> columns;  // classes + "unknown" + "missed"
-  // rows: classes + "other part" + "background" + "mesh"; [row][column] counts. The "mesh"
-  // row (detections on a mesh, whose class the truth does not know) counts in no precision.
-  std::vector<std::vector<std::size_t>> confusion;
+  // classes + "other part" + "background" + "mesh" (ExtraDetection::on): the confusion's rows.
+  // The "mesh" row (detections on a mesh, whose class the truth does not know) counts in no
+  // precision.
+  std::vector<std::string> rows;
+  std::vector<std::vector<std::size_t>> confusion;  // [row][column] counts
   std::vector<ClassScores> per_class;
   ErrStat position_err_m, yaw_err_deg;  // of all correctly labelled pieces
   double yaw_from_vertices_share = 0;   // of correct pieces whose yaw came from matched vertices

@@ -71,6 +71,10 @@ struct FurnitureSpec {
 };
 
 enum class ClutterShape { cup, book, box };
+constexpr ClutterShape kClutterShapes[] = {ClutterShape::cup, ClutterShape::book, ClutterShape::box};
+const char* to_string(ClutterShape s);  // "cup", "book", "box": the scene's shape, the truth's class
+// The truth's class of the room (floor and walls), instance 0.
+constexpr const char* kRoomClass = "room";
 struct ClutterSpec {
   ClutterShape shape = ClutterShape::cup;
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // centre of its bottom face [m]
@@ -202,9 +206,15 @@ GroundTruth load_truth(const std::string& path);
 
 // The scenes of a dataset directory (what `domus simulate --random` writes): the paths without
 // extension of every STEM.json that has a STEM.pcd beside it (not *.scene.json), sorted, at
-// most `limit` of them (0: all). Throws Error(existence) when dir is not a directory and
-// Error(empty) when it holds no such pair.
+// most `limit` of them (0: all). Throws Error(existence) when dir is not a directory,
+// Error(format) when a STEM.pcd or STEM.json lacks its pair, and Error(empty) when it holds no
+// pair.
 std::vector<std::string> dataset_stems(const std::string& dir, std::size_t limit = 0);
+
+// The cloud of a dataset's scene, or nothing, with `why` the reader's message, when it has no
+// valid point (a camera that saw nothing: the evaluations count the scene as failed). A missing
+// or corrupt file throws (it stops an evaluation).
+std::optional<Cloud> load_scene_cloud(const std::string& pcd_path, std::string& why);
 
 // ---------------------------------------------------------------- simulation
 struct SimResult {

@@ -59,19 +59,16 @@ class EvalCommand : public Command {
       Progress progress("domus eval", stems.size(), quiet_);
       for (std::size_t i = 0; i < stems.size(); ++i) {
         const sim::GroundTruth truth = sim::load_truth(stems[i] + ".json");
-        Cloud cloud;
         sim::RecognitionSceneEval ev;
-        try {
-          cloud = load_cloud(stems[i] + ".pcd");
-        } catch (const Error& e) {
-          if (e.kind() != ErrorKind::empty) throw;  // a corrupt file stops the evaluation
-          ev.scene = truth.name;  // a camera that saw nothing: a failed scene, like one not levelled
+        const std::optional<Cloud> seen = sim::load_scene_cloud(stems[i] + ".pcd", ev.error);
+        if (!seen) {  // a camera that saw nothing: a failed scene, like one not levelled
+          ev.scene = truth.name;
           ev.failed = true;
-          ev.error = e.what();
           evals.push_back(ev);
           progress.step(i + 1);
           continue;
         }
+        const Cloud& cloud = *seen;
         // The true transform: positions and yaws are compared in the simulator's world frame,
         // which is the base frame only when the levelling is the true one.
         PipelineOptions o = base;
@@ -170,12 +167,8 @@ class EvalCommand : public Command {
     std::printf("  confusion (rows: truth, columns: answer)\n  %-16s", "");
     for (const auto& c : s.columns) std::printf(" %8.8s", c.c_str());
     std::printf("\n");
-    std::vector<std::string> rows = s.classes;
-    rows.push_back("other part");
-    rows.push_back("background");
-    rows.push_back("mesh");
     for (std::size_t r = 0; r < s.confusion.size(); ++r) {
-      std::printf("  %-16s", rows[r].c_str());
+      std::printf("  %-16s", s.rows[r].c_str());
       for (std::size_t c = 0; c < s.columns.size(); ++c) std::printf(" %8zu", s.confusion[r][c]);
       std::printf("\n");
     }

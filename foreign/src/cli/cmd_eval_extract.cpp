@@ -61,22 +61,21 @@ class EvalExtractCommand : public Command {
       Progress progress("domus eval-extract", stems.size(), quiet_);
       for (std::size_t i = 0; i < stems.size(); ++i) {
         const sim::GroundTruth truth = sim::load_truth(stems[i] + ".json");
-        Cloud cloud;
-        try {
-          cloud = load_cloud(stems[i] + ".pcd");
-        } catch (const Error& e) {
-          if (e.kind() != ErrorKind::empty) throw;  // a corrupt file stops the evaluation
-          for (std::size_t m = 0; m < modes.size(); ++m) {  // a camera that saw nothing: failed
+        std::string why;
+        const std::optional<Cloud> seen = sim::load_scene_cloud(stems[i] + ".pcd", why);
+        if (!seen) {  // a camera that saw nothing: a failed scene in every mode
+          for (std::size_t m = 0; m < modes.size(); ++m) {
             sim::SceneEvaluation ev;
             ev.scene = truth.name;
             ev.failed = true;
-            ev.error = e.what();
+            ev.error = why;
             ev.levelling = modes[m];
             evals[m].push_back(ev);
           }
           progress.step(i + 1);
           continue;
         }
+        const Cloud& cloud = *seen;
         for (std::size_t m = 0; m < modes.size(); ++m) {
           PipelineOptions o = base;
           if (modes[m] == "given") o.transform = truth.sensor_to_base;

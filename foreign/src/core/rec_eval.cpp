@@ -9,6 +9,7 @@
 #include <set>
 
 #include "domus/error.hpp"
+#include "eval_json.hpp"
 
 namespace domus::sim {
 namespace {
@@ -204,8 +205,9 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
   s.columns = s.classes;
   s.columns.push_back("unknown");
   s.columns.push_back("missed");
-  const std::size_t nc = s.classes.size();
-  s.confusion.assign(nc + 3, std::vector<std::size_t>(s.columns.size(), 0));
+  s.rows = s.classes;
+  for (const char* on : {"other part", "background", "mesh"}) s.rows.push_back(on);
+  s.confusion.assign(s.rows.size(), std::vector<std::size_t>(s.columns.size(), 0));
   auto col = [&](const std::string& name) {
     const auto it = std::find(s.columns.begin(), s.columns.end(), name);
     if (it != s.columns.end()) return std::size_t(it - s.columns.begin());
@@ -214,7 +216,7 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
     return s.columns.size() - 3;
   };
   auto row = [&](const std::string& name) {
-    return std::size_t(std::find(s.classes.begin(), s.classes.end(), name) - s.classes.begin());
+    return std::size_t(std::find(s.rows.begin(), s.rows.end(), name) - s.rows.begin());
   };
 
   std::vector<double> proc, recms, pos, yaw;
@@ -260,7 +262,7 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
     // neither way
     for (const auto& x : e.extras) {
       if (x.on == "other part" && x.occlusion > max_occlusion) continue;
-      ++s.confusion[x.on == "other part" ? nc : x.on == "mesh" ? nc + 2 : nc + 1][col(x.predicted)];
+      ++s.confusion[row(x.on)][col(x.predicted)];
     }
   }
   for (auto& b : s.by_occlusion)
@@ -268,9 +270,10 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
   for (std::size_t c = 0; c < s.columns.size() - 2; ++c) {
     ClassScores cs;
     cs.cls = s.columns[c];
-    for (std::size_t r = 0; r < nc + 2; ++r) cs.predicted += s.confusion[r][c];  // not the mesh row
+    for (std::size_t r = 0; r < s.rows.size(); ++r)
+      if (s.rows[r] != "mesh") cs.predicted += s.confusion[r][c];
     const std::size_t r = row(cs.cls);
-    if (r < nc) {
+    if (r < s.classes.size()) {  // a class of the truth (rows: classes first)
       for (std::size_t k = 0; k < s.columns.size(); ++k) cs.truth += s.confusion[r][k];
       cs.correct = s.confusion[r][c];
     }
@@ -294,23 +297,17 @@ RecognitionSummary summarise_recognition(const std::vector<RecognitionSceneEval>
 
 std::string to_json(const RecognitionSummary& s, int indent) {
   using nlohmann::json;
-  // errors of nothing counted, and the accuracy of no piece, are null (docs/evaluation.md), not 0
-  auto st = [](const ErrStat& x) {
-    return x.n ? json{{"n", x.n}, {"median", x.median}, {"p90", x.p90}} : json{{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
-  };
+  // the accuracy of no piece is null (docs/evaluation.md), not 0; so are errors of nothing counted
+  const auto st = detail::stat_json;
   json j{{"max_occlusion", s.max_occlusion}, {"scenes", s.scenes},   {"failed", s.failed},
          {"pieces", s.pieces},               {"correct", s.correct},
          {"accuracy", s.pieces ? json(double(s.correct) / double(s.pieces)) : json(nullptr)}};
   j["columns"] = s.columns;
   json rows = json::object();
-  std::vector<std::string> rn = s.classes;
-  rn.push_back("other part");
-  rn.push_back("background");
-  rn.push_back("mesh");
   for (std::size_t r = 0; r < s.confusion.size(); ++r) {
     json row = json::object();
     for (std::size_t c = 0; c < s.columns.size(); ++c) row[s.columns[c]] = s.confusion[r][c];
-    rows[rn[r]] = row;
+    rows[s.rows[r]] = row;
   }
   j["confusion"] = rows;
   json pc = json::object();

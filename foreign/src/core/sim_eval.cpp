@@ -9,6 +9,7 @@
 
 #include "domus/error.hpp"
 #include "domus/sim_eval.hpp"
+#include "eval_json.hpp"
 
 namespace domus::sim {
 namespace {
@@ -244,10 +245,7 @@ EvalSummary summarise(const std::vector<SceneEvaluation>& scenes, const std::str
 
 std::string to_json(const EvalSummary& s, int indent) {
   using nlohmann::json;
-  // errors of nothing counted are null (docs/evaluation.md), not 0
-  auto st = [](const Stat& x) {
-    return x.n ? json{{"n", x.n}, {"median", x.median}, {"p90", x.p90}} : json{{"n", 0}, {"median", nullptr}, {"p90", nullptr}};
-  };
+  const auto st = detail::stat_json;
   auto bs = [&](const std::vector<Bin>& v) {
     json a = json::array();
     for (const auto& b : v)

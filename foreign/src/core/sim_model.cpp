@@ -73,6 +73,15 @@ const char* to_string(FurnitureClass c) {
   return "mesh";
 }
 
+const char* to_string(ClutterShape s) {
+  switch (s) {
+    case ClutterShape::cup: return "cup";
+    case ClutterShape::book: return "book";
+    case ClutterShape::box: return "box";
+  }
+  return "box";
+}
+
 FurnitureClass parse_furniture_class(const std::string& name) {
   for (int c = 0; c <= int(FurnitureClass::mesh); ++c)
     if (name == to_string(FurnitureClass(c))) return FurnitureClass(c);
@@ -499,7 +508,7 @@ std::vector<ModelInstance> build_model(const SceneDescription& scene) {
   {
     ModelInstance room;
     room.instance = 0;
-    room.cls = "room";
+    room.cls = kRoomClass;
     Builder b{room, Placement{}};
     if (scene.floor) {
       // a floor 60 m square around the camera; its reference surface is not sampled
@@ -551,7 +560,7 @@ std::vector<ModelInstance> build_model(const SceneDescription& scene) {
   for (const auto& c : scene.clutter) {
     ModelInstance inst;
     inst.instance = id++;
-    inst.cls = c.shape == ClutterShape::cup ? "cup" : c.shape == ClutterShape::book ? "book" : "box";
+    inst.cls = to_string(c.shape);
     inst.position_m = c.position_m.head<2>();
     inst.yaw_deg = c.yaw_deg;
     if (!(c.size_m.minCoeff() > 0)) throw Error(ErrorKind::domain, "clutter sizes must be > 0", "size_m");

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "domus/error.hpp"
+#include "domus/input.hpp"
 #include "domus/levelling.hpp"
 #include "domus/output.hpp"
 #include "grid2d.hpp"
@@ -536,7 +537,8 @@ GroundTruth parse_truth(const std::string& text, const std::string& src) {
       if (!instances.insert(in.instance).second) throw Error(ErrorKind::format, src + ": " + who + " is given twice", src);
       in.cls = ji.at("class").get<std::string>();
       // a class the simulator does not write (a typo, "wardrobe") dropped the piece from every count
-      bool known = in.cls == "room" || in.cls == "cup" || in.cls == "book" || in.cls == "box";
+      bool known = in.cls == kRoomClass;
+      for (ClutterShape k : kClutterShapes) known = known || in.cls == to_string(k);
       for (int c = 0; c <= int(FurnitureClass::mesh) && !known; ++c) known = in.cls == to_string(FurnitureClass(c));
       if (!known)
         throw Error(ErrorKind::format,
@@ -623,6 +625,16 @@ std::vector<std::string> dataset_stems(const std::string& dir, std::size_t limit
   if (limit > 0 && stems.size() > limit) stems.resize(limit);
   if (stems.empty()) throw Error(ErrorKind::empty, "no STEM.pcd + STEM.json pair in '" + dir + "'", dir);
   return stems;
+}
+
+std::optional<Cloud> load_scene_cloud(const std::string& pcd_path, std::string& why) {
+  try {
+    return load_cloud(pcd_path);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::empty) throw;
+    why = e.what();
+    return std::nullopt;
+  }
 }
 
 GroundTruth load_truth(const std::string& path) {

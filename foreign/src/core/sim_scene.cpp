@@ -172,10 +172,13 @@ SceneDescription parse_scene_checked(const std::string& text, const std::string&
       ClutterSpec cs;
       if (c.contains("shape") && !c["shape"].is_string()) bad(src, "clutter 'shape' must be a string (cup, book, box)");
       const std::string shape = c.value("shape", std::string("cup"));
-      if (shape == "cup") cs.shape = ClutterShape::cup;
-      else if (shape == "book") cs.shape = ClutterShape::book;
-      else if (shape == "box") cs.shape = ClutterShape::box;
-      else throw Error(ErrorKind::domain, "unknown clutter shape '" + shape + "' (cup, book, box)", shape);
+      bool known = false;
+      for (ClutterShape k : kClutterShapes)
+        if (shape == to_string(k)) {
+          cs.shape = k;
+          known = true;
+        }
+      if (!known) throw Error(ErrorKind::domain, "unknown clutter shape '" + shape + "' (cup, book, box)", shape);
       cs.position_m = vec<3>(c, "position_m", cs.position_m, src);
       cs.size_m = vec<3>(c, "size_m", cs.size_m, src);
       cs.yaw_deg = num(c, "yaw_deg", 0.0, src);
@@ -315,7 +318,7 @@ json scene_json(const SceneDescription& s) {
   }
   j["clutter"] = json::array();
   for (const auto& c : s.clutter)
-    j["clutter"].push_back({{"shape", c.shape == ClutterShape::cup ? "cup" : c.shape == ClutterShape::book ? "book" : "box"},
+    j["clutter"].push_back({{"shape", to_string(c.shape)},
                             {"position_m", arr(c.position_m)}, {"size_m", arr(c.size_m)}, {"yaw_deg", c.yaw_deg}});
   const auto& k = s.camera;
   j["camera"] = {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy},
