@@ -1,10 +1,6 @@
 #include "grid2d.hpp"
 
 #include <algorithm>
-#include <boost/geometry.hpp>
-#include <boost/geometry/geometries/point_xy.hpp>
-#include <boost/geometry/geometries/polygon.hpp>
-#include <boost/geometry/geometries/multi_point.hpp>
 #include <climits>
 #include <cstdint>
 
@@ -260,19 +256,37 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
   return next;
 }
 
+// Andrew's monotone chain, written here rather than taken from Boost.Geometry: every
+// component's footprint is a hull, and Boost's convex_hull (a copy into its own point and
+// polygon types, sorted again) took about 2 us per component, 4 % of an extraction on office1.
+// The footprint's points arrive sorted (compute_extent builds them column by column), so the
+// sort is skipped when they are. Collinear points are dropped. A hull without area (one
+// point, or points on one line) is given as Boost gave it, [a, b, a] with a and b its ends
+// (a = b for one point): three vertices, a polygon that is a segment.
 std::vector<std::pair<double, double>> convex_hull(std::vector<std::pair<double, double>> pts) {
-  namespace bg = boost::geometry;
-  using P = bg::model::d2::point_xy<double>;
-  bg::model::multi_point<P> mp;
-  mp.reserve(pts.size());
-  for (const auto& p : pts) mp.emplace_back(p.first, p.second);
-  bg::model::polygon<P, false /*counter-clockwise*/, true /*closed*/> hull;
-  bg::convex_hull(mp, hull);
-  std::vector<std::pair<double, double>> out;
-  const auto& ring = hull.outer();
-  for (std::size_t i = 0; i + 1 < ring.size(); ++i) out.emplace_back(ring[i].x(), ring[i].y());
-  if (ring.size() == 1) out.emplace_back(ring[0].x(), ring[0].y());
-  return out;
+  using Pt = std::pair<double, double>;
+  if (!std::is_sorted(pts.begin(), pts.end())) std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  const std::size_t n = pts.size();
+  if (n == 0) return pts;
+  if (n < 3) return {pts.front(), pts.back(), pts.front()};
+  // > 0 when o -> a -> b turns counter-clockwise
+  auto turn = [](const Pt& o, const Pt& a, const Pt& b) {
+    return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
+  };
+  std::vector<Pt> h(2 * n);
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < n; ++i) {  // lower hull, left to right
+    while (k >= 2 && turn(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = n - 1, lower = k + 1; i-- > 0;) {  // upper hull, right to left
+    while (k >= lower && turn(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  h.resize(k - 1);  // the last point is the first again
+  if (h.size() < 3) return {pts.front(), pts.back(), pts.front()};  // all on one line
+  return h;
 }
 
 }  // namespace domus::detail
