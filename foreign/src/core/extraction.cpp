@@ -414,25 +414,35 @@ std::vector<Component> kept(std::vector<Component>& v, const std::vector<char>& 
 }
 
 // The border pixels mark_cut_tops compares with: per column, the first valid pixel of the first
-// height / 16 rows and the last valid one of the last height / 16. Read row by row (each row's
-// pixels are contiguous; a column's are one cache line apart each).
+// height / 16 rows and the last valid one of the last height / 16, sorted by height. Read row
+// by row from the border inwards (a row's pixels are contiguous, a column's a row apart), each
+// row only in the columns still without a valid pixel: most columns have one in the border
+// row itself.
 std::vector<Eigen::Vector3f> border_points(const Cloud& cloud) {
   std::vector<Eigen::Vector3f> edge;
   if (!cloud.organized() || cloud.width < 2) return edge;
   const std::size_t w = cloud.width, h = cloud.height, rows = std::max<std::size_t>(1, h / 16);
   edge.reserve(2 * w);
-  std::vector<std::uint8_t> found(w);
+  std::vector<std::uint32_t> pending;
   auto scan = [&](std::size_t row) {
     const Eigen::Vector3f* line = cloud.xyz.data() + row * w;
-    for (std::size_t col = 0; col < w; ++col)
-      if (!found[col] && Cloud::valid(line[col])) {
-        edge.push_back(line[col]);
-        found[col] = 1;
-      }
+    std::size_t kept = 0;
+    for (std::uint32_t col : pending) {
+      if (Cloud::valid(line[col])) edge.push_back(line[col]);
+      else pending[kept++] = col;
+    }
+    pending.resize(kept);
   };
-  for (std::size_t row = 0; row < rows; ++row) scan(row);
-  std::fill(found.begin(), found.end(), 0);
-  for (std::size_t row = h; row-- > h - rows;) scan(row);
+  auto all_columns = [&] {
+    pending.resize(w);
+    std::iota(pending.begin(), pending.end(), 0U);
+  };
+  all_columns();
+  for (std::size_t row = 0; row < rows && !pending.empty(); ++row) scan(row);
+  all_columns();
+  for (std::size_t row = h; row-- > h - rows && !pending.empty();) scan(row);
+  // by height, for mark_cut_tops's look-up of the points near a z_max
+  std::sort(edge.begin(), edge.end(), [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.z() < b.z(); });
   return edge;
 }
 
@@ -443,8 +453,9 @@ std::vector<Eigen::Vector3f> border_points(const Cloud& cloud) {
 // registered depth invalid (15-18 in region_growing_rgb_tutorial), so the first valid pixel of
 // each column within the first height / 16 rows stands for the border, and the same from the
 // bottom. (Only rows: the left and right columns cut a surface's side, not its top, for a
-// camera held upright.) At most 2 x width x height / 16 pixels are read (border_points), once
-// for all the components.
+// camera held upright.) At most 2 x width x height / 16 pixels are read (border_points, which
+// sorts them by height), once for all the components; each component looks at those within
+// 2 cells of its z_max only.
 void mark_cut_tops(const std::vector<Eigen::Vector3f>& edge, double cell_m, std::vector<Component>& comps) {
   if (edge.empty()) return;
   const float tol = static_cast<float>(2 * cell_m);
@@ -457,7 +468,11 @@ void mark_cut_tops(const std::vector<Eigen::Vector3f>& edge, double cell_m, std:
     }
     const float zt = static_cast<float>(c.z_max);
     int hits = 0;
-    for (const Eigen::Vector3f& p : edge) {
+    // from the first point with z >= zt - 2 tol (a margin: the test below is the exact one)
+    auto from = std::lower_bound(edge.begin(), edge.end(), zt - 2 * tol,
+                                 [](const Eigen::Vector3f& p, float z) { return p.z() < z; });
+    for (auto it = from; it != edge.end() && it->z() <= zt + 2 * tol; ++it) {
+      const Eigen::Vector3f& p = *it;
       if (std::abs(p.z() - zt) > tol || p.x() < x0 - tol || p.x() > x1 + tol || p.y() < y0 - tol || p.y() > y1 + tol)
         continue;
       if (detail::point_polygon_distance(p.head<2>().cast<double>(), c.footprint) <= tol && ++hits >= 3) break;
