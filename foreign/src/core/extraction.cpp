@@ -205,6 +205,8 @@ struct Segment {
 struct Workspace {
   std::vector<std::uint32_t> kept_px, all_hist, fill, lstart, member_k, touched, hcell_id,
       vcell_id, cstart, cpts, seg_ids, gidx, pgidx, pstart, psize;
+  std::vector<std::uint16_t> kept_bin;
+  std::vector<Eigen::Vector3f> kept_p;
   std::vector<std::uint8_t> flag, used;
   std::vector<ZExtent> cz;  // per floor cell, its points' z extent (both bounds in one cache line)
   std::vector<std::uint32_t> n_band, n_near, n_above, residual, left, n_sight, sight_touched, ncells, nsteep;
@@ -274,13 +276,20 @@ void split_lines(const std::vector<Eigen::Vector2d>& pos, int* cells, std::size_
   }
   if (dmax > P.corner_split_m * P.corner_split_m && depth < 4 && n >= 8) {
     const Eigen::Vector2d C = pos[static_cast<std::size_t>(ic)];
-    // The cells nearer the chord A-C first, then those nearer C-B, each in their order.
-    auto left = [&](int i) {
+    // The cells nearer the chord A-C first, then those nearer C-B, each in their order (a
+    // stable partition through a scratch buffer kept between calls: std::stable_partition
+    // allocates one every time).
+    static thread_local std::vector<int> right;
+    right.clear();
+    std::size_t nl = 0;
+    for (std::size_t k = 0; k < n; ++k) {
+      const int i = cells[k];
       const Eigen::Vector2d& p = pos[static_cast<std::size_t>(i)];
-      return point_segment_distance2(p, A, C) <= point_segment_distance2(p, C, B);
-    };
-    int* mid = std::stable_partition(cells, cells + n, left);
-    const std::size_t nl = static_cast<std::size_t>(mid - cells);
+      if (point_segment_distance2(p, A, C) <= point_segment_distance2(p, C, B)) cells[nl++] = i;
+      else right.push_back(i);
+    }
+    std::copy(right.begin(), right.end(), cells + nl);
+    int* mid = cells + nl;
     if (nl > 0 && nl < n) {
       split_lines(pos, cells, nl, depth + 1, P, out);
       split_lines(pos, mid, n - nl, depth + 1, P, out);
@@ -645,10 +654,11 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   const bool keep = P.keep_indices;
   const int nbins = static_cast<int>(std::ceil((P.max_height_m - P.floor_cut_m) / P.height_bin_m));
   // Pass 1 reads the cloud: it counts the kept points per height bin, finds the floor-grid
-  // bounds and lists the kept pixels. Pass 2 reads the kept pixels only and places every one
-  // straight into its height-sorted slot (a counting sort) with its floor cell, recording each
-  // cell's z extent. Only the kept pixels' indices are written in between (4 bytes a point):
-  // no copy of the points themselves, and the floor is not read twice.
+  // bounds and copies the kept points (index, height bin, coordinates: 18 bytes a point) into
+  // one compact list. Pass 2 reads that list only and places every point straight into its
+  // height-sorted slot (a counting sort) with its floor cell, recording each cell's z extent.
+  // The floor is not read twice, and pass 2 reads memory sequentially (gathering the kept
+  // pixels from the 3.7 MB cloud instead took longer than the copy).
   std::vector<std::uint32_t>& all_hist = W.all_hist;
   all_hist.assign(static_cast<std::size_t>(nbins), 0);
   std::size_t valid = 0, n = 0;
@@ -679,16 +689,33 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   };
   // Pass 1: counts per height bin, the bounds, the kept pixels.
   std::vector<std::uint32_t>& kept_px = W.kept_px;
+  std::vector<std::uint16_t>& kept_bin = W.kept_bin;  // nbins < 60000 (validate)
+  std::vector<Eigen::Vector3f>& kept_p = W.kept_p;
   kept_px.resize(cloud.size());
-  for_each_pixel([&](std::size_t i) __attribute__((always_inline)) {
-    const Eigen::Vector3f& p = xyz[i];
-    const int b = bin_of(p);
-    if (b < 0) return;
-    kept_px[n++] = static_cast<std::uint32_t>(i);
-    ++all_hist[static_cast<std::size_t>(b)];
-    xmin = std::min(xmin, p.x()); xmax = std::max(xmax, p.x());
-    ymin = std::min(ymin, p.y()); ymax = std::max(ymax, p.y());
-  });
+  kept_bin.resize(cloud.size());
+  kept_p.resize(cloud.size());
+  {
+    std::uint32_t* kx = kept_px.data();
+    std::uint16_t* kb = kept_bin.data();
+    Eigen::Vector3f* kq = kept_p.data();
+    // local accumulators: the stores into the lists (floats among them) cannot alias them
+    std::size_t m = 0;
+    float x0 = xmin, x1 = xmax, y0 = ymin, y1 = ymax;
+    for_each_pixel([&](std::size_t i) __attribute__((always_inline)) {
+      const Eigen::Vector3f& p = xyz[i];
+      const int b = bin_of(p);
+      if (b < 0) return;
+      kx[m] = static_cast<std::uint32_t>(i);
+      kb[m] = static_cast<std::uint16_t>(b);
+      kq[m] = p;
+      ++m;
+      ++all_hist[static_cast<std::size_t>(b)];
+      x0 = std::min(x0, p.x()); x1 = std::max(x1, p.x());
+      y0 = std::min(y0, p.y()); y1 = std::max(y1, p.y());
+    });
+    n = m;
+    xmin = x0; xmax = x1; ymin = y0; ymax = y1;
+  }
   valid = n;
   if (n == 0)  // "no valid point" is about the whole cloud, not the sample
     valid = static_cast<std::size_t>(std::count_if(cloud.xyz.begin(), cloud.xyz.end(), [](const Eigen::Vector3f& p) { return Cloud::valid(p); }));
@@ -741,14 +768,12 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     ZExtent* ze = cz.data();
     const std::uint32_t nx = static_cast<std::uint32_t>(G.nx);
     for (std::size_t k = 0; k < N; ++k) {
-      const std::uint32_t i = kept_px[k];
-      const Eigen::Vector3f& p = xyz[i];
-      const int b = bin_of(p);  // >= 0: the same test as pass 1's
-      const std::uint32_t r = fp[b]++;
+      const Eigen::Vector3f& p = kept_p[k];
+      const std::uint32_t r = fp[kept_bin[k]]++;
       const int col = static_cast<int>((p.y() - gy0) * inv_cell);
       const int row = static_cast<int>((p.x() - gx0) * inv_cell);
       const std::uint32_t c = static_cast<std::uint32_t>(row) * nx + static_cast<std::uint32_t>(col);
-      if (keep) kidx[r] = i;
+      if (keep) kidx[r] = kept_px[k];
       kcell[r] = c;
       kp[r] = p;
       ze[c].add(p.z());
