@@ -853,10 +853,22 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     const std::uint32_t rb0 = K.start[static_cast<std::size_t>(band.lo)], rb1 = K.start[static_cast<std::size_t>(band.hi) + 1];
     const bool second = bi >= first_round;
     const bool tally = !second && P.residual_max_bands > 0;
-    for (std::uint32_t r = rb0; r < rb1; ++r) {
-      const std::uint32_t c = K.cell[r];
-      if (second && used[r]) continue;  // a second look only offers the points left
-      if (n_band[c]++ == 0) touched.push_back(c);
+    // (These loops are written without branches on the point where they can be: which cells
+    // a point falls in changes too irregularly for a branch to be predicted. A list grows by
+    // writing its next entry always and advancing only when it is taken.)
+    touched.resize(rb1 - rb0);  // at most one cell a point
+    {
+      std::uint32_t* tc = touched.data();
+      std::size_t nt = 0;
+      for (std::uint32_t r = rb0; r < rb1; ++r) {
+        const std::uint32_t c = K.cell[r];
+        // a second look only offers the points left
+        const std::uint32_t add = second ? std::uint32_t{used[r] == 0} : 1U;
+        tc[nt] = c;
+        nt += (n_band[c] == 0) & add;
+        n_band[c] += add;
+      }
+      touched.resize(nt);
     }
     // With the steep test, the window's points are also counted (n_sight, plus one: 0 marks a
     // cell not counted) in the band's cells and their neighbours along the line of sight, but
@@ -865,11 +877,13 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     const bool steep = P.steep_min_share > 0;
     sight_touched.clear();
     if (steep) {
-      auto mark = [&](std::uint32_t c) {
-        if (n_sight[c] == 0) {
-          n_sight[c] = 1;
-          sight_touched.push_back(c);
-        }
+      sight_touched.resize(3 * touched.size());  // a cell and its two neighbours
+      std::uint32_t* st = sight_touched.data();
+      std::size_t ns = 0;
+      auto mark = [&](std::uint32_t c) {  // (marks are all 1 until the counting below)
+        st[ns] = c;
+        ns += n_sight[c] == 0;
+        n_sight[c] = 1;
       };
       for (std::uint32_t c : touched) {
         mark(c);
@@ -877,21 +891,21 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         int nb[2];
         for (int k = 0, n = sight_neighbours(col, row, nb); k < n; ++k) mark(static_cast<std::uint32_t>(nb[k]));
       }
+      sight_touched.resize(ns);
     }
     const std::uint32_t rs0 = K.start[static_cast<std::size_t>(std::max(wlo, band.lo - half))];
     const std::uint32_t rs1 = K.start[static_cast<std::size_t>(std::min(whi, band.hi + half)) + 1];
     for (std::uint32_t r = K.start[static_cast<std::size_t>(wlo)]; r < rb0; ++r) {
       const std::uint32_t c = K.cell[r];
-      if (n_band[c] != 0) ++n_near[c];
-      if (steep && n_sight[c] != 0 && !(r >= rs0 && thin_cell[c])) ++n_sight[c];
+      n_near[c] += n_band[c] != 0;
+      if (steep) n_sight[c] += n_sight[c] != 0 && !(r >= rs0 && thin_cell[c]);
     }
     for (std::uint32_t r = rb1; r < K.start[static_cast<std::size_t>(whi) + 1]; ++r) {
       const std::uint32_t c = K.cell[r];
-      if (n_band[c] != 0) {
-        ++n_near[c];
-        ++n_above[c];
-      }
-      if (steep && n_sight[c] != 0 && !(r < rs1 && thin_cell[c])) ++n_sight[c];
+      const std::uint32_t in = n_band[c] != 0;
+      n_near[c] += in;
+      n_above[c] += in;
+      if (steep) n_sight[c] += n_sight[c] != 0 && !(r < rs1 && thin_cell[c]);
     }
     std::vector<detail::Cell>& hcells = W.hcells;
     std::vector<std::uint32_t>& hcell_id = W.hcell_id;
