@@ -165,27 +165,31 @@ int GridRuns::unite(int H, int reach) {
   parent.resize(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) parent[i] = static_cast<int>(i);
   int n = static_cast<int>(runs.size());
-  auto unite = [&](int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) {
-      parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
-      --n;
-    }
+  // Joins run j into the set whose root is ra (a set's root is its lowest run, whatever the
+  // order of the joins); returns the root of the union.
+  auto join = [&](int ra, int j) {
+    const int rb = find(j);
+    if (rb == ra) return ra;
+    parent[static_cast<std::size_t>(std::max(ra, rb))] = std::min(ra, rb);
+    --n;
+    return std::min(ra, rb);
   };
+  back.resize(static_cast<std::size_t>(std::max(reach, 0)) + 1);
   for (int y = 0; y < H; ++y) {
     const int a0 = row_start[static_cast<std::size_t>(y)], a1 = row_start[static_cast<std::size_t>(y) + 1];
-    // The same row: consecutive runs at most `reach` apart.
-    for (int a = a0 + 1; a < a1; ++a)
-      if (runs[static_cast<std::size_t>(a)].x0 - runs[static_cast<std::size_t>(a) - 1].x1 <= reach) unite(a, a - 1);
-    // The rows above, up to `reach` back; runs are sorted by x, so one pointer per row pair.
-    for (int k = 1; k <= reach && y - k >= 0; ++k) {
-      const int b0 = row_start[static_cast<std::size_t>(y - k)], b1 = row_start[static_cast<std::size_t>(y - k) + 1];
-      int b = b0;
-      for (int a = a0; a < a1; ++a) {
-        const Run& A = runs[static_cast<std::size_t>(a)];
-        while (b < b1 && runs[static_cast<std::size_t>(b)].x1 + reach < A.x0) ++b;
-        for (int j = b; j < b1 && runs[static_cast<std::size_t>(j)].x0 <= A.x1 + reach; ++j) unite(a, j);
+    // Per run of the row, its root is found once and kept through its joins: with the runs
+    // before it in the row (at most `reach` apart), then with those of the rows above, up to
+    // `reach` back (runs are sorted by x, so one pointer per row pair).
+    for (int k = 1; k <= reach && y - k >= 0; ++k) back[static_cast<std::size_t>(k)] = row_start[static_cast<std::size_t>(y - k)];
+    for (int a = a0; a < a1; ++a) {
+      const Run& A = runs[static_cast<std::size_t>(a)];
+      int ra = find(a);
+      if (a > a0 && A.x0 - runs[static_cast<std::size_t>(a) - 1].x1 <= reach) ra = join(ra, a - 1);
+      for (int k = 1; k <= reach && y - k >= 0; ++k) {
+        const int b1 = row_start[static_cast<std::size_t>(y - k) + 1];
+        int& bk = back[static_cast<std::size_t>(k)];
+        while (bk < b1 && runs[static_cast<std::size_t>(bk)].x1 + reach < A.x0) ++bk;
+        for (int j = bk; j < b1 && runs[static_cast<std::size_t>(j)].x0 <= A.x1 + reach; ++j) ra = join(ra, j);
       }
     }
   }

@@ -53,7 +53,7 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
 struct GridRuns {
   struct Run { int x0, x1, y; };
   std::vector<Run> runs;
-  std::vector<int> parent, row_start;
+  std::vector<int> parent, row_start, back;  // back: scratch of unite()
   int label(std::vector<int>& at, int W, int H, int reach);
   // The same for the set cells of a bit grid (run coordinates relative to its box).
   int label(const BitGrid& grid, int reach);
