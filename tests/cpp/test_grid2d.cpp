@@ -2,6 +2,8 @@
 // closing, and the connected runs read from its words.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -113,6 +115,58 @@ TEST(GridRuns, RunsFromBitsJoinAsTheIntGridDoes) {
         }
       ASSERT_EQ(roots, ref) << "trial " << trial << " reach " << reach;
     }
+  }
+}
+
+TEST(LabelCells, EveryPathLabelsAsAFloodFillInInputOrder) {
+  // label_cells takes one of three paths by how densely the cells fill their bounding box
+  // (an int grid, a bit grid, the cells sorted): seeded random cell lists with repeats, from
+  // a full box down to a few cells over a large one, are labelled as a flood fill with the
+  // same reach (cells at most `reach` apart in x and in y), its labels numbered in the order
+  // the cells are given.
+  std::mt19937 rng(20261222);
+  for (int trial = 0; trial < 90; ++trial) {
+    const int W = 1 + static_cast<int>(rng() % 300), H = 1 + static_cast<int>(rng() % 300);
+    const std::size_t area = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+    // area / n from 1 (dense) through 16-1024 (the bit grid) to beyond 1024 (sorted)
+    const double per_cell = std::pow(2.0, static_cast<double>(rng() % 1400) / 100.0);
+    const std::size_t n = std::max<std::size_t>(1, static_cast<std::size_t>(static_cast<double>(area) / per_cell));
+    std::vector<domus::detail::Cell> cells;
+    for (std::size_t i = 0; i < n; ++i) {
+      const int x = -40 + static_cast<int>(rng() % static_cast<unsigned>(W));
+      const int y = 25 + static_cast<int>(rng() % static_cast<unsigned>(H));
+      cells.emplace_back(x, y);
+      if (rng() % 4 == 0) cells.emplace_back(x, y);  // a repeat
+    }
+    const int reach = 1 + static_cast<int>(rng() % 3);
+    // the flood fill: over the distinct cells, seeded in input order
+    const std::set<domus::detail::Cell> present(cells.begin(), cells.end());
+    std::map<domus::detail::Cell, int> label_of;
+    int next = 0;
+    for (const auto& seed : cells) {
+      if (label_of.count(seed)) continue;
+      std::vector<domus::detail::Cell> stack{seed};
+      label_of[seed] = next;
+      while (!stack.empty()) {
+        const auto c = stack.back();
+        stack.pop_back();
+        for (int dy = -reach; dy <= reach; ++dy)
+          for (int dx = -reach; dx <= reach; ++dx) {
+            const domus::detail::Cell o{c.first + dx, c.second + dy};
+            if (present.count(o) && !label_of.count(o)) {
+              label_of[o] = next;
+              stack.push_back(o);
+            }
+          }
+      }
+      ++next;
+    }
+    std::vector<int> labels;
+    const int got = domus::detail::label_cells(cells, reach, labels);
+    ASSERT_EQ(got, next) << "trial " << trial << ": " << cells.size() << " cells over " << W << " x " << H;
+    ASSERT_EQ(labels.size(), cells.size());
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      ASSERT_EQ(labels[i], label_of[cells[i]]) << "trial " << trial << " cell " << i;
   }
 }
 

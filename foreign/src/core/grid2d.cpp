@@ -223,9 +223,32 @@ int label_cells(const std::vector<Cell>& cells, int reach, std::vector<int>& lab
     return next;
   }
   static thread_local GridRuns gr;
-  // Few cells over a large box (a height band's surface cells spread over a room): runs from
-  // the cells sorted by position, without the dense grid; the same runs and joins either way.
-  if (static_cast<std::size_t>(W) * static_cast<std::size_t>(H) > 16 * cells.size()) {
+  const std::size_t area = static_cast<std::size_t>(W) * static_cast<std::size_t>(H);
+  // Fewer cells than a sixteenth of the box, but at least one per 1024 of its cells (a height
+  // band's surface cells over a room): the box as a bit grid, a word per 64 cells, and each
+  // cell's run found among the runs of its row. Fewer still: runs from the cells sorted by
+  // position, without any grid. The same runs and joins on every path.
+  if (area > 16 * cells.size() && area <= 1024 * cells.size()) {
+    static thread_local BitGrid bits;
+    bits.reset(xmin, ymin, W, H);
+    for (const auto& c : cells) bits.set(c.first, c.second);
+    gr.label(bits, reach);
+    static thread_local std::vector<int> first_label;
+    first_label.assign(gr.runs.size(), -1);
+    int next = 0;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      const int x = cells[i].first - xmin, y = cells[i].second - ymin;
+      // the last run of row y starting at or before x holds it
+      const auto first = gr.runs.begin() + gr.row_start[static_cast<std::size_t>(y)];
+      const auto last = gr.runs.begin() + gr.row_start[static_cast<std::size_t>(y) + 1];
+      const auto it = std::upper_bound(first, last, x, [](int v, const GridRuns::Run& R) { return v < R.x0; }) - 1;
+      int& l = first_label[static_cast<std::size_t>(gr.find(static_cast<int>(it - gr.runs.begin())))];
+      if (l < 0) l = next++;
+      labels[i] = l;
+    }
+    return next;
+  }
+  if (area > 16 * cells.size()) {
     static thread_local std::vector<std::pair<std::int64_t, int>> sorted;
     static thread_local std::vector<int> run_of;
     sorted.resize(cells.size());
