@@ -962,13 +962,15 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       if (l >= 0) border.emplace_back(c, l);
     }
     for (const auto& [c, l] : border) cell_label[c] = l;
-    // Each label's points: count, then place (one contiguous run per label).
+    // Each label's points: count, then place (one contiguous run per label). The count is
+    // that of its cells: n_band holds each touched cell's band points not used yet (a first
+    // round's bands are disjoint, so none of theirs is; a second look counted only those left).
     std::vector<std::uint32_t>& lstart = W.lstart;
     lstart.assign(static_cast<std::size_t>(nl) + 1, 0);
     const std::uint32_t r0 = K.start[static_cast<std::size_t>(band.lo)], r1 = K.start[static_cast<std::size_t>(band.hi) + 1];
-    for (std::uint32_t r = r0; r < r1; ++r) {
-      const int l = cell_label[K.cell[r]];
-      if (l >= 0 && !used[r]) ++lstart[static_cast<std::size_t>(l) + 1];
+    for (std::uint32_t c : touched) {
+      const int l = cell_label[c];
+      if (l >= 0) lstart[static_cast<std::size_t>(l) + 1] += n_band[c];
     }
     for (int l = 0; l < nl; ++l) lstart[static_cast<std::size_t>(l) + 1] += lstart[static_cast<std::size_t>(l)];
     std::vector<std::uint32_t>& mk = W.member_k;
