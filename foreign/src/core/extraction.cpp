@@ -9,6 +9,10 @@
 #include <numeric>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
 
 #include "domus/error.hpp"
 #include "domus/extraction.hpp"
@@ -178,11 +182,28 @@ struct ZExtent {
   }
 };
 
+// A kept point [m] and a tag (its height bin in pass 1's list, its floor cell after the sort):
+// 16 bytes, written with one store.
+struct Tagged {
+  float x, y, z;
+  std::uint32_t tag;
+  Eigen::Vector3f p() const { return {x, y, z}; }
+  void set(float px, float py, float pz, std::uint32_t t) {
+#if defined(__SSE2__)
+    float tf;
+    std::memcpy(&tf, &t, sizeof tf);  // the tag's bits in the fourth lane (no arithmetic on it)
+    _mm_storeu_ps(&x, _mm_setr_ps(px, py, pz, tf));
+#else
+    x = px; y = py; z = pz; tag = t;
+#endif
+  }
+};
+static_assert(sizeof(Tagged) == 16, "Tagged is one 16-byte store");
+
 // Points kept after the floor cut, in height order (counting sort by height bin).
 struct Kept {
   std::vector<std::uint32_t> idx;   // index in the cloud
-  std::vector<std::uint32_t> cell;  // floor-grid cell (gy * nx + gx, see FloorGrid)
-  std::vector<Eigen::Vector3f> p;   // the point itself [m]
+  std::vector<Tagged> pt;           // the point [m] and its floor cell (gy * nx + gx, see FloorGrid)
   std::vector<std::uint32_t> start; // [start[b], start[b+1]) is height bin b
 };
 
@@ -205,8 +226,7 @@ struct Segment {
 struct Workspace {
   std::vector<std::uint32_t> kept_px, all_hist, fill, lstart, member_k, touched, hcell_id,
       vcell_id, cstart, cpts, seg_ids, gidx, pgidx, pstart, psize;
-  std::vector<std::uint16_t> kept_bin;
-  std::vector<Eigen::Vector3f> kept_p;
+  std::vector<Tagged> kept_p;
   std::vector<std::uint8_t> flag, used;
   std::vector<ZExtent> cz;  // per floor cell, its points' z extent (both bounds in one cache line)
   std::vector<std::uint32_t> n_band, n_near, n_above, residual, left, n_sight, sight_touched, ncells, nsteep;
@@ -654,8 +674,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   const bool keep = P.keep_indices;
   const int nbins = static_cast<int>(std::ceil((P.max_height_m - P.floor_cut_m) / P.height_bin_m));
   // Pass 1 reads the cloud: it counts the kept points per height bin, finds the floor-grid
-  // bounds and copies the kept points (index, height bin, coordinates: 18 bytes a point) into
-  // one compact list. Pass 2 reads that list only and places every point straight into its
+  // bounds and copies the kept points (index, coordinates and height bin: 20 bytes a point)
+  // into one compact list. Pass 2 reads that list only and places every point straight into its
   // height-sorted slot (a counting sort) with its floor cell, recording each cell's z extent.
   // The floor is not read twice, and pass 2 reads memory sequentially (gathering the kept
   // pixels from the 3.7 MB cloud instead took longer than the copy).
@@ -689,15 +709,12 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   };
   // Pass 1: counts per height bin, the bounds, the kept pixels.
   std::vector<std::uint32_t>& kept_px = W.kept_px;
-  std::vector<std::uint16_t>& kept_bin = W.kept_bin;  // nbins < 60000 (validate)
-  std::vector<Eigen::Vector3f>& kept_p = W.kept_p;
+  std::vector<Tagged>& kept_p = W.kept_p;
   kept_px.resize(cloud.size());
-  kept_bin.resize(cloud.size());
   kept_p.resize(cloud.size());
   {
     std::uint32_t* kx = kept_px.data();
-    std::uint16_t* kb = kept_bin.data();
-    Eigen::Vector3f* kq = kept_p.data();
+    Tagged* kq = kept_p.data();
     // local accumulators: the stores into the lists (floats among them) cannot alias them
     std::size_t m = 0;
     float x0 = xmin, x1 = xmax, y0 = ymin, y1 = ymax;
@@ -706,8 +723,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       const int b = bin_of(p);
       if (b < 0) return;
       kx[m] = static_cast<std::uint32_t>(i);
-      kb[m] = static_cast<std::uint16_t>(b);
-      kq[m] = p;
+      kq[m].set(p.x(), p.y(), p.z(), static_cast<std::uint32_t>(b));
       ++m;
       ++all_hist[static_cast<std::size_t>(b)];
       x0 = std::min(x0, p.x()); x1 = std::max(x1, p.x());
@@ -759,24 +775,21 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     std::vector<std::uint32_t>& fill = W.fill;
     fill.assign(K.start.begin(), K.start.end() - 1);
     K.idx.resize(keep ? N : 0);
-    K.cell.resize(N);
-    K.p.resize(N);
+    K.pt.resize(N);
     std::uint32_t* fp = fill.data();
     std::uint32_t* kidx = K.idx.data();
-    std::uint32_t* kcell = K.cell.data();
-    Eigen::Vector3f* kp = K.p.data();
+    Tagged* kp = K.pt.data();
     ZExtent* ze = cz.data();
     const std::uint32_t nx = static_cast<std::uint32_t>(G.nx);
     for (std::size_t k = 0; k < N; ++k) {
-      const Eigen::Vector3f& p = kept_p[k];
-      const std::uint32_t r = fp[kept_bin[k]]++;
-      const int col = static_cast<int>((p.y() - gy0) * inv_cell);
-      const int row = static_cast<int>((p.x() - gx0) * inv_cell);
+      const Tagged& q = kept_p[k];
+      const std::uint32_t r = fp[q.tag]++;
+      const int col = static_cast<int>((q.y - gy0) * inv_cell);
+      const int row = static_cast<int>((q.x - gx0) * inv_cell);
       const std::uint32_t c = static_cast<std::uint32_t>(row) * nx + static_cast<std::uint32_t>(col);
       if (keep) kidx[r] = kept_px[k];
-      kcell[r] = c;
-      kp[r] = p;
-      ze[c].add(p.z());
+      kp[r].set(q.x, q.y, q.z, c);
+      ze[c].add(q.z);
     }
   }
   // The height histogram counts the points of "thin" cells only, so that walls and other
@@ -789,7 +802,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
   for (int b = 0; b < nbins; ++b) {
     std::uint32_t count = 0;
     for (std::uint32_t r = K.start[static_cast<std::size_t>(b)]; r < K.start[static_cast<std::size_t>(b) + 1]; ++r)
-      count += thin_cell[K.cell[r]];
+      count += thin_cell[K.pt[r].tag];
     X.height_histogram[static_cast<std::size_t>(b)] = count;
   }
   stage("binning");
@@ -861,7 +874,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       std::uint32_t* tc = touched.data();
       std::size_t nt = 0;
       for (std::uint32_t r = rb0; r < rb1; ++r) {
-        const std::uint32_t c = K.cell[r];
+        const std::uint32_t c = K.pt[r].tag;
         // a second look only offers the points left
         const std::uint32_t add = second ? std::uint32_t{used[r] == 0} : 1U;
         tc[nt] = c;
@@ -896,12 +909,12 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     const std::uint32_t rs0 = K.start[static_cast<std::size_t>(std::max(wlo, band.lo - half))];
     const std::uint32_t rs1 = K.start[static_cast<std::size_t>(std::min(whi, band.hi + half)) + 1];
     for (std::uint32_t r = K.start[static_cast<std::size_t>(wlo)]; r < rb0; ++r) {
-      const std::uint32_t c = K.cell[r];
+      const std::uint32_t c = K.pt[r].tag;
       n_near[c] += n_band[c] != 0;
       if (steep) n_sight[c] += n_sight[c] != 0 && !(r >= rs0 && thin_cell[c]);
     }
     for (std::uint32_t r = rb1; r < K.start[static_cast<std::size_t>(whi) + 1]; ++r) {
-      const std::uint32_t c = K.cell[r];
+      const std::uint32_t c = K.pt[r].tag;
       const std::uint32_t in = n_band[c] != 0;
       n_near[c] += in;
       n_above[c] += in;
@@ -981,11 +994,11 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       std::vector<std::uint32_t>& lf = W.fill;
       lf.assign(lstart.begin(), lstart.end() - 1);
       for (std::uint32_t r = r0; r < r1; ++r) {
-        const int l = cell_label[K.cell[r]];
+        const int l = cell_label[K.pt[r].tag];
         if (l < 0 || used[r]) continue;
         const std::uint32_t j = lf[static_cast<std::size_t>(l)]++;
         mk[j] = r;
-        mp[j] = K.p[r];
+        mp[j] = K.pt[r].p();
       }
     }
     for (int l = 0; l < nl; ++l) {
@@ -1008,7 +1021,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
         int b = band.lo;  // the bin of row mk[j] (rows ascend within a label)
         for (std::uint32_t j = a; j < e; ++j) {
           while (mk[j] >= K.start[static_cast<std::size_t>(b) + 1]) ++b;
-          residual[static_cast<std::size_t>(b)] -= thin_cell[K.cell[mk[j]]];
+          residual[static_cast<std::size_t>(b)] -= thin_cell[K.pt[mk[j]].tag];
           --left[static_cast<std::size_t>(b)];
         }
       }
@@ -1027,8 +1040,8 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     std::fill(cz.begin(), cz.end(), ZExtent{});
     for (std::size_t k = 0; k < N; ++k) {
       if (used[k]) continue;
-      const std::uint32_t c = K.cell[k];
-      const float z = K.p[k].z();
+      const std::uint32_t c = K.pt[k].tag;
+      const float z = K.pt[k].z;
       ++count[c];
       cz[c].add(z);
     }
@@ -1142,7 +1155,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
       std::uint32_t r = 0;
       for (std::size_t k = 0; k < N; ++k) {
         if (used[k]) continue;
-        const std::int32_t ci = cell_index[K.cell[k]];
+        const std::int32_t ci = cell_index[K.pt[k].tag];
         if (ci < 0) continue;
         if (ci != cur) {
           if (cur >= 0) fill[static_cast<std::size_t>(cur)] = r;
@@ -1150,7 +1163,7 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
           r = fill[static_cast<std::size_t>(ci)];
         }
         if (keep) cpts[r] = K.idx[k];
-        cxyz[r] = K.p[k];
+        cxyz[r] = K.pt[k].p();
         ++r;
       }
     }
