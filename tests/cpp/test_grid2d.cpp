@@ -2,6 +2,7 @@
 // closing, and the connected runs read from its words.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -168,6 +169,23 @@ TEST(LabelCells, EveryPathLabelsAsAFloodFillInInputOrder) {
     for (std::size_t i = 0; i < cells.size(); ++i)
       ASSERT_EQ(labels[i], label_of[cells[i]]) << "trial " << trial << " cell " << i;
   }
+}
+
+TEST(ConvexHull, CounterClockwiseFromTheLowestPointWithoutInnerOrCollinearPoints) {
+  using P = std::pair<double, double>;
+  using V = std::vector<P>;
+  // a square with its centre and the middles of two edges, given unsorted and with a repeat
+  const V square{{1, 1}, {0.5, 0.5}, {0, 1}, {1, 0}, {0.5, 0}, {0, 0}, {1, 0.5}, {1, 1}};
+  EXPECT_EQ(domus::detail::convex_hull(square), (V{{0, 0}, {1, 0}, {1, 1}, {0, 1}}));
+  // the same points sorted (the footprint's order): the same hull
+  V sorted = square;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(domus::detail::convex_hull(sorted), (V{{0, 0}, {1, 0}, {1, 1}, {0, 1}}));
+  // no area: its two ends and the first again; one point three times; nothing for nothing
+  EXPECT_EQ(domus::detail::convex_hull(V{{2, 2}, {0, 0}, {1, 1}}), (V{{0, 0}, {2, 2}, {0, 0}}));
+  EXPECT_EQ(domus::detail::convex_hull(V{{3, -1}, {3, 4}}), (V{{3, -1}, {3, 4}, {3, -1}}));
+  EXPECT_EQ(domus::detail::convex_hull(V{{0.5, 2}, {0.5, 2}}), (V{{0.5, 2}, {0.5, 2}, {0.5, 2}}));
+  EXPECT_TRUE(domus::detail::convex_hull(V{}).empty());
 }
 
 TEST(GridRuns, AFullRowIsOneRunAcrossWords) {

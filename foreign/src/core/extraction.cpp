@@ -455,12 +455,12 @@ std::vector<Eigen::Vector3f> border_points(const Cloud& cloud) {
   std::vector<std::uint32_t> pending;
   auto scan = [&](std::size_t row) {
     const Eigen::Vector3f* line = cloud.xyz.data() + row * w;
-    std::size_t kept = 0;
+    std::size_t still = 0;  // columns still without a valid pixel
     for (std::uint32_t col : pending) {
       if (Cloud::valid(line[col])) edge.push_back(line[col]);
-      else pending[kept++] = col;
+      else pending[still++] = col;
     }
-    pending.resize(kept);
+    pending.resize(still);
   };
   auto all_columns = [&] {
     pending.resize(w);
