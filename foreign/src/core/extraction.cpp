@@ -987,19 +987,14 @@ Extraction extract(const Cloud& cloud, const ExtractionParams& params) {
     }
     // A label too small for a plane, or steep, can give none: its points are not placed (its
     // cells lose the label, and it holds no points below).
-    bool dropped = false;
     for (int l = 0; l < nl; ++l) {
       std::uint32_t& count = lstart[static_cast<std::size_t>(l) + 1];
-      if (count < P.min_horizontal_points || is_steep[static_cast<std::size_t>(l)]) {
-        count = 0;
-        dropped = true;
-      }
+      if (count < P.min_horizontal_points || is_steep[static_cast<std::size_t>(l)]) count = 0;
     }
-    if (dropped)
-      for (std::uint32_t c : touched) {
-        const int l = cell_label[c];
-        if (l >= 0 && lstart[static_cast<std::size_t>(l) + 1] == 0) cell_label[c] = -1;
-      }
+    for (std::uint32_t c : touched) {
+      const int l = cell_label[c];
+      if (l >= 0 && lstart[static_cast<std::size_t>(l) + 1] == 0) cell_label[c] = -1;
+    }
     for (int l = 0; l < nl; ++l) lstart[static_cast<std::size_t>(l) + 1] += lstart[static_cast<std::size_t>(l)];
     std::vector<std::uint32_t>& mk = W.member_k;
     std::vector<Eigen::Vector3f>& mp = W.member_p;
